@@ -1,0 +1,256 @@
+//! Generated scenes for tests, benchmarks and the CLI, and a seeded random light field.
+
+use glam::{Mat4, Quat, Vec3};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg32;
+
+use super::{Camera, Light, Material, Mesh, Scene};
+use crate::error::{Error, Result};
+
+/// Names accepted by [`builtin`], with a one-line description each.
+pub const BUILTIN_SCENES: &[(&str, &str)] = &[
+    (
+        "grid",
+        "ground plane with a grid of boxes, smooth spheres and faceted spheres",
+    ),
+    (
+        "boxes",
+        "the benchmark scene: ground plane and a grid of boxes of varied heights",
+    ),
+    (
+        "cubes",
+        "the reading's photograph: a white, a red and a blue cube under white, blue and red lamps",
+    ),
+];
+
+/// A built-in scene by name, with `lights` seeded random lights added to its own.
+pub fn builtin(name: &str, lights: usize, seed: u64) -> Result<Scene> {
+    let mut scene = match name {
+        "grid" => grid(),
+        "boxes" => boxes(),
+        "cubes" => colour_cubes(),
+        _ => {
+            let names: Vec<&str> = BUILTIN_SCENES.iter().map(|(n, _)| *n).collect();
+            return Err(Error::InvalidScene(format!(
+                "unknown built-in scene '{name}' (known: {})",
+                names.join(", ")
+            )));
+        }
+    };
+    if let Some((lo, hi)) = scene.bounds() {
+        let field = LightField::for_bounds(lo, hi).with_exposure_for(lights);
+        scene.lights.extend(field.generate(lights, seed));
+    }
+    Ok(scene)
+}
+
+/// Ground plane 48 units wide and a 7x7 grid of boxes, smooth spheres and faceted spheres.
+pub fn grid() -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 16.0, 28.0),
+        Vec3::new(0.0, 0.0, 2.0),
+    ));
+    let plane = scene.add_mesh(Mesh::plane(48.0));
+    let cube = scene.add_mesh(Mesh::cuboid(Vec3::splat(1.6)));
+    let sphere = Mesh::sphere(1.0, 32, 16);
+    let faceted = scene.add_mesh(sphere.faceted());
+    let smooth = scene.add_mesh(sphere);
+    let floor = scene.add_material(Material::new(Vec3::splat(0.6), 16.0, 0.3));
+    let palette = [
+        Vec3::new(0.9, 0.9, 0.9),
+        Vec3::new(0.9, 0.3, 0.2),
+        Vec3::new(0.2, 0.6, 0.9),
+        Vec3::new(0.9, 0.8, 0.2),
+    ];
+    let materials: Vec<usize> = palette
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| scene.add_material(Material::new(c, [8.0, 32.0, 64.0, 128.0][i], 1.0)))
+        .collect();
+    scene.add_instance(plane, floor, Mat4::IDENTITY);
+    for row in 0..7 {
+        for col in 0..7 {
+            let at = Vec3::new((col as f32 - 3.0) * 5.0, 0.0, (row as f32 - 3.0) * 5.0);
+            let (mesh, lift) = match (row + col) % 3 {
+                0 => (cube, 0.8),
+                1 => (smooth, 1.0),
+                _ => (faceted, 1.0),
+            };
+            let material = materials[(row * 7 + col) % materials.len()];
+            let spin = Quat::from_rotation_y((row * 7 + col) as f32 * 0.7);
+            scene.add_instance(
+                mesh,
+                material,
+                Mat4::from_rotation_translation(spin, at + Vec3::Y * lift),
+            );
+        }
+    }
+    scene
+}
+
+/// The benchmark scene: a 96-unit ground plane and a 12x12 grid of boxes of varied heights,
+/// seen from high up so the whole floor is in view. Lights spread over its footprint (ranges
+/// 2 to 6), so at 1024 lights only a few reach each point, as in a large many-light level.
+/// Deterministic: no randomness in the geometry.
+pub fn boxes() -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 62.0, 70.0),
+        Vec3::new(0.0, 0.0, 4.0),
+    ));
+    let plane = scene.add_mesh(Mesh::plane(96.0));
+    let cube = scene.add_mesh(Mesh::cuboid(Vec3::ONE));
+    let floor = scene.add_material(Material::new(Vec3::splat(0.6), 16.0, 0.3));
+    let block = scene.add_material(Material::new(Vec3::splat(0.85), 48.0, 0.8));
+    scene.add_instance(plane, floor, Mat4::IDENTITY);
+    for row in 0..12 {
+        for col in 0..12 {
+            let height = 1.0 + ((row * 3 + col * 5) % 4) as f32;
+            let at = Vec3::new(
+                (col as f32 - 5.5) * 7.5,
+                height * 0.5,
+                (row as f32 - 5.5) * 7.5,
+            );
+            scene.add_instance(
+                cube,
+                block,
+                Mat4::from_scale_rotation_translation(
+                    Vec3::new(2.5, height, 2.5),
+                    Quat::IDENTITY,
+                    at,
+                ),
+            );
+        }
+    }
+    scene
+}
+
+/// The reading's photograph of three cubes: a white cube under a white lamp, a red cube under
+/// a blue lamp and a blue cube under a red lamp. With zero ambient the last two render black.
+pub fn colour_cubes() -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 4.5, 9.0),
+        Vec3::new(0.0, 0.6, 0.0),
+    ));
+    scene.ambient = Vec3::ZERO;
+    let cube = scene.add_mesh(Mesh::cuboid(Vec3::splat(1.6)));
+    let plane = scene.add_mesh(Mesh::plane(30.0));
+    let floor = scene.add_material(Material::new(Vec3::splat(0.5), 8.0, 0.2));
+    scene.add_instance(plane, floor, Mat4::IDENTITY);
+    let cubes = [
+        (-3.0, Vec3::ONE, Vec3::ONE),
+        (0.0, Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0)),
+        (3.0, Vec3::new(0.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0)),
+    ];
+    for (x, surface, lamp) in cubes {
+        let material = scene.add_material(Material::new(surface, 32.0, 0.0));
+        scene.add_instance(
+            cube,
+            material,
+            Mat4::from_rotation_translation(Quat::from_rotation_y(0.6), Vec3::new(x, 0.8, 0.0)),
+        );
+        // A lamp above each cube, its cone wide enough to light the cube and little else.
+        scene.lights.push(Light::spot(
+            Vec3::new(x, 4.0, 1.5),
+            Vec3::new(0.0, -1.0, -0.4),
+            9.0,
+            12f32.to_radians(),
+            22f32.to_radians(),
+            lamp,
+            3.0,
+        ));
+    }
+    scene
+}
+
+/// Parameters of a seeded random field of point and spot lights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightField {
+    /// Light positions are drawn uniformly from this box.
+    pub min: Vec3,
+    pub max: Vec3,
+    /// Ranges are drawn uniformly from `range.0..range.1`.
+    pub range: (f32, f32),
+    /// Fraction of spot lights (the rest are point lights).
+    pub spot_fraction: f32,
+    pub intensity: f32,
+}
+
+impl LightField {
+    /// A field over the footprint of `lo..hi`, from just above the floor to a little above
+    /// the tallest object, with ranges of 2 to 6 units and a quarter of the lights spots.
+    pub fn for_bounds(lo: Vec3, hi: Vec3) -> Self {
+        Self {
+            min: Vec3::new(lo.x, lo.y + 0.25, lo.z),
+            max: Vec3::new(hi.x, lo.y + (hi.y - lo.y).max(1.0) + 1.5, hi.z),
+            range: (2.0, 6.0),
+            spot_fraction: 0.25,
+            intensity: 1.0,
+        }
+    }
+
+    /// Lights that reach an average point of the field: count x the mean range-sphere volume
+    /// over the field's volume.
+    pub fn expected_overlap(&self, count: usize) -> f32 {
+        let (a, b) = self.range;
+        // E[r^3] for r uniform in a..b.
+        let mean_cube = (b.powi(4) - a.powi(4)) / (4.0 * (b - a).max(f32::EPSILON));
+        let sphere = 4.0 / 3.0 * std::f32::consts::PI * mean_cube;
+        let size = (self.max - self.min).max(Vec3::splat(0.1));
+        count as f32 * sphere / (size.x * size.y * size.z)
+    }
+
+    /// Scales the intensity so that about three lights' worth of full-intensity light reach an
+    /// average point whatever the count: images stay exposed alike from 16 to 65,536 lights.
+    pub fn with_exposure_for(mut self, count: usize) -> Self {
+        self.intensity = (3.0 / self.expected_overlap(count).max(1e-6)).min(1.0);
+        self
+    }
+
+    /// `count` lights from `seed`; the same seed always gives the same lights (PCG32 is a
+    /// portable, versioned generator).
+    pub fn generate(&self, count: usize, seed: u64) -> Vec<Light> {
+        let mut rng = Pcg32::seed_from_u64(seed);
+        (0..count)
+            .map(|_| {
+                let position = Vec3::new(
+                    rng.random_range(self.min.x..=self.max.x),
+                    rng.random_range(self.min.y..=self.max.y),
+                    rng.random_range(self.min.z..=self.max.z),
+                );
+                let range = rng.random_range(self.range.0..=self.range.1);
+                let color = hue(rng.random::<f32>());
+                if rng.random::<f32>() < self.spot_fraction {
+                    let tilt = rng.random_range(0.0..0.6f32);
+                    let spin = rng.random_range(0.0..std::f32::consts::TAU);
+                    let direction = Vec3::new(
+                        tilt.sin() * spin.cos(),
+                        -tilt.cos(),
+                        tilt.sin() * spin.sin(),
+                    );
+                    let outer = rng.random_range(20f32..50.0).to_radians();
+                    let inner = outer * rng.random_range(0.3..0.9);
+                    Light::spot(
+                        position,
+                        direction,
+                        range,
+                        inner,
+                        outer,
+                        color,
+                        self.intensity,
+                    )
+                } else {
+                    Light::point(position, range, color, self.intensity)
+                }
+            })
+            .collect()
+    }
+}
+
+/// A saturated colour for hue `h` in 0..1, with a little white so no channel is exactly zero.
+fn hue(h: f32) -> Vec3 {
+    let f = |n: f32| {
+        let k = (n + h * 6.0) % 6.0;
+        1.0 - (k.min(4.0 - k).clamp(0.0, 1.0))
+    };
+    Vec3::new(f(5.0), f(3.0), f(1.0)) * 0.85 + Vec3::splat(0.15)
+}

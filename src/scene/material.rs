@@ -1,0 +1,97 @@
+//! Surface materials: linear colour tint, Phong shininess and specular intensity.
+
+use glam::Vec3;
+
+/// An RGBA8 image in sRGB encoding, used as a base-colour texture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TextureImage {
+    pub width: u32,
+    pub height: u32,
+    /// Tightly packed RGBA8, sRGB-encoded colour, linear alpha.
+    pub rgba8: Vec<u8>,
+}
+
+/// How a base-colour texture is filtered and wrapped (a subset of glTF samplers).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SamplerDesc {
+    pub mag_linear: bool,
+    pub min_linear: bool,
+    pub mipmap_linear: bool,
+    pub wrap_u: Wrap,
+    pub wrap_v: Wrap,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Wrap {
+    #[default]
+    Repeat,
+    MirroredRepeat,
+    ClampToEdge,
+}
+
+/// A base-colour texture with its sampler and texture-coordinate set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaseColorTexture {
+    /// Index into `Scene::textures`.
+    pub texture: usize,
+    pub sampler: SamplerDesc,
+    /// Which UV set of the mesh to read (0 or 1).
+    pub texcoord: u32,
+}
+
+/// Phong material. Colours are linear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    pub name: String,
+    /// Linear colour tint (glTF `baseColorFactor`); multiplied by the texture where present.
+    pub base_color: Vec3,
+    pub base_color_texture: Option<BaseColorTexture>,
+    /// Phong exponent, > 0.
+    pub shininess: f32,
+    /// Specular intensity `s` of the lighting model, >= 0 (1 by default).
+    pub specular: f32,
+    /// Back faces are drawn (with flipped normals) instead of culled.
+    pub double_sided: bool,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            name: "default".into(),
+            base_color: Vec3::splat(0.8),
+            base_color_texture: None,
+            shininess: 32.0,
+            specular: 1.0,
+            double_sided: false,
+        }
+    }
+}
+
+impl Material {
+    pub fn new(base_color: Vec3, shininess: f32, specular: f32) -> Self {
+        Self {
+            base_color,
+            shininess,
+            specular,
+            ..Default::default()
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        let ok = self.base_color.is_finite()
+            && self.base_color.min_element() >= 0.0
+            && self.shininess.is_finite()
+            && self.shininess > 0.0
+            && self.specular.is_finite()
+            && self.specular >= 0.0;
+        if ok {
+            Ok(())
+        } else {
+            Err(format!(
+                "material '{}' needs a finite non-negative colour, shininess > 0 and specular >= 0 \
+                 (colour {:?}, shininess {}, specular {})",
+                self.name, self.base_color, self.shininess, self.specular
+            ))
+        }
+    }
+}

@@ -1,0 +1,176 @@
+//! Triangle meshes and the primitive shapes the generated scenes are built from.
+
+use glam::{Vec2, Vec3};
+
+/// An indexed triangle list. `normals` and `uvs` run parallel to `positions`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Mesh {
+    pub name: String,
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    /// Texture coordinates; empty means all zero.
+    pub uvs: Vec<Vec2>,
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        let n = self.positions.len();
+        if self.normals.len() != n || !(self.uvs.is_empty() || self.uvs.len() == n) {
+            return Err(format!(
+                "mesh '{}' has {} positions, {} normals and {} uvs",
+                self.name,
+                n,
+                self.normals.len(),
+                self.uvs.len()
+            ));
+        }
+        if self.indices.is_empty() || self.indices.len() % 3 != 0 {
+            return Err(format!(
+                "mesh '{}' has {} indices: not a non-empty triangle list",
+                self.name,
+                self.indices.len()
+            ));
+        }
+        if let Some(&i) = self.indices.iter().find(|&&i| i as usize >= n) {
+            return Err(format!(
+                "mesh '{}': index {i} is out of range ({n} vertices)",
+                self.name
+            ));
+        }
+        if let Some(p) = self.positions.iter().find(|p| !p.is_finite()) {
+            return Err(format!(
+                "mesh '{}' has a non-finite position {p}",
+                self.name
+            ));
+        }
+        if let Some(v) = self.normals.iter().find(|v| !v.is_finite()) {
+            return Err(format!("mesh '{}' has a non-finite normal {v}", self.name));
+        }
+        if let Some(uv) = self.uvs.iter().find(|uv| !uv.is_finite()) {
+            return Err(format!("mesh '{}' has a non-finite uv {uv}", self.name));
+        }
+        Ok(())
+    }
+
+    /// Axis-aligned bounds of the vertices, `None` for an empty mesh.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let first = *self.positions.first()?;
+        Some(
+            self.positions
+                .iter()
+                .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))),
+        )
+    }
+
+    /// A square in the XZ plane centred on the origin, facing +Y.
+    pub fn plane(size: f32) -> Self {
+        let h = size * 0.5;
+        let positions = vec![
+            Vec3::new(-h, 0.0, -h),
+            Vec3::new(-h, 0.0, h),
+            Vec3::new(h, 0.0, h),
+            Vec3::new(h, 0.0, -h),
+        ];
+        Self {
+            name: "plane".into(),
+            normals: vec![Vec3::Y; 4],
+            uvs: vec![Vec2::ZERO, Vec2::Y, Vec2::ONE, Vec2::X],
+            positions,
+            indices: vec![0, 1, 2, 0, 2, 3],
+        }
+    }
+
+    /// A box centred on the origin with hard (per-face) normals.
+    pub fn cuboid(size: Vec3) -> Self {
+        let h = size * 0.5;
+        let mut mesh = Self {
+            name: "box".into(),
+            ..Default::default()
+        };
+        // Each face: its normal and two tangent axes whose cross product is the normal, so the
+        // quad below winds counter-clockwise seen from outside.
+        for (n, u, v) in [
+            (Vec3::X, Vec3::NEG_Z, Vec3::Y),
+            (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+            (Vec3::Y, Vec3::X, Vec3::NEG_Z),
+            (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+            (Vec3::Z, Vec3::X, Vec3::Y),
+            (Vec3::NEG_Z, Vec3::NEG_X, Vec3::Y),
+        ] {
+            let base = mesh.positions.len() as u32;
+            for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                mesh.positions.push((n + u * su + v * sv) * h);
+                mesh.normals.push(n);
+                mesh.uvs.push(Vec2::new((su + 1.0) * 0.5, (1.0 - sv) * 0.5));
+            }
+            mesh.indices
+                .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+        mesh
+    }
+
+    /// A UV sphere with smooth (per-vertex) normals.
+    pub fn sphere(radius: f32, segments: u32, rings: u32) -> Self {
+        let mut mesh = Self {
+            name: "sphere".into(),
+            ..Default::default()
+        };
+        for r in 0..=rings {
+            let v = r as f32 / rings as f32;
+            let theta = v * std::f32::consts::PI;
+            for s in 0..=segments {
+                let u = s as f32 / segments as f32;
+                let phi = u * std::f32::consts::TAU;
+                let n = Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.cos(),
+                    -theta.sin() * phi.sin(),
+                );
+                mesh.positions.push(n * radius);
+                mesh.normals.push(n);
+                mesh.uvs.push(Vec2::new(u, v));
+            }
+        }
+        let row = segments + 1;
+        for r in 0..rings {
+            for s in 0..segments {
+                let a = r * row + s;
+                let b = a + row;
+                // Skip the degenerate triangles at the poles.
+                if r != 0 {
+                    mesh.indices.extend([a, b, a + 1]);
+                }
+                if r != rings - 1 {
+                    mesh.indices.extend([a + 1, b, b + 1]);
+                }
+            }
+        }
+        mesh
+    }
+
+    /// The same surface with one normal per triangle (hard shading): every triangle gets its
+    /// own three vertices carrying the face normal.
+    pub fn faceted(&self) -> Self {
+        let mut mesh = Self {
+            name: format!("{} (faceted)", self.name),
+            ..Default::default()
+        };
+        for tri in self.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| self.positions[tri[k] as usize]);
+            let n = (b - a).cross(c - a).normalize_or_zero();
+            for &i in tri {
+                mesh.indices.push(mesh.positions.len() as u32);
+                mesh.positions.push(self.positions[i as usize]);
+                mesh.normals.push(n);
+                mesh.uvs
+                    .push(self.uvs.get(i as usize).copied().unwrap_or(Vec2::ZERO));
+            }
+        }
+        mesh
+    }
+}

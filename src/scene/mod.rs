@@ -1,0 +1,150 @@
+//! The scene model: meshes, materials, instances, lights, ambient colour and camera.
+
+pub mod camera;
+pub mod generated;
+pub mod light;
+pub mod material;
+pub mod mesh;
+
+use glam::{Mat4, Vec3};
+
+pub use camera::Camera;
+pub use light::{validate_lights, Light, LightKind};
+pub use material::{BaseColorTexture, Material, SamplerDesc, TextureImage, Wrap};
+pub use mesh::Mesh;
+
+use crate::error::{Error, Result};
+
+/// One placement of a mesh with a material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Instance {
+    /// Index into `Scene::meshes`.
+    pub mesh: usize,
+    /// Index into `Scene::materials`.
+    pub material: usize,
+    pub transform: Mat4,
+}
+
+/// Everything the renderer draws. Validate with [`Scene::validate`] (the GPU upload does).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub meshes: Vec<Mesh>,
+    pub materials: Vec<Material>,
+    pub textures: Vec<TextureImage>,
+    pub instances: Vec<Instance>,
+    pub lights: Vec<Light>,
+    /// Linear ambient colour, multiplied by the surface colour everywhere.
+    pub ambient: Vec3,
+    pub camera: Camera,
+}
+
+impl Scene {
+    /// An empty scene with the given camera and a dim grey ambient.
+    pub fn new(camera: Camera) -> Self {
+        Self {
+            meshes: Vec::new(),
+            materials: Vec::new(),
+            textures: Vec::new(),
+            instances: Vec::new(),
+            lights: Vec::new(),
+            ambient: Vec3::splat(0.02),
+            camera,
+        }
+    }
+
+    pub fn add_mesh(&mut self, mesh: Mesh) -> usize {
+        self.meshes.push(mesh);
+        self.meshes.len() - 1
+    }
+
+    pub fn add_material(&mut self, material: Material) -> usize {
+        self.materials.push(material);
+        self.materials.len() - 1
+    }
+
+    pub fn add_instance(&mut self, mesh: usize, material: usize, transform: Mat4) {
+        self.instances.push(Instance {
+            mesh,
+            material,
+            transform,
+        });
+    }
+
+    /// Checks every part of the scene; the first problem found is returned as a typed error.
+    pub fn validate(&self) -> Result<()> {
+        let bad = Error::InvalidScene;
+        for mesh in &self.meshes {
+            mesh.validate().map_err(bad)?;
+        }
+        for material in &self.materials {
+            material.validate().map_err(bad)?;
+            if let Some(t) = &material.base_color_texture {
+                if t.texture >= self.textures.len() {
+                    return Err(bad(format!(
+                        "material '{}' uses texture {} of {}",
+                        material.name,
+                        t.texture,
+                        self.textures.len()
+                    )));
+                }
+            }
+        }
+        for (i, t) in self.textures.iter().enumerate() {
+            if t.width == 0 || t.height == 0 || t.rgba8.len() != (t.width * t.height * 4) as usize {
+                return Err(bad(format!(
+                    "texture {i} is {}x{} with {} bytes of RGBA8",
+                    t.width,
+                    t.height,
+                    t.rgba8.len()
+                )));
+            }
+        }
+        for (i, inst) in self.instances.iter().enumerate() {
+            if inst.mesh >= self.meshes.len() || inst.material >= self.materials.len() {
+                return Err(bad(format!(
+                    "instance {i} uses mesh {} of {} and material {} of {}",
+                    inst.mesh,
+                    self.meshes.len(),
+                    inst.material,
+                    self.materials.len()
+                )));
+            }
+            if !inst.transform.is_finite() || inst.transform.determinant() == 0.0 {
+                return Err(bad(format!(
+                    "instance {i} has a non-finite or singular transform"
+                )));
+            }
+        }
+        if !self.ambient.is_finite() || self.ambient.min_element() < 0.0 {
+            return Err(bad(format!(
+                "ambient colour {} must be finite and non-negative",
+                self.ambient
+            )));
+        }
+        self.camera.validate().map_err(bad)?;
+        validate_lights(&self.lights)
+    }
+
+    /// World-space bounds of all instances, `None` when nothing is drawn.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        self.instances
+            .iter()
+            .filter_map(|inst| {
+                let (lo, hi) = self.meshes.get(inst.mesh)?.bounds()?;
+                let corners = (0..8).map(|k| {
+                    let pick = |bit: u32, a: f32, b: f32| if k & bit == 0 { a } else { b };
+                    inst.transform.transform_point3(Vec3::new(
+                        pick(1, lo.x, hi.x),
+                        pick(2, lo.y, hi.y),
+                        pick(4, lo.z, hi.z),
+                    ))
+                });
+                Some(
+                    corners.fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), p| {
+                        (a.min(p), b.max(p))
+                    }),
+                )
+            })
+            .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)))
+    }
+}
