@@ -1,0 +1,36 @@
+// common.wgsl — types every pass shares: the per-frame uniforms and the GPU light record.
+// Mirrored by src/render/gpu_data.rs; tests/shaders.rs checks both layouts through naga.
+
+struct FrameUniforms {
+    view_proj: mat4x4<f32>,
+    view: mat4x4<f32>,
+    camera_position: vec3<f32>,
+    light_count: u32,
+    ambient: vec3<f32>,
+    // 1: specular highlights are tinted by the surface colour; 0: white highlights.
+    specular_tint: u32,
+    exposure: f32,
+    tonemap: u32,
+    debug_view: u32,
+    // Largest lights-per-tile count the heatmap legend spans.
+    heatmap_max: u32,
+}
+
+const LIGHT_DIRECTIONAL: u32 = 0u;
+const LIGHT_POINT: u32 = 1u;
+const LIGHT_SPOT: u32 = 2u;
+
+struct GpuLight {
+    position: vec3<f32>,
+    range: f32,
+    // Linear colour times intensity.
+    color: vec3<f32>,
+    kind: u32,
+    // Unit vector: travel direction of a directional light, cone axis of a spot.
+    direction: vec3<f32>,
+    cos_outer: f32,
+    cos_inner: f32,
+    sin_outer: f32,
+    _pad0: f32,
+    _pad1: f32,
+}

@@ -1,0 +1,50 @@
+//! tilelight: a compute-shader tiled deferred lighting renderer on wgpu.
+//!
+//! Module map:
+//! - [`gpu`]: headless device creation and capture of wgpu validation errors.
+//! - [`scene`]: meshes, materials, instances, lights (with validation), camera, and
+//!   [`scene::generated`] scenes and seeded light fields.
+//! - [`render`]: the [`Renderer`] and its passes, one file each: [`render::gbuffer`] (raster
+//!   G-buffer), [`render::lighting`] (per-tile culling and shading, compute),
+//!   [`render::present`] (exposure, tonemap, sRGB); plus shader loading, the uploaded
+//!   [`GpuScene`], render targets, GPU timing and readback.
+//! - [`reference`]: the CPU oracle (f64 shading of a read-back G-buffer, and the tonemap).
+//! - [`error`]: typed errors.
+//!
+//! The lighting model is written once in `shaders/lighting_equations.wgsl` and mirrored once
+//! in [`reference`]; DESIGN.md in the project's shared notes states it.
+//!
+//! The renderer borrows the caller's device, queue and encoder, and renders into the
+//! caller's texture view:
+//!
+//! ```no_run
+//! use tilelight::{gpu::GpuContext, render::*, scene::generated};
+//! # fn main() -> tilelight::Result<()> {
+//! let gpu = GpuContext::new_headless()?;
+//! let scene = generated::builtin("grid", 256, 1)?;
+//! let config = RendererConfig {
+//!     width: 320,
+//!     height: 180,
+//!     output_format: OFFSCREEN_FORMAT,
+//!     tile_size: TileSize::Px16,
+//! };
+//! let renderer = Renderer::new(&gpu.device, config)?;
+//! let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &scene)?;
+//! let output = OffscreenTarget::new(&gpu.device, 320, 180)?;
+//! let mut encoder = gpu.device.create_command_encoder(&Default::default());
+//! renderer.render(&gpu.queue, &mut encoder, &gpu_scene, &scene.camera,
+//!                 &RenderOptions::default(), &output.view, None)?;
+//! gpu.queue.submit([encoder.finish()]);
+//! let image = output.read(&gpu.device, &gpu.queue)?;
+//! # Ok(()) }
+//! ```
+
+pub mod error;
+pub mod gpu;
+pub mod reference;
+pub mod render;
+pub mod scene;
+
+pub use error::{Error, LightError, Result};
+pub use render::{GpuScene, RenderOptions, Renderer, RendererConfig};
+pub use scene::{Camera, Light, Scene};

@@ -1,0 +1,176 @@
+//! CPU reference shading in f64: the oracle the GPU passes are tested against. It mirrors
+//! shaders/lighting_equations.wgsl and the tonemap of shaders/present.wgsl formula for formula.
+
+use glam::DVec3;
+
+use crate::render::readback::GBufferImage;
+use crate::render::Tonemap;
+use crate::scene::{Light, LightKind};
+
+/// One G-buffer texel as the lighting pass sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surface {
+    pub position: DVec3,
+    pub normal: DVec3,
+    pub albedo: DVec3,
+    pub shininess: f64,
+    pub specular: f64,
+}
+
+/// Everything but the surface that shading needs.
+#[derive(Debug, Clone, Copy)]
+pub struct ShadingInputs<'a> {
+    pub lights: &'a [Light],
+    pub ambient: DVec3,
+    pub eye: DVec3,
+    pub specular_tint: bool,
+}
+
+/// `saturate(1 - d^2/r^2)^2`, zero at and beyond the range.
+pub fn distance_attenuation(distance_sq: f64, range: f64) -> f64 {
+    let range_sq = range * range;
+    if distance_sq >= range_sq {
+        return 0.0;
+    }
+    let x = 1.0 - distance_sq / range_sq;
+    x * x
+}
+
+/// `smoothstep(cos_outer, cos_inner, cos_angle)`, zero at and outside the outer cone.
+pub fn cone_attenuation(cos_angle: f64, cos_outer: f64, cos_inner: f64) -> f64 {
+    if cos_angle <= cos_outer {
+        return 0.0;
+    }
+    let t = ((cos_angle - cos_outer) / (cos_inner - cos_outer).max(1e-6)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+fn reflect(i: DVec3, n: DVec3) -> DVec3 {
+    i - 2.0 * n.dot(i) * n
+}
+
+/// Direction to the light and attenuation at `position`; `None` where the light adds nothing.
+fn incidence(light: &Light, position: DVec3) -> Option<(DVec3, f64)> {
+    match light.kind {
+        LightKind::Directional { direction } => Some((-direction.as_dvec3().normalize(), 1.0)),
+        LightKind::Point { position: q, range } => {
+            let d = q.as_dvec3() - position;
+            let attenuation = distance_attenuation(d.length_squared(), f64::from(range));
+            (attenuation > 0.0 && d.length_squared() > 0.0).then(|| (d.normalize(), attenuation))
+        }
+        LightKind::Spot {
+            position: q,
+            direction,
+            range,
+            inner_angle,
+            outer_angle,
+        } => {
+            let d = q.as_dvec3() - position;
+            let l = d.normalize();
+            let attenuation = distance_attenuation(d.length_squared(), f64::from(range))
+                * cone_attenuation(
+                    (-l).dot(direction.as_dvec3().normalize()),
+                    f64::from(outer_angle).cos(),
+                    f64::from(inner_angle).cos(),
+                );
+            (attenuation > 0.0 && d.length_squared() > 0.0).then_some((l, attenuation))
+        }
+    }
+}
+
+/// Lambert diffuse + Phong specular of one light on a surface seen from `eye`.
+pub fn light_contribution(light: &Light, s: &Surface, eye: DVec3, specular_tint: bool) -> DVec3 {
+    let Some((l, attenuation)) = incidence(light, s.position) else {
+        return DVec3::ZERO;
+    };
+    let n_dot_l = s.normal.dot(l);
+    if n_dot_l <= 0.0 {
+        return DVec3::ZERO;
+    }
+    let light_color = light.color.as_dvec3() * f64::from(light.intensity);
+    let diffuse = n_dot_l.min(1.0) * light_color * s.albedo;
+    let to_eye = (eye - s.position).normalize();
+    let r_dot_v = reflect(-l, s.normal).dot(to_eye).clamp(0.0, 1.0);
+    let highlight = if r_dot_v > 0.0 {
+        r_dot_v.powf(s.shininess)
+    } else {
+        0.0
+    };
+    let mut specular = highlight * light_color * s.specular;
+    if specular_tint {
+        specular *= s.albedo;
+    }
+    (diffuse + specular) * attenuation
+}
+
+/// Whether a light adds anything at all to this surface point (the "truly reaches" count of
+/// the culling-tightness measure).
+pub fn light_reaches(light: &Light, position: DVec3) -> bool {
+    incidence(light, position).is_some()
+}
+
+/// Linear HDR colour of a surface: ambient plus every light.
+pub fn shade(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
+    inputs.ambient * s.albedo
+        + inputs
+            .lights
+            .iter()
+            .map(|light| light_contribution(light, s, inputs.eye, inputs.specular_tint))
+            .sum::<DVec3>()
+}
+
+impl GBufferImage {
+    /// The surface at pixel `index` (row-major), `None` for background.
+    pub fn surface(&self, index: usize) -> Option<Surface> {
+        let p = self.position[index];
+        if p[3] <= 0.0 {
+            return None;
+        }
+        let n = self.normal[index];
+        let a = self.albedo[index];
+        let v = |c: [f32; 4]| DVec3::new(c[0].into(), c[1].into(), c[2].into());
+        Some(Surface {
+            position: v(p),
+            normal: v(n).normalize(),
+            albedo: v(a),
+            shininess: a[3].into(),
+            specular: n[3].into(),
+        })
+    }
+}
+
+/// The expected HDR colour of every pixel of a G-buffer (black for background).
+pub fn shade_gbuffer(gbuffer: &GBufferImage, inputs: &ShadingInputs) -> Vec<DVec3> {
+    (0..gbuffer.position.len())
+        .map(|i| {
+            gbuffer
+                .surface(i)
+                .map_or(DVec3::ZERO, |s| shade(&s, inputs))
+        })
+        .collect()
+}
+
+/// The present pass's tonemap, before clamping and encoding.
+pub fn tonemap(c: DVec3, operator: Tonemap) -> DVec3 {
+    match operator {
+        Tonemap::None => c,
+        Tonemap::Reinhard => c / (DVec3::ONE + c),
+        Tonemap::Aces => (c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14),
+    }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1).
+pub fn linear_to_srgb(x: f64) -> f64 {
+    if x <= 0.0031308 {
+        x * 12.92
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The 8-bit sRGB value the present pass should write for an HDR colour.
+pub fn present(hdr: DVec3, exposure: f64, operator: Tonemap) -> [u8; 3] {
+    let c = tonemap(hdr.max(DVec3::ZERO) * exposure, operator).clamp(DVec3::ZERO, DVec3::ONE);
+    c.to_array()
+        .map(|x| (linear_to_srgb(x) * 255.0).round() as u8)
+}

@@ -1,0 +1,164 @@
+//! Rust mirrors of the structs the shaders read; tests/shaders.rs checks sizes and offsets
+//! against the WGSL declarations through naga's reflection.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3};
+
+use crate::scene::{Instance, Light, LightKind, Material};
+
+/// `FrameUniforms` of shaders/common.wgsl: camera, light count and present settings.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct FrameUniforms {
+    pub view_proj: [[f32; 4]; 4],
+    pub view: [[f32; 4]; 4],
+    pub camera_position: [f32; 3],
+    pub light_count: u32,
+    pub ambient: [f32; 3],
+    pub specular_tint: u32,
+    pub exposure: f32,
+    pub tonemap: u32,
+    pub debug_view: u32,
+    pub heatmap_max: u32,
+}
+
+/// Light kinds as the shaders number them.
+pub const LIGHT_DIRECTIONAL: u32 = 0;
+pub const LIGHT_POINT: u32 = 1;
+pub const LIGHT_SPOT: u32 = 2;
+
+/// `GpuLight` of shaders/common.wgsl: 64 bytes a light.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuLight {
+    pub position: [f32; 3],
+    pub range: f32,
+    pub color: [f32; 3],
+    pub kind: u32,
+    pub direction: [f32; 3],
+    pub cos_outer: f32,
+    pub cos_inner: f32,
+    pub sin_outer: f32,
+    pub _pad0: f32,
+    pub _pad1: f32,
+}
+
+impl From<&Light> for GpuLight {
+    /// Expects a validated light (finite, non-zero direction).
+    fn from(light: &Light) -> Self {
+        let color = (light.color * light.intensity).to_array();
+        let zero = Self {
+            color,
+            ..Self::zeroed()
+        };
+        match light.kind {
+            LightKind::Directional { direction } => Self {
+                kind: LIGHT_DIRECTIONAL,
+                direction: direction.normalize().to_array(),
+                ..zero
+            },
+            LightKind::Point { position, range } => Self {
+                kind: LIGHT_POINT,
+                position: position.to_array(),
+                range,
+                ..zero
+            },
+            LightKind::Spot {
+                position,
+                direction,
+                range,
+                inner_angle,
+                outer_angle,
+            } => Self {
+                kind: LIGHT_SPOT,
+                position: position.to_array(),
+                range,
+                direction: direction.normalize().to_array(),
+                cos_outer: outer_angle.cos(),
+                cos_inner: inner_angle.cos(),
+                sin_outer: outer_angle.sin(),
+                ..zero
+            },
+        }
+    }
+}
+
+/// `InstanceData` of shaders/gbuffer.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct InstanceData {
+    pub model: [[f32; 4]; 4],
+    pub normal_matrix: [[f32; 4]; 4],
+    pub material: u32,
+    pub mirrored: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+}
+
+impl From<&Instance> for InstanceData {
+    fn from(instance: &Instance) -> Self {
+        let m = instance.transform;
+        Self {
+            model: m.to_cols_array_2d(),
+            normal_matrix: Mat4::from_mat3(glam::Mat3::from_mat4(m).inverse().transpose())
+                .to_cols_array_2d(),
+            material: instance.material as u32,
+            mirrored: u32::from(m.determinant() < 0.0),
+            _pad0: 0,
+            _pad1: 0,
+        }
+    }
+}
+
+/// `MaterialData` of shaders/gbuffer.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct MaterialData {
+    pub base_color: [f32; 3],
+    pub shininess: f32,
+    pub specular: f32,
+    pub double_sided: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+}
+
+impl From<&Material> for MaterialData {
+    fn from(material: &Material) -> Self {
+        Self {
+            base_color: material.base_color.to_array(),
+            shininess: material.shininess,
+            specular: material.specular,
+            double_sided: u32::from(material.double_sided),
+            _pad0: 0,
+            _pad1: 0,
+        }
+    }
+}
+
+/// One mesh vertex as the G-buffer pass reads it (locations 0, 1, 2).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Vertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub uv: [f32; 2],
+}
+
+impl Vertex {
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+
+    pub fn layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Self>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &Self::ATTRIBUTES,
+        }
+    }
+}
+
+/// Position of the camera and the view/projection matrices for a frame.
+pub fn camera_matrices(camera: &crate::scene::Camera, aspect: f32) -> (Mat4, Mat4, Vec3) {
+    let view = camera.view();
+    (camera.projection(aspect) * view, view, camera.eye)
+}

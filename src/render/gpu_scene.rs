@@ -1,0 +1,346 @@
+//! A scene uploaded to the GPU: mesh buffers, instance and material records, textures, lights.
+
+use wgpu::util::DeviceExt;
+
+use crate::error::{Error, Result};
+use crate::render::gpu_data::{GpuLight, InstanceData, MaterialData, Vertex};
+use crate::render::Renderer;
+use crate::scene::{validate_lights, Light, SamplerDesc, Scene, TextureImage, Wrap};
+
+/// Vertex and index buffers of one mesh.
+pub struct GpuMesh {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+}
+
+/// One draw: an instance (its index in the instance buffer) of a mesh with a material.
+pub struct Draw {
+    pub instance: u32,
+    pub mesh: usize,
+    pub material: usize,
+}
+
+/// GPU copy of a [`Scene`]. Geometry and materials are fixed; lights can be replaced every
+/// frame with [`GpuScene::set_lights`].
+pub struct GpuScene {
+    pub meshes: Vec<GpuMesh>,
+    pub draws: Vec<Draw>,
+    pub scene_bind_group: wgpu::BindGroup,
+    pub material_bind_groups: Vec<wgpu::BindGroup>,
+    lights: LightBuffer,
+    ambient: glam::Vec3,
+    // Kept alive for the bind groups that read them.
+    _instances: wgpu::Buffer,
+    _materials: wgpu::Buffer,
+    _textures: Vec<wgpu::Texture>,
+}
+
+/// Bytes of light data per light on the GPU.
+pub const LIGHT_BYTES: u64 = std::mem::size_of::<GpuLight>() as u64;
+
+impl GpuScene {
+    /// Validates and uploads `scene` for `renderer`'s layouts.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        renderer: &Renderer,
+        scene: &Scene,
+    ) -> Result<Self> {
+        scene.validate()?;
+        let meshes = scene
+            .meshes
+            .iter()
+            .map(|mesh| {
+                let vertices: Vec<Vertex> = (0..mesh.positions.len())
+                    .map(|i| Vertex {
+                        position: mesh.positions[i].to_array(),
+                        normal: mesh.normals[i].to_array(),
+                        uv: mesh.uvs.get(i).copied().unwrap_or_default().to_array(),
+                    })
+                    .collect();
+                GpuMesh {
+                    vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("GBufferPass::vertices"),
+                        contents: bytemuck::cast_slice(&vertices),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    }),
+                    indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("GBufferPass::indices"),
+                        contents: bytemuck::cast_slice(&mesh.indices),
+                        usage: wgpu::BufferUsages::INDEX,
+                    }),
+                    index_count: mesh.indices.len() as u32,
+                }
+            })
+            .collect();
+
+        // Storage bindings may not be empty: a scene without instances gets one unused record.
+        let mut instance_data: Vec<InstanceData> =
+            scene.instances.iter().map(InstanceData::from).collect();
+        let mut material_data: Vec<MaterialData> =
+            scene.materials.iter().map(MaterialData::from).collect();
+        instance_data.resize(instance_data.len().max(1), bytemuck::Zeroable::zeroed());
+        material_data.resize(material_data.len().max(1), bytemuck::Zeroable::zeroed());
+        let storage = |label, contents: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        };
+        let instances = storage(
+            "GBufferPass::instances",
+            bytemuck::cast_slice(&instance_data),
+        );
+        let materials = storage(
+            "GBufferPass::materials",
+            bytemuck::cast_slice(&material_data),
+        );
+        let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("GBufferPass::scene"),
+            layout: &renderer.gbuffer.scene_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: instances.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: materials.as_entire_binding(),
+                },
+            ],
+        });
+
+        // Materials without a texture sample a 1x1 white texel: one shader path for all.
+        let white = TextureImage {
+            width: 1,
+            height: 1,
+            rgba8: vec![255; 4],
+        };
+        let mut textures: Vec<wgpu::Texture> = scene
+            .textures
+            .iter()
+            .map(|image| upload_texture(device, queue, image))
+            .collect();
+        textures.push(upload_texture(device, queue, &white));
+        let white_index = textures.len() - 1;
+        let views: Vec<wgpu::TextureView> = textures
+            .iter()
+            .map(|t| t.create_view(&Default::default()))
+            .collect();
+        let material_bind_groups = scene
+            .materials
+            .iter()
+            .map(|material| {
+                let (view, sampler) = match &material.base_color_texture {
+                    Some(t) => (&views[t.texture], t.sampler),
+                    None => (&views[white_index], SamplerDesc::default()),
+                };
+                let sampler = create_sampler(device, &sampler);
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("GBufferPass::material"),
+                    layout: &renderer.gbuffer.material_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::Sampler(&sampler),
+                        },
+                    ],
+                })
+            })
+            .collect();
+
+        let draws = scene
+            .instances
+            .iter()
+            .enumerate()
+            .map(|(i, inst)| Draw {
+                instance: i as u32,
+                mesh: inst.mesh,
+                material: inst.material,
+            })
+            .collect();
+
+        let mut lights = LightBuffer::new(device, &renderer.lighting.lights_layout, 0);
+        lights.set(device, queue, &scene.lights)?;
+        Ok(Self {
+            meshes,
+            draws,
+            scene_bind_group,
+            material_bind_groups,
+            lights,
+            ambient: scene.ambient,
+            _instances: instances,
+            _materials: materials,
+            _textures: textures,
+        })
+    }
+
+    /// Replaces the lights (validated first: a bad light is an error naming it, and nothing
+    /// changes). Grows the GPU buffer when needed; otherwise allocates nothing.
+    pub fn set_lights(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        lights: &[Light],
+    ) -> Result<()> {
+        self.lights.set(device, queue, lights)
+    }
+
+    pub fn ambient(&self) -> glam::Vec3 {
+        self.ambient
+    }
+
+    /// Replaces the ambient colour (finite and non-negative, else an error).
+    pub fn set_ambient(&mut self, ambient: glam::Vec3) -> Result<()> {
+        if !ambient.is_finite() || ambient.min_element() < 0.0 {
+            return Err(Error::InvalidScene(format!(
+                "ambient colour {ambient} must be finite and non-negative"
+            )));
+        }
+        self.ambient = ambient;
+        Ok(())
+    }
+
+    pub fn light_count(&self) -> u32 {
+        self.lights.count
+    }
+
+    pub fn lights_bind_group(&self) -> &wgpu::BindGroup {
+        &self.lights.bind_group
+    }
+
+    /// The lights storage buffer (one [`GpuLight`] a light).
+    pub fn lights_buffer(&self) -> &wgpu::Buffer {
+        &self.lights.buffer
+    }
+}
+
+/// The most lights one storage binding of this device can hold.
+pub fn max_lights(device: &wgpu::Device) -> u64 {
+    let limits = device.limits();
+    limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+        / LIGHT_BYTES
+}
+
+struct LightBuffer {
+    buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    layout: wgpu::BindGroupLayout,
+    capacity: usize,
+    count: u32,
+    // Reused conversion space: updating lights every frame allocates nothing.
+    staging: Vec<GpuLight>,
+}
+
+impl LightBuffer {
+    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, capacity: usize) -> Self {
+        // A storage binding may not be empty: keep room for at least one light.
+        let capacity = capacity.max(1);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("LightingPass::lights"),
+            size: capacity as u64 * LIGHT_BYTES,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("LightingPass::lights"),
+            layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: buffer.as_entire_binding(),
+            }],
+        });
+        Self {
+            buffer,
+            bind_group,
+            layout: layout.clone(),
+            capacity,
+            count: 0,
+            staging: Vec::new(),
+        }
+    }
+
+    fn set(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lights: &[Light]) -> Result<()> {
+        validate_lights(lights)?;
+        let max = max_lights(device);
+        if lights.len() as u64 > max || lights.len() > u32::MAX as usize {
+            let limits = device.limits();
+            return Err(Error::TooManyLights {
+                count: lights.len(),
+                bytes: lights.len() as u64 * LIGHT_BYTES,
+                limit: limits
+                    .max_storage_buffer_binding_size
+                    .min(limits.max_buffer_size),
+                max_lights: max,
+            });
+        }
+        if lights.len() > self.capacity {
+            let grown = lights.len().next_power_of_two().min(max as usize);
+            *self = Self::new(device, &self.layout, grown);
+        }
+        self.staging.clear();
+        self.staging.extend(lights.iter().map(GpuLight::from));
+        if !self.staging.is_empty() {
+            queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(&self.staging));
+        }
+        self.count = lights.len() as u32;
+        Ok(())
+    }
+}
+
+fn upload_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    image: &TextureImage,
+) -> wgpu::Texture {
+    device.create_texture_with_data(
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some("GBufferPass::base_color_texture"),
+            size: wgpu::Extent3d {
+                width: image.width,
+                height: image.height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &image.rgba8,
+    )
+}
+
+fn create_sampler(device: &wgpu::Device, desc: &SamplerDesc) -> wgpu::Sampler {
+    let filter = |linear| {
+        if linear {
+            wgpu::FilterMode::Linear
+        } else {
+            wgpu::FilterMode::Nearest
+        }
+    };
+    let wrap = |w| match w {
+        Wrap::Repeat => wgpu::AddressMode::Repeat,
+        Wrap::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
+        Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+    };
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("GBufferPass::base_color_sampler"),
+        address_mode_u: wrap(desc.wrap_u),
+        address_mode_v: wrap(desc.wrap_v),
+        mag_filter: filter(desc.mag_linear),
+        min_filter: filter(desc.min_linear),
+        ..Default::default()
+    })
+}

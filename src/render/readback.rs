@@ -1,0 +1,139 @@
+//! Copies of GPU textures and buffers back to the CPU, for tests, references and PNG output.
+
+use crate::error::{Error, Result};
+
+/// The bytes of mip 0 of a 2D texture, rows tightly packed (the copy's row padding removed).
+pub fn read_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<u8>> {
+    let format = texture.format();
+    let texel = u64::from(format.block_copy_size(None).ok_or_else(|| {
+        Error::Readback(format!(
+            "{format:?} has no single copy size (depth-stencil?)"
+        ))
+    })?);
+    let (width, height) = (texture.width(), texture.height());
+    let row = u64::from(width) * texel;
+    let padded = row.next_multiple_of(u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT));
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback::texture"),
+        size: padded * u64::from(height),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &staging,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded as u32),
+                rows_per_image: Some(height),
+            },
+        },
+        texture.size(),
+    );
+    queue.submit([encoder.finish()]);
+    let bytes = map_and_read(device, &staging)?;
+    Ok(bytes
+        .chunks_exact(padded as usize)
+        .flat_map(|r| &r[..row as usize])
+        .copied()
+        .collect())
+}
+
+/// The whole contents of a buffer that has `COPY_SRC` usage.
+pub fn read_buffer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &wgpu::Buffer,
+) -> Result<Vec<u8>> {
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback::buffer"),
+        size: buffer.size(),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, None);
+    queue.submit([encoder.finish()]);
+    map_and_read(device, &staging)
+}
+
+fn map_and_read(device: &wgpu::Device, staging: &wgpu::Buffer) -> Result<Vec<u8>> {
+    let (sender, receiver) = std::sync::mpsc::channel();
+    staging.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = sender.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| Error::Readback(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| Error::Readback(e.to_string()))?
+        .map_err(|e| Error::Readback(e.to_string()))?;
+    let bytes = staging
+        .slice(..)
+        .get_mapped_range()
+        .map_err(|e| Error::Readback(e.to_string()))?
+        .to_vec();
+    staging.unmap();
+    Ok(bytes)
+}
+
+/// Decodes tightly packed RGBA16Float texels.
+pub fn f16_texels(bytes: &[u8]) -> Vec<[f32; 4]> {
+    bytemuck::cast_slice::<u8, [half::f16; 4]>(bytes)
+        .iter()
+        .map(|t| t.map(half::f16::to_f32))
+        .collect()
+}
+
+/// Decodes tightly packed RGBA32Float texels.
+pub fn f32_texels(bytes: &[u8]) -> Vec<[f32; 4]> {
+    bytemuck::pod_collect_to_vec(bytes)
+}
+
+/// The G-buffer as the lighting pass reads it.
+#[derive(Debug, Clone)]
+pub struct GBufferImage {
+    pub width: u32,
+    pub height: u32,
+    /// World position and geometry flag (w > 0 where there is geometry).
+    pub position: Vec<[f32; 4]>,
+    /// Normal and specular intensity.
+    pub normal: Vec<[f32; 4]>,
+    /// Linear albedo and shininess.
+    pub albedo: Vec<[f32; 4]>,
+}
+
+/// The HDR output of the lighting pass, with its raw half-float bits for ULP comparisons.
+#[derive(Debug, Clone)]
+pub struct HdrImage {
+    pub width: u32,
+    pub height: u32,
+    pub bits: Vec<[u16; 4]>,
+}
+
+impl HdrImage {
+    pub fn from_bytes(width: u32, height: u32, bytes: &[u8]) -> Self {
+        Self {
+            width,
+            height,
+            bits: bytemuck::pod_collect_to_vec(bytes),
+        }
+    }
+
+    pub fn pixel(&self, x: u32, y: u32) -> [f32; 4] {
+        self.bits[(y * self.width + x) as usize].map(|b| half::f16::from_bits(b).to_f32())
+    }
+
+    pub fn pixels(&self) -> impl Iterator<Item = [f32; 4]> + '_ {
+        self.bits
+            .iter()
+            .map(|t| t.map(|b| half::f16::from_bits(b).to_f32()))
+    }
+}
