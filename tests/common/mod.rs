@@ -1,0 +1,108 @@
+//! Helpers shared by the integration tests: a GPU context that fails loudly, and rendering a
+//! scene offscreen with everything read back.
+#![allow(dead_code)]
+
+use tilelight::gpu::GpuContext;
+use tilelight::render::{
+    GBufferImage, HdrImage, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
+    TileSize, OFFSCREEN_FORMAT,
+};
+use tilelight::Scene;
+
+/// A headless GPU context. No adapter is a test failure, never a skip.
+pub fn gpu() -> GpuContext {
+    match GpuContext::new_headless() {
+        Ok(gpu) => gpu,
+        Err(e) => panic!(
+            "GPU tests need an adapter: {e}\n(on Debian: apt-get install -y mesa-vulkan-drivers libvulkan1)"
+        ),
+    }
+}
+
+/// Everything a test may want to look at after one frame.
+pub struct Frame {
+    pub hdr: HdrImage,
+    pub gbuffer: GBufferImage,
+    pub image: image::RgbaImage,
+    pub tile_light_counts: Vec<u32>,
+    pub tiles_x: u32,
+}
+
+pub fn render(
+    gpu: &GpuContext,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    tile_size: TileSize,
+    options: &RenderOptions,
+) -> Frame {
+    try_render(gpu, scene, width, height, tile_size, options).expect("render")
+}
+
+pub fn try_render(
+    gpu: &GpuContext,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    tile_size: TileSize,
+    options: &RenderOptions,
+) -> tilelight::Result<Frame> {
+    let config = RendererConfig {
+        width,
+        height,
+        output_format: OFFSCREEN_FORMAT,
+        tile_size,
+    };
+    let renderer = Renderer::new(&gpu.device, config)?;
+    let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, scene)?;
+    let output = OffscreenTarget::new(&gpu.device, width, height)?;
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    renderer.render(
+        &gpu.queue,
+        &mut encoder,
+        &gpu_scene,
+        &scene.camera,
+        options,
+        &output.view,
+        None,
+    )?;
+    gpu.queue.submit([encoder.finish()]);
+    let frame = Frame {
+        hdr: renderer.read_hdr(&gpu.device, &gpu.queue)?,
+        gbuffer: renderer.read_gbuffer(&gpu.device, &gpu.queue)?,
+        image: output.read(&gpu.device, &gpu.queue)?,
+        tile_light_counts: renderer.read_tile_light_counts(&gpu.device, &gpu.queue)?,
+        tiles_x: renderer.targets().tiles_x,
+    };
+    gpu.finish()?;
+    Ok(frame)
+}
+
+pub fn mode(mode: ShadingMode) -> RenderOptions {
+    RenderOptions {
+        mode,
+        ..Default::default()
+    }
+}
+
+/// Distance in units in the last place between two half floats of the same sign (and a large
+/// number across signs, except +0/-0).
+pub fn f16_ulps(a: u16, b: u16) -> u32 {
+    let key = |bits: u16| {
+        if bits & 0x8000 != 0 {
+            -i32::from(bits & 0x7fff)
+        } else {
+            i32::from(bits)
+        }
+    };
+    key(a).abs_diff(key(b))
+}
+
+/// Writes an image under target/test-output/ for a person to look at; returns its path.
+pub fn save_for_review(name: &str, image: &image::RgbaImage) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("test-output");
+    std::fs::create_dir_all(&dir).expect("create target/tmp/test-output");
+    let path = dir.join(format!("{name}.png"));
+    image.save(&path).expect("save review image");
+    path
+}

@@ -1,0 +1,162 @@
+//! The library used as another program would: its own instance, device, queue, encoder and
+//! output texture (here a non-sRGB Bgra8Unorm view, as many window surfaces are).
+
+use glam::Vec3;
+use tilelight::gpu::{select_adapter, ErrorLog};
+use tilelight::render::readback::read_texture;
+use tilelight::render::{OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
+use tilelight::scene::generated;
+use tilelight::Light;
+
+#[test]
+fn renders_into_the_callers_texture_with_the_callers_encoder() {
+    // The caller's own device and queue.
+    let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
+    let adapter = pollster::block_on(select_adapter(&instance, None))
+        .expect("an adapter (apt-get install -y mesa-vulkan-drivers libvulkan1)");
+    let (device, queue) = pollster::block_on(adapter.request_device(&Default::default())).unwrap();
+    let errors = ErrorLog::default();
+    errors.attach(&device);
+
+    let (width, height) = (120, 80);
+    let scene = generated::builtin("grid", 200, 4).unwrap();
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("caller's encoder"),
+    });
+    // The caller's target: a texture this library knows nothing about.
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("caller's target"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Bgra8Unorm,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    let renderer = Renderer::new(
+        &device,
+        RendererConfig {
+            width,
+            height,
+            output_format: target.format(),
+            tile_size: TileSize::Px16,
+        },
+    )
+    .unwrap();
+    let gpu_scene = renderer.upload_scene(&device, &queue, &scene).unwrap();
+    renderer
+        .render(
+            &queue,
+            &mut encoder,
+            &gpu_scene,
+            &scene.camera,
+            &RenderOptions::default(),
+            &view,
+            None,
+        )
+        .unwrap();
+    queue.submit([encoder.finish()]);
+    let bgra = read_texture(&device, &queue, &target).unwrap();
+
+    // The same frame through the hardware sRGB encoder of the offscreen path.
+    let srgb_renderer = Renderer::new(
+        &device,
+        RendererConfig {
+            output_format: tilelight::render::OFFSCREEN_FORMAT,
+            ..*renderer.config()
+        },
+    )
+    .unwrap();
+    let offscreen = OffscreenTarget::new(&device, width, height).unwrap();
+    let srgb_scene = srgb_renderer.upload_scene(&device, &queue, &scene).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    srgb_renderer
+        .render(
+            &queue,
+            &mut encoder,
+            &srgb_scene,
+            &scene.camera,
+            &RenderOptions::default(),
+            &offscreen.view,
+            None,
+        )
+        .unwrap();
+    queue.submit([encoder.finish()]);
+    let rgba = offscreen.read(&device, &queue).unwrap();
+
+    let mut worst = 0;
+    let mut lit = 0;
+    for (b, r) in bgra.chunks_exact(4).zip(rgba.pixels()) {
+        let shader_encoded = [b[2], b[1], b[0]];
+        for (ours, hardware) in shader_encoded.iter().zip(&r.0[..3]) {
+            worst = worst.max(ours.abs_diff(*hardware));
+        }
+        lit += usize::from(r.0[..3].iter().any(|&v| v > 8));
+    }
+    assert!(lit > 1000, "the frame is nearly black ({lit} lit pixels)");
+    assert!(
+        worst <= 1,
+        "shader sRGB encoding differs from the hardware's by {worst} steps"
+    );
+    device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    assert!(errors.take().is_empty());
+}
+
+#[test]
+fn resize_and_light_updates_keep_working() {
+    let gpu = tilelight::gpu::GpuContext::new_headless().expect("an adapter");
+    let mut scene = generated::builtin("grid", 100, 2).unwrap();
+    let config = RendererConfig {
+        width: 64,
+        height: 48,
+        output_format: tilelight::render::OFFSCREEN_FORMAT,
+        tile_size: TileSize::Px32,
+    };
+    let mut renderer = Renderer::new(&gpu.device, config).unwrap();
+    let mut gpu_scene = renderer
+        .upload_scene(&gpu.device, &gpu.queue, &scene)
+        .unwrap();
+    for (i, (w, h)) in [(64, 48), (97, 33), (200, 150)].into_iter().enumerate() {
+        renderer.resize(&gpu.device, w, h).unwrap();
+        // Grow the light list past the buffer's capacity: it must reallocate, not drop.
+        scene.lights.extend((0..300).map(|k| {
+            Light::point(
+                Vec3::new(k as f32 * 0.1 - 15.0, 1.0, i as f32),
+                3.0,
+                Vec3::ONE,
+                0.5,
+            )
+        }));
+        gpu_scene
+            .set_lights(&gpu.device, &gpu.queue, &scene.lights)
+            .unwrap();
+        assert_eq!(gpu_scene.light_count() as usize, scene.lights.len());
+        let output = OffscreenTarget::new(&gpu.device, w, h).unwrap();
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        renderer
+            .render(
+                &gpu.queue,
+                &mut encoder,
+                &gpu_scene,
+                &scene.camera,
+                &RenderOptions::default(),
+                &output.view,
+                None,
+            )
+            .unwrap();
+        gpu.queue.submit([encoder.finish()]);
+        let image = output.read(&gpu.device, &gpu.queue).unwrap();
+        assert_eq!((image.width(), image.height()), (w, h));
+        let counts = renderer
+            .read_tile_light_counts(&gpu.device, &gpu.queue)
+            .unwrap();
+        assert_eq!(counts.len() as u32, w.div_ceil(32) * h.div_ceil(32));
+        gpu.finish().unwrap();
+    }
+}

@@ -1,0 +1,143 @@
+//! The GPU against the CPU reference (f64): the lighting pass on a scene with every light type,
+//! and the present pass (exposure, each tonemap, sRGB encoding) on its HDR output.
+
+mod common;
+
+use common::{gpu, render, save_for_review};
+use glam::{DVec3, Vec3};
+use tilelight::reference::{self, ShadingInputs};
+use tilelight::render::{RenderOptions, ShadingMode, TileSize, Tonemap};
+use tilelight::scene::generated;
+use tilelight::{Light, Scene};
+
+/// The grid scene lit by every light type: a directional light, point lights and spots
+/// (including one with inner == outer), with a coloured ambient.
+fn every_light_type() -> Scene {
+    let mut scene = generated::grid();
+    scene.ambient = Vec3::new(0.03, 0.02, 0.04);
+    scene.lights = vec![
+        Light::directional(Vec3::new(-0.4, -1.0, -0.3), Vec3::new(1.0, 0.95, 0.9), 0.4),
+        Light::point(
+            Vec3::new(-4.0, 2.0, 4.0),
+            7.0,
+            Vec3::new(1.0, 0.3, 0.2),
+            2.0,
+        ),
+        Light::point(Vec3::new(6.0, 1.5, 8.0), 5.0, Vec3::new(0.2, 1.0, 0.4), 1.5),
+        Light::spot(
+            Vec3::new(0.0, 6.0, 6.0),
+            Vec3::new(0.0, -1.0, -0.3),
+            14.0,
+            15f32.to_radians(),
+            30f32.to_radians(),
+            Vec3::new(0.3, 0.5, 1.0),
+            3.0,
+        ),
+        Light::spot(
+            Vec3::new(-8.0, 4.0, -2.0),
+            Vec3::new(0.5, -1.0, 0.2),
+            10.0,
+            25f32.to_radians(),
+            25f32.to_radians(),
+            Vec3::new(1.0, 1.0, 0.2),
+            2.0,
+        ),
+    ];
+    scene.lights.extend(
+        generated::LightField::for_bounds(Vec3::splat(-24.0), Vec3::new(24.0, 2.0, 24.0))
+            .generate(60, 5),
+    );
+    scene
+}
+
+/// What bounds the comparison: the HDR target is Rgba16Float (11 significant bits) and
+/// lavapipe's storage writes round toward zero, so a channel can lie up to one f16 ULP below
+/// the exact value: 2^-10 = 9.77e-4 relative just above a power of two. The 1e-3
+/// limit therefore leaves about 2e-5 for the f32 arithmetic, which is what it uses.
+const LIMIT: f64 = 1e-3;
+
+/// Channels below this are compared in absolute terms: near a light's range or cone edge, f32
+/// rounding of `1 - d^2/r^2` dominates a value that is invisible anyway (1e-4 linear is a
+/// third of one 8-bit sRGB step).
+const FLOOR: f64 = 1e-4;
+
+#[test]
+fn lighting_pass_matches_cpu_reference() {
+    let gpu = gpu();
+    let scene = every_light_type();
+    for specular_tint in [false, true] {
+        for mode in [ShadingMode::Tiled, ShadingMode::BruteForce] {
+            let options = RenderOptions {
+                mode,
+                specular_tint,
+                ..Default::default()
+            };
+            let frame = render(&gpu, &scene, 257, 161, TileSize::Px16, &options);
+            let inputs = ShadingInputs {
+                lights: &scene.lights,
+                ambient: scene.ambient.as_dvec3(),
+                eye: scene.camera.eye.as_dvec3(),
+                specular_tint,
+            };
+            let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
+            let mut worst = (0.0f64, 0usize);
+            let mut shaded = 0;
+            for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
+                if frame.gbuffer.surface(i).is_some() {
+                    shaded += 1;
+                }
+                let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+                let error =
+                    ((got - *want).abs() / want.abs().max(DVec3::splat(FLOOR))).max_element();
+                if error > worst.0 {
+                    worst = (error, i);
+                }
+            }
+            assert!(
+                shaded > 257 * 161 / 3,
+                "too little geometry in view ({shaded} pixels)"
+            );
+            let (x, y) = (worst.1 % 257, worst.1 / 257);
+            println!("tint {specular_tint}, {mode:?}: worst relative error {:.2e} at ({x}, {y}): GPU {:?}, CPU {:?}", worst.0, frame.hdr.pixel(x as u32, y as u32), expected[worst.1]);
+            if worst.0 > LIMIT {
+                let path = save_for_review("reference-gpu", &frame.image);
+                panic!(
+                    "{mode:?} (tint {specular_tint}): relative error {:.3e} at ({x}, {y}): GPU {:?}, CPU {:?}; image {}",
+                    worst.0,
+                    frame.hdr.pixel(x as u32, y as u32),
+                    expected[worst.1],
+                    path.display()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn present_pass_matches_cpu_tonemap_and_srgb() {
+    let gpu = gpu();
+    let scene = every_light_type();
+    for tonemap in Tonemap::ALL {
+        for exposure in [0.5f32, 2.0] {
+            let options = RenderOptions {
+                tonemap,
+                exposure,
+                ..Default::default()
+            };
+            let frame = render(&gpu, &scene, 96, 64, TileSize::Px16, &options);
+            let mut worst = 0;
+            for (hdr, ldr) in frame.hdr.pixels().zip(frame.image.pixels()) {
+                let hdr = DVec3::new(hdr[0].into(), hdr[1].into(), hdr[2].into());
+                let want = reference::present(hdr, exposure.into(), tonemap);
+                for (w, got) in want.iter().zip(&ldr.0[..3]) {
+                    worst = worst.max(w.abs_diff(*got));
+                }
+                assert_eq!(ldr.0[3], 255);
+            }
+            assert!(
+                worst <= 1,
+                "{tonemap:?} x{exposure}: present differs from the CPU by {worst} steps"
+            );
+        }
+    }
+}
