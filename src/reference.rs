@@ -174,3 +174,71 @@ pub fn present(hdr: DVec3, exposure: f64, operator: Tonemap) -> [u8; 3] {
     c.to_array()
         .map(|x| (linear_to_srgb(x) * 255.0).round() as u8)
 }
+
+/// For every pixel, how many lights truly reach it (inside the range and, for spots, the outer
+/// cone; directional lights reach everything); 0 for background. The denominator of culling
+/// tightness. Lights are binned into a uniform grid over the G-buffer's bounds so that tens of
+/// thousands of lights stay cheap; rows are split across threads.
+pub fn count_reaching_lights(gbuffer: &GBufferImage, lights: &[Light]) -> Vec<u32> {
+    let surfaces: Vec<Option<Surface>> = (0..gbuffer.position.len())
+        .map(|i| gbuffer.surface(i))
+        .collect();
+    let Some((lo, hi)) = surfaces
+        .iter()
+        .flatten()
+        .map(|s| (s.position, s.position))
+        .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)))
+    else {
+        return vec![0; surfaces.len()];
+    };
+    const CELLS: usize = 32;
+    let extent = (hi - lo).max(DVec3::splat(1e-6));
+    let cell_of = |p: DVec3| {
+        let c = ((p - lo) / extent * CELLS as f64).floor();
+        c.clamp(DVec3::ZERO, DVec3::splat((CELLS - 1) as f64))
+            .as_uvec3()
+    };
+    let mut grid: Vec<Vec<u32>> = vec![Vec::new(); CELLS * CELLS * CELLS];
+    let mut everywhere = 0;
+    for (index, light) in lights.iter().enumerate() {
+        let Some((center, range)) = light.sphere() else {
+            everywhere += 1;
+            continue;
+        };
+        let (center, range) = (center.as_dvec3(), f64::from(range));
+        if (center - center.clamp(lo, hi)).length() >= range {
+            continue;
+        }
+        let (a, b) = (cell_of(center - range), cell_of(center + range));
+        for z in a.z..=b.z {
+            for y in a.y..=b.y {
+                for x in a.x..=b.x {
+                    grid[(z as usize * CELLS + y as usize) * CELLS + x as usize].push(index as u32);
+                }
+            }
+        }
+    }
+    let mut counts = vec![0u32; surfaces.len()];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = surfaces.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        for (out, input) in counts.chunks_mut(chunk).zip(surfaces.chunks(chunk)) {
+            let grid = &grid;
+            scope.spawn(move || {
+                for (count, surface) in out.iter_mut().zip(input) {
+                    if let Some(s) = surface {
+                        let c = cell_of(s.position);
+                        let cell =
+                            &grid[(c.z as usize * CELLS + c.y as usize) * CELLS + c.x as usize];
+                        *count = everywhere
+                            + cell
+                                .iter()
+                                .filter(|&&i| light_reaches(&lights[i as usize], s.position))
+                                .count() as u32;
+                    }
+                }
+            });
+        }
+    });
+    counts
+}

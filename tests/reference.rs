@@ -141,3 +141,30 @@ fn present_pass_matches_cpu_tonemap_and_srgb() {
         }
     }
 }
+
+#[test]
+fn reaching_light_count_matches_a_plain_loop() {
+    let scene = generated::builtin("grid", 400, 8).unwrap();
+    let frame = render(
+        &gpu(),
+        &scene,
+        120,
+        80,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    let counts = reference::count_reaching_lights(&frame.gbuffer, &scene.lights);
+    let mut reached = 0;
+    for (i, &count) in counts.iter().enumerate() {
+        let expected = frame.gbuffer.surface(i).map_or(0, |s| {
+            scene
+                .lights
+                .iter()
+                .filter(|l| reference::light_reaches(l, s.position))
+                .count()
+        });
+        assert_eq!(count as usize, expected, "pixel {i}");
+        reached += count;
+    }
+    assert!(reached > 1000);
+}

@@ -1,0 +1,614 @@
+//! GPU timing benchmarks: tiled vs brute force across light counts, resolutions and tile
+//! sizes on the fixed benchmark scene, with culling tightness, memory figures and plots.
+//!
+//! `cargo bench --bench lighting` runs the default sweep, sized for a 2-core machine with
+//! software Vulkan (configurations predicted to take too long are skipped and listed);
+//! `cargo bench --bench lighting -- --full` runs every configuration (for a real GPU).
+//! `--lights 1024,4096 --res 1280x720 --tile 16 --mode tiled` restrict the sweep (quick A/B runs).
+//! Results go to target/bench/: results.json, results.csv and three PNG plots.
+//!
+//! The scene: `generated::boxes()` (96-unit ground plane, 12x12 boxes) with a seeded light
+//! field over its footprint, 75% point / 25% spot lights, ranges 2 to 6 units, seed 2024.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::time::Instant;
+
+use serde::Serialize;
+use tilelight::gpu::GpuContext;
+use tilelight::reference;
+use tilelight::render::{
+    GpuTimer, OffscreenTarget, PassTimes, RenderOptions, RenderTargets, Renderer, RendererConfig,
+    ShadingMode, TileSize, LIGHT_BYTES, OFFSCREEN_FORMAT,
+};
+use tilelight::scene::generated::{self, LightField};
+
+const LIGHTS: [usize; 5] = [256, 1024, 4096, 16384, 65536];
+const RESOLUTIONS: [(u32, u32); 3] = [(640, 360), (1280, 720), (1920, 1080)];
+const SEED: u64 = 2024;
+/// The configurations the issue sets targets for; never skipped.
+const TARGETS: [(usize, u32, u32); 2] = [(1024, 1280, 720), (4096, 1280, 720)];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+struct Config {
+    lights: usize,
+    width: u32,
+    height: u32,
+    #[serde(serialize_with = "mode_name")]
+    mode: ShadingMode,
+    tile: u32,
+}
+
+fn mode_name<S: serde::Serializer>(mode: &ShadingMode, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(match mode {
+        ShadingMode::Tiled => "tiled",
+        ShadingMode::BruteForce => "brute",
+    })
+}
+
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+struct Spread {
+    median: f64,
+    p95: f64,
+    min: f64,
+    max: f64,
+}
+
+impl Spread {
+    fn of(mut values: Vec<f64>) -> Self {
+        values.sort_by(f64::total_cmp);
+        let at = |q: f64| values[((values.len() - 1) as f64 * q).round() as usize];
+        Self {
+            median: at(0.5),
+            p95: at(0.95),
+            min: values[0],
+            max: values[values.len() - 1],
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct Measurement {
+    config: Config,
+    frames: usize,
+    gbuffer_ms: Spread,
+    lighting_ms: Spread,
+    present_ms: Spread,
+    frame_wall_ms: Spread,
+    lights_per_tile_mean: f64,
+    lights_per_tile_max: u32,
+    /// Mean over pixels with geometry of the lights their tile shaded.
+    shaded_per_pixel: f64,
+    /// Mean over pixels with geometry of the lights that truly reach them.
+    reaching_per_pixel: Option<f64>,
+    /// shaded_per_pixel / reaching_per_pixel (1.0 is the limit).
+    culling_tightness: Option<f64>,
+    /// Brute-force lighting ms / this lighting ms, brute force measured in the same run.
+    speedup_vs_brute: Option<f64>,
+    render_target_bytes_per_pixel: u64,
+    light_bytes_per_light: u64,
+    /// GPU objects (buffers, textures, views, bind groups) created during the timed frames.
+    gpu_objects_created_per_frame: f64,
+}
+
+struct Options {
+    full: bool,
+    lights: Vec<usize>,
+    resolutions: Vec<(u32, u32)>,
+    tiles: Vec<TileSize>,
+    modes: Vec<ShadingMode>,
+}
+
+fn list<T>(value: Option<String>, parse: impl Fn(&str) -> Option<T>) -> Vec<T> {
+    let value = value.unwrap_or_default();
+    let items: Option<Vec<T>> = value.split(',').map(|v| parse(v.trim())).collect();
+    items.filter(|v| !v.is_empty()).unwrap_or_else(|| {
+        eprintln!("bad list '{value}'");
+        std::process::exit(1)
+    })
+}
+
+fn main() {
+    // `cargo bench` passes --bench; anything else we do not know is a mistake.
+    let mut options = Options {
+        full: false,
+        lights: LIGHTS.to_vec(),
+        resolutions: RESOLUTIONS.to_vec(),
+        tiles: TileSize::ALL.to_vec(),
+        modes: vec![ShadingMode::BruteForce, ShadingMode::Tiled],
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--bench" => {}
+            "--full" => options.full = true,
+            "--lights" => options.lights = list(args.next(), |v| v.parse().ok()),
+            "--res" => {
+                options.resolutions = list(args.next(), |v| {
+                    let (w, h) = v.split_once('x')?;
+                    Some((w.parse().ok()?, h.parse().ok()?))
+                })
+            }
+            "--tile" => {
+                options.tiles = list(args.next(), |v| TileSize::from_pixels(v.parse().ok()?))
+            }
+            "--mode" => {
+                options.modes = list(args.next(), |v| match v {
+                    "tiled" => Some(ShadingMode::Tiled),
+                    "brute" => Some(ShadingMode::BruteForce),
+                    _ => None,
+                })
+            }
+            other => {
+                eprintln!(
+                    "unknown argument '{other}' (known: --full, --lights, --res, --tile, --mode)"
+                );
+                std::process::exit(1);
+            }
+        }
+    }
+    let gpu = GpuContext::new_headless().unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(1)
+    });
+    let adapter = gpu.adapter_summary();
+    println!("adapter: {adapter}");
+    if !gpu.has_timestamps() {
+        eprintln!("error: this adapter has no timestamp queries; GPU timings need them");
+        std::process::exit(1);
+    }
+    let started = Instant::now();
+    let results = sweep(&gpu, &options);
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench");
+    std::fs::create_dir_all(&out).expect("create target/bench");
+    write_outputs(&out, &adapter, &results);
+    println!(
+        "{} configurations in {:.0} s; wrote {}",
+        results.len(),
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+}
+
+/// Predicted frame time above which the default sweep skips a configuration.
+const TILED_CAP_MS: f64 = 2500.0;
+const BRUTE_CAP_MS: f64 = 3000.0;
+
+fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
+    let base = generated::boxes();
+    let (lo, hi) = base.bounds().expect("the benchmark scene has geometry");
+    let field = LightField::for_bounds(lo, hi);
+    let mut results: Vec<Measurement> = Vec::new();
+    // Lighting ms per (resolution, tile, mode) at the last light count measured, to predict
+    // the next: lighting cost grows about linearly with the light count.
+    let mut last: HashMap<(u32, u32, u32, ShadingMode), (usize, f64)> = HashMap::new();
+    let mut reaching: HashMap<(usize, u32), Vec<u32>> = HashMap::new();
+    let mut skipped = Vec::new();
+    for &(width, height) in &options.resolutions {
+        for &tile in &options.tiles {
+            let config = RendererConfig {
+                width,
+                height,
+                output_format: OFFSCREEN_FORMAT,
+                tile_size: tile,
+            };
+            let renderer = Renderer::new(&gpu.device, config).expect("renderer");
+            let mut scene = base.clone();
+            let mut gpu_scene = renderer
+                .upload_scene(&gpu.device, &gpu.queue, &scene)
+                .expect("upload");
+            let output = OffscreenTarget::new(&gpu.device, width, height).expect("output");
+            for &lights in &options.lights {
+                scene.lights = field.generate(lights, SEED);
+                gpu_scene
+                    .set_lights(&gpu.device, &gpu.queue, &scene.lights)
+                    .expect("lights");
+                for &mode in &options.modes {
+                    let c = Config {
+                        lights,
+                        width,
+                        height,
+                        mode,
+                        tile: tile.pixels(),
+                    };
+                    // Brute force does the same work at every tile size: once is enough.
+                    if mode == ShadingMode::BruteForce && tile != TileSize::Px16 && !options.full {
+                        continue;
+                    }
+                    let key = (width, height, tile.pixels(), mode);
+                    let predicted = last.get(&key).map(|&(n, ms)| ms * lights as f64 / n as f64);
+                    let cap = match mode {
+                        ShadingMode::Tiled => TILED_CAP_MS,
+                        ShadingMode::BruteForce => BRUTE_CAP_MS,
+                    };
+                    let target =
+                        TARGETS.contains(&(lights, width, height)) && tile == TileSize::Px16;
+                    if !options.full && !target && predicted.is_some_and(|p| p > cap) {
+                        skipped.push(c);
+                        continue;
+                    }
+                    let frames = match (options.full, predicted) {
+                        (true, _) => 20,
+                        (false, Some(p)) => ((6000.0 / p) as usize).clamp(2, 10),
+                        (false, None) => 5,
+                    };
+                    let m = measure(gpu, &renderer, &gpu_scene, &scene, &output, c, frames);
+                    last.insert(key, (lights, m.lighting_ms.median));
+                    print_row(&m);
+                    results.push(m);
+                }
+                // Culling tightness: shaded lights per pixel over the lights that truly
+                // reach it (from the CPU reference on the read-back G-buffer).
+                if let Some(m) = results
+                    .last_mut()
+                    .filter(|m| m.config.mode == ShadingMode::Tiled && m.config.lights == lights)
+                {
+                    let gbuffer = renderer
+                        .read_gbuffer(&gpu.device, &gpu.queue)
+                        .expect("gbuffer");
+                    let counts = reaching.entry((lights, width)).or_insert_with(|| {
+                        reference::count_reaching_lights(&gbuffer, &scene.lights)
+                    });
+                    let covered = (0..counts.len())
+                        .filter(|&i| gbuffer.surface(i).is_some())
+                        .count() as f64;
+                    let reach =
+                        counts.iter().map(|&c| f64::from(c)).sum::<f64>() / covered.max(1.0);
+                    m.reaching_per_pixel = Some(reach);
+                    m.culling_tightness = Some(m.shaded_per_pixel / reach.max(f64::MIN_POSITIVE));
+                }
+            }
+        }
+    }
+    // Speedups against the brute-force run of the same resolution and light count.
+    let brute: HashMap<(usize, u32), f64> = results
+        .iter()
+        .filter(|m| m.config.mode == ShadingMode::BruteForce && m.config.tile == 16)
+        .map(|m| ((m.config.lights, m.config.width), m.lighting_ms.median))
+        .collect();
+    for m in results
+        .iter_mut()
+        .filter(|m| m.config.mode == ShadingMode::Tiled)
+    {
+        m.speedup_vs_brute = brute
+            .get(&(m.config.lights, m.config.width))
+            .map(|b| b / m.lighting_ms.median);
+    }
+    if !skipped.is_empty() {
+        println!("skipped (predicted over {TILED_CAP_MS} ms tiled / {BRUTE_CAP_MS} ms brute per frame; run with --full):");
+        for c in skipped {
+            println!(
+                "  {:?} {} lights {}x{} tile {}",
+                c.mode, c.lights, c.width, c.height, c.tile
+            );
+        }
+    }
+    results
+}
+
+fn gpu_objects(gpu: &GpuContext) -> usize {
+    gpu.instance.generate_report().map_or(0, |r| {
+        let h = r.hub_report();
+        [
+            &h.buffers,
+            &h.textures,
+            &h.texture_views,
+            &h.bind_groups,
+            &h.samplers,
+        ]
+        .iter()
+        .map(|r| r.num_allocated + r.num_released_from_user)
+        .sum()
+    })
+}
+
+fn measure(
+    gpu: &GpuContext,
+    renderer: &Renderer,
+    gpu_scene: &tilelight::GpuScene,
+    scene: &tilelight::Scene,
+    output: &OffscreenTarget,
+    config: Config,
+    frames: usize,
+) -> Measurement {
+    let mut timer = GpuTimer::new(&gpu.device, &gpu.queue).expect("timestamps");
+    let options = RenderOptions {
+        mode: config.mode,
+        ..Default::default()
+    };
+    let frame = |timer: &mut GpuTimer| -> (PassTimes, f64) {
+        let start = Instant::now();
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        renderer
+            .render(
+                &gpu.queue,
+                &mut encoder,
+                gpu_scene,
+                &scene.camera,
+                &options,
+                &output.view,
+                Some(timer),
+            )
+            .expect("render");
+        gpu.queue.submit([encoder.finish()]);
+        timer.after_submit();
+        let times = timer.collect(&gpu.device, true);
+        let wall = start.elapsed().as_secs_f64() * 1e3;
+        (times.last().copied().expect("frame timing"), wall)
+    };
+    // One warm-up frame (pipeline and driver caches), then the timed ones.
+    frame(&mut timer);
+    let objects_before = gpu_objects(gpu);
+    let samples: Vec<(PassTimes, f64)> = (0..frames).map(|_| frame(&mut timer)).collect();
+    let objects_after = gpu_objects(gpu);
+    gpu.finish().expect("no validation errors");
+
+    let counts = renderer
+        .read_tile_light_counts(&gpu.device, &gpu.queue)
+        .expect("counts");
+    let (mean, max) = counts.mean_max();
+    let gbuffer = renderer
+        .read_gbuffer(&gpu.device, &gpu.queue)
+        .expect("gbuffer");
+    let (mut shaded, mut covered) = (0u64, 0u64);
+    for y in 0..config.height {
+        for x in 0..config.width {
+            if gbuffer.surface((y * config.width + x) as usize).is_some() {
+                shaded += u64::from(counts.at_pixel(x, y));
+                covered += 1;
+            }
+        }
+    }
+    let pick = |f: fn(&PassTimes) -> f64| Spread::of(samples.iter().map(|(t, _)| f(t)).collect());
+    Measurement {
+        config,
+        frames,
+        gbuffer_ms: pick(|t| t.gbuffer_ms),
+        lighting_ms: pick(|t| t.lighting_ms),
+        present_ms: pick(|t| t.present_ms),
+        frame_wall_ms: Spread::of(samples.iter().map(|(_, w)| *w).collect()),
+        lights_per_tile_mean: mean,
+        lights_per_tile_max: max,
+        shaded_per_pixel: shaded as f64 / covered.max(1) as f64,
+        reaching_per_pixel: None,
+        culling_tightness: None,
+        speedup_vs_brute: None,
+        // The caller's output texture (RGBA8) counts as a target too.
+        render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel() + 4,
+        light_bytes_per_light: LIGHT_BYTES,
+        gpu_objects_created_per_frame: (objects_after.saturating_sub(objects_before)) as f64
+            / frames as f64,
+    }
+}
+
+fn print_row(m: &Measurement) {
+    let c = &m.config;
+    println!(
+        "{:>5} {:>6} lights {:>4}x{:<4} tile {:>2}: lighting {:>9.2} ms (p95 {:>9.2}), gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), {} frames",
+        match c.mode {
+            ShadingMode::Tiled => "tiled",
+            ShadingMode::BruteForce => "brute",
+        },
+        c.lights,
+        c.width,
+        c.height,
+        c.tile,
+        m.lighting_ms.median,
+        m.lighting_ms.p95,
+        m.gbuffer_ms.median,
+        m.present_ms.median,
+        m.lights_per_tile_mean,
+        m.lights_per_tile_max,
+        m.frames
+    );
+}
+
+fn write_outputs(out: &Path, adapter: &str, results: &[Measurement]) {
+    #[derive(Serialize)]
+    struct Report<'a> {
+        adapter: &'a str,
+        scene: &'static str,
+        results: &'a [Measurement],
+    }
+    let report = Report {
+        adapter,
+        scene: "generated::boxes(), LightField::for_bounds (75% point / 25% spot, ranges 2-6), seed 2024",
+        results,
+    };
+    std::fs::write(
+        out.join("results.json"),
+        serde_json::to_string_pretty(&report).unwrap(),
+    )
+    .expect("write results.json");
+
+    let mut csv = String::from(
+        "mode,lights,width,height,tile,frames,gbuffer_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,speedup_vs_brute,target_bytes_per_pixel,light_bytes,gpu_objects_per_frame\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
+    for m in results {
+        let c = &m.config;
+        csv +=
+            &format!(
+            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{}\n",
+            if c.mode == ShadingMode::Tiled { "tiled" } else { "brute" },
+            c.lights,
+            c.width,
+            c.height,
+            c.tile,
+            m.frames,
+            m.gbuffer_ms.median,
+            m.lighting_ms.median,
+            m.lighting_ms.p95,
+            m.present_ms.median,
+            m.frame_wall_ms.median,
+            m.lights_per_tile_mean,
+            m.lights_per_tile_max,
+            m.shaded_per_pixel,
+            opt(m.reaching_per_pixel),
+            opt(m.culling_tightness),
+            opt(m.speedup_vs_brute),
+            m.render_target_bytes_per_pixel,
+            m.light_bytes_per_light,
+            m.gpu_objects_created_per_frame
+        );
+    }
+    std::fs::write(out.join("results.csv"), csv).expect("write results.csv");
+    if let Err(e) = plots::draw(out, results) {
+        eprintln!("plots not drawn: {e}");
+    }
+}
+
+mod plots {
+    //! PNG plots of the results, drawn with plotters into a buffer and encoded by `image`.
+
+    use std::path::Path;
+
+    use plotters::prelude::*;
+
+    use super::{Measurement, ShadingMode};
+
+    const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+    const SIZE: (u32, u32) = (900, 600);
+
+    type Series = (String, Vec<(f64, f64)>);
+
+    pub fn draw(out: &Path, results: &[Measurement]) -> Result<(), String> {
+        let font = std::fs::read(FONT)
+            .map_err(|e| format!("{FONT}: {e} (apt-get install fonts-dejavu-core)"))?;
+        plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            Box::leak(font.into_boxed_slice()),
+        )
+        .map_err(|_| format!("{FONT} is not a usable font"))?;
+        let series = |mode: Option<ShadingMode>,
+                      y: fn(&Measurement) -> Option<f64>|
+         -> Vec<Series> {
+            let mut keys: Vec<(ShadingMode, u32, u32)> = results
+                .iter()
+                .filter(|m| mode.is_none_or(|md| m.config.mode == md))
+                .map(|m| (m.config.mode, m.config.width, m.config.tile))
+                .collect();
+            keys.sort_by_key(|k| (k.0 as u8, k.1, k.2));
+            keys.dedup();
+            keys.into_iter()
+                .map(|(md, w, t)| {
+                    let points = results
+                        .iter()
+                        .filter(|m| (m.config.mode, m.config.width, m.config.tile) == (md, w, t))
+                        .filter_map(|m| y(m).map(|v| (m.config.lights as f64, v)))
+                        .collect();
+                    let name = match md {
+                        ShadingMode::Tiled => format!("tiled {w}w tile {t}"),
+                        ShadingMode::BruteForce => format!("brute {w}w"),
+                    };
+                    (name, points)
+                })
+                .filter(|(_, p): &Series| !p.is_empty())
+                .collect()
+        };
+        chart(
+            &out.join("ms_vs_lights.png"),
+            "Lighting pass GPU ms vs lights",
+            "GPU ms (median)",
+            true,
+            &series(None, |m| Some(m.lighting_ms.median)),
+        )?;
+        chart(
+            &out.join("speedup_vs_lights.png"),
+            "Tiled speedup over brute force",
+            "brute ms / tiled ms",
+            false,
+            &series(Some(ShadingMode::Tiled), |m| m.speedup_vs_brute),
+        )?;
+        chart(
+            &out.join("tightness_vs_lights.png"),
+            "Culling tightness (shaded / truly reaching)",
+            "lights shaded / lights reaching",
+            false,
+            &series(Some(ShadingMode::Tiled), |m| m.culling_tightness),
+        )?;
+        Ok(())
+    }
+
+    fn chart(
+        path: &Path,
+        title: &str,
+        y_label: &str,
+        log_y: bool,
+        series: &[Series],
+    ) -> Result<(), String> {
+        let err = |e: String| format!("{}: {e}", path.display());
+        let points = series.iter().flat_map(|(_, p)| p.iter());
+        let (mut y_lo, mut y_hi) = points
+            .clone()
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        if series.is_empty() || y_lo > y_hi {
+            return Ok(());
+        }
+        if !log_y {
+            y_lo = 0.0;
+        }
+        y_hi *= if log_y { 2.0 } else { 1.15 };
+        let mut buffer = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buffer, SIZE).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+            let x_range = (200f64..80000f64).log_scale();
+            let mut builder = ChartBuilder::on(&root);
+            builder
+                .caption(title, ("sans-serif", 24))
+                .margin(16)
+                .x_label_area_size(44)
+                .y_label_area_size(70);
+            let palette = |i: usize| Palette99::pick(i).to_rgba();
+            macro_rules! body {
+                ($chart:expr) => {{
+                    let mut chart = $chart;
+                    chart
+                        .configure_mesh()
+                        .x_desc("lights")
+                        .y_desc(y_label)
+                        .draw()
+                        .map_err(|e| err(e.to_string()))?;
+                    for (i, (name, pts)) in series.iter().enumerate() {
+                        let color = palette(i);
+                        chart
+                            .draw_series(LineSeries::new(
+                                pts.iter().copied(),
+                                color.stroke_width(2),
+                            ))
+                            .map_err(|e| err(e.to_string()))?
+                            .label(name.as_str())
+                            .legend(move |(x, y)| {
+                                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                            });
+                        chart
+                            .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                            .map_err(|e| err(e.to_string()))?;
+                    }
+                    chart
+                        .configure_series_labels()
+                        .background_style(WHITE.mix(0.85))
+                        .border_style(BLACK)
+                        .draw()
+                        .map_err(|e| err(e.to_string()))?;
+                }};
+            }
+            if log_y {
+                body!(builder
+                    .build_cartesian_2d(x_range, (y_lo.max(1e-3) / 2.0..y_hi).log_scale())
+                    .map_err(|e| err(e.to_string()))?);
+            } else {
+                body!(builder
+                    .build_cartesian_2d(x_range, y_lo..y_hi)
+                    .map_err(|e| err(e.to_string()))?);
+            }
+            root.present().map_err(|e| err(e.to_string()))?;
+        }
+        image::RgbImage::from_raw(SIZE.0, SIZE.1, buffer)
+            .ok_or_else(|| err("plot buffer has the wrong size".into()))?
+            .save(path)
+            .map_err(|e| err(e.to_string()))
+    }
+}
