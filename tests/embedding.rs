@@ -156,7 +156,7 @@ fn resize_and_light_updates_keep_working() {
         let counts = renderer
             .read_tile_light_counts(&gpu.device, &gpu.queue)
             .unwrap();
-        assert_eq!(counts.len() as u32, w.div_ceil(32) * h.div_ceil(32));
+        assert_eq!(counts.counts.len() as u32, w.div_ceil(32) * h.div_ceil(32));
         gpu.finish().unwrap();
     }
 }

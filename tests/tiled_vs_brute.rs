@@ -91,12 +91,7 @@ fn tiled_equals_brute_force_on_seeded_random_scenes() {
             scene.lights.len()
         );
         // Culling did real work: the mean tile shades far fewer lights than exist.
-        let mean = tiled
-            .tile_light_counts
-            .iter()
-            .map(|&c| c as f64)
-            .sum::<f64>()
-            / tiled.tile_light_counts.len() as f64;
+        let (mean, _) = tiled.tile_light_counts.mean_max();
         assert!(
             mean < scene.lights.len() as f64 / 4.0,
             "seed {seed}: culling kept {mean:.0} of {} lights per tile",
@@ -139,8 +134,14 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
         .iter()
         .filter(|l| matches!(l.kind, tilelight::scene::LightKind::Point { .. }))
         .count() as u32;
-    let tiles_with_geometry = tiled.tile_light_counts.iter().filter(|&&c| c > 0);
-    for &count in tiles_with_geometry {
+    let counts = &tiled.tile_light_counts;
+    assert!(counts.has_geometry.iter().filter(|&&g| g).count() > 100);
+    let tiles_with_geometry = counts
+        .counts
+        .iter()
+        .zip(&counts.has_geometry)
+        .filter(|(_, &g)| g);
+    for (&count, _) in tiles_with_geometry {
         assert!(
             count >= points,
             "a tile shaded {count} lights, fewer than the {points} point lights covering it"

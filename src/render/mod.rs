@@ -20,7 +20,7 @@ pub use gpu_scene::{max_lights, GpuScene, LIGHT_BYTES};
 pub use lighting::{LightingPass, ShadingMode, TileSize};
 pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
 pub use present::{PresentPass, Tonemap};
-pub use readback::{GBufferImage, HdrImage};
+pub use readback::{GBufferImage, HdrImage, TileLightCounts};
 pub use targets::RenderTargets;
 pub use timing::{GpuTimer, PassTimes};
 
@@ -277,13 +277,18 @@ impl Renderer {
         Ok(HdrImage::from_bytes(t.width, t.height, &bytes))
     }
 
-    /// Reads back how many lights passed culling in each tile (row-major, `tiles_x` wide).
+    /// Reads back how many lights passed culling in each tile of the last frame.
     pub fn read_tile_light_counts(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-    ) -> Result<Vec<u32>> {
+    ) -> Result<TileLightCounts> {
         let bytes = readback::read_buffer(device, queue, &self.targets.tile_light_counts)?;
-        Ok(bytemuck::pod_collect_to_vec(&bytes))
+        Ok(TileLightCounts::from_raw(
+            self.targets.tiles_x,
+            self.targets.tiles_y,
+            self.config.tile_size,
+            &bytemuck::pod_collect_to_vec(&bytes),
+        ))
     }
 }

@@ -137,3 +137,54 @@ impl HdrImage {
             .map(|t| t.map(|b| half::f16::from_bits(b).to_f32()))
     }
 }
+
+/// Lights that passed culling per tile, row-major, as the lighting pass wrote them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TileLightCounts {
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+    pub tile_pixels: u32,
+    pub counts: Vec<u32>,
+    /// Whether the tile has any geometry (background-only tiles shade nothing).
+    pub has_geometry: Vec<bool>,
+}
+
+impl TileLightCounts {
+    /// Decodes the shader's words: the count, with bit 31 set for tiles with geometry.
+    pub fn from_raw(
+        tiles_x: u32,
+        tiles_y: u32,
+        tile: crate::render::TileSize,
+        raw: &[u32],
+    ) -> Self {
+        Self {
+            tiles_x,
+            tiles_y,
+            tile_pixels: tile.pixels(),
+            counts: raw.iter().map(|w| w & 0x7fff_ffff).collect(),
+            has_geometry: raw.iter().map(|w| w & 0x8000_0000 != 0).collect(),
+        }
+    }
+
+    /// The count of the tile holding pixel (x, y).
+    pub fn at_pixel(&self, x: u32, y: u32) -> u32 {
+        self.counts[((y / self.tile_pixels) * self.tiles_x + x / self.tile_pixels) as usize]
+    }
+
+    /// Mean and maximum over the tiles with geometry ((0, 0) when there are none).
+    pub fn mean_max(&self) -> (f64, u32) {
+        let lit = || {
+            self.counts
+                .iter()
+                .zip(&self.has_geometry)
+                .filter(|(_, &g)| g)
+                .map(|(&c, _)| c)
+        };
+        let n = lit().count();
+        if n == 0 {
+            return (0.0, 0);
+        }
+        let sum: u64 = lit().map(u64::from).sum();
+        (sum as f64 / n as f64, lit().max().unwrap_or(0))
+    }
+}

@@ -5,7 +5,7 @@
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     GBufferImage, HdrImage, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
-    TileSize, OFFSCREEN_FORMAT,
+    TileLightCounts, TileSize, OFFSCREEN_FORMAT,
 };
 use tilelight::Scene;
 
@@ -24,7 +24,7 @@ pub struct Frame {
     pub hdr: HdrImage,
     pub gbuffer: GBufferImage,
     pub image: image::RgbaImage,
-    pub tile_light_counts: Vec<u32>,
+    pub tile_light_counts: TileLightCounts,
     pub tiles_x: u32,
 }
 
