@@ -212,7 +212,8 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         tile: tile.pixels(),
                     };
                     // Brute force does the same work at every tile size: once is enough.
-                    if mode == ShadingMode::BruteForce && tile != TileSize::Px16 && !options.full {
+                    if mode == ShadingMode::BruteForce && tile != options.tiles[0] && !options.full
+                    {
                         continue;
                     }
                     let key = (width, height, tile.pixels(), mode);
@@ -221,8 +222,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         ShadingMode::Tiled => TILED_CAP_MS,
                         ShadingMode::BruteForce => BRUTE_CAP_MS,
                     };
-                    let target =
-                        TARGETS.contains(&(lights, width, height)) && tile == TileSize::Px16;
+                    let target = TARGETS.contains(&(lights, width, height));
                     if !options.full && !target && predicted.is_some_and(|p| p > cap) {
                         skipped.push(c);
                         continue;
@@ -263,7 +263,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     // Speedups against the brute-force run of the same resolution and light count.
     let brute: HashMap<(usize, u32), f64> = results
         .iter()
-        .filter(|m| m.config.mode == ShadingMode::BruteForce && m.config.tile == 16)
+        .filter(|m| m.config.mode == ShadingMode::BruteForce)
         .map(|m| ((m.config.lights, m.config.width), m.lighting_ms.median))
         .collect();
     for m in results
@@ -344,7 +344,7 @@ fn measure(
     gpu.finish().expect("no validation errors");
 
     let counts = renderer
-        .read_tile_light_counts(&gpu.device, &gpu.queue)
+        .read_tile_stats(&gpu.device, &gpu.queue)
         .expect("counts");
     let (mean, max) = counts.mean_max();
     let gbuffer = renderer

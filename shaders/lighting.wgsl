@@ -1,41 +1,67 @@
-// lighting.wgsl — tiled deferred lighting: per screen tile, cull every light into an ordered
-// list in workgroup memory, then shade every pixel of the tile with the listed lights.
+// lighting.wgsl — tiled deferred lighting: per screen tile, cull every light into ordered
+// lists in workgroup memory, one per quarter of the tile, then shade each pixel with the
+// lights of its quarter.
 //
 // The loader prefixes three constants: TILE_SIZE (pixels per tile side), GROUP_SIZE
 // (invocations per workgroup side; TILE_SIZE / GROUP_SIZE pixels per invocation per axis) and
 // CULL (false gives the brute-force reference: every pixel visits every light, same code).
+//
+// Written for GPUs that branch and for lavapipe, which does not: it runs both sides of every
+// `if` under a lane mask, and only loops end early. So work that most lights or pixels skip
+// is not put behind an `if` but into loops over just the items that need it.
 
 const SPAN: u32 = TILE_SIZE / GROUP_SIZE;
 const PIXELS: u32 = SPAN * SPAN;
 const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
-// Lights tested per round: 4 per invocation at 16x16, 16 at 8x8.
-const CHUNK: u32 = 1024u;
+// Lights culled per round: 1 per invocation in a 16x16 workgroup, 4 in an 8x8 one.
+const CHUNK: u32 = 256u;
 const CHUNK_WORDS: u32 = CHUNK / 32u;
 const TESTS_PER_INVOCATION: u32 = CHUNK / INVOCATIONS;
-// Light indices the tile list holds. A round only runs while a whole chunk still fits, and a
-// full list is shaded and emptied before the next round: no tile ever drops a light, however
-// many touch it.
-const LIST_CAPACITY: u32 = 2048u;
+// Lights each quarter's list holds. Rounds run while every list has room for a whole round;
+// then the lists are shaded and emptied: no tile ever drops a light, however many touch it.
+const QUARTER_CAPACITY: u32 = 512u;
+// Survivors of the first test carry their quarter bits above the light index. Light indices
+// stay below 2^28 (a storage binding holds far fewer 64-byte lights).
+const QUARTER_SHIFT: u32 = 28u;
+const INDEX_MASK: u32 = (1u << QUARTER_SHIFT) - 1u;
+// Words per tile in tile_stats: lights that reach the tile (bit 31: the tile has geometry),
+// then the lights each quarter shades.
+const STATS_WORDS: u32 = 5u;
 
 @group(0) @binding(0) var gbuffer_position: texture_2d<f32>;
 @group(0) @binding(1) var gbuffer_normal: texture_2d<f32>;
 @group(0) @binding(2) var gbuffer_albedo: texture_2d<f32>;
 @group(0) @binding(3) var hdr_output: texture_storage_2d<rgba16float, write>;
-// Lights that passed culling, per tile (for statistics and the heatmap); bit 31 is set when
-// the tile has geometry.
-@group(0) @binding(4) var<storage, read_write> tile_light_counts: array<u32>;
+// Per-tile culling statistics (STATS_WORDS a tile), for benchmarks and the heatmap.
+@group(0) @binding(4) var<storage, read_write> tile_stats: array<u32>;
 @group(1) @binding(0) var<uniform> frame: FrameUniforms;
 @group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
 
-// Bounds of the tile's G-buffer points as order-preserving keys: world x, y, z then view x, y, z.
-// Bounds of the actual points are tighter than the tile frustum cut at the depth range.
-var<workgroup> bounds_lo: array<atomic<u32>, 6>;
-var<workgroup> bounds_hi: array<atomic<u32>, 6>;
-// One bit per light of the chunk (set only on a hit, so atomics stay rare), and the tile's
-// light list in ascending light index (plain memory: every invocation reads all of it).
+// Bounds of each quarter's G-buffer points as order-preserving keys, 6 a quarter: world x, y, z
+// then view x, y, z. Bounds of the actual points are tighter than the tile frustum cut at the
+// depth range, and quarters tighter than the whole tile.
+var<workgroup> bounds_lo: array<atomic<u32>, 24>;
+var<workgroup> bounds_hi: array<atomic<u32>, 24>;
+// The same bounds decoded once: [0] the whole tile, [1 + q] quarter q.
+var<workgroup> boxes: array<TileBox, 5>;
+// One bit per light of the round that passed the first test, set by atomicOr only on a hit.
 var<workgroup> chunk_words: array<atomic<u32>, CHUNK_WORDS>;
-var<workgroup> tile_list: array<u32, LIST_CAPACITY>;
-var<workgroup> tile_list_length: u32;
+// The round's survivors in ascending light index, then with their quarter bits.
+var<workgroup> survivors: array<u32, CHUNK>;
+var<workgroup> survivor_count: u32;
+// Each quarter's lights in ascending light index, the brute-force order. Plain memory: every
+// invocation reads them, and atomic loads are serialised per lane on some devices.
+var<workgroup> quarter_lists: array<array<u32, QUARTER_CAPACITY>, 4>;
+var<workgroup> quarter_lengths: array<u32, 4>;
+
+struct TileBox {
+    world_lo: vec3<f32>,
+    world_hi: vec3<f32>,
+    view_lo: vec3<f32>,
+    view_hi: vec3<f32>,
+    // False for a quarter with no geometry (entirely background or off screen).
+    occupied: bool,
+}
 
 // Maps a float to a u32 whose unsigned order is the float's order (negatives included), so
 // workgroup atomicMin/atomicMax can bound signed coordinates.
@@ -48,16 +74,50 @@ fn from_order_key(key: u32) -> f32 {
     return bitcast<f32>(select(~key, key & 0x7fffffffu, (key & 0x80000000u) != 0u));
 }
 
-struct TileBounds {
-    world_lo: vec3<f32>,
-    world_hi: vec3<f32>,
-    view_lo: vec3<f32>,
-    view_hi: vec3<f32>,
+fn decode_quarter(q: u32) -> TileBox {
+    var box: TileBox;
+    let o = q * 6u;
+    box.occupied = atomicLoad(&bounds_lo[o]) <= atomicLoad(&bounds_hi[o]);
+    if box.occupied {
+        box.world_lo = vec3<f32>(from_order_key(atomicLoad(&bounds_lo[o])), from_order_key(atomicLoad(&bounds_lo[o + 1u])), from_order_key(atomicLoad(&bounds_lo[o + 2u])));
+        box.world_hi = vec3<f32>(from_order_key(atomicLoad(&bounds_hi[o])), from_order_key(atomicLoad(&bounds_hi[o + 1u])), from_order_key(atomicLoad(&bounds_hi[o + 2u])));
+        box.view_lo = vec3<f32>(from_order_key(atomicLoad(&bounds_lo[o + 3u])), from_order_key(atomicLoad(&bounds_lo[o + 4u])), from_order_key(atomicLoad(&bounds_lo[o + 5u])));
+        box.view_hi = vec3<f32>(from_order_key(atomicLoad(&bounds_hi[o + 3u])), from_order_key(atomicLoad(&bounds_hi[o + 4u])), from_order_key(atomicLoad(&bounds_hi[o + 5u])));
+    }
+    return box;
+}
+
+fn union_box(a: TileBox, b: TileBox) -> TileBox {
+    if !a.occupied {
+        return b;
+    }
+    if !b.occupied {
+        return a;
+    }
+    return TileBox(min(a.world_lo, b.world_lo), max(a.world_hi, b.world_hi), min(a.view_lo, b.view_lo), max(a.view_hi, b.view_hi), true);
 }
 
 fn sphere_hits_box(center: vec3<f32>, radius: f32, lo: vec3<f32>, hi: vec3<f32>) -> bool {
     let outside = max(max(lo - center, center - hi), vec3<f32>(0.0));
     return dot(outside, outside) <= radius * radius;
+}
+
+// The range widened by a rounding margin. The margin is relative (scaled by L1 norms, which
+// bound the L2 norms without a square root): it covers rounding differences between these
+// tests and the shading code (the view transform, division precision), so culling can never
+// change the image.
+fn cull_radius(center: vec3<f32>, range: f32, eye_l1: f32) -> vec2<f32> {
+    let margin = (dot(abs(center), vec3<f32>(1.0)) + eye_l1 + range) * 1e-5;
+    return vec2<f32>(range * 1.0001 + margin, margin);
+}
+
+// First test, for every light: can light `i` reach the tile's world-space box? Cheap (16 of
+// the light's 64 bytes), and it removes most lights. Directional lights always pass.
+fn may_reach_tile(i: u32, tile: TileBox, eye_l1: f32) -> bool {
+    let center = lights[i].position;
+    let range = lights[i].range;
+    let radius = cull_radius(center, range, eye_l1).x;
+    return lights[i].kind == LIGHT_DIRECTIONAL || sphere_hits_box(center, radius, tile.world_lo, tile.world_hi);
 }
 
 // Wronski, "Cull that cone!": true when the sphere lies wholly outside the cone (half-angle
@@ -70,35 +130,30 @@ fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool 
     return distance_to_cone > radius || along > radius + light.range || along < -radius;
 }
 
-// Conservative: false only when light `i` adds exactly zero to every point of the tile. The
-// small relative margins (scaled by L1 norms, which bound the L2 norms without a square root)
-// cover rounding differences between this test and the shading code (the view transform,
-// division precision), so culling can never change the image. Fields are loaded as each test
-// needs them: most lights fail the first test, which reads 16 of the record's 64 bytes.
-fn light_touches_tile(i: u32, tile: TileBounds, eye_l1: f32) -> bool {
-    let kind = lights[i].kind;
-    if kind == LIGHT_DIRECTIONAL {
-        return true;
+// Conservative: false only when the light adds exactly zero to every point of the box.
+fn light_touches_box(light: GpuLight, view_center: vec3<f32>, radius: vec2<f32>, box: TileBox) -> bool {
+    if light.kind == LIGHT_DIRECTIONAL {
+        return box.occupied;
     }
-    let center = lights[i].position;
-    let range = lights[i].range;
-    let scale = dot(abs(center), vec3<f32>(1.0)) + eye_l1 + range;
-    let radius = range * 1.0001 + scale * 1e-5;
-    if !sphere_hits_box(center, radius, tile.world_lo, tile.world_hi) {
-        return false;
+    let center = 0.5 * (box.world_lo + box.world_hi);
+    let extent = 0.5 * length(box.world_hi - box.world_lo);
+    return box.occupied
+        && sphere_hits_box(light.position, radius.x, box.world_lo, box.world_hi)
+        && sphere_hits_box(view_center, radius.x, box.view_lo, box.view_hi)
+        && !(light.kind == LIGHT_SPOT && sphere_outside_cone(center, extent * 1.0001 + radius.y, light));
+}
+
+// Second test, only for survivors of the first: the quarters light `i` can reach, by its
+// world and view range boxes and, for a spot, its cone.
+fn quarters_reached(i: u32, eye_l1: f32) -> u32 {
+    let light = lights[i];
+    let view_center = (frame.view * vec4<f32>(light.position, 1.0)).xyz;
+    let radius = cull_radius(light.position, light.range, eye_l1);
+    var quarters = 0u;
+    for (var q = 0u; q < 4u; q++) {
+        quarters |= u32(light_touches_box(light, view_center, radius, boxes[1u + q])) << q;
     }
-    let view_center = (frame.view * vec4<f32>(center, 1.0)).xyz;
-    if !sphere_hits_box(view_center, radius, tile.view_lo, tile.view_hi) {
-        return false;
-    }
-    if kind == LIGHT_SPOT {
-        let box_center = 0.5 * (tile.world_lo + tile.world_hi);
-        let extent = 0.5 * length(tile.world_hi - tile.world_lo);
-        if sphere_outside_cone(box_center, extent * 1.0001 + scale * 1e-5, lights[i]) {
-            return false;
-        }
-    }
-    return true;
+    return quarters;
 }
 
 // The G-buffer texel at `coord` as a surface; `valid` is false off screen and for background.
@@ -124,8 +179,15 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>) -> Texel {
     return texel;
 }
 
+// Pixel k of an invocation: with 2x2 pixels an invocation, its pixels are GROUP_SIZE apart,
+// so pixel k lies in quarter k.
 fn pixel_coord(group: vec3<u32>, local: vec3<u32>, k: u32) -> vec2<u32> {
     return group.xy * TILE_SIZE + local.xy + vec2<u32>(k % SPAN, k / SPAN) * GROUP_SIZE;
+}
+
+fn quarter_of(coord: vec2<u32>) -> u32 {
+    let within = coord % TILE_SIZE;
+    return u32(within.x >= TILE_SIZE / 2u) + 2u * u32(within.y >= TILE_SIZE / 2u);
 }
 
 fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>) {
@@ -138,22 +200,88 @@ fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>
     }
 }
 
-// Adds the listed lights, in list order, to each of this invocation's pixels. The surfaces
-// are read again here rather than kept from before the barriers: values held across a
-// barrier are spilled on some devices (lavapipe), which made shading twice as slow.
-fn shade_list(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, totals: ptr<function, array<vec3<f32>, PIXELS>>) {
-    let count = tile_list_length;
+// Adds the lights of each pixel's quarter, in list order, and writes the pixels when `last`.
+// The surfaces are read again here rather than kept from before the barriers: values held
+// across a barrier are spilled on some devices (lavapipe), which made shading twice as slow.
+fn shade_quarters(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
     let specular_tint = frame.specular_tint != 0u;
     for (var k = 0u; k < PIXELS; k++) {
-        let texel = load_surface(pixel_coord(group, local, k), size);
-        if texel.valid {
-            var total = (*totals)[k];
-            for (var i = 0u; i < count; i++) {
-                total += light_contribution(lights[tile_list[i]], texel.surface, specular_tint);
-            }
+        let coord = pixel_coord(group, local, k);
+        let texel = load_surface(coord, size);
+        let q = quarter_of(coord);
+        // Off-screen and background pixels shade nothing: their loop is empty.
+        let count = select(0u, quarter_lengths[q], texel.valid);
+        var total = (*totals)[k];
+        for (var i = 0u; i < count; i++) {
+            total += light_contribution(lights[quarter_lists[q][i]], texel.surface, specular_tint);
+        }
+        if last {
+            write_pixel(coord, size, texel, total);
+        } else {
             (*totals)[k] = total;
         }
     }
+}
+
+// Culls lights base.. base + CHUNK into `survivors` (ascending light index, with their
+// quarter bits); ready after the last barrier.
+fn cull_round(base: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f32) {
+    // First test for every light of the round.
+    for (var j = 0u; j < TESTS_PER_INVOCATION; j++) {
+        let slot = index + j * INVOCATIONS;
+        let light_index = base + slot;
+        if light_index < light_count && may_reach_tile(light_index, tile, eye_l1) {
+            atomicOr(&chunk_words[slot / 32u], 1u << (slot % 32u));
+        }
+    }
+    workgroupBarrier();
+    // One invocation lists the survivors word by word, low bit to high: ascending light
+    // index. Reading a word clears it for the next round.
+    if index == 0u {
+        var count = 0u;
+        for (var word = 0u; word < CHUNK_WORDS; word++) {
+            var bits = atomicExchange(&chunk_words[word], 0u);
+            while bits != 0u {
+                survivors[count] = base + word * 32u + countTrailingZeros(bits);
+                count += 1u;
+                bits &= bits - 1u;
+            }
+        }
+        survivor_count = count;
+    }
+    workgroupBarrier();
+    // Second test, a survivor per invocation: the quarters each one reaches.
+    let count = survivor_count;
+    for (var e = index; e < count; e += INVOCATIONS) {
+        let light_index = survivors[e];
+        survivors[e] = light_index | (quarters_reached(light_index, eye_l1) << QUARTER_SHIFT);
+    }
+    workgroupBarrier();
+}
+
+// Each of four invocations appends its quarter's survivors of the round, keeping light order;
+// the lists are ready after the barrier.
+fn append_survivors(index: u32, tile_lights: ptr<function, u32>, quarter_lights: ptr<function, vec4<u32>>) {
+    let count = survivor_count;
+    if index < 4u {
+        var length = quarter_lengths[index];
+        let bit = 1u << (QUARTER_SHIFT + index);
+        for (var e = 0u; e < count; e++) {
+            let entry = survivors[e];
+            if (entry & bit) != 0u {
+                quarter_lists[index][length] = entry & INDEX_MASK;
+                length += 1u;
+            }
+        }
+        (*quarter_lights)[index] += length - quarter_lengths[index];
+        quarter_lengths[index] = length;
+    }
+    if index == 0u {
+        for (var e = 0u; e < count; e++) {
+            *tile_lights += u32((survivors[e] >> QUARTER_SHIFT) != 0u);
+        }
+    }
+    workgroupBarrier();
 }
 
 // The reference: every pixel visits every light, in index order, with the same shading code.
@@ -163,10 +291,9 @@ fn brute_force(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>) {
         let coord = pixel_coord(group, local, k);
         let texel = load_surface(coord, size);
         var total = vec3<f32>(0.0);
-        if texel.valid {
-            for (var i = 0u; i < frame.light_count; i++) {
-                total += light_contribution(lights[i], texel.surface, specular_tint);
-            }
+        let count = select(0u, frame.light_count, texel.valid);
+        for (var i = 0u; i < count; i++) {
+            total += light_contribution(lights[i], texel.surface, specular_tint);
         }
         write_pixel(coord, size, texel, total);
     }
@@ -180,26 +307,26 @@ fn main(
     @builtin(local_invocation_index) index: u32,
 ) {
     let size = textureDimensions(hdr_output);
-    let tile_index = group.y * groups.x + group.x;
+    let stats = (group.y * groups.x + group.x) * STATS_WORDS;
     // CULL is a constant: every invocation takes the same branch, and the brute-force variant
     // has no barriers at all.
     if !CULL {
         brute_force(group, local, size);
-        if index == 0u {
-            tile_light_counts[tile_index] = frame.light_count;
+        if index < STATS_WORDS {
+            tile_stats[stats + index] = frame.light_count;
         }
         return;
     }
 
-    if index < 6u {
+    if index < 24u {
         atomicStore(&bounds_lo[index], 0xffffffffu);
         atomicStore(&bounds_hi[index], 0u);
     }
     if index < CHUNK_WORDS {
         atomicStore(&chunk_words[index], 0u);
     }
-    if index == 0u {
-        tile_list_length = 0u;
+    if index < 4u {
+        quarter_lengths[index] = 0u;
     }
     workgroupBarrier();
     // Off-screen pixels of edge tiles stay in the workgroup with nothing to do: every
@@ -211,85 +338,67 @@ fn main(
             if position.w > 0.0 {
                 let p = position.xyz;
                 let v = (frame.view * vec4<f32>(p, 1.0)).xyz;
+                let o = quarter_of(coord) * 6u;
                 for (var axis = 0u; axis < 3u; axis++) {
-                    atomicMin(&bounds_lo[axis], order_key(p[axis]));
-                    atomicMax(&bounds_hi[axis], order_key(p[axis]));
-                    atomicMin(&bounds_lo[axis + 3u], order_key(v[axis]));
-                    atomicMax(&bounds_hi[axis + 3u], order_key(v[axis]));
+                    atomicMin(&bounds_lo[o + axis], order_key(p[axis]));
+                    atomicMax(&bounds_hi[o + axis], order_key(p[axis]));
+                    atomicMin(&bounds_lo[o + axis + 3u], order_key(v[axis]));
+                    atomicMax(&bounds_hi[o + axis + 3u], order_key(v[axis]));
                 }
             }
         }
     }
     workgroupBarrier();
+    if index == 0u {
+        var tile: TileBox;
+        tile.occupied = false;
+        for (var q = 0u; q < 4u; q++) {
+            let quarter = decode_quarter(q);
+            boxes[1u + q] = quarter;
+            tile = union_box(tile, quarter);
+        }
+        boxes[0] = tile;
+    }
+    workgroupBarrier();
 
     // The same values in every invocation: control flow below stays workgroup-uniform.
-    let tile_has_geometry = atomicLoad(&bounds_lo[0]) <= atomicLoad(&bounds_hi[0]);
-    var tile: TileBounds;
-    if tile_has_geometry {
-        tile.world_lo = vec3<f32>(from_order_key(atomicLoad(&bounds_lo[0])), from_order_key(atomicLoad(&bounds_lo[1])), from_order_key(atomicLoad(&bounds_lo[2])));
-        tile.world_hi = vec3<f32>(from_order_key(atomicLoad(&bounds_hi[0])), from_order_key(atomicLoad(&bounds_hi[1])), from_order_key(atomicLoad(&bounds_hi[2])));
-        tile.view_lo = vec3<f32>(from_order_key(atomicLoad(&bounds_lo[3])), from_order_key(atomicLoad(&bounds_lo[4])), from_order_key(atomicLoad(&bounds_lo[5])));
-        tile.view_hi = vec3<f32>(from_order_key(atomicLoad(&bounds_hi[3])), from_order_key(atomicLoad(&bounds_hi[4])), from_order_key(atomicLoad(&bounds_hi[5])));
-    }
-
-    let light_count = select(0u, frame.light_count, tile_has_geometry);
+    let tile = boxes[0];
+    let light_count = select(0u, frame.light_count, tile.occupied);
     let eye_l1 = dot(abs(frame.camera_position), vec3<f32>(1.0));
     var totals: array<vec3<f32>, PIXELS>;
     var tile_lights = 0u;
+    var quarter_lights = vec4<u32>(0u);
     var base = 0u;
     loop {
-        // Fill: append chunk after chunk of surviving lights while a whole chunk still fits.
+        // Rounds: cull CHUNK lights and append the survivors, while every list still has
+        // room for a whole round; then the lists are shaded and emptied.
         loop {
-            let length = tile_list_length;
-            if base >= light_count || length + CHUNK > LIST_CAPACITY {
+            let longest = max(max(quarter_lengths[0], quarter_lengths[1]), max(quarter_lengths[2], quarter_lengths[3]));
+            if base >= light_count || longest + CHUNK > QUARTER_CAPACITY {
                 break;
             }
-            for (var j = 0u; j < TESTS_PER_INVOCATION; j++) {
-                let slot = index + j * INVOCATIONS;
-                let light_index = base + slot;
-                if light_index < light_count && light_touches_tile(light_index, tile, eye_l1) {
-                    atomicOr(&chunk_words[slot / 32u], 1u << (slot % 32u));
-                }
-            }
-            workgroupBarrier();
-            // One invocation appends the chunk's lights word by word, low bit to high: the
-            // list stays in ascending light index, the brute-force order. Reading a word
-            // clears it for the next chunk.
-            if index == 0u {
-                var end = length;
-                for (var word = 0u; word < CHUNK_WORDS; word++) {
-                    var bits = atomicExchange(&chunk_words[word], 0u);
-                    while bits != 0u {
-                        tile_list[end] = base + word * 32u + countTrailingZeros(bits);
-                        end += 1u;
-                        bits &= bits - 1u;
-                    }
-                }
-                tile_list_length = end;
-            }
-            workgroupBarrier();
+            cull_round(base, light_count, index, tile, eye_l1);
+            append_survivors(index, &tile_lights, &quarter_lights);
             base += CHUNK;
         }
-        tile_lights += tile_list_length;
         if base >= light_count {
             break;
         }
-        // The list is nearly full and lights remain (a tile touched by very many lights):
-        // shade what it holds, empty it, continue.
-        shade_list(group, local, size, &totals);
+        // The lists are nearly full and lights remain (a tile touched by very many lights):
+        // shade what they hold, then empty them.
+        shade_quarters(group, local, size, &totals, false);
         workgroupBarrier();
-        if index == 0u {
-            tile_list_length = 0u;
+        if index < 4u {
+            quarter_lengths[index] = 0u;
         }
         workgroupBarrier();
     }
-    shade_list(group, local, size, &totals);
+    shade_quarters(group, local, size, &totals, true);
 
-    for (var k = 0u; k < PIXELS; k++) {
-        let coord = pixel_coord(group, local, k);
-        write_pixel(coord, size, load_surface(coord, size), totals[k]);
+    if index < 4u {
+        tile_stats[stats + 1u + index] = quarter_lights[index];
     }
     if index == 0u {
-        tile_light_counts[tile_index] = tile_lights | select(0u, 0x80000000u, tile_has_geometry);
+        tile_stats[stats] = tile_lights | select(0u, 0x80000000u, tile.occupied);
     }
 }

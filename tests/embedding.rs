@@ -153,10 +153,8 @@ fn resize_and_light_updates_keep_working() {
         gpu.queue.submit([encoder.finish()]);
         let image = output.read(&gpu.device, &gpu.queue).unwrap();
         assert_eq!((image.width(), image.height()), (w, h));
-        let counts = renderer
-            .read_tile_light_counts(&gpu.device, &gpu.queue)
-            .unwrap();
-        assert_eq!(counts.counts.len() as u32, w.div_ceil(32) * h.div_ceil(32));
+        let counts = renderer.read_tile_stats(&gpu.device, &gpu.queue).unwrap();
+        assert_eq!(counts.lights.len() as u32, w.div_ceil(32) * h.div_ceil(32));
         gpu.finish().unwrap();
     }
 }

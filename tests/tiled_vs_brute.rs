@@ -91,7 +91,7 @@ fn tiled_equals_brute_force_on_seeded_random_scenes() {
             scene.lights.len()
         );
         // Culling did real work: the mean tile shades far fewer lights than exist.
-        let (mean, _) = tiled.tile_light_counts.mean_max();
+        let (mean, _) = tiled.tile_stats.mean_max();
         assert!(
             mean < scene.lights.len() as f64 / 4.0,
             "seed {seed}: culling kept {mean:.0} of {} lights per tile",
@@ -134,10 +134,10 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
         .iter()
         .filter(|l| matches!(l.kind, tilelight::scene::LightKind::Point { .. }))
         .count() as u32;
-    let counts = &tiled.tile_light_counts;
+    let counts = &tiled.tile_stats;
     assert!(counts.has_geometry.iter().filter(|&&g| g).count() > 100);
     let tiles_with_geometry = counts
-        .counts
+        .lights
         .iter()
         .zip(&counts.has_geometry)
         .filter(|(_, &g)| g);
@@ -193,5 +193,5 @@ fn tiled_output_is_identical_run_to_run() {
         first.hdr.bits == second.hdr.bits,
         "two tiled renders of one scene differ"
     );
-    assert_eq!(first.tile_light_counts, second.tile_light_counts);
+    assert_eq!(first.tile_stats, second.tile_stats);
 }

@@ -151,7 +151,7 @@ impl LightingPass {
                 },
                 wgpu::BindGroupEntry {
                     binding: 4,
-                    resource: targets.tile_light_counts.as_entire_binding(),
+                    resource: targets.tile_stats.as_entire_binding(),
                 },
             ],
         })

@@ -20,7 +20,7 @@ pub use gpu_scene::{max_lights, GpuScene, LIGHT_BYTES};
 pub use lighting::{LightingPass, ShadingMode, TileSize};
 pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
 pub use present::{PresentPass, Tonemap};
-pub use readback::{GBufferImage, HdrImage, TileLightCounts};
+pub use readback::{GBufferImage, HdrImage, TileStats};
 pub use targets::RenderTargets;
 pub use timing::{GpuTimer, PassTimes};
 
@@ -278,13 +278,9 @@ impl Renderer {
     }
 
     /// Reads back how many lights passed culling in each tile of the last frame.
-    pub fn read_tile_light_counts(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-    ) -> Result<TileLightCounts> {
-        let bytes = readback::read_buffer(device, queue, &self.targets.tile_light_counts)?;
-        Ok(TileLightCounts::from_raw(
+    pub fn read_tile_stats(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<TileStats> {
+        let bytes = readback::read_buffer(device, queue, &self.targets.tile_stats)?;
+        Ok(TileStats::from_raw(
             self.targets.tiles_x,
             self.targets.tiles_y,
             self.config.tile_size,

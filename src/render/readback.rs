@@ -138,53 +138,65 @@ impl HdrImage {
     }
 }
 
-/// Lights that passed culling per tile, row-major, as the lighting pass wrote them.
+/// Culling statistics of the last frame, per tile, row-major, as the lighting pass wrote them.
 #[derive(Debug, Clone, PartialEq)]
-pub struct TileLightCounts {
+pub struct TileStats {
     pub tiles_x: u32,
     pub tiles_y: u32,
     pub tile_pixels: u32,
-    pub counts: Vec<u32>,
+    /// Lights in each tile's list (that reach some quarter of the tile).
+    pub lights: Vec<u32>,
+    /// Lights each quarter of the tile shades (row-major quarters: top-left, top-right,
+    /// bottom-left, bottom-right): what every pixel of that quarter evaluates.
+    pub quarter_lights: Vec<[u32; 4]>,
     /// Whether the tile has any geometry (background-only tiles shade nothing).
     pub has_geometry: Vec<bool>,
 }
 
-impl TileLightCounts {
-    /// Decodes the shader's words: the count, with bit 31 set for tiles with geometry.
+impl TileStats {
+    /// Decodes the shader's words: per tile the list length with bit 31 set when the tile has
+    /// geometry, then the four quarter counts.
     pub fn from_raw(
         tiles_x: u32,
         tiles_y: u32,
         tile: crate::render::TileSize,
         raw: &[u32],
     ) -> Self {
+        let words = raw.chunks_exact(crate::render::targets::TILE_STATS_WORDS as usize);
         Self {
             tiles_x,
             tiles_y,
             tile_pixels: tile.pixels(),
-            counts: raw.iter().map(|w| w & 0x7fff_ffff).collect(),
-            has_geometry: raw.iter().map(|w| w & 0x8000_0000 != 0).collect(),
+            lights: words.clone().map(|w| w[0] & 0x7fff_ffff).collect(),
+            quarter_lights: words.clone().map(|w| [w[1], w[2], w[3], w[4]]).collect(),
+            has_geometry: words.map(|w| w[0] & 0x8000_0000 != 0).collect(),
         }
     }
 
-    /// The count of the tile holding pixel (x, y).
+    /// How many lights pixel (x, y) evaluates: the count of its quarter of its tile.
     pub fn at_pixel(&self, x: u32, y: u32) -> u32 {
-        self.counts[((y / self.tile_pixels) * self.tiles_x + x / self.tile_pixels) as usize]
+        let t = self.tile_pixels;
+        let tile = ((y / t) * self.tiles_x + x / t) as usize;
+        let quarter = usize::from(x % t >= t / 2) + 2 * usize::from(y % t >= t / 2);
+        self.quarter_lights[tile][quarter]
     }
 
-    /// Mean and maximum over the tiles with geometry ((0, 0) when there are none).
+    /// Mean and maximum list length over the tiles with geometry ((0, 0) when there are none).
     pub fn mean_max(&self) -> (f64, u32) {
-        let lit = || {
-            self.counts
-                .iter()
-                .zip(&self.has_geometry)
-                .filter(|(_, &g)| g)
-                .map(|(&c, _)| c)
-        };
-        let n = lit().count();
-        if n == 0 {
+        let lit: Vec<u32> = self
+            .lights
+            .iter()
+            .zip(&self.has_geometry)
+            .filter(|(_, &g)| g)
+            .map(|(&c, _)| c)
+            .collect();
+        if lit.is_empty() {
             return (0.0, 0);
         }
-        let sum: u64 = lit().map(u64::from).sum();
-        (sum as f64 / n as f64, lit().max().unwrap_or(0))
+        let sum: u64 = lit.iter().map(|&c| u64::from(c)).sum();
+        (
+            sum as f64 / lit.len() as f64,
+            lit.iter().copied().max().unwrap_or(0),
+        )
     }
 }

@@ -14,6 +14,9 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Linear HDR radiance written by the lighting pass.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
+/// Words per tile of the lighting pass's statistics (`STATS_WORDS` in lighting.wgsl).
+pub const TILE_STATS_WORDS: u32 = 5;
+
 /// A texture and its default view.
 pub struct Target {
     pub texture: wgpu::Texture,
@@ -31,8 +34,8 @@ pub struct RenderTargets {
     pub albedo: Target,
     pub depth: Target,
     pub hdr: Target,
-    /// One u32 per tile: the lights that passed culling.
-    pub tile_light_counts: wgpu::Buffer,
+    /// Culling statistics, [`TILE_STATS_WORDS`] u32 a tile (see `TileStats`).
+    pub tile_stats: wgpu::Buffer,
 }
 
 impl RenderTargets {
@@ -81,9 +84,9 @@ impl RenderTargets {
                     | wgpu::TextureUsages::TEXTURE_BINDING
                     | wgpu::TextureUsages::COPY_SRC,
             ),
-            tile_light_counts: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("LightingPass::tile_light_counts"),
-                size: u64::from(tiles_x * tiles_y) * 4,
+            tile_stats: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("LightingPass::tile_stats"),
+                size: u64::from(tiles_x * tiles_y * TILE_STATS_WORDS) * 4,
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             }),

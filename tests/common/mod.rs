@@ -5,7 +5,7 @@
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     GBufferImage, HdrImage, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
-    TileLightCounts, TileSize, OFFSCREEN_FORMAT,
+    TileSize, TileStats, OFFSCREEN_FORMAT,
 };
 use tilelight::Scene;
 
@@ -24,7 +24,7 @@ pub struct Frame {
     pub hdr: HdrImage,
     pub gbuffer: GBufferImage,
     pub image: image::RgbaImage,
-    pub tile_light_counts: TileLightCounts,
+    pub tile_stats: TileStats,
     pub tiles_x: u32,
 }
 
@@ -71,7 +71,7 @@ pub fn try_render(
         hdr: renderer.read_hdr(&gpu.device, &gpu.queue)?,
         gbuffer: renderer.read_gbuffer(&gpu.device, &gpu.queue)?,
         image: output.read(&gpu.device, &gpu.queue)?,
-        tile_light_counts: renderer.read_tile_light_counts(&gpu.device, &gpu.queue)?,
+        tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue)?,
         tiles_x: renderer.targets().tiles_x,
     };
     gpu.finish()?;
