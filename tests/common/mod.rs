@@ -2,6 +2,8 @@
 //! scene offscreen with everything read back.
 #![allow(dead_code)]
 
+pub mod golden;
+
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     GBufferImage, HdrImage, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,

@@ -1,0 +1,282 @@
+//! Offscreen regression suite: fixed scenes for every lighting feature, compared with golden
+//! PNGs under tests/golden/ (see tests/common/golden.rs for the limits and blessing).
+
+mod common;
+
+use common::golden::{self, check};
+use common::{gpu, render, Frame};
+use glam::{Mat4, Vec3};
+use tilelight::render::{RenderOptions, ShadingMode, TileSize, Tonemap};
+use tilelight::scene::{generated, Camera, Material, Mesh};
+use tilelight::{Light, Scene};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn shoot(scene: &Scene, options: &RenderOptions) -> Frame {
+    render(&gpu(), scene, W, H, TileSize::Px16, options)
+}
+
+fn lit(scene: &Scene) -> image::RgbaImage {
+    shoot(scene, &RenderOptions::default()).image
+}
+
+/// A grey floor and, on it, a smooth sphere and a faceted one; no lights, dim ambient.
+fn stage() -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 4.0, 8.0),
+        Vec3::new(0.0, 0.6, 0.0),
+    ));
+    scene.ambient = Vec3::splat(0.03);
+    let floor = scene.add_mesh(Mesh::plane(30.0));
+    let sphere = Mesh::sphere(1.0, 32, 16);
+    let faceted = scene.add_mesh(sphere.faceted());
+    let smooth = scene.add_mesh(sphere);
+    let grey = scene.add_material(Material::new(Vec3::splat(0.6), 16.0, 0.2));
+    let red = scene.add_material(Material::new(Vec3::new(0.8, 0.2, 0.15), 64.0, 1.0));
+    scene.add_instance(floor, grey, Mat4::IDENTITY);
+    scene.add_instance(
+        smooth,
+        red,
+        Mat4::from_translation(Vec3::new(-1.4, 1.0, 0.0)),
+    );
+    scene.add_instance(
+        faceted,
+        red,
+        Mat4::from_translation(Vec3::new(1.4, 1.0, 0.0)),
+    );
+    scene
+}
+
+fn with_lights(mut scene: Scene, lights: Vec<Light>) -> Scene {
+    scene.lights = lights;
+    scene
+}
+
+#[test]
+fn ambient_only() {
+    let mut scene = generated::grid();
+    scene.ambient = Vec3::splat(0.35);
+    check("ambient_only", &lit(&scene));
+}
+
+#[test]
+fn one_directional_light() {
+    let sun = Light::directional(Vec3::new(-0.5, -1.0, -0.4), Vec3::new(1.0, 0.95, 0.85), 0.7);
+    check("directional", &lit(&with_lights(stage(), vec![sun])));
+}
+
+#[test]
+fn point_light_at_its_range_edge() {
+    // Range 6 at height 2: on the floor the light ends in a ring of radius sqrt(32) ≈ 5.7.
+    let point = Light::point(Vec3::new(0.0, 2.0, 0.0), 6.0, Vec3::ONE, 1.2);
+    check("point_range_edge", &lit(&with_lights(stage(), vec![point])));
+}
+
+#[test]
+fn spot_light_inner_and_outer_cone() {
+    let spot = Light::spot(
+        Vec3::new(0.0, 5.0, 2.0),
+        Vec3::new(0.0, -1.0, -0.35),
+        14.0,
+        15f32.to_radians(),
+        32f32.to_radians(),
+        Vec3::new(1.0, 0.9, 0.7),
+        4.0,
+    );
+    check("spot_cones", &lit(&with_lights(stage(), vec![spot])));
+}
+
+fn highlight_scene(eye: Vec3) -> Scene {
+    let mut scene = with_lights(
+        stage(),
+        vec![Light::point(
+            Vec3::new(-3.0, 4.0, 3.0),
+            12.0,
+            Vec3::ONE,
+            2.0,
+        )],
+    );
+    scene.camera.eye = eye;
+    scene
+}
+
+/// The brightest pixel of an image (the specular highlight).
+fn brightest(image: &image::RgbaImage) -> (u32, u32) {
+    let (i, _) = image
+        .pixels()
+        .enumerate()
+        .max_by_key(|(_, p)| u32::from(p.0[0]) + u32::from(p.0[1]) + u32::from(p.0[2]))
+        .unwrap();
+    (i as u32 % W, i as u32 / W)
+}
+
+#[test]
+fn specular_highlight_moves_with_the_camera() {
+    let a = lit(&highlight_scene(Vec3::new(0.0, 4.0, 8.0)));
+    let b = lit(&highlight_scene(Vec3::new(-5.0, 3.0, 6.5)));
+    check("specular_view_a", &a);
+    check("specular_view_b", &b);
+    // A reflection, not a diffuse spot: seen from elsewhere it lands elsewhere on the sphere.
+    let (pa, pb) = (brightest(&a), brightest(&b));
+    assert!(
+        pa.0.abs_diff(pb.0) + pa.1.abs_diff(pb.1) > 4,
+        "highlight stayed at {pa:?}"
+    );
+}
+
+#[test]
+fn smooth_and_hard_normals_on_the_same_sphere() {
+    let light = Light::point(Vec3::new(0.0, 4.0, 4.0), 12.0, Vec3::ONE, 2.5);
+    let image = lit(&with_lights(stage(), vec![light]));
+    check("smooth_vs_hard", &image);
+}
+
+#[test]
+fn three_overlapping_coloured_lights_add() {
+    let at = |x: f32, z: f32| Vec3::new(x, 1.5, z);
+    let lights = vec![
+        Light::point(at(-1.2, 1.5), 5.0, Vec3::new(1.0, 0.0, 0.0), 2.0),
+        Light::point(at(1.2, 1.5), 5.0, Vec3::new(0.0, 1.0, 0.0), 2.0),
+        Light::point(at(0.0, 3.4), 5.0, Vec3::new(0.0, 0.0, 1.0), 2.0),
+    ];
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 9.0, 7.0),
+        Vec3::new(0.0, 0.0, 2.0),
+    ));
+    scene.ambient = Vec3::ZERO;
+    let floor = scene.add_mesh(Mesh::plane(30.0));
+    let white = scene.add_material(Material::new(Vec3::ONE, 8.0, 0.0));
+    scene.add_instance(floor, white, Mat4::IDENTITY);
+    check("three_lights", &lit(&with_lights(scene, lights)));
+}
+
+#[test]
+fn red_cube_under_blue_and_blue_cube_under_red_are_black() {
+    let frame = shoot(&generated::colour_cubes(), &RenderOptions::default());
+    check("colour_cubes", &frame.image);
+    // The middle (red under blue) and right (blue under red) cubes render black: check the
+    // pixels the cubes cover in the G-buffer.
+    let mut black = [0usize; 2];
+    for (i, texel) in frame.hdr.pixels().enumerate() {
+        let Some(s) = frame.gbuffer.surface(i) else {
+            continue;
+        };
+        let cube = if s.position.x.abs() < 1.0 && s.position.y > 0.01 {
+            0
+        } else if (s.position.x - 3.0).abs() < 1.0 && s.position.y > 0.01 {
+            1
+        } else {
+            continue;
+        };
+        if texel[..3].iter().all(|&c| c == 0.0) {
+            black[cube] += 1;
+        } else {
+            panic!("cube {cube} is not black at pixel {i}: {texel:?}");
+        }
+    }
+    assert!(
+        black.iter().all(|&n| n > 100),
+        "cube pixels found: {black:?}"
+    );
+}
+
+#[test]
+fn two_thousand_random_lights_tiled() {
+    let scene = generated::builtin("grid", 2000, 42).unwrap();
+    let options = RenderOptions {
+        mode: ShadingMode::Tiled,
+        ..Default::default()
+    };
+    check("random_2000", &shoot(&scene, &options).image);
+}
+
+#[test]
+fn resolution_not_a_multiple_of_the_tile() {
+    let scene = generated::builtin("grid", 300, 5).unwrap();
+    let frame = render(
+        &gpu(),
+        &scene,
+        150,
+        97,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    check("odd_resolution", &frame.image);
+}
+
+#[test]
+fn each_tonemap() {
+    let mut scene = generated::builtin("grid", 150, 9).unwrap();
+    scene.lights.push(Light::directional(
+        Vec3::new(0.3, -1.0, -0.5),
+        Vec3::ONE,
+        1.5,
+    ));
+    for (name, tonemap) in [
+        ("tonemap_none", Tonemap::None),
+        ("tonemap_reinhard", Tonemap::Reinhard),
+        ("tonemap_aces", Tonemap::Aces),
+    ] {
+        let options = RenderOptions {
+            tonemap,
+            exposure: 1.5,
+            ..Default::default()
+        };
+        check(name, &shoot(&scene, &options).image);
+    }
+}
+
+/// The comparison must be able to fail: small deliberate changes to a golden scene.
+#[test]
+fn comparison_catches_a_doubled_shininess() {
+    let scene = highlight_scene(Vec3::new(0.0, 4.0, 8.0));
+    let expected = image::open(golden::golden_path("specular_view_a"))
+        .expect("golden")
+        .to_rgba8();
+    let mut changed = scene.clone();
+    for m in &mut changed.materials {
+        m.shininess *= 2.0;
+    }
+    let (comparison, _) = golden::compare(&expected, &lit(&changed));
+    assert!(
+        !comparison.passes(),
+        "doubling shininess went unnoticed: {comparison:?}"
+    );
+    // The unchanged scene still passes, so it is the change that fails.
+    assert!(golden::compare(&expected, &lit(&scene)).0.passes());
+}
+
+#[test]
+fn comparison_catches_a_light_moved_by_a_few_pixels() {
+    let point = |x: f32| Light::point(Vec3::new(x, 2.0, 0.0), 6.0, Vec3::ONE, 1.2);
+    let expected = image::open(golden::golden_path("point_range_edge"))
+        .expect("golden")
+        .to_rgba8();
+    // 0.15 units is about three pixels at this distance.
+    let (comparison, _) =
+        golden::compare(&expected, &lit(&with_lights(stage(), vec![point(0.15)])));
+    assert!(
+        !comparison.passes(),
+        "moving the light went unnoticed: {comparison:?}"
+    );
+    assert!(
+        golden::compare(&expected, &lit(&with_lights(stage(), vec![point(0.0)])))
+            .0
+            .passes()
+    );
+}
+
+#[test]
+fn goldens_stay_small() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    for entry in std::fs::read_dir(&dir).expect("tests/golden") {
+        let path = entry.unwrap().path();
+        let size = std::fs::metadata(&path).unwrap().len();
+        assert!(
+            size < 64 * 1024,
+            "{} is {size} bytes (keep goldens under 64 KiB)",
+            path.display()
+        );
+    }
+}
