@@ -30,18 +30,15 @@ pub enum Error {
          apt-get install -y mesa-vulkan-drivers libvulkan1"
     )]
     NoAdapter(String),
-    #[error("the adapter {adapter} refused a device: {source}")]
+    // Causes are part of each message (not also `#[source]`), so that a chain printed
+    // with `{:#}` says each thing once.
+    #[error("the adapter {adapter} refused a device: {cause}")]
     RequestDevice {
         adapter: String,
-        #[source]
-        source: wgpu::RequestDeviceError,
+        cause: wgpu::RequestDeviceError,
     },
     #[error("light {index}: {reason}")]
-    InvalidLight {
-        index: usize,
-        #[source]
-        reason: LightError,
-    },
+    InvalidLight { index: usize, reason: LightError },
     #[error("invalid scene: {0}")]
     InvalidScene(String),
     #[error("invalid render size {width}x{height}: {reason}")]
@@ -60,14 +57,13 @@ pub enum Error {
         limit: u64,
         max_lights: u64,
     },
+    #[error("{}: {reason}", path.display())]
+    Gltf {
+        path: PathBuf,
+        reason: crate::scene::gltf_import::GltfError,
+    },
     #[error("GPU validation error: {0}")]
     Gpu(String),
     #[error("reading back from the GPU failed: {0}")]
     Readback(String),
-    #[error("writing {path}: {source}")]
-    WriteImage {
-        path: PathBuf,
-        #[source]
-        source: image::ImageError,
-    },
 }

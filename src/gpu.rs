@@ -161,8 +161,8 @@ pub async fn request_device(adapter: &wgpu::Adapter) -> Result<(wgpu::Device, wg
             trace: wgpu::Trace::Off,
         })
         .await
-        .map_err(|source| Error::RequestDevice {
+        .map_err(|cause| Error::RequestDevice {
             adapter: adapter.get_info().name,
-            source,
+            cause,
         })
 }

@@ -280,3 +280,15 @@ fn goldens_stay_small() {
         );
     }
 }
+
+#[test]
+fn each_bundled_asset() {
+    for name in ["colonnade.gltf", "showcase.glb"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets")
+            .join(name);
+        let scene = tilelight::scene::gltf_import::load(&path, &Default::default()).unwrap();
+        let golden_name = format!("asset_{}", name.split('.').next().unwrap());
+        check(&golden_name, &lit(&scene));
+    }
+}

@@ -13,6 +13,7 @@ use tilelight::render::{
     Tonemap, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
+use tilelight::scene::gltf_import::{self, ImportOptions};
 use tilelight::Scene;
 
 #[derive(Parser)]
@@ -36,12 +37,21 @@ enum Command {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// Scene to render: builtin:NAME (see `tilelight scenes`).
+    /// A glTF 2.0 file (.gltf or .glb) to render instead of --scene.
+    file: Option<PathBuf>,
+    /// Built-in scene to render: builtin:NAME (see `tilelight scenes`).
     #[arg(long, default_value = "builtin:grid")]
     scene: String,
-    /// Seeded random point and spot lights added to the scene's own.
-    #[arg(long, default_value_t = 1024)]
-    lights: usize,
+    /// Seeded random point and spot lights added inside the scene's bounds to its own
+    /// [default: 1024 for built-in scenes, 0 for files].
+    #[arg(long)]
+    lights: Option<usize>,
+    /// glTF camera N (cameras[N]) instead of the file's first perspective camera.
+    #[arg(long)]
+    camera: Option<usize>,
+    /// Range of glTF point and spot lights that have none [default: 16 * sqrt(intensity)].
+    #[arg(long, value_parser = parse_positive)]
+    light_range: Option<f32>,
     /// Seed of the random lights.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -90,13 +100,15 @@ fn parse_tile(s: &str) -> Result<u32, String> {
         .ok_or_else(|| format!("tile must be 8, 16 or 32, not {pixels}"))
 }
 
-fn parse_exposure(s: &str) -> Result<f32, String> {
+fn parse_positive(s: &str) -> Result<f32, String> {
     match s.parse::<f32>() {
         Ok(e) if e.is_finite() && e > 0.0 => Ok(e),
-        _ => Err(format!(
-            "exposure must be a finite number above 0, not '{s}'"
-        )),
+        _ => Err(format!("expected a finite number above 0, not '{s}'")),
     }
+}
+
+fn parse_exposure(s: &str) -> Result<f32, String> {
+    parse_positive(s).map_err(|_| format!("exposure must be a finite number above 0, not '{s}'"))
 }
 
 fn parse_rgb(s: &str) -> Result<Vec3, String> {
@@ -147,13 +159,30 @@ fn main() -> ExitCode {
 }
 
 fn load_scene(args: &RenderArgs) -> anyhow::Result<Scene> {
+    if let Some(file) = &args.file {
+        let options = ImportOptions {
+            camera: args.camera,
+            default_light_range: args.light_range,
+        };
+        let mut scene = gltf_import::load(file, &options)?;
+        generated::add_random_lights(&mut scene, args.lights.unwrap_or(0), args.seed);
+        return Ok(scene);
+    }
+    if args.camera.is_some() || args.light_range.is_some() {
+        bail!("--camera and --light-range apply to glTF files only");
+    }
     let Some(name) = args.scene.strip_prefix("builtin:") else {
         bail!(
-            "--scene must be builtin:NAME, not '{}' (see `tilelight scenes`)",
+            "--scene must be builtin:NAME, not '{}' (see `tilelight scenes`; a glTF file is the \
+             FILE argument)",
             args.scene
         );
     };
-    Ok(generated::builtin(name, args.lights, args.seed)?)
+    Ok(generated::builtin(
+        name,
+        args.lights.unwrap_or(1024),
+        args.seed,
+    )?)
 }
 
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
@@ -222,7 +251,9 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         "rendered {}x{} {}, {} lights ({:?}, {}px tiles) in {frame_ms:.1} ms wall",
         args.width,
         args.height,
-        args.scene,
+        args.file
+            .as_ref()
+            .map_or(args.scene.clone(), |f| f.display().to_string()),
         scene.lights.len(),
         options.mode,
         args.tile

@@ -37,11 +37,17 @@ pub fn builtin(name: &str, lights: usize, seed: u64) -> Result<Scene> {
             )));
         }
     };
-    if let Some((lo, hi)) = scene.bounds() {
-        let field = LightField::for_bounds(lo, hi).with_exposure_for(lights);
-        scene.lights.extend(field.generate(lights, seed));
-    }
+    add_random_lights(&mut scene, lights, seed);
     Ok(scene)
+}
+
+/// Adds `count` seeded random point and spot lights over the scene's bounds (none for a scene
+/// with no geometry), their intensity scaled to keep the image exposed alike at any count.
+pub fn add_random_lights(scene: &mut Scene, count: usize, seed: u64) {
+    if let Some((lo, hi)) = scene.bounds() {
+        let field = LightField::for_bounds(lo, hi).with_exposure_for(count);
+        scene.lights.extend(field.generate(count, seed));
+    }
 }
 
 /// Ground plane 48 units wide and a 7x7 grid of boxes, smooth spheres and faceted spheres.

@@ -153,6 +153,51 @@ impl Mesh {
         mesh
     }
 
+    /// A cylinder standing on the origin, `height` tall, with smooth sides and flat caps.
+    pub fn cylinder(radius: f32, height: f32, segments: u32) -> Self {
+        let mut mesh = Self {
+            name: "cylinder".into(),
+            ..Default::default()
+        };
+        for s in 0..=segments {
+            let u = s as f32 / segments as f32;
+            let (sin, cos) = (u * std::f32::consts::TAU).sin_cos();
+            let n = Vec3::new(cos, 0.0, -sin);
+            for (y, v) in [(0.0, 1.0), (height, 0.0)] {
+                mesh.positions.push(n * radius + Vec3::Y * y);
+                mesh.normals.push(n);
+                mesh.uvs.push(Vec2::new(u, v));
+            }
+        }
+        for s in 0..segments {
+            let (a, b) = (2 * s, 2 * s + 2);
+            mesh.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+        }
+        for (y, normal) in [(0.0, Vec3::NEG_Y), (height, Vec3::Y)] {
+            let center = mesh.positions.len() as u32;
+            mesh.positions.push(Vec3::Y * y);
+            mesh.normals.push(normal);
+            mesh.uvs.push(Vec2::splat(0.5));
+            for s in 0..=segments {
+                let (sin, cos) = (s as f32 / segments as f32 * std::f32::consts::TAU).sin_cos();
+                mesh.positions
+                    .push(Vec3::new(cos * radius, y, -sin * radius));
+                mesh.normals.push(normal);
+                mesh.uvs.push(Vec2::new(0.5 + 0.5 * cos, 0.5 - 0.5 * sin));
+            }
+            for s in 0..segments {
+                let (a, b) = (center + 1 + s, center + 2 + s);
+                // Counter-clockwise seen from outside: the top cap from above, the bottom from below.
+                if normal.y > 0.0 {
+                    mesh.indices.extend([center, a, b]);
+                } else {
+                    mesh.indices.extend([center, b, a]);
+                }
+            }
+        }
+        mesh
+    }
+
     /// The same surface with one normal per triangle (hard shading): every triangle gets its
     /// own three vertices carrying the face normal.
     pub fn faceted(&self) -> Self {

@@ -2,6 +2,7 @@
 
 pub mod camera;
 pub mod generated;
+pub mod gltf_import;
 pub mod light;
 pub mod material;
 pub mod mesh;

@@ -1,0 +1,432 @@
+//! glTF import: every broken file gives an error naming the file and the cause; unusual but
+//! valid files render; imported scenes agree with the CPU reference, put geometry and lights
+//! where the file says, and render alike in tiled and brute-force mode.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{f16_ulps, gpu, mode, render};
+use glam::{DVec3, Vec3};
+use tilelight::reference::{self, ShadingInputs};
+use tilelight::render::{RenderOptions, ShadingMode, TileSize};
+use tilelight::scene::gltf_import::{self, ImportOptions};
+use tilelight::scene::{generated, LightKind};
+use tilelight::{Error, Light};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+fn asset(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("assets")
+        .join(name)
+}
+
+fn load(path: &Path) -> tilelight::Result<tilelight::Scene> {
+    gltf_import::load(path, &ImportOptions::default())
+}
+
+const BROKEN: &[(&str, &str)] = &[
+    ("does_not_exist.gltf", "file not found"),
+    ("not_gltf.gltf", "not a glTF file or malformed"),
+    (
+        "malformed.gltf",
+        "not a glTF file or malformed: EOF while parsing",
+    ),
+    ("missing_bin.gltf", "buffer 'missing.bin' is missing"),
+    ("missing_image.gltf", "image 'missing.png' is missing"),
+    ("accessor_index.gltf", "accessor 17 does not exist"),
+    (
+        "accessor_overrun.gltf",
+        "mesh 'overrun': POSITION accessor 0 reads outside its buffer",
+    ),
+    (
+        "index_out_of_range.gltf",
+        "mesh 'bad_index': index 9 is out of range (4 vertices)",
+    ),
+    ("nan_position.gltf", "mesh 'nan': non-finite position"),
+    ("cycle.gltf", "the node graph has a cycle through node 'a'"),
+    ("no_triangles.gltf", "mesh 'dots' has no triangles"),
+    ("empty.gltf", "the file has no scene and no nodes"),
+    (
+        "draco.gltf",
+        "requires the extension KHR_draco_mesh_compression, which is not supported",
+    ),
+];
+
+#[test]
+fn broken_files_give_an_error_naming_the_file_and_the_cause() {
+    for (name, cause) in BROKEN {
+        let path = fixture(name);
+        match load(&path) {
+            Err(e @ Error::Gltf { .. }) => {
+                let message = e.to_string();
+                assert!(
+                    message.starts_with(&path.display().to_string()),
+                    "{name}: {message}"
+                );
+                assert!(
+                    message.contains(cause),
+                    "{name}: '{message}' does not say '{cause}'"
+                );
+            }
+            Err(other) => panic!("{name}: not a glTF error: {other}"),
+            Ok(_) => panic!("{name} loaded"),
+        }
+    }
+}
+
+#[test]
+fn the_cli_exits_1_on_broken_files_and_writes_no_png() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("broken.png");
+    for (name, cause) in BROKEN {
+        let _ = std::fs::remove_file(&out);
+        let path = fixture(name);
+        let result = Command::new(env!("CARGO_BIN_EXE_tilelight"))
+            .args([
+                "render",
+                path.to_str().unwrap(),
+                "--width",
+                "32",
+                "--height",
+                "32",
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(1), "{name}: {stderr}");
+        assert!(
+            stderr.contains(cause) && stderr.contains(name),
+            "{name}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{name} panicked: {stderr}");
+        assert!(!out.exists(), "{name}: a PNG was written");
+    }
+}
+
+#[test]
+fn unusual_but_valid_files_render() {
+    let gpu = gpu();
+    for name in [
+        "no_materials.gltf",
+        "no_normals.gltf",
+        "degenerate.gltf",
+        "no_default_scene.gltf",
+        "no_scenes.gltf",
+        "topologies.gltf",
+    ] {
+        let mut scene = load(&fixture(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        scene.lights.push(Light::directional(
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::ONE,
+            1.0,
+        ));
+        let frame = render(
+            &gpu,
+            &scene,
+            48,
+            48,
+            TileSize::Px16,
+            &RenderOptions::default(),
+        );
+        let covered = (0..48 * 48)
+            .filter(|&i| frame.gbuffer.surface(i).is_some())
+            .count();
+        assert!(covered > 100, "{name}: only {covered} pixels of geometry");
+        let lit = frame.hdr.pixels().filter(|p| p[0] > 0.1).count();
+        assert!(lit > 100, "{name}: the geometry is not lit ({lit} pixels)");
+    }
+    // The strip, the fan and the plain list survive; the lines are skipped.
+    let scene = load(&fixture("topologies.gltf")).unwrap();
+    assert_eq!(scene.meshes.len(), 3);
+    assert_eq!(
+        scene
+            .meshes
+            .iter()
+            .map(|m| m.triangle_count())
+            .collect::<Vec<_>>(),
+        [2, 2, 1]
+    );
+    // Generated face normals point out of the quad.
+    let scene = load(&fixture("no_normals.gltf")).unwrap();
+    assert!(scene.meshes[0].normals.iter().all(|&n| n == Vec3::Z));
+}
+
+#[test]
+fn node_transforms_put_geometry_where_the_file_says() {
+    let scene = load(&fixture("layout.gltf")).unwrap();
+    assert_eq!(scene.camera.eye, Vec3::new(0.0, 0.0, 10.0));
+    let (w, h) = (200u32, 120u32);
+    let frame = render(
+        &gpu(),
+        &scene,
+        w,
+        h,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    let view_proj = scene.camera.projection(w as f32 / h as f32) * scene.camera.view();
+    let pixel = |p: Vec3| {
+        let c = view_proj.project_point3(p);
+        let (x, y) = (
+            ((c.x + 1.0) * 0.5 * w as f32) as u32,
+            ((1.0 - c.y) * 0.5 * h as f32) as u32,
+        );
+        (y * w + x) as usize
+    };
+    let at = |p: Vec3| {
+        frame
+            .gbuffer
+            .surface(pixel(p))
+            .map(|s| s.position.as_vec3())
+    };
+    // The child: parent +3 in x (TRS), child +1 in y (matrix), a unit quad.
+    let child = at(Vec3::new(3.0, 1.0, 0.0)).expect("child quad");
+    assert!(
+        child.distance(Vec3::new(3.0, 1.0, 0.0)) < 0.05,
+        "child at {child}"
+    );
+    assert!(at(Vec3::new(3.0, 1.45, 0.0)).is_some() && at(Vec3::new(3.0, 0.4, 0.0)).is_none());
+    // The big quad: scaled 2x about -3 in x, so it reaches x = -3.9 but not x = -4.1.
+    assert!(
+        at(Vec3::new(-3.9, 0.9, 0.0)).is_some_and(|p| p.distance(Vec3::new(-3.9, 0.9, 0.0)) < 0.05)
+    );
+    assert!(at(Vec3::new(-4.1, 0.0, 0.0)).is_none());
+    assert!(at(Vec3::ZERO).is_none(), "nothing is drawn at the origin");
+}
+
+#[test]
+fn khr_lights_match_the_same_lights_built_through_the_api() {
+    let from_file = load(&fixture("lights.gltf")).unwrap();
+    let mut from_api = from_file.clone();
+    from_api.lights = vec![
+        Light::point(
+            Vec3::new(-2.0, 2.0, 0.0),
+            6.0,
+            Vec3::new(1.0, 0.5, 0.25),
+            2.0,
+        ),
+        Light::spot(
+            Vec3::new(2.0, 4.0, 0.0),
+            Vec3::NEG_Y,
+            10.0,
+            0.2,
+            0.4,
+            Vec3::new(0.25, 0.5, 1.0),
+            3.0,
+        ),
+        Light::directional(Vec3::NEG_Y, Vec3::ONE, 0.25),
+    ];
+    // The file's lights are those, up to the rounding of node rotations.
+    for (a, b) in from_file.lights.iter().zip(&from_api.lights) {
+        assert_eq!((a.color, a.intensity), (b.color, b.intensity));
+        match (a.kind, b.kind) {
+            (
+                LightKind::Point {
+                    position: p,
+                    range: r,
+                },
+                LightKind::Point {
+                    position: q,
+                    range: s,
+                },
+            ) => {
+                assert!(p.distance(q) < 1e-5 && r == s);
+            }
+            (
+                LightKind::Spot {
+                    position: p,
+                    direction: d,
+                    range: r,
+                    inner_angle: i,
+                    outer_angle: o,
+                },
+                LightKind::Spot {
+                    position: q,
+                    direction: e,
+                    range: s,
+                    inner_angle: j,
+                    outer_angle: u,
+                },
+            ) => {
+                assert!(p.distance(q) < 1e-5 && d.distance(e) < 1e-5 && (r, i, o) == (s, j, u));
+            }
+            (LightKind::Directional { direction: d }, LightKind::Directional { direction: e }) => {
+                assert!(d.distance(e) < 1e-5);
+            }
+            other => panic!("kinds differ: {other:?}"),
+        }
+    }
+    let gpu = gpu();
+    let a = render(
+        &gpu,
+        &from_file,
+        160,
+        120,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    let b = render(
+        &gpu,
+        &from_api,
+        160,
+        120,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    let lit = a
+        .hdr
+        .pixels()
+        .filter(|p| p[0] > 0.05 || p[2] > 0.05)
+        .count();
+    assert!(lit > 2000, "the lights light little ({lit} pixels)");
+    let worst = a
+        .hdr
+        .bits
+        .iter()
+        .zip(&b.hdr.bits)
+        .flat_map(|(p, q)| (0..3).map(move |c| f16_ulps(p[c], q[c])))
+        .max()
+        .unwrap();
+    assert!(worst <= 1, "file and API lights differ by {worst} ULP");
+}
+
+#[test]
+fn an_imported_scene_agrees_with_the_cpu_reference() {
+    let scene = load(&asset("showcase.glb")).unwrap();
+    assert_eq!(scene.lights.len(), 3);
+    let frame = render(
+        &gpu(),
+        &scene,
+        200,
+        120,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    let inputs = ShadingInputs {
+        lights: &scene.lights,
+        ambient: scene.ambient.as_dvec3(),
+        eye: scene.camera.eye.as_dvec3(),
+        specular_tint: false,
+    };
+    let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
+    for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
+        let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+        let error = ((got - *want).abs() / want.abs().max(DVec3::splat(1e-4))).max_element();
+        assert!(
+            error <= 1e-3,
+            "pixel {i}: GPU {got}, CPU {want} (relative error {error:.2e})"
+        );
+    }
+    // The spheres' extras set shininess 64.
+    assert!(frame.gbuffer.albedo.iter().any(|a| a[3] == 64.0));
+}
+
+#[test]
+fn bundled_assets_render_alike_tiled_and_brute_force() {
+    let gpu = gpu();
+    for name in ["colonnade.gltf", "showcase.glb"] {
+        let mut scene = load(&asset(name)).unwrap();
+        // Many-light work: random lights inside the bounds on top of the file's own.
+        generated::add_random_lights(&mut scene, 300, 7);
+        let tiled = render(
+            &gpu,
+            &scene,
+            197,
+            111,
+            TileSize::Px16,
+            &mode(ShadingMode::Tiled),
+        );
+        let brute = render(
+            &gpu,
+            &scene,
+            197,
+            111,
+            TileSize::Px16,
+            &mode(ShadingMode::BruteForce),
+        );
+        assert!(
+            tiled.hdr.bits == brute.hdr.bits,
+            "{name}: tiled and brute force differ"
+        );
+        let covered = (0..197 * 111)
+            .filter(|&i| tiled.gbuffer.surface(i).is_some())
+            .count();
+        assert!(covered > 197 * 111 / 2, "{name}: little geometry in view");
+    }
+}
+
+#[test]
+fn the_colonnade_floor_is_textured_and_the_camera_is_the_files() {
+    let scene = load(&asset("colonnade.gltf")).unwrap();
+    assert_eq!(scene.textures.len(), 1);
+    assert!(scene.camera.eye.distance(Vec3::new(0.0, 2.4, 12.5)) < 1e-4);
+    // One spot has no range in the file: derived as 16 * sqrt(intensity).
+    let derived = scene.lights.iter().filter_map(|l| match l.kind {
+        LightKind::Spot { range, .. } => Some(range),
+        _ => None,
+    });
+    assert!(
+        derived
+            .clone()
+            .any(|r| (r - 16.0 * 0.5f32.sqrt()).abs() < 1e-4),
+        "{:?}",
+        derived.collect::<Vec<_>>()
+    );
+    let frame = render(
+        &gpu(),
+        &scene,
+        160,
+        90,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    // The checker's two tones show in the G-buffer albedo of the floor (y = 0).
+    let mut tones: Vec<u32> = (0..160 * 90)
+        .filter(|&i| {
+            frame
+                .gbuffer
+                .surface(i)
+                .is_some_and(|s| s.position.y.abs() < 1e-3)
+        })
+        .map(|i| (frame.gbuffer.albedo[i][0] * 100.0).round() as u32)
+        .collect();
+    tones.sort_unstable();
+    tones.dedup();
+    assert!(tones.len() >= 2, "floor albedo is uniform: {tones:?}");
+    // --light-range: the override applies to lights without a range.
+    let options = ImportOptions {
+        default_light_range: Some(3.0),
+        ..Default::default()
+    };
+    let scene = gltf_import::load(&asset("colonnade.gltf"), &options).unwrap();
+    assert!(scene
+        .lights
+        .iter()
+        .any(|l| matches!(l.kind, LightKind::Spot { range, .. } if range == 3.0)));
+}
+
+#[test]
+fn camera_choice() {
+    let options = ImportOptions {
+        camera: Some(3),
+        ..Default::default()
+    };
+    let message = gltf_import::load(&asset("showcase.glb"), &options)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.contains("camera 3 does not exist (the file has 1 cameras)"),
+        "{message}"
+    );
+    // Without a camera the view frames the scene's bounds.
+    let scene = load(&fixture("no_materials.gltf")).unwrap();
+    assert_eq!(scene.camera.target, Vec3::ZERO);
+}
