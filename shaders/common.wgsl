@@ -12,8 +12,13 @@ struct FrameUniforms {
     exposure: f32,
     tonemap: u32,
     debug_view: u32,
-    // Largest lights-per-tile count the heatmap legend spans.
+    // Lights per pixel at the top of the heatmap's colour scale.
     heatmap_max: u32,
+    // Side of a lighting tile in pixels (for reading the per-tile statistics).
+    tile_size: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 const LIGHT_DIRECTIONAL: u32 = 0u;

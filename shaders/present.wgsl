@@ -1,5 +1,6 @@
 // present.wgsl — exposure, tonemap and sRGB encoding of the HDR image, drawn as one
-// fullscreen triangle into a window surface or an offscreen texture.
+// fullscreen triangle into a window surface or an offscreen texture; or a debug view: the
+// lights-per-pixel heatmap with its legend, or a G-buffer channel.
 //
 // The loader prefixes ENCODE_SRGB: true when the target format stores its bytes as given
 // (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb).
@@ -8,8 +9,20 @@ const TONEMAP_NONE: u32 = 0u;
 const TONEMAP_REINHARD: u32 = 1u;
 const TONEMAP_ACES: u32 = 2u;
 
+const VIEW_LIT: u32 = 0u;
+const VIEW_HEATMAP: u32 = 1u;
+const VIEW_POSITION: u32 = 2u;
+const VIEW_NORMAL: u32 = 3u;
+const VIEW_ALBEDO: u32 = 4u;
+// Words per tile of the lighting pass's statistics (STATS_WORDS in lighting.wgsl).
+const STATS_WORDS: u32 = 5u;
+
 @group(0) @binding(0) var hdr_image: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> frame: FrameUniforms;
+@group(0) @binding(2) var gbuffer_position: texture_2d<f32>;
+@group(0) @binding(3) var gbuffer_normal: texture_2d<f32>;
+@group(0) @binding(4) var gbuffer_albedo: texture_2d<f32>;
+@group(0) @binding(5) var<storage, read> tile_stats: array<u32>;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
@@ -41,10 +54,113 @@ fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
     return select(high, low, c <= vec3<f32>(0.0031308));
 }
 
+// Dark blue, blue, green, yellow, red from 0 to 1; white above the scale.
+fn heat(t: f32) -> vec3<f32> {
+    if t > 1.0 {
+        return vec3<f32>(1.0);
+    }
+    let stops = array<vec3<f32>, 5>(
+        vec3<f32>(0.02, 0.02, 0.25),
+        vec3<f32>(0.0, 0.35, 1.0),
+        vec3<f32>(0.0, 0.85, 0.2),
+        vec3<f32>(1.0, 0.85, 0.0),
+        vec3<f32>(1.0, 0.05, 0.0),
+    );
+    let x = saturate(t) * 4.0;
+    let i = min(u32(x), 3u);
+    return mix(stops[i], stops[i + 1u], x - f32(i));
+}
+
+// A 3x5 pixel font for the legend's numbers: bit 14 is the top-left pixel, row by row.
+fn digit_pixel(digit: u32, x: u32, y: u32) -> bool {
+    let glyphs = array<u32, 10>(0x7b6fu, 0x2c97u, 0x73e7u, 0x73cfu, 0x5bc9u, 0x79cfu, 0x79efu, 0x7249u, 0x7befu, 0x7bcfu);
+    return ((glyphs[digit] >> (14u - (y * 3u + x))) & 1u) != 0u;
+}
+
+// Whether pixel `p` is lit by `value` written from `origin` (top-left), glyphs scaled 2x.
+fn number_pixel(value: u32, origin: vec2<f32>, p: vec2<f32>) -> bool {
+    var digits = 1u;
+    for (var v = value; v >= 10u; v /= 10u) {
+        digits += 1u;
+    }
+    let q = (p - origin) / 2.0;
+    if q.x < 0.0 || q.y < 0.0 || q.y >= 5.0 || q.x >= f32(digits * 4u) {
+        return false;
+    }
+    let column = u32(q.x);
+    let glyph_x = column % 4u;
+    if glyph_x == 3u {
+        return false;
+    }
+    var divisor = 1u;
+    for (var k = 1u; k < digits - column / 4u; k++) {
+        divisor *= 10u;
+    }
+    return digit_pixel((value / divisor) % 10u, glyph_x, u32(q.y));
+}
+
+// The heatmap: each pixel coloured by the lights its quarter of its tile shades, and a legend
+// in the bottom-left corner (the colour scale from 0 to heatmap_max, with both numbers).
+fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
+    let size = textureDimensions(hdr_image);
+    let p = vec2<f32>(coord) + 0.5;
+    let bar = vec4<f32>(16.0, f32(size.y) - 28.0, 272.0, f32(size.y) - 16.0);
+    if p.x >= bar.x && p.x < bar.z && p.y >= bar.y && p.y < bar.w {
+        let t = (p.x - bar.x) / (bar.z - bar.x);
+        let tick = fract(t * 4.0 + 0.002) < 0.008 && p.y > bar.w - 4.0;
+        return select(heat(t), vec3<f32>(1.0), tick);
+    }
+    let label_y = bar.y - 14.0;
+    if number_pixel(0u, vec2<f32>(bar.x, label_y), p) || number_pixel(frame.heatmap_max, vec2<f32>(bar.z - 24.0, label_y), p) {
+        return vec3<f32>(1.0);
+    }
+    if position.w <= 0.0 {
+        return vec3<f32>(0.1);
+    }
+    let tile = coord / frame.tile_size;
+    let within = coord % frame.tile_size;
+    let quarter = u32(within.x >= frame.tile_size / 2u) + 2u * u32(within.y >= frame.tile_size / 2u);
+    let tiles_x = (size.x + frame.tile_size - 1u) / frame.tile_size;
+    let lights = tile_stats[(tile.y * tiles_x + tile.x) * STATS_WORDS + 1u + quarter];
+    return heat(f32(lights) / f32(max(frame.heatmap_max, 1u)));
+}
+
+fn debug_color(coord: vec2<u32>) -> vec3<f32> {
+    let position = textureLoad(gbuffer_position, coord, 0);
+    if frame.debug_view == VIEW_HEATMAP {
+        return heatmap(coord, position);
+    }
+    if position.w <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    switch frame.debug_view {
+        case VIEW_POSITION: {
+            return fract(position.xyz * 0.25);
+        }
+        case VIEW_NORMAL: {
+            return textureLoad(gbuffer_normal, coord, 0).xyz * 0.5 + 0.5;
+        }
+        case VIEW_ALBEDO: {
+            return textureLoad(gbuffer_albedo, coord, 0).rgb;
+        }
+        default: {
+            // Shininess, log2 scaled: 1 is black, 4096 white.
+            return vec3<f32>(log2(max(textureLoad(gbuffer_albedo, coord, 0).a, 1.0)) / 12.0);
+        }
+    }
+}
+
 @fragment
 fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    let hdr = textureLoad(hdr_image, vec2<u32>(position.xy), 0).rgb;
-    var color = saturate(tonemap(max(hdr, vec3<f32>(0.0)) * frame.exposure, frame.tonemap));
+    let coord = vec2<u32>(position.xy);
+    var color: vec3<f32>;
+    if frame.debug_view == VIEW_LIT {
+        let hdr = textureLoad(hdr_image, coord, 0).rgb;
+        color = saturate(tonemap(max(hdr, vec3<f32>(0.0)) * frame.exposure, frame.tonemap));
+    } else {
+        // Debug views show their values as they are: no exposure, no tonemap.
+        color = saturate(debug_color(coord));
+    }
     if ENCODE_SRGB {
         color = linear_to_srgb(color);
     }

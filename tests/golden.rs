@@ -292,3 +292,16 @@ fn each_bundled_asset() {
         check(&golden_name, &lit(&scene));
     }
 }
+
+#[test]
+fn lights_per_pixel_heatmap() {
+    let scene = generated::builtin("grid", 600, 3).unwrap();
+    let options = RenderOptions {
+        debug_view: tilelight::render::DebugView::Heatmap,
+        heatmap_max: 50,
+        ..Default::default()
+    };
+    // Large enough for the legend (a 256-pixel colour bar with its numbers).
+    let frame = render(&gpu(), &scene, 320, 180, TileSize::Px16, &options);
+    check("heatmap", &frame.image);
+}

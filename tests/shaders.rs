@@ -82,6 +82,10 @@ fn rust_structs_match_wgsl_layouts() {
             tonemap,
             debug_view,
             heatmap_max,
+            tile_size,
+            _pad0,
+            _pad1,
+            _pad2,
         ]
     );
     for module in [&gbuffer, &lighting, &present] {

@@ -1,19 +1,22 @@
 //! `tilelight render`: renders a scene offscreen to a PNG and prints the adapter and timings.
 
-use std::path::{Path, PathBuf};
+mod shared;
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::{bail, Context};
+use anyhow::bail;
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::Vec3;
+use shared::{load_scene, parse_positive, parse_tile, parse_view, write_png, Mode};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize,
+    DebugView, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize,
     Tonemap, OFFSCREEN_FORMAT,
 };
-use tilelight::scene::generated::{self, BUILTIN_SCENES};
-use tilelight::scene::gltf_import::{self, ImportOptions};
+use tilelight::scene::generated::BUILTIN_SCENES;
+use tilelight::scene::gltf_import::ImportOptions;
 use tilelight::Scene;
 
 #[derive(Parser)]
@@ -61,9 +64,9 @@ struct RenderArgs {
     height: u32,
     #[arg(long, value_enum, default_value_t = Mode::Tiled)]
     mode: Mode,
-    /// Tile side in pixels.
-    #[arg(long, default_value_t = 16, value_parser = parse_tile)]
-    tile: u32,
+    /// Tile side in pixels: 8, 16 or 32.
+    #[arg(long, default_value = "16", value_parser = parse_tile)]
+    tile: TileSize,
     #[arg(long, value_enum, default_value_t = TonemapArg::Aces)]
     tonemap: TonemapArg,
     /// Multiplies the HDR radiance before the tonemap.
@@ -72,6 +75,9 @@ struct RenderArgs {
     /// Ambient colour as linear R,G,B (overrides the scene's).
     #[arg(long, value_parser = parse_rgb)]
     ambient: Option<Vec3>,
+    /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess.
+    #[arg(long, default_value = "lit", value_parser = parse_view)]
+    view: DebugView,
     /// Tint specular highlights by the surface colour.
     #[arg(long)]
     specular_tint: bool,
@@ -81,30 +87,10 @@ struct RenderArgs {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum Mode {
-    Tiled,
-    Brute,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
 enum TonemapArg {
     None,
     Reinhard,
     Aces,
-}
-
-fn parse_tile(s: &str) -> Result<u32, String> {
-    let pixels: u32 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
-    TileSize::from_pixels(pixels)
-        .map(TileSize::pixels)
-        .ok_or_else(|| format!("tile must be 8, 16 or 32, not {pixels}"))
-}
-
-fn parse_positive(s: &str) -> Result<f32, String> {
-    match s.parse::<f32>() {
-        Ok(e) if e.is_finite() && e > 0.0 => Ok(e),
-        _ => Err(format!("expected a finite number above 0, not '{s}'")),
-    }
 }
 
 fn parse_exposure(s: &str) -> Result<f32, String> {
@@ -127,18 +113,10 @@ fn parse_rgb(s: &str) -> Result<Vec3, String> {
 }
 
 fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let cli = match Cli::try_parse() {
+    shared::init_logging();
+    let cli: Cli = match shared::parse_args() {
         Ok(cli) => cli,
-        Err(e) => {
-            let _ = e.print();
-            // Help and version are answers, not errors; every bad argument exits 1.
-            return if e.use_stderr() {
-                ExitCode::FAILURE
-            } else {
-                ExitCode::SUCCESS
-            };
-        }
+        Err(code) => return code,
     };
     let result = match cli.command {
         Command::Render(args) => render(&args),
@@ -158,42 +136,46 @@ fn main() -> ExitCode {
     }
 }
 
-fn load_scene(args: &RenderArgs) -> anyhow::Result<Scene> {
+fn scene_for(args: &RenderArgs) -> anyhow::Result<Scene> {
     if let Some(file) = &args.file {
-        let options = ImportOptions {
+        let import = ImportOptions {
             camera: args.camera,
             default_light_range: args.light_range,
         };
-        let mut scene = gltf_import::load(file, &options)?;
-        generated::add_random_lights(&mut scene, args.lights.unwrap_or(0), args.seed);
-        return Ok(scene);
+        return load_scene(
+            &file.to_string_lossy(),
+            args.lights.unwrap_or(0),
+            args.seed,
+            &import,
+        );
     }
     if args.camera.is_some() || args.light_range.is_some() {
         bail!("--camera and --light-range apply to glTF files only");
     }
-    let Some(name) = args.scene.strip_prefix("builtin:") else {
+    if !args.scene.starts_with("builtin:") {
         bail!(
             "--scene must be builtin:NAME, not '{}' (see `tilelight scenes`; a glTF file is the \
              FILE argument)",
             args.scene
         );
-    };
-    Ok(generated::builtin(
-        name,
+    }
+    load_scene(
+        &args.scene,
         args.lights.unwrap_or(1024),
         args.seed,
-    )?)
+        &ImportOptions::default(),
+    )
 }
 
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
-    let mut scene = load_scene(args)?;
+    let mut scene = scene_for(args)?;
     if let Some(ambient) = args.ambient {
         scene.ambient = ambient;
     }
     let gpu = GpuContext::new_headless()?;
     println!("adapter: {}", gpu.adapter_summary());
 
-    let tile_size = TileSize::from_pixels(args.tile).context("tile size")?;
+    let tile_size = args.tile;
     let config = RendererConfig {
         width: args.width,
         height: args.height,
@@ -204,10 +186,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &scene)?;
     let output = OffscreenTarget::new(&gpu.device, args.width, args.height)?;
     let options = RenderOptions {
-        mode: match args.mode {
-            Mode::Tiled => ShadingMode::Tiled,
-            Mode::Brute => ShadingMode::BruteForce,
-        },
+        mode: args.mode.into(),
         tonemap: match args.tonemap {
             TonemapArg::None => Tonemap::None,
             TonemapArg::Reinhard => Tonemap::Reinhard,
@@ -216,15 +195,22 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         exposure: args.exposure,
         ..Default::default()
     };
-    let options = RenderOptions {
+    let mut options = RenderOptions {
         specular_tint: args.specular_tint,
+        debug_view: args.view,
         ..options
     };
     let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
 
     // The first frame pays for lazy driver work; the second is the one timed.
     let mut frame_ms = 0.0;
-    for _ in 0..2 {
+    for frame in 0..2 {
+        if frame == 1 && args.view == DebugView::Heatmap {
+            // Scale the heatmap to what the first frame shaded.
+            options.heatmap_max = renderer
+                .read_tile_stats(&gpu.device, &gpu.queue)?
+                .heatmap_scale();
+        }
         let start = Instant::now();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         renderer.render(
@@ -256,7 +242,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
             .map_or(args.scene.clone(), |f| f.display().to_string()),
         scene.lights.len(),
         options.mode,
-        args.tile
+        args.tile.pixels()
     );
     match timer.and_then(|mut t| t.collect(&gpu.device, true).pop()) {
         Some(t) => println!(
@@ -269,17 +255,5 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         None => println!("GPU: no timestamp queries on this adapter (wall time only)"),
     }
     println!("wrote {}", args.out.display());
-    Ok(())
-}
-
-/// Writes through a temporary file and renames it, so a failure never leaves a partial PNG.
-fn write_png(image: &image::RgbaImage, path: &Path) -> anyhow::Result<()> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".partial");
-    let tmp = PathBuf::from(tmp);
-    image
-        .save_with_format(&tmp, image::ImageFormat::Png)
-        .with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
     Ok(())
 }

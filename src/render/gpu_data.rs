@@ -20,6 +20,10 @@ pub struct FrameUniforms {
     pub tonemap: u32,
     pub debug_view: u32,
     pub heatmap_max: u32,
+    pub tile_size: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 /// Light kinds as the shaders number them.

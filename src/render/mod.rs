@@ -46,6 +46,8 @@ pub struct RenderOptions {
     /// Tint specular highlights by the surface colour (off: white highlights).
     pub specular_tint: bool,
     pub debug_view: DebugView,
+    /// Lights per pixel at the top of the heatmap's scale; 0 means the scene's light count.
+    pub heatmap_max: u32,
 }
 
 impl Default for RenderOptions {
@@ -56,6 +58,7 @@ impl Default for RenderOptions {
             exposure: 1.0,
             specular_tint: false,
             debug_view: DebugView::Lit,
+            heatmap_max: 0,
         }
     }
 }
@@ -66,11 +69,50 @@ pub enum DebugView {
     /// The lit image.
     #[default]
     Lit,
+    /// Lights each pixel evaluates (its quarter-tile list), on a colour scale with a legend.
+    Heatmap,
+    /// World position, as a 4-unit colour grid.
+    Position,
+    /// Normal, mapped from -1..1 to 0..1.
+    Normal,
+    /// Surface colour (linear, shown sRGB-encoded).
+    Albedo,
+    /// Phong shininess, log2 scaled: black 1, white 4096.
+    Shininess,
 }
 
 impl DebugView {
+    pub const ALL: [Self; 6] = [
+        Self::Lit,
+        Self::Heatmap,
+        Self::Position,
+        Self::Normal,
+        Self::Albedo,
+        Self::Shininess,
+    ];
+
     fn shader_id(self) -> u32 {
         self as u32
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Lit => "lit",
+            Self::Heatmap => "heatmap",
+            Self::Position => "position",
+            Self::Normal => "normal",
+            Self::Albedo => "albedo",
+            Self::Shininess => "shininess",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.name() == name)
+    }
+
+    /// The view after this one, wrapping round.
+    pub fn next(self) -> Self {
+        Self::ALL[(self as usize + 1) % Self::ALL.len()]
     }
 }
 
@@ -212,7 +254,15 @@ impl Renderer {
             exposure: options.exposure,
             tonemap: options.tonemap.shader_id(),
             debug_view: options.debug_view.shader_id(),
-            heatmap_max: 0,
+            heatmap_max: if options.heatmap_max == 0 {
+                scene.light_count().max(1)
+            } else {
+                options.heatmap_max
+            },
+            tile_size: self.config.tile_size.pixels(),
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
         };
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
 

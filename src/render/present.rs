@@ -1,4 +1,5 @@
-//! Present pass: exposure, tonemap and sRGB encoding into a surface or offscreen texture.
+//! Present pass: exposure, tonemap and sRGB encoding into a surface or offscreen texture, or
+//! one of the debug views.
 
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::RenderTargets;
@@ -37,22 +38,38 @@ impl PresentPass {
         frame_layout_entry: wgpu::BindGroupLayoutEntry,
         format: wgpu::TextureFormat,
     ) -> Self {
+        let texture = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        // The HDR image and the frame uniforms, plus the G-buffer and the tile statistics for
+        // the debug views.
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("PresentPass::layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                texture(0),
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     ..frame_layout_entry
+                },
+                texture(2),
+                texture(3),
+                texture(4),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 5,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
                 },
             ],
         });
@@ -116,6 +133,22 @@ impl PresentPass {
                 wgpu::BindGroupEntry {
                     binding: 1,
                     resource: frame_uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&targets.position.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&targets.normal.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::TextureView(&targets.albedo.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: targets.tile_stats.as_entire_binding(),
                 },
             ],
         })

@@ -181,6 +181,28 @@ impl TileStats {
         self.quarter_lights[tile][quarter]
     }
 
+    /// A round top for the heatmap's scale: the most lights any quarter shades, rounded up
+    /// to 1, 2 or 5 times a power of ten.
+    pub fn heatmap_scale(&self) -> u32 {
+        let most = self
+            .quarter_lights
+            .iter()
+            .flatten()
+            .copied()
+            .max()
+            .unwrap_or(0)
+            .max(1);
+        let mut step = 1u32;
+        loop {
+            for nice in [step, 2 * step, 5 * step] {
+                if nice >= most {
+                    return nice;
+                }
+            }
+            step = step.saturating_mul(10);
+        }
+    }
+
     /// Mean and maximum list length over the tiles with geometry ((0, 0) when there are none).
     pub fn mean_max(&self) -> (f64, u32) {
         let lit: Vec<u32> = self

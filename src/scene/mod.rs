@@ -1,5 +1,6 @@
 //! The scene model: meshes, materials, instances, lights, ambient colour and camera.
 
+pub mod animation;
 pub mod camera;
 pub mod generated;
 pub mod gltf_import;

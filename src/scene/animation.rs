@@ -1,0 +1,107 @@
+//! Deterministic light motion for stress tests: each point and spot light orbits its start
+//! position and bobs up and down, so a frame at time t is the same on every run.
+
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg32;
+
+use super::{Light, LightKind};
+
+/// One light's motion: an orbit in the horizontal plane and a vertical bob.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Motion {
+    radius: f32,
+    /// Radians per second.
+    speed: f32,
+    phase: f32,
+    bob_height: f32,
+    bob_speed: f32,
+    bob_phase: f32,
+}
+
+/// Lights in motion. [`LightAnimation::lights_at`] writes the lights at time `t` into a
+/// buffer the caller keeps, so animating allocates nothing after the first frame.
+#[derive(Debug, Clone)]
+pub struct LightAnimation {
+    base: Vec<Light>,
+    motion: Vec<Motion>,
+}
+
+impl LightAnimation {
+    /// Motion for each light from `seed`; directional lights stay still.
+    pub fn new(lights: Vec<Light>, seed: u64) -> Self {
+        let mut rng = Pcg32::seed_from_u64(seed ^ 0x5eed_a11e);
+        let motion = lights
+            .iter()
+            .map(|_| Motion {
+                radius: rng.random_range(0.3..2.0),
+                speed: rng.random_range(0.3..1.5) * if rng.random() { 1.0 } else { -1.0 },
+                phase: rng.random_range(0.0..std::f32::consts::TAU),
+                bob_height: rng.random_range(0.0..0.4),
+                bob_speed: rng.random_range(0.5..2.0),
+                bob_phase: rng.random_range(0.0..std::f32::consts::TAU),
+            })
+            .collect();
+        Self {
+            base: lights,
+            motion,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.base.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.base.is_empty()
+    }
+
+    /// The lights at `t` seconds (at t = 0, where they started).
+    pub fn lights_at(&self, t: f32, out: &mut Vec<Light>) {
+        out.clear();
+        out.extend(self.base.iter().zip(&self.motion).map(|(light, m)| {
+            let (sin, cos) = (m.speed * t + m.phase).sin_cos();
+            let (sin0, cos0) = m.phase.sin_cos();
+            let bob = (m.bob_speed * t + m.bob_phase).sin() - m.bob_phase.sin();
+            let offset = glam::Vec3::new(
+                (cos - cos0) * m.radius,
+                bob * m.bob_height,
+                (sin - sin0) * m.radius,
+            );
+            let mut moved = *light;
+            match &mut moved.kind {
+                LightKind::Directional { .. } => {}
+                LightKind::Point { position, .. } | LightKind::Spot { position, .. } => {
+                    *position += offset;
+                }
+            }
+            moved
+        }));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn motion_is_deterministic_and_starts_in_place() {
+        let lights = vec![
+            Light::point(Vec3::new(1.0, 2.0, 3.0), 4.0, Vec3::ONE, 1.0),
+            Light::directional(Vec3::NEG_Y, Vec3::ONE, 1.0),
+        ];
+        let a = LightAnimation::new(lights.clone(), 9);
+        let b = LightAnimation::new(lights.clone(), 9);
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        a.lights_at(0.0, &mut x);
+        for (moved, original) in x.iter().zip(&lights) {
+            let (p, q) = (moved.sphere().map(|s| s.0), original.sphere().map(|s| s.0));
+            assert!(p.zip(q).is_none_or(|(p, q)| p.distance(q) < 1e-5));
+        }
+        a.lights_at(2.5, &mut x);
+        b.lights_at(2.5, &mut y);
+        assert_eq!(x, y);
+        assert_ne!(x[0], lights[0], "the point light moved");
+        assert_eq!(x[1], lights[1], "the directional light stays");
+    }
+}

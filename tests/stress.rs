@@ -1,0 +1,227 @@
+//! The stress binary: a short headless run whose JSON figures must be sane, light counts up to
+//! 65,536 and a clear error beyond the device's limit, and a real window under X.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output};
+use std::time::{Duration, Instant};
+
+fn stress(args: &[&str], display: Option<&str>) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_stress"));
+    command.args(args);
+    if let Some(display) = display {
+        command.env("DISPLAY", display);
+    }
+    command.output().expect("run stress")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+#[test]
+fn headless_run_reports_sane_figures() {
+    let (json, shot) = (tmp("stress.json"), tmp("stress.png"));
+    let _ = (std::fs::remove_file(&json), std::fs::remove_file(&shot));
+    let out = stress(
+        &[
+            "--headless",
+            "--lights",
+            "512",
+            "--frames",
+            "6",
+            "--width",
+            "200",
+            "--height",
+            "120",
+            "--json",
+            json.to_str().unwrap(),
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+        None,
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("lighting (GPU)") && stdout.contains("lights per tile"),
+        "{stdout}"
+    );
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(report["frames"], 6);
+    assert_eq!(report["lights"], 512);
+    assert_eq!(
+        report["timing_source"], "gpu timestamps",
+        "lavapipe has timestamp queries"
+    );
+    for pass in [
+        "gbuffer_ms",
+        "lighting_ms",
+        "present_ms",
+        "frame_ms",
+        "light_update_ms",
+    ] {
+        let (median, p95) = (
+            report[pass]["median"].as_f64().unwrap(),
+            report[pass]["p95"].as_f64().unwrap(),
+        );
+        assert!(
+            median.is_finite() && median >= 0.0 && p95 >= median,
+            "{pass}: {median} / {p95}"
+        );
+        assert!(
+            median < 60_000.0,
+            "{pass}: {median} ms is not a plausible figure"
+        );
+    }
+    assert!(report["lighting_ms"]["median"].as_f64().unwrap() > 0.0);
+    let (mean, max) = (
+        report["lights_per_tile_mean"].as_f64().unwrap(),
+        report["lights_per_tile_max"].as_u64().unwrap(),
+    );
+    assert!(
+        mean > 0.0 && mean <= max as f64 && max <= 512,
+        "lights per tile: mean {mean}, max {max}"
+    );
+    let image = image::open(&shot).unwrap();
+    assert_eq!((image.width(), image.height()), (200, 120));
+}
+
+#[test]
+fn sixty_five_thousand_lights_work_and_more_than_the_device_holds_is_an_error() {
+    let out = stress(
+        &[
+            "--headless",
+            "--lights",
+            "65536",
+            "--frames",
+            "2",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--view",
+            "heatmap",
+        ],
+        None,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("65536 lights"));
+
+    let out = stress(
+        &["--headless", "--lights", "200000000", "--frames", "1"],
+        None,
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("more than this device holds") && stderr.contains("allows at most"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn bad_arguments_exit_1() {
+    for args in [
+        &["--tile", "12"][..],
+        &["--mode", "fast"],
+        &["--view", "depth"],
+        &["--lights", "-1"],
+    ] {
+        let out = stress(args, None);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    }
+}
+
+/// An X server for the window test: $DISPLAY if there is one, else a private Xvfb.
+struct XServer {
+    display: String,
+    child: Option<Child>,
+}
+
+impl XServer {
+    fn start() -> Self {
+        if let Some(display) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
+            return Self {
+                display,
+                child: None,
+            };
+        }
+        for n in 90..110 {
+            if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
+                continue;
+            }
+            let mut child = Command::new("Xvfb")
+                .args([format!(":{n}"), "-screen".into(), "0".into(), "1024x768x24".into(), "-nolisten".into(), "tcp".into()])
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::null())
+                .spawn()
+                .unwrap_or_else(|e| panic!("the window test needs an X server: set DISPLAY, or install Xvfb (apt-get install -y xvfb): {e}"));
+            let started = Instant::now();
+            while started.elapsed() < Duration::from_secs(10) {
+                if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
+                    return Self {
+                        display: format!(":{n}"),
+                        child: Some(child),
+                    };
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            // This one never came up: stop it and try the next display.
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+        panic!("could not start Xvfb on any of displays :90 to :109");
+    }
+}
+
+impl Drop for XServer {
+    fn drop(&mut self) {
+        if let Some(child) = self.child.as_mut() {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+    }
+}
+
+#[test]
+fn window_presents_frames_to_a_real_surface_and_survives_a_resize() {
+    let x = XServer::start();
+    let out = stress(
+        &[
+            "--lights",
+            "256",
+            "--width",
+            "320",
+            "--height",
+            "240",
+            "--frames",
+            "40",
+            "--resize-at",
+            "10",
+        ],
+        Some(&x.display),
+    );
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(
+        out.status.success(),
+        "stress in a window failed:\n{stdout}\n{stderr}"
+    );
+    assert!(stdout.contains("presented 40 frames"), "{stdout}");
+    assert!(
+        stdout.contains("resized to 240x180"),
+        "the window did not resize: {stdout}"
+    );
+    assert!(!stderr.contains("alidation"), "{stderr}");
+}
