@@ -85,7 +85,11 @@ struct Measurement {
     culling_tightness: Option<f64>,
     /// Brute-force lighting ms / this lighting ms, brute force measured in the same run.
     speedup_vs_brute: Option<f64>,
+    /// Bytes of render targets per pixel: the G-buffer, depth and HDR textures plus the RGBA8
+    /// output the present pass writes.
     render_target_bytes_per_pixel: u64,
+    /// Bytes of per-tile culling statistics per pixel (a buffer, not a render target).
+    tile_stats_bytes_per_pixel: f64,
     light_bytes_per_light: u64,
     /// GPU objects (buffers, textures, views, bind groups) created during the timed frames.
     gpu_objects_created_per_frame: f64,
@@ -158,10 +162,15 @@ fn main() {
         std::process::exit(1);
     }
     let started = Instant::now();
+    let update = light_update_cost(&gpu);
+    println!(
+        "light update at {} lights (animate, validate, convert, upload): median {:.2} ms, p95 {:.2} ms",
+        update.lights, update.ms.median, update.ms.p95
+    );
     let results = sweep(&gpu, &options);
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench");
     std::fs::create_dir_all(&out).expect("create target/bench");
-    write_outputs(&out, &adapter, &results);
+    write_outputs(&out, &adapter, &update, &results);
     println!(
         "{} configurations in {:.0} s; wrote {}",
         results.len(),
@@ -171,8 +180,8 @@ fn main() {
 }
 
 /// Predicted frame time above which the default sweep skips a configuration.
-const TILED_CAP_MS: f64 = 2500.0;
-const BRUTE_CAP_MS: f64 = 3000.0;
+const TILED_CAP_MS: f64 = 3500.0;
+const BRUTE_CAP_MS: f64 = 25000.0;
 
 fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     let base = generated::boxes();
@@ -375,6 +384,8 @@ fn measure(
         speedup_vs_brute: None,
         // The caller's output texture (RGBA8) counts as a target too.
         render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel() + 4,
+        tile_stats_bytes_per_pixel: f64::from(renderer.config().tile_size.stats_words() * 4)
+            / f64::from(config.tile * config.tile),
         light_bytes_per_light: LIGHT_BYTES,
         gpu_objects_created_per_frame: (objects_after.saturating_sub(objects_before)) as f64
             / frames as f64,
@@ -403,16 +414,59 @@ fn print_row(m: &Measurement) {
     );
 }
 
-fn write_outputs(out: &Path, adapter: &str, results: &[Measurement]) {
+#[derive(Serialize)]
+struct UpdateCost {
+    lights: usize,
+    ms: Spread,
+}
+
+/// CPU cost of the per-frame light update of the stress test at 65,536 lights, alone: move
+/// every light, validate, convert and upload.
+fn light_update_cost(gpu: &GpuContext) -> UpdateCost {
+    use tilelight::scene::animation::LightAnimation;
+    let lights = 65536;
+    let scene = generated::builtin("boxes", lights, SEED).expect("scene");
+    let config = RendererConfig {
+        width: 64,
+        height: 64,
+        output_format: OFFSCREEN_FORMAT,
+        tile_size: TileSize::Px16,
+    };
+    let renderer = Renderer::new(&gpu.device, config).expect("renderer");
+    let mut gpu_scene = renderer
+        .upload_scene(&gpu.device, &gpu.queue, &scene)
+        .expect("upload");
+    let animation = LightAnimation::new(scene.lights, SEED);
+    let mut frame_lights = Vec::new();
+    let samples = (0..60)
+        .map(|frame| {
+            let start = Instant::now();
+            animation.lights_at(frame as f32 / 60.0, &mut frame_lights);
+            gpu_scene
+                .set_lights(&gpu.device, &gpu.queue, &frame_lights)
+                .expect("lights");
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    gpu.finish().expect("no validation errors");
+    UpdateCost {
+        lights,
+        ms: Spread::of(samples),
+    }
+}
+
+fn write_outputs(out: &Path, adapter: &str, update: &UpdateCost, results: &[Measurement]) {
     #[derive(Serialize)]
     struct Report<'a> {
         adapter: &'a str,
         scene: &'static str,
+        light_update: &'a UpdateCost,
         results: &'a [Measurement],
     }
     let report = Report {
         adapter,
         scene: "generated::boxes(), LightField::for_bounds (75% point / 25% spot, ranges 2-6), seed 2024",
+        light_update: update,
         results,
     };
     std::fs::write(
@@ -422,14 +476,14 @@ fn write_outputs(out: &Path, adapter: &str, results: &[Measurement]) {
     .expect("write results.json");
 
     let mut csv = String::from(
-        "mode,lights,width,height,tile,frames,gbuffer_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,speedup_vs_brute,target_bytes_per_pixel,light_bytes,gpu_objects_per_frame\n",
+        "mode,lights,width,height,tile,frames,gbuffer_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,gpu_objects_per_frame\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
         let c = &m.config;
         csv +=
             &format!(
-            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{:.3},{},{}\n",
             if c.mode == ShadingMode::Tiled { "tiled" } else { "brute" },
             c.lights,
             c.width,
@@ -448,6 +502,7 @@ fn write_outputs(out: &Path, adapter: &str, results: &[Measurement]) {
             opt(m.culling_tightness),
             opt(m.speedup_vs_brute),
             m.render_target_bytes_per_pixel,
+            m.tile_stats_bytes_per_pixel,
             m.light_bytes_per_light,
             m.gpu_objects_created_per_frame
         );

@@ -1,6 +1,6 @@
-// lighting.wgsl — tiled deferred lighting: per screen tile, cull every light into ordered
-// lists in workgroup memory, one per quarter of the tile, then shade each pixel with the
-// lights of its quarter.
+// lighting.wgsl — tiled deferred lighting: per screen tile, cull every light into an ordered
+// list in workgroup memory, marking which 8x8-pixel cells of the tile each light reaches, then
+// shade each pixel with the listed lights of its cell.
 //
 // The loader prefixes three constants: TILE_SIZE (pixels per tile side), GROUP_SIZE
 // (invocations per workgroup side; TILE_SIZE / GROUP_SIZE pixels per invocation per axis) and
@@ -8,25 +8,27 @@
 //
 // Written for GPUs that branch and for lavapipe, which does not: it runs both sides of every
 // `if` under a lane mask, and only loops end early. So work that most lights or pixels skip
-// is not put behind an `if` but into loops over just the items that need it.
+// is not put behind an `if` but into loops over just the items that need it, and rounds of
+// culling are few and large.
 
 const SPAN: u32 = TILE_SIZE / GROUP_SIZE;
 const PIXELS: u32 = SPAN * SPAN;
 const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
-// Lights culled per round: 1 per invocation in a 16x16 workgroup, 4 in an 8x8 one.
-const CHUNK: u32 = 256u;
+// Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile).
+const CELL: u32 = 8u;
+const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL;
+const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
+// Lights culled per round: 4 per invocation in a 16x16 workgroup, 16 in an 8x8 one.
+const CHUNK: u32 = 1024u;
 const CHUNK_WORDS: u32 = CHUNK / 32u;
 const TESTS_PER_INVOCATION: u32 = CHUNK / INVOCATIONS;
-// Lights each quarter's list holds. Rounds run while every list has room for a whole round;
-// then the lists are shaded and emptied: no tile ever drops a light, however many touch it.
-const QUARTER_CAPACITY: u32 = 512u;
-// Survivors of the first test carry their quarter bits above the light index. Light indices
-// stay below 2^28 (a storage binding holds far fewer 64-byte lights).
-const QUARTER_SHIFT: u32 = 28u;
-const INDEX_MASK: u32 = (1u << QUARTER_SHIFT) - 1u;
-// Words per tile in tile_stats: lights that reach the tile (bit 31: the tile has geometry),
-// then the lights each quarter shades.
-const STATS_WORDS: u32 = 5u;
+// Lights the tile list holds. Rounds run while it has room for a whole round; then the list
+// is shaded and emptied: no tile ever drops a light, however many touch it.
+const LIST_CAPACITY: u32 = 2048u;
+const LIST_WORDS: u32 = LIST_CAPACITY / 32u;
+// Words per tile in tile_stats: lights in the tile's list (bit 31: the tile has geometry),
+// then the lights each cell shades.
+const STATS_WORDS: u32 = 1u + CELLS;
 
 @group(0) @binding(0) var gbuffer_position: texture_2d<f32>;
 @group(0) @binding(1) var gbuffer_normal: texture_2d<f32>;
@@ -37,29 +39,30 @@ const STATS_WORDS: u32 = 5u;
 @group(1) @binding(0) var<uniform> frame: FrameUniforms;
 @group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
 
-// Bounds of each quarter's G-buffer points as order-preserving keys, 6 a quarter: world x, y, z
-// then view x, y, z. Bounds of the actual points are tighter than the tile frustum cut at the
-// depth range, and quarters tighter than the whole tile.
-var<workgroup> bounds_lo: array<atomic<u32>, 24>;
-var<workgroup> bounds_hi: array<atomic<u32>, 24>;
-// The same bounds decoded once: [0] the whole tile, [1 + q] quarter q.
-var<workgroup> boxes: array<TileBox, 5>;
+// Bounds of each cell's G-buffer points as order-preserving keys, 6 a cell: world x, y, z then
+// view x, y, z. Bounds of the actual points are tighter than the tile frustum cut at the depth
+// range, and cells tighter than the whole tile.
+var<workgroup> bounds_lo: array<atomic<u32>, CELLS * 6u>;
+var<workgroup> bounds_hi: array<atomic<u32>, CELLS * 6u>;
+// The same bounds decoded once: [0] the whole tile, [1 + c] cell c.
+var<workgroup> boxes: array<TileBox, CELLS + 1u>;
 // One bit per light of the round that passed the first test, set by atomicOr only on a hit.
 var<workgroup> chunk_words: array<atomic<u32>, CHUNK_WORDS>;
-// The round's survivors in ascending light index, then with their quarter bits.
-var<workgroup> survivors: array<u32, CHUNK>;
-var<workgroup> survivor_count: u32;
-// Each quarter's lights in ascending light index, the brute-force order. Plain memory: every
-// invocation reads them, and atomic loads are serialised per lane on some devices.
-var<workgroup> quarter_lists: array<array<u32, QUARTER_CAPACITY>, 4>;
-var<workgroup> quarter_lengths: array<u32, 4>;
+// The tile's lights in ascending light index, the brute-force order, and where this round's
+// began. Plain memory: every invocation reads the list, and atomic loads are serialised per
+// lane on some devices.
+var<workgroup> tile_list: array<u32, LIST_CAPACITY>;
+var<workgroup> tile_list_length: u32;
+var<workgroup> round_start: u32;
+// Per cell, one bit per list entry: the entry's light reaches the cell.
+var<workgroup> cell_masks: array<array<atomic<u32>, LIST_WORDS>, CELLS>;
 
 struct TileBox {
     world_lo: vec3<f32>,
     world_hi: vec3<f32>,
     view_lo: vec3<f32>,
     view_hi: vec3<f32>,
-    // False for a quarter with no geometry (entirely background or off screen).
+    // False for a cell with no geometry (entirely background or off screen).
     occupied: bool,
 }
 
@@ -74,9 +77,9 @@ fn from_order_key(key: u32) -> f32 {
     return bitcast<f32>(select(~key, key & 0x7fffffffu, (key & 0x80000000u) != 0u));
 }
 
-fn decode_quarter(q: u32) -> TileBox {
+fn decode_cell(c: u32) -> TileBox {
     var box: TileBox;
-    let o = q * 6u;
+    let o = c * 6u;
     box.occupied = atomicLoad(&bounds_lo[o]) <= atomicLoad(&bounds_hi[o]);
     if box.occupied {
         box.world_lo = vec3<f32>(from_order_key(atomicLoad(&bounds_lo[o])), from_order_key(atomicLoad(&bounds_lo[o + 1u])), from_order_key(atomicLoad(&bounds_lo[o + 2u])));
@@ -143,17 +146,17 @@ fn light_touches_box(light: GpuLight, view_center: vec3<f32>, radius: vec2<f32>,
         && !(light.kind == LIGHT_SPOT && sphere_outside_cone(center, extent * 1.0001 + radius.y, light));
 }
 
-// Second test, only for survivors of the first: the quarters light `i` can reach, by its
-// world and view range boxes and, for a spot, its cone.
-fn quarters_reached(i: u32, eye_l1: f32) -> u32 {
+// Second test, only for survivors of the first: the cells light `i` can reach, by its world
+// and view range boxes and, for a spot, its cone.
+fn cells_reached(i: u32, eye_l1: f32) -> u32 {
     let light = lights[i];
     let view_center = (frame.view * vec4<f32>(light.position, 1.0)).xyz;
     let radius = cull_radius(light.position, light.range, eye_l1);
-    var quarters = 0u;
-    for (var q = 0u; q < 4u; q++) {
-        quarters |= u32(light_touches_box(light, view_center, radius, boxes[1u + q])) << q;
+    var cells = 0u;
+    for (var c = 0u; c < CELLS; c++) {
+        cells |= u32(light_touches_box(light, view_center, radius, boxes[1u + c])) << c;
     }
-    return quarters;
+    return cells;
 }
 
 // The G-buffer texel at `coord` as a surface; `valid` is false off screen and for background.
@@ -179,15 +182,14 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>) -> Texel {
     return texel;
 }
 
-// Pixel k of an invocation: with 2x2 pixels an invocation, its pixels are GROUP_SIZE apart,
-// so pixel k lies in quarter k.
+// Pixel k of an invocation: with 2x2 pixels an invocation, its pixels are GROUP_SIZE apart.
 fn pixel_coord(group: vec3<u32>, local: vec3<u32>, k: u32) -> vec2<u32> {
     return group.xy * TILE_SIZE + local.xy + vec2<u32>(k % SPAN, k / SPAN) * GROUP_SIZE;
 }
 
-fn quarter_of(coord: vec2<u32>) -> u32 {
-    let within = coord % TILE_SIZE;
-    return u32(within.x >= TILE_SIZE / 2u) + 2u * u32(within.y >= TILE_SIZE / 2u);
+fn cell_of(coord: vec2<u32>) -> u32 {
+    let within = (coord % TILE_SIZE) / CELL;
+    return within.y * CELLS_PER_SIDE + within.x;
 }
 
 fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>) {
@@ -200,20 +202,26 @@ fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>
     }
 }
 
-// Adds the lights of each pixel's quarter, in list order, and writes the pixels when `last`.
-// The surfaces are read again here rather than kept from before the barriers: values held
-// across a barrier are spilled on some devices (lavapipe), which made shading twice as slow.
-fn shade_quarters(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
+// Adds the listed lights of each pixel's cell, in list order, and writes the pixels when
+// `last`. The surfaces are read again here rather than kept from before the barriers: values
+// held across a barrier are spilled on some devices (lavapipe), which made shading twice as
+// slow.
+fn shade_cells(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
     let specular_tint = frame.specular_tint != 0u;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, local, k);
         let texel = load_surface(coord, size);
-        let q = quarter_of(coord);
+        let cell = cell_of(coord);
         // Off-screen and background pixels shade nothing: their loop is empty.
-        let count = select(0u, quarter_lengths[q], texel.valid);
+        let words = select(0u, (tile_list_length + 31u) / 32u, texel.valid);
         var total = (*totals)[k];
-        for (var i = 0u; i < count; i++) {
-            total += light_contribution(lights[quarter_lists[q][i]], texel.surface, specular_tint);
+        for (var word = 0u; word < words; word++) {
+            var bits = atomicLoad(&cell_masks[cell][word]);
+            while bits != 0u {
+                let entry = word * 32u + countTrailingZeros(bits);
+                bits &= bits - 1u;
+                total += light_contribution(lights[tile_list[entry]], texel.surface, specular_tint);
+            }
         }
         if last {
             write_pixel(coord, size, texel, total);
@@ -223,8 +231,8 @@ fn shade_quarters(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, totals: p
     }
 }
 
-// Culls lights base.. base + CHUNK into `survivors` (ascending light index, with their
-// quarter bits); ready after the last barrier.
+// Culls lights base.. base + CHUNK onto the end of the tile list (ascending light index) and
+// marks the cells each reaches; ready after the last barrier.
 fn cull_round(base: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f32) {
     // First test for every light of the round.
     for (var j = 0u; j < TESTS_PER_INVOCATION; j++) {
@@ -235,53 +243,49 @@ fn cull_round(base: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f3
         }
     }
     workgroupBarrier();
-    // One invocation lists the survivors word by word, low bit to high: ascending light
+    // One invocation appends the survivors word by word, low bit to high: ascending light
     // index. Reading a word clears it for the next round.
     if index == 0u {
-        var count = 0u;
+        var end = tile_list_length;
+        round_start = end;
         for (var word = 0u; word < CHUNK_WORDS; word++) {
             var bits = atomicExchange(&chunk_words[word], 0u);
             while bits != 0u {
-                survivors[count] = base + word * 32u + countTrailingZeros(bits);
-                count += 1u;
+                tile_list[end] = base + word * 32u + countTrailingZeros(bits);
+                end += 1u;
                 bits &= bits - 1u;
             }
         }
-        survivor_count = count;
+        tile_list_length = end;
     }
     workgroupBarrier();
-    // Second test, a survivor per invocation: the quarters each one reaches.
-    let count = survivor_count;
-    for (var e = index; e < count; e += INVOCATIONS) {
-        let light_index = survivors[e];
-        survivors[e] = light_index | (quarters_reached(light_index, eye_l1) << QUARTER_SHIFT);
+    // Second test, a new entry per invocation: the cells each one reaches.
+    let end = tile_list_length;
+    for (var e = round_start + index; e < end; e += INVOCATIONS) {
+        var cells = cells_reached(tile_list[e], eye_l1);
+        while cells != 0u {
+            atomicOr(&cell_masks[countTrailingZeros(cells)][e / 32u], 1u << (e % 32u));
+            cells &= cells - 1u;
+        }
     }
     workgroupBarrier();
 }
 
-// Each of four invocations appends its quarter's survivors of the round, keeping light order;
-// the lists are ready after the barrier.
-fn append_survivors(index: u32, tile_lights: ptr<function, u32>, quarter_lights: ptr<function, vec4<u32>>) {
-    let count = survivor_count;
-    if index < 4u {
-        var length = quarter_lengths[index];
-        let bit = 1u << (QUARTER_SHIFT + index);
-        for (var e = 0u; e < count; e++) {
-            let entry = survivors[e];
-            if (entry & bit) != 0u {
-                quarter_lists[index][length] = entry & INDEX_MASK;
-                length += 1u;
-            }
-        }
-        (*quarter_lights)[index] += length - quarter_lengths[index];
-        quarter_lengths[index] = length;
-    }
-    if index == 0u {
-        for (var e = 0u; e < count; e++) {
-            *tile_lights += u32((survivors[e] >> QUARTER_SHIFT) != 0u);
+// Adds each cell's share of the list to the statistics (invocation c counts cell c) and, when
+// `clear`, empties the cell masks for the next fill.
+fn count_and_clear_cells(index: u32, cell_lights: ptr<function, u32>, clear: bool) {
+    let words = (tile_list_length + 31u) / 32u;
+    if index < CELLS {
+        for (var word = 0u; word < words; word++) {
+            *cell_lights += countOneBits(atomicLoad(&cell_masks[index][word]));
         }
     }
     workgroupBarrier();
+    if clear {
+        for (var w = index; w < CELLS * LIST_WORDS; w += INVOCATIONS) {
+            atomicStore(&cell_masks[w / LIST_WORDS][w % LIST_WORDS], 0u);
+        }
+    }
 }
 
 // The reference: every pixel visits every light, in index order, with the same shading code.
@@ -318,15 +322,18 @@ fn main(
         return;
     }
 
-    if index < 24u {
-        atomicStore(&bounds_lo[index], 0xffffffffu);
-        atomicStore(&bounds_hi[index], 0u);
+    for (var w = index; w < CELLS * 6u; w += INVOCATIONS) {
+        atomicStore(&bounds_lo[w], 0xffffffffu);
+        atomicStore(&bounds_hi[w], 0u);
     }
     if index < CHUNK_WORDS {
         atomicStore(&chunk_words[index], 0u);
     }
-    if index < 4u {
-        quarter_lengths[index] = 0u;
+    for (var w = index; w < CELLS * LIST_WORDS; w += INVOCATIONS) {
+        atomicStore(&cell_masks[w / LIST_WORDS][w % LIST_WORDS], 0u);
+    }
+    if index == 0u {
+        tile_list_length = 0u;
     }
     workgroupBarrier();
     // Off-screen pixels of edge tiles stay in the workgroup with nothing to do: every
@@ -338,7 +345,7 @@ fn main(
             if position.w > 0.0 {
                 let p = position.xyz;
                 let v = (frame.view * vec4<f32>(p, 1.0)).xyz;
-                let o = quarter_of(coord) * 6u;
+                let o = cell_of(coord) * 6u;
                 for (var axis = 0u; axis < 3u; axis++) {
                     atomicMin(&bounds_lo[o + axis], order_key(p[axis]));
                     atomicMax(&bounds_hi[o + axis], order_key(p[axis]));
@@ -349,13 +356,15 @@ fn main(
         }
     }
     workgroupBarrier();
+    if index < CELLS {
+        boxes[1u + index] = decode_cell(index);
+    }
+    workgroupBarrier();
     if index == 0u {
         var tile: TileBox;
         tile.occupied = false;
-        for (var q = 0u; q < 4u; q++) {
-            let quarter = decode_quarter(q);
-            boxes[1u + q] = quarter;
-            tile = union_box(tile, quarter);
+        for (var c = 0u; c < CELLS; c++) {
+            tile = union_box(tile, boxes[1u + c]);
         }
         boxes[0] = tile;
     }
@@ -367,36 +376,37 @@ fn main(
     let eye_l1 = dot(abs(frame.camera_position), vec3<f32>(1.0));
     var totals: array<vec3<f32>, PIXELS>;
     var tile_lights = 0u;
-    var quarter_lights = vec4<u32>(0u);
+    var cell_lights = 0u;
     var base = 0u;
     loop {
-        // Rounds: cull CHUNK lights and append the survivors, while every list still has
-        // room for a whole round; then the lists are shaded and emptied.
+        // Rounds: cull CHUNK lights onto the list while it has room for a whole round; then
+        // the list is shaded and emptied.
         loop {
-            let longest = max(max(quarter_lengths[0], quarter_lengths[1]), max(quarter_lengths[2], quarter_lengths[3]));
-            if base >= light_count || longest + CHUNK > QUARTER_CAPACITY {
+            if base >= light_count || tile_list_length + CHUNK > LIST_CAPACITY {
                 break;
             }
             cull_round(base, light_count, index, tile, eye_l1);
-            append_survivors(index, &tile_lights, &quarter_lights);
             base += CHUNK;
         }
         if base >= light_count {
             break;
         }
-        // The lists are nearly full and lights remain (a tile touched by very many lights):
-        // shade what they hold, then empty them.
-        shade_quarters(group, local, size, &totals, false);
-        workgroupBarrier();
-        if index < 4u {
-            quarter_lengths[index] = 0u;
+        // The list is nearly full and lights remain (a tile touched by very many lights):
+        // shade what it holds, then empty it.
+        shade_cells(group, local, size, &totals, false);
+        tile_lights += tile_list_length;
+        count_and_clear_cells(index, &cell_lights, true);
+        if index == 0u {
+            tile_list_length = 0u;
         }
         workgroupBarrier();
     }
-    shade_quarters(group, local, size, &totals, true);
+    shade_cells(group, local, size, &totals, true);
 
-    if index < 4u {
-        tile_stats[stats + 1u + index] = quarter_lights[index];
+    tile_lights += tile_list_length;
+    count_and_clear_cells(index, &cell_lights, false);
+    if index < CELLS {
+        tile_stats[stats + 1u + index] = cell_lights;
     }
     if index == 0u {
         tile_stats[stats] = tile_lights | select(0u, 0x80000000u, tile.occupied);

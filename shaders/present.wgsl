@@ -14,8 +14,6 @@ const VIEW_HEATMAP: u32 = 1u;
 const VIEW_POSITION: u32 = 2u;
 const VIEW_NORMAL: u32 = 3u;
 const VIEW_ALBEDO: u32 = 4u;
-// Words per tile of the lighting pass's statistics (STATS_WORDS in lighting.wgsl).
-const STATS_WORDS: u32 = 5u;
 
 @group(0) @binding(0) var hdr_image: texture_2d<f32>;
 @group(0) @binding(1) var<uniform> frame: FrameUniforms;
@@ -99,7 +97,7 @@ fn number_pixel(value: u32, origin: vec2<f32>, p: vec2<f32>) -> bool {
     return digit_pixel((value / divisor) % 10u, glyph_x, u32(q.y));
 }
 
-// The heatmap: each pixel coloured by the lights its quarter of its tile shades, and a legend
+// The heatmap: each pixel coloured by the lights its 8x8 cell of its tile shades, and a legend
 // in the bottom-left corner (the colour scale from 0 to heatmap_max, with both numbers).
 fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
     let size = textureDimensions(hdr_image);
@@ -117,11 +115,13 @@ fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
     if position.w <= 0.0 {
         return vec3<f32>(0.1);
     }
+    // The lighting pass's statistics: per tile the list length, then a count per cell.
     let tile = coord / frame.tile_size;
-    let within = coord % frame.tile_size;
-    let quarter = u32(within.x >= frame.tile_size / 2u) + 2u * u32(within.y >= frame.tile_size / 2u);
+    let cells_per_side = frame.tile_size / 8u;
+    let cell = (coord % frame.tile_size) / 8u;
+    let stats_words = 1u + cells_per_side * cells_per_side;
     let tiles_x = (size.x + frame.tile_size - 1u) / frame.tile_size;
-    let lights = tile_stats[(tile.y * tiles_x + tile.x) * STATS_WORDS + 1u + quarter];
+    let lights = tile_stats[(tile.y * tiles_x + tile.x) * stats_words + 1u + cell.y * cells_per_side + cell.x];
     return heat(f32(lights) / f32(max(frame.heatmap_max, 1u)));
 }
 

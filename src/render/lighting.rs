@@ -38,6 +38,17 @@ impl TileSize {
         self.pixels().min(16)
     }
 
+    /// 8x8-pixel cells along a tile side: pixels skip lights at this granularity.
+    pub fn cells_per_side(self) -> u32 {
+        self.pixels() / 8
+    }
+
+    /// Words a tile of the lighting pass's statistics takes (`STATS_WORDS` in lighting.wgsl):
+    /// the list length, then a count per cell.
+    pub fn stats_words(self) -> u32 {
+        1 + self.cells_per_side() * self.cells_per_side()
+    }
+
     pub fn from_pixels(pixels: u32) -> Option<Self> {
         Self::ALL.into_iter().find(|t| t.pixels() == pixels)
     }

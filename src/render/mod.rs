@@ -69,7 +69,7 @@ pub enum DebugView {
     /// The lit image.
     #[default]
     Lit,
-    /// Lights each pixel evaluates (its quarter-tile list), on a colour scale with a legend.
+    /// Lights each pixel evaluates (its 8x8 cell's), on a colour scale with a legend.
     Heatmap,
     /// World position, as a 4-unit colour grid.
     Position,

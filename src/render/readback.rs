@@ -144,54 +144,50 @@ pub struct TileStats {
     pub tiles_x: u32,
     pub tiles_y: u32,
     pub tile_pixels: u32,
-    /// Lights in each tile's list (that reach some quarter of the tile).
+    /// Lights in each tile's list (those that can reach some part of the tile).
     pub lights: Vec<u32>,
-    /// Lights each quarter of the tile shades (row-major quarters: top-left, top-right,
-    /// bottom-left, bottom-right): what every pixel of that quarter evaluates.
-    pub quarter_lights: Vec<[u32; 4]>,
+    /// Lights each 8x8-pixel cell shades, `cells` a tile, row-major within the tile: what
+    /// every pixel of that cell evaluates.
+    pub cell_lights: Vec<u32>,
+    pub cells: u32,
     /// Whether the tile has any geometry (background-only tiles shade nothing).
     pub has_geometry: Vec<bool>,
 }
 
 impl TileStats {
     /// Decodes the shader's words: per tile the list length with bit 31 set when the tile has
-    /// geometry, then the four quarter counts.
+    /// geometry, then the count of each cell.
     pub fn from_raw(
         tiles_x: u32,
         tiles_y: u32,
         tile: crate::render::TileSize,
         raw: &[u32],
     ) -> Self {
-        let words = raw.chunks_exact(crate::render::targets::TILE_STATS_WORDS as usize);
+        let words = raw.chunks_exact(tile.stats_words() as usize);
         Self {
             tiles_x,
             tiles_y,
             tile_pixels: tile.pixels(),
             lights: words.clone().map(|w| w[0] & 0x7fff_ffff).collect(),
-            quarter_lights: words.clone().map(|w| [w[1], w[2], w[3], w[4]]).collect(),
+            cell_lights: words.clone().flat_map(|w| w[1..].to_vec()).collect(),
+            cells: tile.stats_words() - 1,
             has_geometry: words.map(|w| w[0] & 0x8000_0000 != 0).collect(),
         }
     }
 
-    /// How many lights pixel (x, y) evaluates: the count of its quarter of its tile.
+    /// How many lights pixel (x, y) evaluates: the count of its cell of its tile.
     pub fn at_pixel(&self, x: u32, y: u32) -> u32 {
         let t = self.tile_pixels;
-        let tile = ((y / t) * self.tiles_x + x / t) as usize;
-        let quarter = usize::from(x % t >= t / 2) + 2 * usize::from(y % t >= t / 2);
-        self.quarter_lights[tile][quarter]
+        let tile = (y / t) * self.tiles_x + x / t;
+        let cells_per_side = t / 8;
+        let cell = ((y % t) / 8) * cells_per_side + (x % t) / 8;
+        self.cell_lights[(tile * self.cells + cell) as usize]
     }
 
-    /// A round top for the heatmap's scale: the most lights any quarter shades, rounded up
-    /// to 1, 2 or 5 times a power of ten.
+    /// A round top for the heatmap's scale: the most lights any cell shades, rounded up to 1,
+    /// 2 or 5 times a power of ten.
     pub fn heatmap_scale(&self) -> u32 {
-        let most = self
-            .quarter_lights
-            .iter()
-            .flatten()
-            .copied()
-            .max()
-            .unwrap_or(0)
-            .max(1);
+        let most = self.cell_lights.iter().copied().max().unwrap_or(0).max(1);
         let mut step = 1u32;
         loop {
             for nice in [step, 2 * step, 5 * step] {

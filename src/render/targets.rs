@@ -14,9 +14,6 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Linear HDR radiance written by the lighting pass.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
-/// Words per tile of the lighting pass's statistics (`STATS_WORDS` in lighting.wgsl).
-pub const TILE_STATS_WORDS: u32 = 5;
-
 /// A texture and its default view.
 pub struct Target {
     pub texture: wgpu::Texture,
@@ -34,7 +31,7 @@ pub struct RenderTargets {
     pub albedo: Target,
     pub depth: Target,
     pub hdr: Target,
-    /// Culling statistics, [`TILE_STATS_WORDS`] u32 a tile (see `TileStats`).
+    /// Culling statistics, `TileSize::stats_words` u32 a tile (see `TileStats`).
     pub tile_stats: wgpu::Buffer,
 }
 
@@ -86,7 +83,7 @@ impl RenderTargets {
             ),
             tile_stats: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("LightingPass::tile_stats"),
-                size: u64::from(tiles_x * tiles_y * TILE_STATS_WORDS) * 4,
+                size: u64::from(tiles_x * tiles_y * tile.stats_words()) * 4,
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             }),
