@@ -6,6 +6,7 @@ mod common;
 
 use common::{f16_ulps, gpu, mode, render, save_for_review, Frame};
 use glam::{Quat, Vec3};
+use tilelight::gpu::GpuContext;
 use tilelight::render::{ShadingMode, TileSize};
 use tilelight::scene::generated;
 use tilelight::{Light, Scene};
@@ -46,6 +47,10 @@ fn compare(name: &str, tiled: &Frame, brute: &Frame) -> (u32, usize) {
     (worst.0, differing)
 }
 
+fn shade(gpu: &GpuContext, scene: &Scene, tile: TileSize, shading: ShadingMode) -> Frame {
+    render(gpu, scene, WIDTH, HEIGHT, tile, &mode(shading))
+}
+
 fn seeded_scene(seed: u64, lights: usize) -> Scene {
     let mut scene = generated::builtin("grid", lights, seed).unwrap();
     // A different camera for every seed: orbit and raise the eye around the target.
@@ -69,22 +74,8 @@ fn tiled_equals_brute_force_on_seeded_random_scenes() {
     let gpu = gpu();
     for seed in 1..=5 {
         let scene = seeded_scene(seed, 2000 + seed as usize * 37);
-        let tiled = render(
-            &gpu,
-            &scene,
-            WIDTH,
-            HEIGHT,
-            TileSize::Px16,
-            &mode(ShadingMode::Tiled),
-        );
-        let brute = render(
-            &gpu,
-            &scene,
-            WIDTH,
-            HEIGHT,
-            TileSize::Px16,
-            &mode(ShadingMode::BruteForce),
-        );
+        let tiled = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
+        let brute = shade(&gpu, &scene, TileSize::Px16, ShadingMode::BruteForce);
         let (ulps, differing) = compare(&format!("seed-{seed}"), &tiled, &brute);
         println!(
             "seed {seed}: {} lights, max {ulps} ULP, {differing} channels differ",
@@ -107,24 +98,11 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
     let mut field = generated::LightField::for_bounds(Vec3::splat(-20.0), Vec3::splat(20.0));
     field.range = (500.0, 1000.0);
     field.intensity = 0.002;
-    // Not a multiple of the 256-light batch: the last batch is partial.
+    // More lights than the 2048-entry tile list holds: the list fills, is shaded and emptied,
+    // and the last round of culling is partial.
     scene.lights = field.generate(2100, 99);
-    let tiled = render(
-        &gpu,
-        &scene,
-        WIDTH,
-        HEIGHT,
-        TileSize::Px16,
-        &mode(ShadingMode::Tiled),
-    );
-    let brute = render(
-        &gpu,
-        &scene,
-        WIDTH,
-        HEIGHT,
-        TileSize::Px16,
-        &mode(ShadingMode::BruteForce),
-    );
+    let tiled = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
+    let brute = shade(&gpu, &scene, TileSize::Px16, ShadingMode::BruteForce);
     compare("adversarial", &tiled, &brute);
 
     // Every tile with geometry shaded all 2100 lights: nothing was capped or dropped. Spots
@@ -154,16 +132,9 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
 fn tiled_equals_brute_force_for_every_tile_size() {
     let gpu = gpu();
     let scene = seeded_scene(11, 600);
-    let brute = render(
-        &gpu,
-        &scene,
-        WIDTH,
-        HEIGHT,
-        TileSize::Px16,
-        &mode(ShadingMode::BruteForce),
-    );
+    let brute = shade(&gpu, &scene, TileSize::Px16, ShadingMode::BruteForce);
     for tile in TileSize::ALL {
-        let tiled = render(&gpu, &scene, WIDTH, HEIGHT, tile, &mode(ShadingMode::Tiled));
+        let tiled = shade(&gpu, &scene, tile, ShadingMode::Tiled);
         compare(&format!("tile-{}", tile.pixels()), &tiled, &brute);
         assert_eq!(tiled.tiles_x, WIDTH.div_ceil(tile.pixels()));
     }
@@ -173,22 +144,8 @@ fn tiled_equals_brute_force_for_every_tile_size() {
 fn tiled_output_is_identical_run_to_run() {
     let gpu = gpu();
     let scene = seeded_scene(7, 1500);
-    let first = render(
-        &gpu,
-        &scene,
-        WIDTH,
-        HEIGHT,
-        TileSize::Px16,
-        &mode(ShadingMode::Tiled),
-    );
-    let second = render(
-        &gpu,
-        &scene,
-        WIDTH,
-        HEIGHT,
-        TileSize::Px16,
-        &mode(ShadingMode::Tiled),
-    );
+    let first = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
+    let second = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
     assert!(
         first.hdr.bits == second.hdr.bits,
         "two tiled renders of one scene differ"

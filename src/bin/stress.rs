@@ -15,11 +15,11 @@ use anyhow::{bail, Context};
 use clap::Parser;
 use glam::{Vec2, Vec3};
 use serde::Serialize;
-use shared::{load_scene, parse_tile, parse_view, write_png, Mode};
+use shared::{load_scene, write_png, FrameArgs, Mode};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     max_lights, DebugView, GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer,
-    RendererConfig, ShadingMode, TileSize, OFFSCREEN_FORMAT,
+    RendererConfig, ShadingMode, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::animation::LightAnimation;
 use tilelight::scene::gltf_import::ImportOptions;
@@ -37,27 +37,17 @@ use winit::window::{Window, WindowId};
     about = "Thousands of animated lights: window or headless"
 )]
 struct Args {
+    #[command(flatten)]
+    frame: FrameArgs,
     /// Animated point and spot lights added to the scene's own.
     #[arg(long, default_value_t = 4096)]
     lights: usize,
     /// builtin:NAME (see `tilelight scenes`) or a glTF file.
     #[arg(long, default_value = "builtin:boxes")]
     scene: String,
-    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(1..=16384))]
-    width: u32,
-    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=16384))]
-    height: u32,
-    #[arg(long, value_enum, default_value_t = Mode::Tiled)]
-    mode: Mode,
-    /// Tile side in pixels: 8, 16 or 32.
-    #[arg(long, default_value = "16", value_parser = parse_tile)]
-    tile: TileSize,
     /// Frames to render (headless default 120; a window runs until closed).
     #[arg(long)]
     frames: Option<u64>,
-    /// Seed of the lights and their motion.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
     /// Render offscreen and print a timing table instead of opening a window.
     #[arg(long)]
     headless: bool,
@@ -67,9 +57,6 @@ struct Args {
     /// Save the last frame as a PNG (headless).
     #[arg(long)]
     screenshot: Option<PathBuf>,
-    /// What to show: lit, heatmap, position, normal, albedo, shininess.
-    #[arg(long, default_value = "lit", value_parser = parse_view)]
-    view: DebugView,
     /// Window: ask for a 3/4-size window at this frame (for smoke tests).
     #[arg(long)]
     resize_at: Option<u64>,
@@ -108,7 +95,7 @@ struct Stage {
 impl Stage {
     fn new(args: &Args, count: usize, device: &wgpu::Device) -> anyhow::Result<Self> {
         let limit = max_lights(device);
-        let mut scene = load_scene(&args.scene, 0, args.seed, &ImportOptions::default())?;
+        let mut scene = load_scene(&args.scene, 0, args.frame.seed, &ImportOptions::default())?;
         if (scene.lights.len() + count) as u64 > limit {
             bail!(
                 "{} lights is more than this device holds: its storage buffer limit of {} bytes \
@@ -120,9 +107,9 @@ impl Stage {
         }
         let fixed = std::mem::take(&mut scene.lights);
         let mut random = scene.clone();
-        tilelight::scene::generated::add_random_lights(&mut random, count, args.seed);
+        tilelight::scene::generated::add_random_lights(&mut random, count, args.frame.seed);
         Ok(Self {
-            animation: LightAnimation::new(random.lights, args.seed),
+            animation: LightAnimation::new(random.lights, args.frame.seed),
             scene,
             fixed,
             frame_lights: Vec::new(),
@@ -192,18 +179,18 @@ fn headless(args: &Args) -> anyhow::Result<()> {
     println!("adapter: {}", gpu.adapter_summary());
     let mut stage = Stage::new(args, args.lights, &gpu.device)?;
     let config = RendererConfig {
-        width: args.width,
-        height: args.height,
+        width: args.frame.width,
+        height: args.frame.height,
         output_format: OFFSCREEN_FORMAT,
-        tile_size: args.tile,
+        tile_size: args.frame.tile,
     };
     let renderer = Renderer::new(&gpu.device, config)?;
     let mut gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
-    let output = OffscreenTarget::new(&gpu.device, args.width, args.height)?;
+    let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
     let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
     let mut options = RenderOptions {
-        mode: args.mode.into(),
-        debug_view: args.view,
+        mode: args.frame.mode.into(),
+        debug_view: args.frame.view,
         ..Default::default()
     };
     let frames = args.frames.unwrap_or(120).max(1);
@@ -269,7 +256,7 @@ fn headless(args: &Args) -> anyhow::Result<()> {
         renderer.read_tile_stats(&gpu.device, &gpu.queue)?
     };
     if let Some(path) = &args.screenshot {
-        if args.view == DebugView::Heatmap {
+        if args.frame.view == DebugView::Heatmap {
             options.heatmap_max = stats.heatmap_scale();
         }
         render_frame(&gpu_scene, &options, None)?;
@@ -286,14 +273,14 @@ fn headless(args: &Args) -> anyhow::Result<()> {
         adapter: gpu.adapter_summary(),
         scene: args.scene.clone(),
         lights: stage.light_count(),
-        width: args.width,
-        height: args.height,
-        mode: if args.mode == Mode::Tiled {
+        width: args.frame.width,
+        height: args.frame.height,
+        mode: if args.frame.mode == Mode::Tiled {
             "tiled"
         } else {
             "brute"
         },
-        tile: args.tile.pixels(),
+        tile: args.frame.tile.pixels(),
         frames,
         timing_source: if pass_times.is_empty() {
             "cpu wall time"
@@ -450,7 +437,10 @@ impl WindowState {
     fn new(event_loop: &ActiveEventLoop, args: &Args) -> anyhow::Result<Self> {
         let attributes = Window::default_attributes()
             .with_title("tilelight stress")
-            .with_inner_size(winit::dpi::PhysicalSize::new(args.width, args.height));
+            .with_inner_size(winit::dpi::PhysicalSize::new(
+                args.frame.width,
+                args.frame.height,
+            ));
         let window = Arc::new(event_loop.create_window(attributes)?);
         let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
         let surface = instance.create_surface(window.clone())?;
@@ -485,7 +475,7 @@ impl WindowState {
                 width: config.width,
                 height: config.height,
                 output_format: format,
-                tile_size: args.tile,
+                tile_size: args.frame.tile,
             },
         )?;
         let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
@@ -497,8 +487,8 @@ impl WindowState {
             fly: FlyCamera::new(stage.scene.camera, size_of_scene),
             timer: GpuTimer::new(&gpu.device, &gpu.queue),
             options: RenderOptions {
-                mode: args.mode.into(),
-                debug_view: args.view,
+                mode: args.frame.mode.into(),
+                debug_view: args.frame.view,
                 ..Default::default()
             },
             window,

@@ -9,11 +9,11 @@ use std::time::Instant;
 use anyhow::bail;
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::Vec3;
-use shared::{load_scene, parse_positive, parse_tile, parse_view, write_png, Mode};
+use shared::{load_scene, parse_positive, write_png, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    DebugView, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize,
-    Tonemap, OFFSCREEN_FORMAT,
+    DebugView, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
+    OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::BUILTIN_SCENES;
 use tilelight::scene::gltf_import::ImportOptions;
@@ -40,6 +40,8 @@ enum Command {
 
 #[derive(clap::Args)]
 struct RenderArgs {
+    #[command(flatten)]
+    frame: FrameArgs,
     /// A glTF 2.0 file (.gltf or .glb) to render instead of --scene.
     file: Option<PathBuf>,
     /// Built-in scene to render: builtin:NAME (see `tilelight scenes`).
@@ -55,18 +57,6 @@ struct RenderArgs {
     /// Range of glTF point and spot lights that have none [default: 16 * sqrt(intensity)].
     #[arg(long, value_parser = parse_positive)]
     light_range: Option<f32>,
-    /// Seed of the random lights.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(1..=16384))]
-    width: u32,
-    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=16384))]
-    height: u32,
-    #[arg(long, value_enum, default_value_t = Mode::Tiled)]
-    mode: Mode,
-    /// Tile side in pixels: 8, 16 or 32.
-    #[arg(long, default_value = "16", value_parser = parse_tile)]
-    tile: TileSize,
     #[arg(long, value_enum, default_value_t = TonemapArg::Aces)]
     tonemap: TonemapArg,
     /// Multiplies the HDR radiance before the tonemap.
@@ -75,9 +65,6 @@ struct RenderArgs {
     /// Ambient colour as linear R,G,B (overrides the scene's).
     #[arg(long, value_parser = parse_rgb)]
     ambient: Option<Vec3>,
-    /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess.
-    #[arg(long, default_value = "lit", value_parser = parse_view)]
-    view: DebugView,
     /// Tint specular highlights by the surface colour.
     #[arg(long)]
     specular_tint: bool,
@@ -145,7 +132,7 @@ fn scene_for(args: &RenderArgs) -> anyhow::Result<Scene> {
         return load_scene(
             &file.to_string_lossy(),
             args.lights.unwrap_or(0),
-            args.seed,
+            args.frame.seed,
             &import,
         );
     }
@@ -162,7 +149,7 @@ fn scene_for(args: &RenderArgs) -> anyhow::Result<Scene> {
     load_scene(
         &args.scene,
         args.lights.unwrap_or(1024),
-        args.seed,
+        args.frame.seed,
         &ImportOptions::default(),
     )
 }
@@ -175,18 +162,18 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let gpu = GpuContext::new_headless()?;
     println!("adapter: {}", gpu.adapter_summary());
 
-    let tile_size = args.tile;
+    let tile_size = args.frame.tile;
     let config = RendererConfig {
-        width: args.width,
-        height: args.height,
+        width: args.frame.width,
+        height: args.frame.height,
         output_format: OFFSCREEN_FORMAT,
         tile_size,
     };
     let renderer = Renderer::new(&gpu.device, config)?;
     let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &scene)?;
-    let output = OffscreenTarget::new(&gpu.device, args.width, args.height)?;
+    let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
     let options = RenderOptions {
-        mode: args.mode.into(),
+        mode: args.frame.mode.into(),
         tonemap: match args.tonemap {
             TonemapArg::None => Tonemap::None,
             TonemapArg::Reinhard => Tonemap::Reinhard,
@@ -197,7 +184,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     };
     let mut options = RenderOptions {
         specular_tint: args.specular_tint,
-        debug_view: args.view,
+        debug_view: args.frame.view,
         ..options
     };
     let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
@@ -205,7 +192,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     // The first frame pays for lazy driver work; the second is the one timed.
     let mut frame_ms = 0.0;
     for frame in 0..2 {
-        if frame == 1 && args.view == DebugView::Heatmap {
+        if frame == 1 && args.frame.view == DebugView::Heatmap {
             // Scale the heatmap to what the first frame shaded.
             options.heatmap_max = renderer
                 .read_tile_stats(&gpu.device, &gpu.queue)?
@@ -235,14 +222,14 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
 
     println!(
         "rendered {}x{} {}, {} lights ({:?}, {}px tiles) in {frame_ms:.1} ms wall",
-        args.width,
-        args.height,
+        args.frame.width,
+        args.frame.height,
         args.file
             .as_ref()
             .map_or(args.scene.clone(), |f| f.display().to_string()),
         scene.lights.len(),
         options.mode,
-        args.tile.pixels()
+        args.frame.tile.pixels()
     );
     match timer.and_then(|mut t| t.collect(&gpu.device, true).pop()) {
         Some(t) => println!(

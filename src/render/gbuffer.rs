@@ -4,6 +4,7 @@ use crate::render::gpu_data::Vertex;
 use crate::render::gpu_scene::GpuScene;
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{self, RenderTargets};
+use crate::render::{storage_entry, texture_entry};
 
 /// The pipeline and layouts of the G-buffer pass (long-lived; per-frame data lives elsewhere).
 pub struct GBufferPass {
@@ -16,16 +17,7 @@ pub struct GBufferPass {
 
 impl GBufferPass {
     pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
-        let storage = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: true },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
+        let storage = |binding| storage_entry(binding, wgpu::ShaderStages::VERTEX_FRAGMENT, true);
         let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("GBufferPass::scene_layout"),
             entries: &[storage(0), storage(1)],
@@ -33,16 +25,7 @@ impl GBufferPass {
         let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("GBufferPass::material_layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                texture_entry(0, wgpu::ShaderStages::FRAGMENT, true),
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::FRAGMENT,

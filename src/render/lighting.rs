@@ -2,6 +2,7 @@
 
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{self, RenderTargets};
+use crate::render::{storage_entry, texture_entry};
 
 /// Tiled (culled) shading or the brute-force reference, which runs the same shader code with
 /// culling compiled out: every pixel visits every light.
@@ -71,16 +72,8 @@ impl LightingPass {
         frame_layout: &wgpu::BindGroupLayout,
         tile: TileSize,
     ) -> Self {
-        let gbuffer_texture = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
+        let compute = wgpu::ShaderStages::COMPUTE;
+        let gbuffer_texture = |binding| texture_entry(binding, compute, false);
         let targets_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("LightingPass::targets_layout"),
             entries: &[
@@ -97,12 +90,12 @@ impl LightingPass {
                     },
                     count: None,
                 },
-                storage_entry(4, false),
+                storage_entry(4, compute, false),
             ],
         });
         let lights_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("LightingPass::lights_layout"),
-            entries: &[storage_entry(0, true)],
+            entries: &[storage_entry(0, compute, true)],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("LightingPass::pipeline_layout"),
@@ -191,18 +184,5 @@ impl LightingPass {
         pass.set_bind_group(1, frame, &[]);
         pass.set_bind_group(2, lights, &[]);
         pass.dispatch_workgroups(targets.tiles_x, targets.tiles_y, 1);
-    }
-}
-
-fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
     }
 }

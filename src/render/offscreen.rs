@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::render::readback;
-use crate::render::targets::check_size;
+use crate::render::targets::{check_size, Target};
 
 /// 8-bit sRGB, as PNG stores it: the hardware encodes, the present shader writes linear.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -16,21 +16,14 @@ pub struct OffscreenTarget {
 impl OffscreenTarget {
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Result<Self> {
         check_size(device, width, height)?;
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("PresentPass::offscreen"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&Default::default());
+        let Target { texture, view } = Target::new(
+            device,
+            "PresentPass::offscreen",
+            width,
+            height,
+            OFFSCREEN_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
         Ok(Self { texture, view })
     }
 

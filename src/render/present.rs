@@ -3,6 +3,7 @@
 
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::RenderTargets;
+use crate::render::{storage_entry, texture_entry};
 
 /// The operator that maps HDR radiance into the displayable range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -38,16 +39,8 @@ impl PresentPass {
         frame_layout_entry: wgpu::BindGroupLayoutEntry,
         format: wgpu::TextureFormat,
     ) -> Self {
-        let texture = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
+        let fragment = wgpu::ShaderStages::FRAGMENT;
+        let texture = |binding| texture_entry(binding, fragment, false);
         // The HDR image and the frame uniforms, plus the G-buffer and the tile statistics for
         // the debug views.
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -61,16 +54,7 @@ impl PresentPass {
                 texture(2),
                 texture(3),
                 texture(4),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 5,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
+                storage_entry(5, fragment, true),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

@@ -20,6 +20,35 @@ pub struct Target {
     pub view: wgpu::TextureView,
 }
 
+impl Target {
+    /// A single-level 2D texture of `format`.
+    pub fn new(
+        device: &wgpu::Device,
+        label: &str,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+    ) -> Self {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        Self { texture, view }
+    }
+}
+
 /// All size-dependent GPU memory of the renderer, rebuilt on resize.
 pub struct RenderTargets {
     pub width: u32,
@@ -41,24 +70,8 @@ impl RenderTargets {
         let gbuffer = wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::COPY_SRC;
-        let target = |label: &str, format, usage| {
-            let texture = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            });
-            let view = texture.create_view(&Default::default());
-            Target { texture, view }
-        };
+        let target =
+            |label, format, usage| Target::new(device, label, width, height, format, usage);
         let tiles_x = width.div_ceil(tile.pixels());
         let tiles_y = height.div_ceil(tile.pixels());
         Ok(Self {

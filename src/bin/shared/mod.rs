@@ -26,6 +26,26 @@ impl From<Mode> for ShadingMode {
     }
 }
 
+/// What a frame is: its size, shading mode, tile size, light seed and view.
+#[derive(clap::Args, Clone)]
+pub struct FrameArgs {
+    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: u32,
+    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: u32,
+    #[arg(long, value_enum, default_value_t = Mode::Tiled)]
+    pub mode: Mode,
+    /// Tile side in pixels: 8, 16 or 32.
+    #[arg(long, default_value = "16", value_parser = parse_tile)]
+    pub tile: TileSize,
+    /// Seed of the random lights (and of their motion).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess.
+    #[arg(long, default_value = "lit", value_parser = parse_view)]
+    pub view: DebugView,
+}
+
 pub fn parse_tile(s: &str) -> Result<TileSize, String> {
     let pixels: u32 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
     TileSize::from_pixels(pixels).ok_or_else(|| format!("tile must be 8, 16 or 32, not {pixels}"))
