@@ -2,17 +2,18 @@
 //!
 //! Module map:
 //! - [`gpu`]: headless device creation and capture of wgpu validation errors.
-//! - [`scene`]: meshes, materials, instances, lights (with validation), camera, and
-//!   [`scene::generated`] scenes and seeded light fields.
+//! - [`scene`]: meshes, materials, instances, lights (with validation), camera;
+//!   [`scene::generated`] scenes and seeded light fields, [`scene::animation`] deterministic
+//!   light motion, [`scene::gltf_import`] glTF 2.0 files with KHR_lights_punctual.
 //! - [`render`]: the [`Renderer`] and its passes, one file each: [`render::gbuffer`] (raster
 //!   G-buffer), [`render::lighting`] (per-tile culling and shading, compute),
-//!   [`render::present`] (exposure, tonemap, sRGB); plus shader loading, the uploaded
-//!   [`GpuScene`], render targets, GPU timing and readback.
-//! - [`reference`]: the CPU oracle (f64 shading of a read-back G-buffer, and the tonemap).
+//!   [`render::present`] (exposure, tonemap, sRGB, debug views); plus shader loading, the
+//!   uploaded [`GpuScene`], render targets, GPU timing and readback.
+//! - [`reference`](mod@reference): the CPU oracle (f64 shading of a read-back G-buffer, and the tonemap).
 //! - [`error`]: typed errors.
 //!
 //! The lighting model is written once in `shaders/lighting_equations.wgsl` and mirrored once
-//! in [`reference`]; DESIGN.md in the project's shared notes states it.
+//! in [`reference`](mod@reference); DESIGN.md in the project's shared notes states it.
 //!
 //! The renderer borrows the caller's device, queue and encoder, and renders into the
 //! caller's texture view:
