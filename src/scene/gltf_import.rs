@@ -437,7 +437,7 @@ impl<'a> Importer<'a> {
             Some(normals) if normals.len() == mesh.positions.len() => Ok(Mesh { normals, ..mesh }),
             Some(_) => Err(bad("NORMAL count differs from POSITION count".into())),
             None => {
-                log::info!("mesh '{name}' has no normals: generated face normals");
+                log::warn!("mesh '{name}' has no normals: generated face normals");
                 Ok(with_face_normals(&mesh))
             }
         }
