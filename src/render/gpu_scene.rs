@@ -214,11 +214,6 @@ impl GpuScene {
     pub fn lights_bind_group(&self) -> &wgpu::BindGroup {
         &self.lights.bind_group
     }
-
-    /// The lights storage buffer (one [`GpuLight`] a light).
-    pub fn lights_buffer(&self) -> &wgpu::Buffer {
-        &self.lights.buffer
-    }
 }
 
 /// The most lights one storage binding of this device can hold.

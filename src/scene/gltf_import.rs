@@ -741,10 +741,6 @@ fn sampler(sampler: &gltf::texture::Sampler) -> SamplerDesc {
                     | MinFilter::NearestMipmapLinear
             )
         ),
-        mipmap_linear: matches!(
-            min,
-            Some(MinFilter::LinearMipmapLinear | MinFilter::NearestMipmapLinear)
-        ),
         wrap_u: wrap(sampler.wrap_s()),
         wrap_v: wrap(sampler.wrap_t()),
     }

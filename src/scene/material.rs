@@ -16,7 +16,6 @@ pub struct TextureImage {
 pub struct SamplerDesc {
     pub mag_linear: bool,
     pub min_linear: bool,
-    pub mipmap_linear: bool,
     pub wrap_u: Wrap,
     pub wrap_v: Wrap,
 }
