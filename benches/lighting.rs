@@ -19,14 +19,14 @@ use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
     GpuTimer, OffscreenTarget, PassTimes, RenderOptions, RenderTargets, Renderer, RendererConfig,
-    ShadingMode, TileSize, LIGHT_BYTES, OFFSCREEN_FORMAT,
+    ShadingMode, Spread, TileSize, LIGHT_BYTES, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, LightField};
 
 const LIGHTS: [usize; 5] = [256, 1024, 4096, 16384, 65536];
 const RESOLUTIONS: [(u32, u32); 3] = [(640, 360), (1280, 720), (1920, 1080)];
 const SEED: u64 = 2024;
-/// The configurations the issue sets targets for; never skipped.
+/// The configurations the README sets targets for; never skipped.
 const TARGETS: [(usize, u32, u32); 2] = [(1024, 1280, 720), (4096, 1280, 720)];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -40,31 +40,7 @@ struct Config {
 }
 
 fn mode_name<S: serde::Serializer>(mode: &ShadingMode, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(match mode {
-        ShadingMode::Tiled => "tiled",
-        ShadingMode::BruteForce => "brute",
-    })
-}
-
-#[derive(Debug, Clone, Copy, Default, Serialize)]
-struct Spread {
-    median: f64,
-    p95: f64,
-    min: f64,
-    max: f64,
-}
-
-impl Spread {
-    fn of(mut values: Vec<f64>) -> Self {
-        values.sort_by(f64::total_cmp);
-        let at = |q: f64| values[((values.len() - 1) as f64 * q).round() as usize];
-        Self {
-            median: at(0.5),
-            p95: at(0.95),
-            min: values[0],
-            max: values[values.len() - 1],
-        }
-    }
+    s.serialize_str(mode.name())
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -133,16 +109,8 @@ fn main() {
                     Some((w.parse().ok()?, h.parse().ok()?))
                 })
             }
-            "--tile" => {
-                options.tiles = list(args.next(), |v| TileSize::from_pixels(v.parse().ok()?))
-            }
-            "--mode" => {
-                options.modes = list(args.next(), |v| match v {
-                    "tiled" => Some(ShadingMode::Tiled),
-                    "brute" => Some(ShadingMode::BruteForce),
-                    _ => None,
-                })
-            }
+            "--tile" => options.tiles = list(args.next(), |v| v.parse().ok()),
+            "--mode" => options.modes = list(args.next(), |v| v.parse().ok()),
             other => {
                 eprintln!(
                     "unknown argument '{other}' (known: --full, --lights, --res, --tile, --mode)"

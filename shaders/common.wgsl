@@ -1,5 +1,8 @@
-// common.wgsl — types every pass shares: the per-frame uniforms and the GPU light record.
-// Mirrored by src/render/gpu_data.rs; tests/shaders.rs checks both layouts through naga.
+// common.wgsl — what every pass shares: the per-frame uniforms at group 0, binding 0, and
+// the GPU light record. Mirrored by src/render/gpu_data.rs; tests/shaders.rs checks both
+// layouts through naga. The constants shared with Rust (LIGHT_*, TONEMAP_*, VIEW_*,
+// CELL_SIZE) are not written here: the loader (src/render/shaders.rs) emits them from the
+// Rust definitions ahead of this file.
 
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
@@ -21,9 +24,7 @@ struct FrameUniforms {
     _pad2: u32,
 }
 
-const LIGHT_DIRECTIONAL: u32 = 0u;
-const LIGHT_POINT: u32 = 1u;
-const LIGHT_SPOT: u32 = 2u;
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
 
 struct GpuLight {
     position: vec3<f32>,

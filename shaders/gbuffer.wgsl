@@ -21,7 +21,6 @@ struct MaterialData {
     _pad1: u32,
 }
 
-@group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(1) @binding(0) var<storage, read> instances: array<InstanceData>;
 @group(1) @binding(1) var<storage, read> materials: array<MaterialData>;
 @group(2) @binding(0) var base_color_texture: texture_2d<f32>;

@@ -15,8 +15,7 @@ const SPAN: u32 = TILE_SIZE / GROUP_SIZE;
 const PIXELS: u32 = SPAN * SPAN;
 const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
 // Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile).
-const CELL: u32 = 8u;
-const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL;
+const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL_SIZE;
 const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
 // Lights culled per round: 4 per invocation in a 16x16 workgroup, 16 in an 8x8 one.
 const CHUNK: u32 = 1024u;
@@ -30,13 +29,12 @@ const LIST_WORDS: u32 = LIST_CAPACITY / 32u;
 // then the lights each cell shades.
 const STATS_WORDS: u32 = 1u + CELLS;
 
-@group(0) @binding(0) var gbuffer_position: texture_2d<f32>;
-@group(0) @binding(1) var gbuffer_normal: texture_2d<f32>;
-@group(0) @binding(2) var gbuffer_albedo: texture_2d<f32>;
-@group(0) @binding(3) var hdr_output: texture_storage_2d<rgba16float, write>;
+@group(1) @binding(0) var gbuffer_position: texture_2d<f32>;
+@group(1) @binding(1) var gbuffer_normal: texture_2d<f32>;
+@group(1) @binding(2) var gbuffer_albedo: texture_2d<f32>;
+@group(1) @binding(3) var hdr_output: texture_storage_2d<rgba16float, write>;
 // Per-tile culling statistics (STATS_WORDS a tile), for benchmarks and the heatmap.
-@group(0) @binding(4) var<storage, read_write> tile_stats: array<u32>;
-@group(1) @binding(0) var<uniform> frame: FrameUniforms;
+@group(1) @binding(4) var<storage, read_write> tile_stats: array<u32>;
 @group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
 
 // Bounds of each cell's G-buffer points as order-preserving keys, 6 a cell: world x, y, z then
@@ -188,7 +186,7 @@ fn pixel_coord(group: vec3<u32>, local: vec3<u32>, k: u32) -> vec2<u32> {
 }
 
 fn cell_of(coord: vec2<u32>) -> u32 {
-    let within = (coord % TILE_SIZE) / CELL;
+    let within = (coord % TILE_SIZE) / CELL_SIZE;
     return within.y * CELLS_PER_SIDE + within.x;
 }
 

@@ -1,4 +1,4 @@
-// lighting_equations.wgsl — the lighting model of DESIGN.md, the one place it is written in WGSL.
+// lighting_equations.wgsl — the lighting model (docs/ARCHITECTURE.md), the one place it is written in WGSL.
 // Mirrored in f64 by src/reference.rs (the CPU oracle); keep the two in step.
 
 struct Surface {

@@ -5,22 +5,14 @@
 // The loader prefixes ENCODE_SRGB: true when the target format stores its bytes as given
 // (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb).
 
-const TONEMAP_NONE: u32 = 0u;
-const TONEMAP_REINHARD: u32 = 1u;
-const TONEMAP_ACES: u32 = 2u;
+// The largest finite half float: the HDR image cannot hold more.
+const MAX_HDR: f32 = 65504.0;
 
-const VIEW_LIT: u32 = 0u;
-const VIEW_HEATMAP: u32 = 1u;
-const VIEW_POSITION: u32 = 2u;
-const VIEW_NORMAL: u32 = 3u;
-const VIEW_ALBEDO: u32 = 4u;
-
-@group(0) @binding(0) var hdr_image: texture_2d<f32>;
-@group(0) @binding(1) var<uniform> frame: FrameUniforms;
-@group(0) @binding(2) var gbuffer_position: texture_2d<f32>;
-@group(0) @binding(3) var gbuffer_normal: texture_2d<f32>;
-@group(0) @binding(4) var gbuffer_albedo: texture_2d<f32>;
-@group(0) @binding(5) var<storage, read> tile_stats: array<u32>;
+@group(1) @binding(0) var hdr_image: texture_2d<f32>;
+@group(1) @binding(1) var gbuffer_position: texture_2d<f32>;
+@group(1) @binding(2) var gbuffer_normal: texture_2d<f32>;
+@group(1) @binding(3) var gbuffer_albedo: texture_2d<f32>;
+@group(1) @binding(4) var<storage, read> tile_stats: array<u32>;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
@@ -117,8 +109,8 @@ fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
     }
     // The lighting pass's statistics: per tile the list length, then a count per cell.
     let tile = coord / frame.tile_size;
-    let cells_per_side = frame.tile_size / 8u;
-    let cell = (coord % frame.tile_size) / 8u;
+    let cells_per_side = frame.tile_size / CELL_SIZE;
+    let cell = (coord % frame.tile_size) / CELL_SIZE;
     let stats_words = 1u + cells_per_side * cells_per_side;
     let tiles_x = (size.x + frame.tile_size - 1u) / frame.tile_size;
     let lights = tile_stats[(tile.y * tiles_x + tile.x) * stats_words + 1u + cell.y * cells_per_side + cell.x];
@@ -143,9 +135,12 @@ fn debug_color(coord: vec2<u32>) -> vec3<f32> {
         case VIEW_ALBEDO: {
             return textureLoad(gbuffer_albedo, coord, 0).rgb;
         }
-        default: {
-            // Shininess, log2 scaled: 1 is black, 4096 white.
+        case VIEW_SHININESS: {
+            // Log2 scaled: 1 is black, 4096 white.
             return vec3<f32>(log2(max(textureLoad(gbuffer_albedo, coord, 0).a, 1.0)) / 12.0);
+        }
+        default: {
+            return vec3<f32>(0.0);
         }
     }
 }
@@ -156,7 +151,10 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     var color: vec3<f32>;
     if frame.debug_view == VIEW_LIT {
         let hdr = textureLoad(hdr_image, coord, 0).rgb;
-        color = saturate(tonemap(max(hdr, vec3<f32>(0.0)) * frame.exposure, frame.tonemap));
+        // Clamped to the largest half float first, so no exposure can overflow a tonemap's
+        // products into infinity or NaN.
+        let exposed = clamp(hdr * frame.exposure, vec3<f32>(0.0), vec3<f32>(MAX_HDR));
+        color = saturate(tonemap(exposed, frame.tonemap));
     } else {
         // Debug views show their values as they are: no exposure, no tonemap.
         color = saturate(debug_color(coord));

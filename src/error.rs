@@ -1,6 +1,9 @@
-//! The library's typed errors: every failure a caller can cause or meet names its cause.
+//! The library's typed errors: every failure a caller can cause or meet names its cause, and
+//! each kind of cause is a variant a caller can match.
 
 use std::path::PathBuf;
+
+use glam::{Vec2, Vec3};
 
 /// Result alias for the whole crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -22,6 +25,170 @@ pub enum LightError {
     OuterOutOfRange(f32),
 }
 
+/// Why a mesh was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    #[error("{positions} positions, {normals} normals and {uvs} uvs (normals must match positions; uvs too, or be absent)")]
+    AttributeCounts {
+        positions: usize,
+        normals: usize,
+        uvs: usize,
+    },
+    #[error("{0} indices: not a non-empty triangle list")]
+    NotTriangles(usize),
+    #[error("index {index} is out of range ({vertices} vertices)")]
+    IndexOutOfRange { index: u32, vertices: usize },
+    #[error("non-finite position {0}")]
+    NonFinitePosition(Vec3),
+    #[error("position {0} lies beyond ±1e18, where the lighting's squared distances overflow")]
+    PositionTooLarge(Vec3),
+    #[error("non-finite normal {0}")]
+    NonFiniteNormal(Vec3),
+    #[error("non-finite uv {0}")]
+    NonFiniteUv(Vec2),
+}
+
+/// Why a material was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MaterialError {
+    #[error("base colour {0} must be finite and non-negative")]
+    BaseColor(Vec3),
+    #[error("shininess {0} must be finite and above 0")]
+    Shininess(f32),
+    #[error("specular intensity {0} must be finite and not negative")]
+    Specular(f32),
+}
+
+/// Why a camera was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CameraError {
+    #[error("camera has a non-finite value")]
+    NotFinite,
+    #[error("camera eye and target coincide")]
+    EyeAtTarget,
+    #[error("camera up vector is parallel to the view direction")]
+    UpParallel,
+    #[error("camera fov_y {0} must lie in (0, pi)")]
+    FieldOfView(f32),
+    #[error("camera planes need 0 < near < far (near {near}, far {far})")]
+    Planes { near: f32, far: f32 },
+}
+
+/// Why a scene's parts do not fit together.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SceneError {
+    #[error("material '{material}' uses texture {texture} of {count}")]
+    MissingTexture {
+        material: String,
+        texture: usize,
+        count: usize,
+    },
+    #[error("texture {index} is {width}x{height} with {bytes} bytes of RGBA8")]
+    BadTexture {
+        index: usize,
+        width: u32,
+        height: u32,
+        bytes: usize,
+    },
+    #[error(
+        "instance {index} uses mesh {mesh} of {meshes} and material {material} of {materials}"
+    )]
+    MissingPart {
+        index: usize,
+        mesh: usize,
+        meshes: usize,
+        material: usize,
+        materials: usize,
+    },
+    #[error("instance {0} has a non-finite or singular transform")]
+    BadTransform(usize),
+    #[error("ambient colour {0} must be finite and non-negative")]
+    Ambient(Vec3),
+}
+
+/// Why per-frame render options were rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OptionsError {
+    #[error("exposure must be finite and positive, not {0}")]
+    Exposure(f32),
+}
+
+/// Why a glTF file could not be imported (the file's path comes with [`Error::Gltf`]).
+#[derive(Debug, thiserror::Error)]
+pub enum GltfError {
+    #[error("file not found")]
+    NotFound,
+    #[error("not a regular file")]
+    NotAFile,
+    #[error("{what} '{uri}' is refused: {reason}")]
+    UriRefused {
+        what: &'static str,
+        uri: String,
+        reason: &'static str,
+    },
+    #[error("{0}")]
+    Parse(String),
+    #[error("it requires the extension {0}, which is not supported")]
+    UnsupportedExtension(String),
+    // The URI as the file writes it, never the path it resolved to.
+    #[error("{what} '{uri}' is missing")]
+    MissingFile { what: &'static str, uri: String },
+    #[error("{0}")]
+    Load(String),
+    #[error("mesh '{mesh}': {what} accessor {accessor} reads outside its buffer or is empty")]
+    AccessorOutOfRange {
+        mesh: String,
+        what: &'static str,
+        accessor: usize,
+    },
+    #[error("mesh '{mesh}': {what} accessor {accessor} {reason}")]
+    BadAccessor {
+        mesh: String,
+        what: &'static str,
+        accessor: usize,
+        reason: String,
+    },
+    #[error("{element}: {count} {what} exceed the import budget of {limit}")]
+    OverBudget {
+        element: String,
+        what: &'static str,
+        count: u64,
+        limit: u64,
+    },
+    #[error("mesh '{0}': a primitive has no POSITION attribute")]
+    NoPositions(String),
+    #[error("mesh '{mesh}': {reason}")]
+    BadMesh { mesh: String, reason: MeshError },
+    #[error("mesh '{0}' has no triangles")]
+    NoTriangles(String),
+    #[error("the node graph has a cycle through node '{0}'")]
+    Cycle(String),
+    #[error("node '{0}' has more than one parent (glTF nodes form strict trees)")]
+    SharedNode(String),
+    #[error("node '{node}' lies deeper than {limit} levels in the hierarchy")]
+    TooDeep { node: String, limit: usize },
+    #[error("the file has no scene and no nodes")]
+    Empty,
+    #[error("camera {0} does not exist (the file has {1} cameras)")]
+    NoSuchCamera(usize, usize),
+    #[error("camera {0} is {1}")]
+    UnusableCamera(usize, &'static str),
+    #[error("light '{name}': {reason}")]
+    BadLight { name: String, reason: LightError },
+    #[error("material '{material}': {reason}")]
+    BadMaterial {
+        material: String,
+        reason: MaterialError,
+    },
+    #[error("material '{material}': extras.{key} is not a number")]
+    BadExtras { material: String, key: String },
+    #[error("image {image}: {reason}")]
+    BadImage { image: usize, reason: String },
+    /// The imported scene failed the renderer's own validation.
+    #[error("{0}")]
+    Scene(Box<Error>),
+}
+
 /// Errors of the tilelight library.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -39,8 +206,21 @@ pub enum Error {
     },
     #[error("light {index}: {reason}")]
     InvalidLight { index: usize, reason: LightError },
+    #[error("mesh '{mesh}': {reason}")]
+    InvalidMesh { mesh: String, reason: MeshError },
+    #[error("material '{material}': {reason}")]
+    InvalidMaterial {
+        material: String,
+        reason: MaterialError,
+    },
+    #[error("{0}")]
+    InvalidCamera(CameraError),
     #[error("invalid scene: {0}")]
-    InvalidScene(String),
+    InvalidScene(SceneError),
+    #[error("invalid render options: {0}")]
+    InvalidOptions(OptionsError),
+    #[error("unknown built-in scene '{name}' (known: {known})")]
+    UnknownScene { name: String, known: String },
     #[error("invalid render size {width}x{height}: {reason}")]
     InvalidSize {
         width: u32,
@@ -57,13 +237,19 @@ pub enum Error {
         limit: u64,
         max_lights: u64,
     },
-    #[error("{}: {reason}", path.display())]
-    Gltf {
-        path: PathBuf,
-        reason: crate::scene::gltf_import::GltfError,
+    #[error("{what} is {size} {unit}, above this device's limit of {limit}")]
+    ExceedsDevice {
+        what: String,
+        size: u64,
+        limit: u64,
+        unit: &'static str,
     },
+    #[error("{}: {reason}", path.display())]
+    Gltf { path: PathBuf, reason: GltfError },
     #[error("GPU validation error: {0}")]
     Gpu(String),
+    #[error("GPU trace: {0}")]
+    Trace(String),
     #[error("reading back from the GPU failed: {0}")]
     Readback(String),
 }

@@ -11,9 +11,10 @@
 //!   uploaded [`GpuScene`], render targets, GPU timing and readback.
 //! - [`reference`](mod@reference): the CPU oracle (f64 shading of a read-back G-buffer, and the tonemap).
 //! - [`error`]: typed errors.
+//! - `cli` (feature `cli`, on by default): what the binaries and the benchmark share.
 //!
 //! The lighting model is written once in `shaders/lighting_equations.wgsl` and mirrored once
-//! in [`reference`](mod@reference); DESIGN.md in the project's shared notes states it.
+//! in [`reference`](mod@reference); `docs/ARCHITECTURE.md` states it.
 //!
 //! The renderer borrows the caller's device, queue and encoder, and renders into the
 //! caller's texture view:
@@ -40,6 +41,8 @@
 //! # Ok(()) }
 //! ```
 
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod error;
 pub mod gpu;
 pub mod reference;

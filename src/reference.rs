@@ -3,8 +3,8 @@
 
 use glam::DVec3;
 
+use crate::render::config::Tonemap;
 use crate::render::readback::GBufferImage;
-use crate::render::Tonemap;
 use crate::scene::{Light, LightKind};
 
 /// One G-buffer texel as the lighting pass sees it.
@@ -170,7 +170,8 @@ pub fn linear_to_srgb(x: f64) -> f64 {
 
 /// The 8-bit sRGB value the present pass should write for an HDR colour.
 pub fn present(hdr: DVec3, exposure: f64, operator: Tonemap) -> [u8; 3] {
-    let c = tonemap(hdr.max(DVec3::ZERO) * exposure, operator).clamp(DVec3::ZERO, DVec3::ONE);
+    let exposed = (hdr * exposure).clamp(DVec3::ZERO, DVec3::splat(65504.0));
+    let c = tonemap(exposed, operator).clamp(DVec3::ZERO, DVec3::ONE);
     c.to_array()
         .map(|x| (linear_to_srgb(x) * 255.0).round() as u8)
 }

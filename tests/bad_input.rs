@@ -8,6 +8,7 @@ use std::process::Command;
 
 use common::gpu;
 use glam::Vec3;
+use tilelight::error::{CameraError, MaterialError, MeshError, SceneError};
 use tilelight::render::{RendererConfig, TileSize, OFFSCREEN_FORMAT};
 use tilelight::scene::{generated, LightKind};
 use tilelight::{Error, Light, LightError, Renderer};
@@ -208,25 +209,60 @@ fn invalid_lights_are_rejected_with_their_index_and_cause() {
 fn invalid_scenes_are_rejected() {
     let mut scene = generated::grid();
     scene.instances[3].mesh = 99;
-    assert!(matches!(scene.validate(), Err(Error::InvalidScene(m)) if m.contains("instance 3")));
+    assert!(matches!(
+        scene.validate(),
+        Err(Error::InvalidScene(SceneError::MissingPart {
+            index: 3,
+            mesh: 99,
+            ..
+        }))
+    ));
 
     let mut scene = generated::grid();
     scene.meshes[0].positions[1].y = f32::NAN;
-    assert!(
-        matches!(scene.validate(), Err(Error::InvalidScene(m)) if m.contains("non-finite position"))
-    );
+    assert!(matches!(
+        scene.validate(),
+        Err(Error::InvalidMesh {
+            reason: MeshError::NonFinitePosition(_),
+            ..
+        })
+    ));
 
     let mut scene = generated::grid();
     scene.materials[0].shininess = 0.0;
-    assert!(matches!(scene.validate(), Err(Error::InvalidScene(m)) if m.contains("shininess")));
+    assert!(matches!(
+        scene.validate(),
+        Err(Error::InvalidMaterial {
+            reason: MaterialError::Shininess(s),
+            ..
+        }) if s == 0.0
+    ));
 
     let mut scene = generated::grid();
     scene.camera.target = scene.camera.eye;
-    assert!(matches!(scene.validate(), Err(Error::InvalidScene(m)) if m.contains("coincide")));
+    assert!(matches!(
+        scene.validate(),
+        Err(Error::InvalidCamera(CameraError::EyeAtTarget))
+    ));
 
-    assert!(
-        matches!(generated::builtin("nope", 0, 0), Err(Error::InvalidScene(m)) if m.contains("unknown built-in scene 'nope'"))
-    );
+    let mut scene = generated::grid();
+    scene.camera.far = scene.camera.near * 0.5;
+    assert!(matches!(
+        scene.validate(),
+        Err(Error::InvalidCamera(CameraError::Planes { .. }))
+    ));
+
+    let mut scene = generated::grid();
+    scene.ambient.y = -1.0;
+    assert!(matches!(
+        scene.validate(),
+        Err(Error::InvalidScene(SceneError::Ambient(_)))
+    ));
+
+    assert!(matches!(
+        generated::builtin("nope", 0, 0),
+        Err(Error::UnknownScene { name, .. }) if name == "nope"
+    ));
 }
 
 #[test]

@@ -122,7 +122,9 @@ fn sixty_five_thousand_lights_work_and_more_than_the_device_holds_is_an_error() 
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(
-        stderr.contains("more than this device holds") && stderr.contains("allows at most"),
+        stderr.contains("200000000 lights need")
+            && stderr.contains("above this device's storage buffer limit")
+            && stderr.contains("lights)"),
         "{stderr}"
     );
 }

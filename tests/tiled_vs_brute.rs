@@ -1,6 +1,6 @@
 //! Tiled shading must equal the brute-force reference: culling is conservative, no tile list
 //! overflows, and the light order is the same, so the HDR output is expected bit-identical
-//! (the issue allows one unit in the last place of Rgba16Float).
+//! (one unit in the last place of Rgba16Float is allowed).
 
 mod common;
 

@@ -1,22 +1,20 @@
-//! `tilelight render`: renders a scene offscreen to a PNG and prints the adapter and timings.
-
-mod shared;
+//! `tilelight render`: renders a scene offscreen to an image and prints the adapter and timings.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::bail;
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 use glam::Vec3;
-use shared::{load_scene, parse_positive, write_png, FrameArgs};
+use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    DebugView, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
-    OFFSCREEN_FORMAT,
+    max_lights, DebugView, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
+    Tonemap, OFFSCREEN_FORMAT,
 };
-use tilelight::scene::generated::BUILTIN_SCENES;
-use tilelight::scene::gltf_import::ImportOptions;
+use tilelight::scene::generated::{self, BUILTIN_SCENES};
+use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
 use tilelight::Scene;
 
 #[derive(Parser)]
@@ -32,8 +30,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render a scene offscreen and write it as a PNG.
-    Render(RenderArgs),
+    /// Render a scene offscreen and write it as a PNG or JPEG.
+    Render(Box<RenderArgs>),
     /// List the built-in scenes.
     Scenes,
 }
@@ -44,44 +42,62 @@ struct RenderArgs {
     frame: FrameArgs,
     /// A glTF 2.0 file (.gltf or .glb) to render instead of --scene.
     file: Option<PathBuf>,
-    /// Built-in scene to render: builtin:NAME (see `tilelight scenes`).
-    #[arg(long, default_value = "builtin:grid")]
-    scene: String,
-    /// Seeded random point and spot lights added inside the scene's bounds to its own
-    /// [default: 1024 for built-in scenes, 0 for files].
-    #[arg(long)]
+    /// Built-in scene to render: builtin:NAME (see `tilelight scenes`) [default: builtin:grid].
+    #[arg(long, conflicts_with = "file")]
+    scene: Option<String>,
+    /// Seeded random point and spot lights added to the scene's own, sized to its bounds for
+    /// files [default: 1024 for built-in scenes, 0 for files].
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_count)]
     lights: Option<usize>,
-    /// glTF camera N (cameras[N]) instead of the file's first perspective camera.
+    /// For a file without lights (and no --lights): render without the default key and fill
+    /// lights.
     #[arg(long)]
+    no_default_lights: bool,
+    /// glTF camera N (cameras[N]) instead of the file's first perspective camera.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_count)]
     camera: Option<usize>,
     /// Range of glTF point and spot lights that have none [default: 16 * sqrt(intensity)].
-    #[arg(long, value_parser = parse_positive)]
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_positive)]
     light_range: Option<f32>,
-    #[arg(long, value_enum, default_value_t = TonemapArg::Aces)]
-    tonemap: TonemapArg,
-    /// Multiplies the HDR radiance before the tonemap.
-    #[arg(long, default_value_t = 1.0, value_parser = parse_exposure, allow_negative_numbers = true)]
+    /// Limits on what a glTF file may contain, KEY=N[,KEY=N]: vertices, indices, instances,
+    /// texture-pixels, node-depth [default: 33554432, 100663296, 262144, 268435456, 1024].
+    #[arg(long, value_parser = parse_budget)]
+    budget: Option<ImportBudget>,
+    /// none, reinhard or aces.
+    #[arg(long, default_value = "aces")]
+    tonemap: Tonemap,
+    /// Multiplies the HDR radiance before the tonemap (2^-20 to 2^20).
+    #[arg(long, default_value_t = 1.0, value_parser = parse_exposure, allow_hyphen_values = true)]
     exposure: f32,
     /// Ambient colour as linear R,G,B (overrides the scene's).
-    #[arg(long, value_parser = parse_rgb)]
+    #[arg(long, value_parser = parse_rgb, allow_hyphen_values = true)]
     ambient: Option<Vec3>,
     /// Tint specular highlights by the surface colour.
     #[arg(long)]
     specular_tint: bool,
-    /// Output PNG.
+    /// Output image; its extension picks the format: .png, .jpg or .jpeg.
     #[arg(long, default_value = "tilelight.png")]
     out: PathBuf,
+    /// Write the GPU scopes of the rendered frames as a Chrome trace (.json; Perfetto opens it).
+    #[arg(long)]
+    trace: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum TonemapArg {
-    None,
-    Reinhard,
-    Aces,
+fn parse_count(s: &str) -> Result<usize, String> {
+    s.parse()
+        .map_err(|_| format!("expected a whole number of 0 or more, not '{s}'"))
 }
 
 fn parse_exposure(s: &str) -> Result<f32, String> {
-    parse_positive(s).map_err(|_| format!("exposure must be a finite number above 0, not '{s}'"))
+    let range = RenderOptions::EXPOSURE;
+    match s.parse::<f32>() {
+        Ok(e) if range.contains(&e) => Ok(e),
+        _ => Err(format!(
+            "exposure must be a number from 2^-20 to 2^20 ({} to {}), not '{s}'",
+            range.start(),
+            range.end()
+        )),
+    }
 }
 
 fn parse_rgb(s: &str) -> Result<Vec3, String> {
@@ -99,9 +115,36 @@ fn parse_rgb(s: &str) -> Result<Vec3, String> {
     }
 }
 
+fn parse_budget(s: &str) -> Result<ImportBudget, String> {
+    let mut budget = ImportBudget::default();
+    for item in s.split(',') {
+        let (key, value) = item
+            .split_once('=')
+            .ok_or_else(|| format!("expected KEY=N, not '{item}'"))?;
+        let n: u64 = value
+            .trim()
+            .parse()
+            .map_err(|_| format!("{key}: expected a whole number, not '{value}'"))?;
+        match key.trim() {
+            "vertices" => budget.vertices = n,
+            "indices" => budget.indices = n,
+            "instances" => budget.instances = n,
+            "texture-pixels" => budget.texture_pixels = n,
+            "node-depth" => budget.node_depth = n as usize,
+            other => {
+                return Err(format!(
+                    "unknown budget '{other}' (vertices, indices, instances, texture-pixels, \
+                     node-depth)"
+                ))
+            }
+        }
+    }
+    Ok(budget)
+}
+
 fn main() -> ExitCode {
-    shared::init_logging();
-    let cli: Cli = match shared::parse_args() {
+    cli::init_logging();
+    let cli: Cli = match cli::parse_args() {
         Ok(cli) => cli,
         Err(code) => return code,
     };
@@ -117,80 +160,102 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("{}", cli::report(&e));
             ExitCode::FAILURE
         }
     }
 }
 
-fn scene_for(args: &RenderArgs) -> anyhow::Result<Scene> {
+fn scene_for(args: &RenderArgs, max_lights: u64) -> anyhow::Result<Scene> {
     if let Some(file) = &args.file {
         let import = ImportOptions {
             camera: args.camera,
             default_light_range: args.light_range,
+            budget: args.budget.unwrap_or_default(),
         };
-        return load_scene(
+        let extra = args.lights.unwrap_or(0);
+        let mut scene = load_scene(
             &file.to_string_lossy(),
-            args.lights.unwrap_or(0),
+            extra,
             args.frame.seed,
             &import,
-        );
+            max_lights,
+        )?;
+        if scene.lights.is_empty() && !args.no_default_lights {
+            if let Some((lights, ambient)) = generated::default_rig(&scene) {
+                scene.lights = lights;
+                scene.ambient = ambient;
+                eprintln!(
+                    "note: {} has no lights: added a key and a fill light and an ambient of \
+                     {ambient} (--no-default-lights turns this off)",
+                    file.display(),
+                    ambient = ambient.x
+                );
+            }
+        }
+        return Ok(scene);
     }
-    if args.camera.is_some() || args.light_range.is_some() {
-        bail!("--camera and --light-range apply to glTF files only");
+    if args.camera.is_some()
+        || args.light_range.is_some()
+        || args.budget.is_some()
+        || args.no_default_lights
+    {
+        bail!("--camera, --light-range, --budget and --no-default-lights apply to glTF files only");
     }
-    if !args.scene.starts_with("builtin:") {
+    let spec = args.scene.as_deref().unwrap_or("builtin:grid");
+    if !spec.starts_with("builtin:") {
         bail!(
-            "--scene must be builtin:NAME, not '{}' (see `tilelight scenes`; a glTF file is the \
-             FILE argument)",
-            args.scene
+            "--scene must be builtin:NAME, not '{spec}' (see `tilelight scenes`; a glTF file is \
+             the FILE argument)"
         );
     }
     load_scene(
-        &args.scene,
+        spec,
         args.lights.unwrap_or(1024),
         args.frame.seed,
         &ImportOptions::default(),
+        max_lights,
     )
 }
 
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
-    let mut scene = scene_for(args)?;
-    if let Some(ambient) = args.ambient {
-        scene.ambient = ambient;
+    // Every output is checked before any work, so a bad path costs nothing.
+    check_output(&args.out, &[])?;
+    if let Some(trace) = &args.trace {
+        check_output(trace, &["json"])?;
     }
     let gpu = GpuContext::new_headless()?;
     println!("adapter: {}", gpu.adapter_summary());
+    let mut scene = scene_for(args, max_lights(&gpu.device))?;
+    if let Some(ambient) = args.ambient {
+        scene.ambient = ambient;
+    }
 
-    let tile_size = args.frame.tile;
     let config = RendererConfig {
         width: args.frame.width,
         height: args.frame.height,
         output_format: OFFSCREEN_FORMAT,
-        tile_size,
+        tile_size: args.frame.tile,
     };
     let renderer = Renderer::new(&gpu.device, config)?;
     let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &scene)?;
     let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
-    let options = RenderOptions {
-        mode: args.frame.mode.into(),
-        tonemap: match args.tonemap {
-            TonemapArg::None => Tonemap::None,
-            TonemapArg::Reinhard => Tonemap::Reinhard,
-            TonemapArg::Aces => Tonemap::Aces,
-        },
-        exposure: args.exposure,
-        ..Default::default()
-    };
     let mut options = RenderOptions {
+        mode: args.frame.mode,
+        tonemap: args.tonemap,
+        exposure: args.exposure,
         specular_tint: args.specular_tint,
         debug_view: args.frame.view,
-        ..options
+        ..Default::default()
     };
     let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
+    if let (Some(t), Some(_)) = (timer.as_mut(), &args.trace) {
+        t.keep_trace();
+    }
 
     // The first frame pays for lazy driver work; the second is the one timed.
     let mut frame_ms = 0.0;
+    let mut times = Vec::new();
     for frame in 0..2 {
         if frame == 1 && args.frame.view == DebugView::Heatmap {
             // Scale the heatmap to what the first frame shaded.
@@ -215,23 +280,27 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         }
         gpu.finish()?;
         frame_ms = start.elapsed().as_secs_f64() * 1e3;
+        if let Some(t) = timer.as_mut() {
+            times.extend(t.collect(&gpu.device, true));
+        }
     }
     let image = output.read(&gpu.device, &gpu.queue)?;
     gpu.finish()?;
-    write_png(&image, &args.out)?;
+    write_image(&image, &args.out)?;
 
     println!(
-        "rendered {}x{} {}, {} lights ({:?}, {}px tiles) in {frame_ms:.1} ms wall",
+        "rendered {}x{} {}, {} lights ({}, {}px tiles) in {frame_ms:.1} ms wall",
         args.frame.width,
         args.frame.height,
-        args.file
-            .as_ref()
-            .map_or(args.scene.clone(), |f| f.display().to_string()),
+        args.file.as_ref().map_or_else(
+            || args.scene.clone().unwrap_or_else(|| "builtin:grid".into()),
+            |f| f.display().to_string()
+        ),
         scene.lights.len(),
-        options.mode,
+        options.mode.name(),
         args.frame.tile.pixels()
     );
-    match timer.and_then(|mut t| t.collect(&gpu.device, true).pop()) {
+    match times.last() {
         Some(t) => println!(
             "GPU: G-buffer {:.2} ms, lighting {:.2} ms, present {:.2} ms, total {:.2} ms",
             t.gbuffer_ms,
@@ -242,5 +311,9 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         None => println!("GPU: no timestamp queries on this adapter (wall time only)"),
     }
     println!("wrote {}", args.out.display());
+    if let (Some(path), Some(t)) = (&args.trace, &timer) {
+        cli::write_atomically(path, |tmp| Ok(t.write_trace(tmp)?))?;
+        println!("wrote {}", path.display());
+    }
     Ok(())
 }

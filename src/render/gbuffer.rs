@@ -2,44 +2,28 @@
 
 use crate::render::gpu_data::Vertex;
 use crate::render::gpu_scene::GpuScene;
+use crate::render::layout::SceneLayouts;
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{self, RenderTargets};
-use crate::render::{storage_entry, texture_entry};
 
 /// The pipeline and layouts of the G-buffer pass (long-lived; per-frame data lives elsewhere).
 pub struct GBufferPass {
     pipeline: wgpu::RenderPipeline,
-    /// Group 1: instance and material records of a scene.
-    pub scene_layout: wgpu::BindGroupLayout,
-    /// Group 2: a material's base-colour texture and sampler.
-    pub material_layout: wgpu::BindGroupLayout,
 }
 
 impl GBufferPass {
-    pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout) -> Self {
-        let storage = |binding| storage_entry(binding, wgpu::ShaderStages::VERTEX_FRAGMENT, true);
-        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("GBufferPass::scene_layout"),
-            entries: &[storage(0), storage(1)],
-        });
-        let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("GBufferPass::material_layout"),
-            entries: &[
-                texture_entry(0, wgpu::ShaderStages::FRAGMENT, true),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
+    /// Group 0 is the frame, groups 1 and 2 a scene's instances and each material.
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        scene_layouts: &SceneLayouts,
+    ) -> Self {
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("GBufferPass::pipeline_layout"),
             bind_group_layouts: &[
                 Some(frame_layout),
-                Some(&scene_layout),
-                Some(&material_layout),
+                Some(&scene_layouts.instances),
+                Some(&scene_layouts.material),
             ],
             immediate_size: 0,
         });
@@ -89,11 +73,7 @@ impl GBufferPass {
             multiview_mask: None,
             cache: None,
         });
-        Self {
-            pipeline,
-            scene_layout,
-            material_layout,
-        }
+        Self { pipeline }
     }
 
     pub fn encode(

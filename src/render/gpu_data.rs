@@ -26,10 +26,17 @@ pub struct FrameUniforms {
     pub _pad2: u32,
 }
 
-/// Light kinds as the shaders number them.
+/// Light kinds as the shaders number them (emitted into every shader as `LIGHT_*`).
 pub const LIGHT_DIRECTIONAL: u32 = 0;
 pub const LIGHT_POINT: u32 = 1;
 pub const LIGHT_SPOT: u32 = 2;
+
+// The sizes the shaders and the memory budget expect; tests/shaders.rs checks every offset.
+const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 192);
+const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
+const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
+const _: () = assert!(std::mem::size_of::<MaterialData>() == 32);
+const _: () = assert!(std::mem::size_of::<Vertex>() == 32);
 
 /// `GpuLight` of shaders/common.wgsl: 64 bytes a light.
 #[repr(C)]

@@ -4,8 +4,10 @@ use wgpu::util::DeviceExt;
 
 use crate::error::{Error, Result};
 use crate::render::gpu_data::{GpuLight, InstanceData, MaterialData, Vertex};
-use crate::render::Renderer;
-use crate::scene::{validate_lights, Light, SamplerDesc, Scene, TextureImage, Wrap};
+use crate::render::layout::{entries, SceneLayouts};
+use crate::scene::{
+    validate_ambient, validate_lights, Light, SamplerDesc, Scene, TextureImage, Wrap,
+};
 
 /// Vertex and index buffers of one mesh.
 pub struct GpuMesh {
@@ -40,14 +42,15 @@ pub struct GpuScene {
 pub const LIGHT_BYTES: u64 = std::mem::size_of::<GpuLight>() as u64;
 
 impl GpuScene {
-    /// Validates and uploads `scene` for `renderer`'s layouts.
+    /// Validates and uploads `scene` for a renderer's layouts (`Renderer::upload_scene`).
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        renderer: &Renderer,
+        layouts: &SceneLayouts,
         scene: &Scene,
     ) -> Result<Self> {
         scene.validate()?;
+        check_device_limits(device, scene)?;
         let meshes = scene
             .meshes
             .iter()
@@ -99,21 +102,13 @@ impl GpuScene {
         );
         let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("GBufferPass::scene"),
-            layout: &renderer.gbuffer.scene_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: instances.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: materials.as_entire_binding(),
-                },
-            ],
+            layout: &layouts.instances,
+            entries: &entries([instances.as_entire_binding(), materials.as_entire_binding()]),
         });
 
         // Materials without a texture sample a 1x1 white texel: one shader path for all.
         let white = TextureImage {
+            name: "white".into(),
             width: 1,
             height: 1,
             rgba8: vec![255; 4],
@@ -140,17 +135,11 @@ impl GpuScene {
                 let sampler = create_sampler(device, &sampler);
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("GBufferPass::material"),
-                    layout: &renderer.gbuffer.material_layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: wgpu::BindingResource::TextureView(view),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::Sampler(&sampler),
-                        },
-                    ],
+                    layout: &layouts.material,
+                    entries: &entries([
+                        wgpu::BindingResource::TextureView(view),
+                        wgpu::BindingResource::Sampler(&sampler),
+                    ]),
                 })
             })
             .collect();
@@ -166,7 +155,7 @@ impl GpuScene {
             })
             .collect();
 
-        let mut lights = LightBuffer::new(device, &renderer.lighting.lights_layout, 0);
+        let mut lights = LightBuffer::new(device, &layouts.lights, 0);
         lights.set(device, queue, &scene.lights)?;
         Ok(Self {
             meshes,
@@ -198,11 +187,7 @@ impl GpuScene {
 
     /// Replaces the ambient colour (finite and non-negative, else an error).
     pub fn set_ambient(&mut self, ambient: glam::Vec3) -> Result<()> {
-        if !ambient.is_finite() || ambient.min_element() < 0.0 {
-            return Err(Error::InvalidScene(format!(
-                "ambient colour {ambient} must be finite and non-negative"
-            )));
-        }
+        validate_ambient(ambient)?;
         self.ambient = ambient;
         Ok(())
     }
@@ -216,13 +201,94 @@ impl GpuScene {
     }
 }
 
-/// The most lights one storage binding of this device can hold.
-pub fn max_lights(device: &wgpu::Device) -> u64 {
+/// Every buffer and texture of `scene` against this device's limits, before anything is
+/// uploaded, so that a scene too big for the device is an error naming the part and the limit.
+fn check_device_limits(device: &wgpu::Device, scene: &Scene) -> Result<()> {
+    let limits = device.limits();
+    let exceeds = |what: String, size: u64, limit: u64, unit| {
+        if size > limit {
+            Err(Error::ExceedsDevice {
+                what,
+                size,
+                limit,
+                unit,
+            })
+        } else {
+            Ok(())
+        }
+    };
+    let max_side = u64::from(limits.max_texture_dimension_2d);
+    for texture in &scene.textures {
+        let side = u64::from(texture.width.max(texture.height));
+        exceeds(
+            format!(
+                "texture {} ({}x{})",
+                texture.name, texture.width, texture.height
+            ),
+            side,
+            max_side,
+            "pixels a side",
+        )?;
+    }
+    let storage = storage_limit(device);
+    let bytes = |count: usize, each: usize| (count as u64).saturating_mul(each as u64);
+    exceeds(
+        format!(
+            "the instance records of {} instances",
+            scene.instances.len()
+        ),
+        bytes(scene.instances.len(), std::mem::size_of::<InstanceData>()),
+        storage,
+        "bytes",
+    )?;
+    exceeds(
+        format!("the records of {} materials", scene.materials.len()),
+        bytes(scene.materials.len(), std::mem::size_of::<MaterialData>()),
+        storage,
+        "bytes",
+    )?;
+    for mesh in &scene.meshes {
+        exceeds(
+            format!("the vertex buffer of mesh '{}'", mesh.name),
+            bytes(mesh.positions.len(), std::mem::size_of::<Vertex>()),
+            limits.max_buffer_size,
+            "bytes",
+        )?;
+        exceeds(
+            format!("the index buffer of mesh '{}'", mesh.name),
+            bytes(mesh.indices.len(), 4),
+            limits.max_buffer_size,
+            "bytes",
+        )?;
+    }
+    Ok(())
+}
+
+/// The most bytes one storage binding of this device can hold.
+fn storage_limit(device: &wgpu::Device) -> u64 {
     let limits = device.limits();
     limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
-        / LIGHT_BYTES
+}
+
+/// The most lights one storage binding of this device can hold.
+pub fn max_lights(device: &wgpu::Device) -> u64 {
+    storage_limit(device) / LIGHT_BYTES
+}
+
+/// Whether `count` lights fit this device: checked before anything of that size is allocated.
+pub fn check_light_count(device: &wgpu::Device, count: usize) -> Result<()> {
+    let max = max_lights(device).min(u64::from(u32::MAX));
+    if count as u64 <= max {
+        return Ok(());
+    }
+    Err(Error::TooManyLights {
+        count,
+        bytes: (count as u64).saturating_mul(LIGHT_BYTES),
+        limit: storage_limit(device),
+        max_lights: max,
+    })
 }
 
 struct LightBuffer {
@@ -248,10 +314,7 @@ impl LightBuffer {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("LightingPass::lights"),
             layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: buffer.as_entire_binding(),
-            }],
+            entries: &entries([buffer.as_entire_binding()]),
         });
         Self {
             buffer,
@@ -264,21 +327,13 @@ impl LightBuffer {
     }
 
     fn set(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lights: &[Light]) -> Result<()> {
+        check_light_count(device, lights.len())?;
         validate_lights(lights)?;
-        let max = max_lights(device);
-        if lights.len() as u64 > max || lights.len() > u32::MAX as usize {
-            let limits = device.limits();
-            return Err(Error::TooManyLights {
-                count: lights.len(),
-                bytes: lights.len() as u64 * LIGHT_BYTES,
-                limit: limits
-                    .max_storage_buffer_binding_size
-                    .min(limits.max_buffer_size),
-                max_lights: max,
-            });
-        }
         if lights.len() > self.capacity {
-            let grown = lights.len().next_power_of_two().min(max as usize);
+            let grown = lights
+                .len()
+                .next_power_of_two()
+                .min(max_lights(device) as usize);
             *self = Self::new(device, &self.layout, grown);
         }
         self.staging.clear();

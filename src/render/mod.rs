@@ -1,9 +1,11 @@
 //! The renderer: G-buffer pass, tiled lighting pass and present pass, driven on the caller's
 //! device, queue and encoder into the caller's texture view.
 
+pub mod config;
 pub mod gbuffer;
 pub mod gpu_data;
 pub mod gpu_scene;
+pub mod layout;
 pub mod lighting;
 pub mod offscreen;
 pub mod present;
@@ -15,113 +17,28 @@ pub mod timing;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 
+pub use config::{
+    DebugView, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap, CELL_SIZE,
+};
 pub use gbuffer::GBufferPass;
-pub use gpu_scene::{max_lights, GpuScene, LIGHT_BYTES};
-pub use lighting::{LightingPass, ShadingMode, TileSize};
+pub use gpu_scene::{check_light_count, max_lights, GpuScene, LIGHT_BYTES};
+pub use layout::SceneLayouts;
+pub use lighting::LightingPass;
 pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
-pub use present::{PresentPass, Tonemap};
+pub use present::PresentPass;
 pub use readback::{GBufferImage, HdrImage, TileStats};
 pub use targets::RenderTargets;
-pub use timing::{GpuTimer, PassTimes};
+pub use timing::{GpuTimer, PassTimes, Spread};
 
 use gpu_data::FrameUniforms;
-
-/// What a renderer is built for: its size, tile size and the format of the views it renders
-/// into (a surface format or an offscreen one).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RendererConfig {
-    pub width: u32,
-    pub height: u32,
-    pub output_format: wgpu::TextureFormat,
-    pub tile_size: TileSize,
-}
-
-/// Per-frame choices.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RenderOptions {
-    pub mode: ShadingMode,
-    pub tonemap: Tonemap,
-    /// Multiplies the HDR radiance before the tonemap; > 0.
-    pub exposure: f32,
-    /// Tint specular highlights by the surface colour (off: white highlights).
-    pub specular_tint: bool,
-    pub debug_view: DebugView,
-    /// Lights per pixel at the top of the heatmap's scale; 0 means the scene's light count.
-    pub heatmap_max: u32,
-}
-
-impl Default for RenderOptions {
-    fn default() -> Self {
-        Self {
-            mode: ShadingMode::Tiled,
-            tonemap: Tonemap::Aces,
-            exposure: 1.0,
-            specular_tint: false,
-            debug_view: DebugView::Lit,
-            heatmap_max: 0,
-        }
-    }
-}
-
-/// What the present pass shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum DebugView {
-    /// The lit image.
-    #[default]
-    Lit,
-    /// Lights each pixel evaluates (its 8x8 cell's), on a colour scale with a legend.
-    Heatmap,
-    /// World position, as a 4-unit colour grid.
-    Position,
-    /// Normal, mapped from -1..1 to 0..1.
-    Normal,
-    /// Surface colour (linear, shown sRGB-encoded).
-    Albedo,
-    /// Phong shininess, log2 scaled: black 1, white 4096.
-    Shininess,
-}
-
-impl DebugView {
-    pub const ALL: [Self; 6] = [
-        Self::Lit,
-        Self::Heatmap,
-        Self::Position,
-        Self::Normal,
-        Self::Albedo,
-        Self::Shininess,
-    ];
-
-    fn shader_id(self) -> u32 {
-        self as u32
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Lit => "lit",
-            Self::Heatmap => "heatmap",
-            Self::Position => "position",
-            Self::Normal => "normal",
-            Self::Albedo => "albedo",
-            Self::Shininess => "shininess",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|v| v.name() == name)
-    }
-
-    /// The view after this one, wrapping round.
-    pub fn next(self) -> Self {
-        Self::ALL[(self as usize + 1) % Self::ALL.len()]
-    }
-}
 
 /// The three passes, their size-dependent targets and the per-frame uniform buffer.
 pub struct Renderer {
     config: RendererConfig,
-    pub gbuffer: GBufferPass,
-    pub lighting: LightingPass,
-    pub present: PresentPass,
+    scene_layouts: SceneLayouts,
+    gbuffer: GBufferPass,
+    lighting: LightingPass,
+    present: PresentPass,
     targets: RenderTargets,
     frame_uniforms: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
@@ -129,64 +46,11 @@ pub struct Renderer {
     present_targets: wgpu::BindGroup,
 }
 
-/// A layout entry for a 2D float texture (read with textureLoad unless `filterable`).
-pub(crate) fn texture_entry(
-    binding: u32,
-    visibility: wgpu::ShaderStages,
-    filterable: bool,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
-/// A layout entry for a storage buffer.
-pub(crate) fn storage_entry(
-    binding: u32,
-    visibility: wgpu::ShaderStages,
-    read_only: bool,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-fn frame_layout_entry(visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding: 0,
-        visibility,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<FrameUniforms>() as u64),
-        },
-        count: None,
-    }
-}
-
 impl Renderer {
     pub fn new(device: &wgpu::Device, config: RendererConfig) -> Result<Self> {
         let targets = RenderTargets::new(device, config.width, config.height, config.tile_size)?;
-        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("Renderer::frame_layout"),
-            entries: &[frame_layout_entry(
-                wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
-            )],
-        });
+        let frame_layout = layout::frame_layout(device);
+        let scene_layouts = SceneLayouts::new(device);
         let frame_uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::frame_uniforms"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -196,22 +60,16 @@ impl Renderer {
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("Renderer::frame"),
             layout: &frame_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_uniforms.as_entire_binding(),
-            }],
+            entries: &layout::entries([frame_uniforms.as_entire_binding()]),
         });
-        let gbuffer = GBufferPass::new(device, &frame_layout);
-        let lighting = LightingPass::new(device, &frame_layout, config.tile_size);
-        let present = PresentPass::new(
-            device,
-            frame_layout_entry(wgpu::ShaderStages::FRAGMENT),
-            config.output_format,
-        );
+        let gbuffer = GBufferPass::new(device, &frame_layout, &scene_layouts);
+        let lighting = LightingPass::new(device, &frame_layout, &scene_layouts, config.tile_size);
+        let present = PresentPass::new(device, &frame_layout, config.output_format);
         let lighting_targets = lighting.bind_targets(device, &targets);
-        let present_targets = present.bind_targets(device, &targets, &frame_uniforms);
+        let present_targets = present.bind_targets(device, &targets);
         Ok(Self {
             config,
+            scene_layouts,
             gbuffer,
             lighting,
             present,
@@ -239,9 +97,7 @@ impl Renderer {
         }
         self.targets = RenderTargets::new(device, width, height, self.config.tile_size)?;
         self.lighting_targets = self.lighting.bind_targets(device, &self.targets);
-        self.present_targets =
-            self.present
-                .bind_targets(device, &self.targets, &self.frame_uniforms);
+        self.present_targets = self.present.bind_targets(device, &self.targets);
         self.config.width = width;
         self.config.height = height;
         Ok(())
@@ -254,7 +110,7 @@ impl Renderer {
         queue: &wgpu::Queue,
         scene: &Scene,
     ) -> Result<GpuScene> {
-        GpuScene::new(device, queue, self, scene)
+        GpuScene::new(device, queue, &self.scene_layouts, scene)
     }
 
     /// Records one frame into `encoder`: G-buffer, lighting, then present into `output`, a
@@ -269,15 +125,10 @@ impl Renderer {
         camera: &Camera,
         options: &RenderOptions,
         output: &wgpu::TextureView,
-        mut timer: Option<&mut GpuTimer>,
+        timer: Option<&mut GpuTimer>,
     ) -> Result<()> {
-        if !(options.exposure.is_finite() && options.exposure > 0.0) {
-            return Err(Error::InvalidScene(format!(
-                "exposure must be finite and positive, not {}",
-                options.exposure
-            )));
-        }
-        camera.validate().map_err(Error::InvalidScene)?;
+        options.validate().map_err(Error::InvalidOptions)?;
+        camera.validate().map_err(Error::InvalidCamera)?;
         let aspect = self.config.width as f32 / self.config.height as f32;
         let (view_proj, view, eye) = gpu_data::camera_matrices(camera, aspect);
         let uniforms = FrameUniforms {
@@ -302,31 +153,50 @@ impl Renderer {
         };
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
 
-        let timed = timer.as_mut().is_some_and(|t| t.begin_frame());
-        let queries = if timed { timer.as_deref() } else { None };
+        let begin = |timer: &Option<&mut GpuTimer>, scope, encoder: &mut _| {
+            timer.as_ref().map(|t| t.begin_pass(scope, encoder))
+        };
+        let end = |timer: &Option<&mut GpuTimer>, query, encoder: &mut _| {
+            if let (Some(t), Some(query)) = (timer, query) {
+                t.end_pass(encoder, query);
+            }
+        };
+        let query = begin(&timer, timing::SCOPES[0], encoder);
         self.gbuffer.encode(
             encoder,
             &self.targets,
             &self.frame_bind_group,
             scene,
-            queries.map(|t| t.render_writes(0)),
+            query
+                .as_ref()
+                .and_then(|q| q.render_pass_timestamp_writes()),
         );
+        end(&timer, query, encoder);
+        let query = begin(&timer, timing::SCOPES[1], encoder);
         self.lighting.encode(
             encoder,
             &self.targets,
-            &self.lighting_targets,
             &self.frame_bind_group,
+            &self.lighting_targets,
             scene.lights_bind_group(),
             options.mode,
-            queries.map(|t| t.compute_writes(1)),
+            query
+                .as_ref()
+                .and_then(|q| q.compute_pass_timestamp_writes()),
         );
+        end(&timer, query, encoder);
+        let query = begin(&timer, timing::SCOPES[2], encoder);
         self.present.encode(
             encoder,
+            &self.frame_bind_group,
             &self.present_targets,
             output,
-            queries.map(|t| t.render_writes(2)),
+            query
+                .as_ref()
+                .and_then(|q| q.render_pass_timestamp_writes()),
         );
-        if let Some(t) = timer.filter(|_| timed) {
+        end(&timer, query, encoder);
+        if let Some(t) = timer {
             t.end_frame(encoder);
         }
         Ok(())

@@ -1,6 +1,7 @@
 //! Copies of GPU textures and buffers back to the CPU, for tests, references and PNG output.
 
 use crate::error::{Error, Result};
+use crate::render::config::{TileSize, CELL_SIZE};
 
 /// The bytes of mip 0 of a 2D texture, rows tightly packed (the copy's row padding removed).
 pub fn read_texture(
@@ -157,12 +158,7 @@ pub struct TileStats {
 impl TileStats {
     /// Decodes the shader's words: per tile the list length with bit 31 set when the tile has
     /// geometry, then the count of each cell.
-    pub fn from_raw(
-        tiles_x: u32,
-        tiles_y: u32,
-        tile: crate::render::TileSize,
-        raw: &[u32],
-    ) -> Self {
+    pub fn from_raw(tiles_x: u32, tiles_y: u32, tile: TileSize, raw: &[u32]) -> Self {
         let words = raw.chunks_exact(tile.stats_words() as usize);
         Self {
             tiles_x,
@@ -179,8 +175,8 @@ impl TileStats {
     pub fn at_pixel(&self, x: u32, y: u32) -> u32 {
         let t = self.tile_pixels;
         let tile = (y / t) * self.tiles_x + x / t;
-        let cells_per_side = t / 8;
-        let cell = ((y % t) / 8) * cells_per_side + (x % t) / 8;
+        let cells_per_side = t / CELL_SIZE;
+        let cell = ((y % t) / CELL_SIZE) * cells_per_side + (x % t) / CELL_SIZE;
         self.cell_lights[(tile * self.cells + cell) as usize]
     }
 
@@ -216,5 +212,52 @@ impl TileStats {
             sum as f64 / lit.len() as f64,
             lit.iter().copied().max().unwrap_or(0),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two 16-pixel tiles side by side, as the lighting pass writes them.
+    fn two_tiles() -> TileStats {
+        let raw = [
+            0x8000_0000 | 7,
+            1,
+            2,
+            3,
+            4, // tile 0: geometry, 7 listed, cells 1..4
+            0,
+            0,
+            0,
+            0,
+            0, // tile 1: background only
+        ];
+        TileStats::from_raw(2, 1, TileSize::Px16, &raw)
+    }
+
+    #[test]
+    fn tile_statistics_decode() {
+        let stats = two_tiles();
+        assert_eq!(stats.lights, vec![7, 0]);
+        assert_eq!(stats.has_geometry, vec![true, false]);
+        assert_eq!(stats.cells, 4);
+        assert_eq!(stats.at_pixel(0, 0), 1);
+        assert_eq!(stats.at_pixel(8, 0), 2);
+        assert_eq!(stats.at_pixel(0, 8), 3);
+        assert_eq!(stats.at_pixel(15, 15), 4);
+        assert_eq!(stats.at_pixel(16, 0), 0);
+        assert_eq!(stats.mean_max(), (7.0, 7));
+        assert_eq!(stats.heatmap_scale(), 5);
+    }
+
+    #[test]
+    fn heatmap_scale_is_round() {
+        let mut stats = two_tiles();
+        stats.cell_lights[0] = 0;
+        stats.cell_lights[1..4].fill(0);
+        assert_eq!(stats.heatmap_scale(), 1);
+        stats.cell_lights[2] = 130;
+        assert_eq!(stats.heatmap_scale(), 200);
     }
 }

@@ -1,7 +1,9 @@
-//! Shader loading: each pass's WGSL file, prefixed by its compile-time constants and the shared
-//! files it needs. WGSL has no includes, so modules are assembled by concatenation.
+//! Shader loading: each pass's WGSL file, prefixed by the constants Rust and WGSL share, its
+//! own compile-time constants and the shared files it needs. WGSL has no includes, so modules
+//! are assembled by concatenation.
 
-use crate::render::{ShadingMode, TileSize};
+use crate::render::config::{DebugView, ShadingMode, TileSize, Tonemap, CELL_SIZE};
+use crate::render::gpu_data::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
@@ -43,8 +45,9 @@ impl ShaderVariant {
 
     /// The complete WGSL source of this variant.
     pub fn source(&self) -> String {
+        let shared = shared_constants();
         match *self {
-            Self::GBuffer => [COMMON, GBUFFER].concat(),
+            Self::GBuffer => [&shared, COMMON, GBUFFER].concat(),
             Self::Lighting { tile, mode } => {
                 let constants = format!(
                     "const TILE_SIZE: u32 = {}u;\nconst GROUP_SIZE: u32 = {}u;\nconst CULL: bool = {};\n",
@@ -52,11 +55,11 @@ impl ShaderVariant {
                     tile.group_size(),
                     mode == ShadingMode::Tiled
                 );
-                [&constants, COMMON, LIGHTING_EQUATIONS, LIGHTING].concat()
+                [&shared, &constants, COMMON, LIGHTING_EQUATIONS, LIGHTING].concat()
             }
             Self::Present { encode_srgb } => {
                 let constants = format!("const ENCODE_SRGB: bool = {encode_srgb};\n");
-                [&constants, COMMON, PRESENT].concat()
+                [&shared, &constants, COMMON, PRESENT].concat()
             }
         }
     }
@@ -67,4 +70,30 @@ impl ShaderVariant {
             source: wgpu::ShaderSource::Wgsl(self.source().into()),
         })
     }
+}
+
+/// The constants both sides use, written from their Rust definitions so that the two cannot
+/// disagree: light kinds, tonemap and debug-view ids, and the cell size.
+pub fn shared_constants() -> String {
+    let mut out = String::from("// Emitted by src/render/shaders.rs from the Rust definitions.\n");
+    let mut constant = |name: &str, value: u32| {
+        out.push_str(&format!("const {name}: u32 = {value}u;\n"));
+    };
+    constant("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL);
+    constant("LIGHT_POINT", LIGHT_POINT);
+    constant("LIGHT_SPOT", LIGHT_SPOT);
+    for tonemap in Tonemap::ALL {
+        constant(
+            &format!("TONEMAP_{}", tonemap.name().to_uppercase()),
+            tonemap.shader_id(),
+        );
+    }
+    for view in DebugView::ALL {
+        constant(
+            &format!("VIEW_{}", view.name().to_uppercase()),
+            view.shader_id(),
+        );
+    }
+    constant("CELL_SIZE", CELL_SIZE);
+    out
 }

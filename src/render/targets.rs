@@ -1,7 +1,7 @@
 //! The frame's render targets: the G-buffer, the HDR lighting output and per-tile statistics.
 
 use crate::error::{Error, Result};
-use crate::render::TileSize;
+use crate::render::config::TileSize;
 
 /// World position (xyz) and a geometry flag (w). 32-bit: 16-bit floats lose whole units
 /// at a few hundred units from the origin, and the lighting needs exact positions.

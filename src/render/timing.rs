@@ -1,13 +1,15 @@
-//! Per-pass GPU timing from timestamp queries, read back through a ring of buffers so that a
-//! frame never waits for the GPU: results arrive a few frames late instead.
+//! Per-pass GPU timing, on wgpu-profiler: a named scope around each pass, read back a few
+//! frames late so that a frame never waits for the GPU, and optionally kept for a Chrome
+//! trace (`chrome://tracing`, Perfetto).
 
-use std::sync::atomic::{AtomicU8, Ordering};
-use std::sync::Arc;
+use std::path::Path;
+
+use wgpu_profiler::{GpuProfiler, GpuProfilerQuery, GpuProfilerSettings, GpuTimerQueryResult};
+
+use crate::error::{Error, Result};
 
 /// Timing scopes, named as the passes' labels.
 pub const SCOPES: [&str; 3] = ["GBufferPass", "LightingPass", "PresentPass"];
-const QUERIES: u32 = 2 * SCOPES.len() as u32;
-const SLOTS: usize = 4;
 
 /// GPU milliseconds of each pass of one frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -21,30 +23,57 @@ impl PassTimes {
     pub fn total_ms(&self) -> f64 {
         self.gbuffer_ms + self.lighting_ms + self.present_ms
     }
+
+    /// The times of one frame's scopes; None unless every pass was timed.
+    fn from_scopes(scopes: &[GpuTimerQueryResult]) -> Option<Self> {
+        let ms = |name: &str| {
+            let scope = scopes.iter().find(|s| s.label == name)?;
+            let time = scope.time.as_ref()?;
+            Some((time.end - time.start).max(0.0) * 1e3)
+        };
+        Some(Self {
+            gbuffer_ms: ms(SCOPES[0])?,
+            lighting_ms: ms(SCOPES[1])?,
+            present_ms: ms(SCOPES[2])?,
+        })
+    }
 }
 
-const FREE: u8 = 0;
-const ENCODED: u8 = 1;
-const MAPPING: u8 = 2;
-const MAPPED: u8 = 3;
-const FAILED: u8 = 4;
-
-struct Slot {
-    buffer: wgpu::Buffer,
-    state: Arc<AtomicU8>,
-    frame: u64,
+/// Median, 95th percentile (nearest rank) and extremes of a set of samples.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "cli", derive(serde::Serialize))]
+pub struct Spread {
+    pub median: f64,
+    pub p95: f64,
+    pub min: f64,
+    pub max: f64,
 }
 
-/// Timestamp queries around the three passes. Create with [`GpuTimer::new`] (None where the
+impl Spread {
+    /// The spread of `values` (zeros when there are none).
+    pub fn of(mut values: Vec<f64>) -> Self {
+        if values.is_empty() {
+            return Self::default();
+        }
+        values.sort_by(f64::total_cmp);
+        let at = |q: f64| values[((values.len() - 1) as f64 * q).round() as usize];
+        Self {
+            median: at(0.5),
+            p95: at(0.95),
+            min: values[0],
+            max: values[values.len() - 1],
+        }
+    }
+}
+
+/// Timestamp scopes around the three passes. Create with [`GpuTimer::new`] (None where the
 /// device lacks `TIMESTAMP_QUERY`), pass to `Renderer::render`, call [`GpuTimer::after_submit`]
 /// after each submit and [`GpuTimer::collect`] whenever results are wanted.
 pub struct GpuTimer {
-    query_set: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    slots: Vec<Slot>,
-    period_ns: f64,
-    recording: Option<usize>,
-    frame: u64,
+    profiler: GpuProfiler,
+    queue: wgpu::Queue,
+    /// Every frame's scopes since [`GpuTimer::keep_trace`], for [`GpuTimer::write_trace`].
+    trace: Option<Vec<GpuTimerQueryResult>>,
 }
 
 impl GpuTimer {
@@ -52,94 +81,46 @@ impl GpuTimer {
         if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
             return None;
         }
-        let bytes = u64::from(QUERIES) * 8;
-        let query_set = device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("GpuTimer::queries"),
-            ty: wgpu::QueryType::Timestamp,
-            count: QUERIES,
-        });
-        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("GpuTimer::resolve"),
-            size: bytes,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let slots = (0..SLOTS)
-            .map(|_| Slot {
-                buffer: device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("GpuTimer::readback"),
-                    size: bytes,
-                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                }),
-                state: Arc::new(AtomicU8::new(FREE)),
-                frame: 0,
-            })
-            .collect();
+        let settings = GpuProfilerSettings {
+            // Frames beyond this many unread are dropped from timing, never waited for.
+            max_num_pending_frames: 4,
+            ..Default::default()
+        };
+        let profiler = GpuProfiler::new(device, settings).ok()?;
         Some(Self {
-            query_set,
-            resolve,
-            slots,
-            period_ns: f64::from(queue.get_timestamp_period()),
-            recording: None,
-            frame: 0,
+            profiler,
+            queue: queue.clone(),
+            trace: None,
         })
     }
 
-    /// Starts timing a frame if a readback slot is free; false means this frame goes untimed
-    /// (the GPU is more than a few frames behind), which costs nothing.
-    pub fn begin_frame(&mut self) -> bool {
-        self.recording = self
-            .slots
-            .iter()
-            .position(|s| s.state.load(Ordering::Acquire) == FREE);
-        self.recording.is_some()
+    /// Keeps every frame's scopes from now on, for a trace file.
+    pub fn keep_trace(&mut self) {
+        self.trace.get_or_insert_with(Vec::new);
     }
 
-    pub fn render_writes(&self, scope: u32) -> wgpu::RenderPassTimestampWrites<'_> {
-        wgpu::RenderPassTimestampWrites {
-            query_set: &self.query_set,
-            beginning_of_pass_write_index: Some(2 * scope),
-            end_of_pass_write_index: Some(2 * scope + 1),
-        }
+    /// Opens the scope of a pass; its timestamp writes go into the pass descriptor.
+    pub(crate) fn begin_pass(
+        &self,
+        scope: &str,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> GpuProfilerQuery {
+        self.profiler.begin_pass_query(scope, encoder)
     }
 
-    pub fn compute_writes(&self, scope: u32) -> wgpu::ComputePassTimestampWrites<'_> {
-        wgpu::ComputePassTimestampWrites {
-            query_set: &self.query_set,
-            beginning_of_pass_write_index: Some(2 * scope),
-            end_of_pass_write_index: Some(2 * scope + 1),
-        }
+    pub(crate) fn end_pass(&self, encoder: &mut wgpu::CommandEncoder, query: GpuProfilerQuery) {
+        self.profiler.end_query(encoder, query);
     }
 
-    /// Resolves this frame's queries into its readback slot (after the last timed pass).
-    pub fn end_frame(&mut self, encoder: &mut wgpu::CommandEncoder) {
-        let Some(index) = self.recording.take() else {
-            return;
-        };
-        encoder.resolve_query_set(&self.query_set, 0..QUERIES, &self.resolve, 0);
-        let slot = &mut self.slots[index];
-        encoder.copy_buffer_to_buffer(&self.resolve, 0, &slot.buffer, 0, None);
-        slot.state.store(ENCODED, Ordering::Release);
-        slot.frame = self.frame;
-        self.frame += 1;
+    /// Resolves this frame's queries (after the last timed pass of the frame).
+    pub(crate) fn end_frame(&mut self, encoder: &mut wgpu::CommandEncoder) {
+        self.profiler.resolve_queries(encoder);
     }
 
-    /// Requests the mapping of every slot resolved in the work just submitted.
+    /// Closes the frame just submitted. A frame the GPU is too far behind to time is dropped
+    /// from timing, which costs nothing.
     pub fn after_submit(&mut self) {
-        for slot in &self.slots {
-            if slot.state.load(Ordering::Acquire) == ENCODED {
-                slot.state.store(MAPPING, Ordering::Release);
-                let state = slot.state.clone();
-                slot.buffer
-                    .map_async(wgpu::MapMode::Read, .., move |result| {
-                        state.store(
-                            if result.is_ok() { MAPPED } else { FAILED },
-                            Ordering::Release,
-                        );
-                    });
-            }
-        }
+        let _ = self.profiler.end_frame();
     }
 
     /// The frames whose timings have arrived, oldest first; `wait` blocks until every
@@ -150,39 +131,40 @@ impl GpuTimer {
         } else {
             wgpu::PollType::Poll
         };
-        // A failed poll (device lost) leaves slots mapping; they are reported on a later call.
+        // A failed poll (device lost) leaves frames pending; a later call reports them.
         let _ = device.poll(poll);
-        let mut ready: Vec<(u64, PassTimes)> = Vec::new();
-        for slot in &self.slots {
-            match slot.state.load(Ordering::Acquire) {
-                MAPPED => {
-                    let ticks: Vec<u64> = match slot.buffer.slice(..).get_mapped_range() {
-                        Ok(view) => bytemuck::cast_slice(&view).to_vec(),
-                        Err(_) => Vec::new(),
-                    };
-                    slot.buffer.unmap();
-                    if ticks.len() == QUERIES as usize {
-                        let ms = |scope: usize| {
-                            ticks[2 * scope + 1].saturating_sub(ticks[2 * scope]) as f64
-                                * self.period_ns
-                                / 1e6
-                        };
-                        ready.push((
-                            slot.frame,
-                            PassTimes {
-                                gbuffer_ms: ms(0),
-                                lighting_ms: ms(1),
-                                present_ms: ms(2),
-                            },
-                        ));
-                    }
-                    slot.state.store(FREE, Ordering::Release);
-                }
-                FAILED => slot.state.store(FREE, Ordering::Release),
-                _ => {}
+        let mut frames = Vec::new();
+        while let Some(scopes) = self
+            .profiler
+            .process_finished_frame(self.queue.get_timestamp_period())
+        {
+            frames.extend(PassTimes::from_scopes(&scopes));
+            if let Some(trace) = self.trace.as_mut() {
+                trace.extend(scopes);
             }
         }
-        ready.sort_by_key(|(frame, _)| *frame);
-        ready.into_iter().map(|(_, t)| t).collect()
+        frames
+    }
+
+    /// Writes the kept frames as a Chrome trace (JSON trace events), which Perfetto and
+    /// `chrome://tracing` open.
+    pub fn write_trace(&self, path: &Path) -> Result<()> {
+        let scopes = self.trace.as_deref().unwrap_or_default();
+        wgpu_profiler::chrometrace::write_chrometrace(path, scopes)
+            .map_err(|e| Error::Trace(format!("writing {}: {e}", path.display())))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_takes_the_nearest_rank() {
+        assert_eq!(Spread::of(Vec::new()), Spread::default());
+        let spread = Spread::of((1..=100).rev().map(f64::from).collect());
+        assert_eq!(spread.median, 51.0);
+        assert_eq!(spread.p95, 95.0);
+        assert_eq!((spread.min, spread.max), (1.0, 100.0));
     }
 }

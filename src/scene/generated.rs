@@ -31,10 +31,10 @@ pub fn builtin(name: &str, lights: usize, seed: u64) -> Result<Scene> {
         "cubes" => colour_cubes(),
         _ => {
             let names: Vec<&str> = BUILTIN_SCENES.iter().map(|(n, _)| *n).collect();
-            return Err(Error::InvalidScene(format!(
-                "unknown built-in scene '{name}' (known: {})",
-                names.join(", ")
-            )));
+            return Err(Error::UnknownScene {
+                name: name.to_owned(),
+                known: names.join(", "),
+            });
         }
     };
     add_random_lights(&mut scene, lights, seed);
@@ -42,12 +42,46 @@ pub fn builtin(name: &str, lights: usize, seed: u64) -> Result<Scene> {
 }
 
 /// Adds `count` seeded random point and spot lights over the scene's bounds (none for a scene
-/// with no geometry), their intensity scaled to keep the image exposed alike at any count.
+/// with no geometry), with ranges of 2 to 6 units and their intensity scaled to keep the image
+/// exposed alike at any count. The built-in scenes and the benchmarks use this.
 pub fn add_random_lights(scene: &mut Scene, count: usize, seed: u64) {
     if let Some((lo, hi)) = scene.bounds() {
         let field = LightField::for_bounds(lo, hi).with_exposure_for(count);
         scene.lights.extend(field.generate(count, seed));
     }
+}
+
+/// Adds `count` seeded random lights sized to the scene: ranges and the field's margins scale
+/// with its bounds ([`LightField::scaled_to`]), so a 1-unit box and a 100-unit hall both come
+/// out lit. The CLI uses this for files, whose units are anyone's.
+pub fn add_scaled_lights(scene: &mut Scene, count: usize, seed: u64) {
+    if let Some((lo, hi)) = scene.bounds() {
+        let field = LightField::scaled_to(lo, hi, count).with_exposure_for(count);
+        scene.lights.extend(field.generate(count, seed));
+    }
+}
+
+/// A key light, a fill light and an ambient that make any model readable at first look,
+/// placed from its bounds and the camera: the key above and to the left of the viewer, the
+/// fill low on the other side. Both reach past the whole model. None for an empty scene.
+pub fn default_rig(scene: &Scene) -> Option<(Vec<Light>, Vec3)> {
+    let (lo, hi) = scene.bounds()?;
+    let center = 0.5 * (lo + hi);
+    let radius = (0.5 * lo.distance(hi)).max(1e-3);
+    let toward_eye = (scene.camera.eye - center).normalize_or(Vec3::Z);
+    let left = Vec3::Y.cross(toward_eye).normalize_or(Vec3::X);
+    let place = |offset: Vec3| center + offset.normalize_or(Vec3::Y) * radius * 2.0;
+    let key = place(toward_eye + Vec3::Y * 1.2 + left * 0.8);
+    let fill = place(toward_eye - left * 1.2 + Vec3::Y * 0.2);
+    // Ranges of 6 radii: the far side of the model still gets most of the light.
+    let range = radius * 6.0;
+    Some((
+        vec![
+            Light::point(key, range, Vec3::ONE, 1.6),
+            Light::point(fill, range, Vec3::new(0.85, 0.9, 1.0), 0.5),
+        ],
+        Vec3::splat(0.08),
+    ))
 }
 
 /// Ground plane 48 units wide and a 7x7 grid of boxes, smooth spheres and faceted spheres.
@@ -194,6 +228,27 @@ impl LightField {
         }
     }
 
+    /// A field sized to the scene `lo..hi` for `count` lights: positions over the bounds grown
+    /// by a twentieth of their size, and ranges of 0.5 to 1.5 times the radius at which four
+    /// lights reach an average point, within 2% to 50% of the bounds' diagonal.
+    pub fn scaled_to(lo: Vec3, hi: Vec3, count: usize) -> Self {
+        let size = (hi - lo).max(Vec3::splat(1e-3));
+        let margin = size.max_element() * 0.05;
+        let (min, max) = (lo - Vec3::splat(margin), hi + Vec3::splat(margin));
+        let volume = (max - min).element_product();
+        let diagonal = size.length();
+        // count x (4/3 pi r^3) / volume = 4
+        let radius = (3.0 * volume / (std::f32::consts::PI * count.max(1) as f32)).cbrt();
+        let radius = radius.clamp(diagonal * 0.02, diagonal * 0.5);
+        Self {
+            min,
+            max,
+            range: (radius * 0.5, radius * 1.5),
+            spot_fraction: 0.25,
+            intensity: 1.0,
+        }
+    }
+
     /// Lights that reach an average point of the field: count x the mean range-sphere volume
     /// over the field's volume.
     pub fn expected_overlap(&self, count: usize) -> f32 {
@@ -259,4 +314,65 @@ fn hue(h: f32) -> Vec3 {
         1.0 - (k.min(4.0 - k).clamp(0.0, 1.0))
     };
     Vec3::new(f(5.0), f(3.0), f(1.0)) * 0.85 + Vec3::splat(0.15)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn light_fields_are_seeded_and_inside_their_box() {
+        let field = LightField::for_bounds(Vec3::splat(-4.0), Vec3::splat(4.0));
+        let lights = field.generate(200, 9);
+        assert_eq!(lights, field.generate(200, 9));
+        assert_ne!(lights, field.generate(200, 10));
+        assert_eq!(
+            crate::scene::validate_lights(&lights).map_err(|e| e.to_string()),
+            Ok(())
+        );
+        let spots = lights
+            .iter()
+            .filter(|l| matches!(l.kind, crate::scene::LightKind::Spot { .. }))
+            .count();
+        assert!((25..=75).contains(&spots), "{spots} spots of 200");
+        for light in &lights {
+            let (crate::scene::LightKind::Point { position, range }
+            | crate::scene::LightKind::Spot {
+                position, range, ..
+            }) = light.kind
+            else {
+                panic!("a directional light in a field");
+            };
+            assert!(position.cmpge(field.min).all() && position.cmple(field.max).all());
+            assert!((2.0..=6.0).contains(&range));
+        }
+    }
+
+    #[test]
+    fn scaled_fields_follow_the_scene_size() {
+        let small = LightField::scaled_to(Vec3::ZERO, Vec3::ONE, 64);
+        let large = LightField::scaled_to(Vec3::ZERO, Vec3::splat(100.0), 64);
+        assert!((large.range.1 / small.range.1 - 100.0).abs() < 1e-2);
+        // Four lights reach an average point of the field, whatever its size.
+        for field in [&small, &large] {
+            let overlap = field.expected_overlap(64);
+            assert!((3.0..=7.0).contains(&overlap), "overlap {overlap}");
+        }
+    }
+
+    #[test]
+    fn the_default_rig_surrounds_the_model() {
+        let scene = colour_cubes();
+        let (lights, ambient) = default_rig(&scene).expect("a rig");
+        assert_eq!(lights.len(), 2);
+        assert!(ambient.min_element() > 0.0);
+        let (lo, hi) = scene.bounds().unwrap();
+        for light in &lights {
+            let crate::scene::LightKind::Point { position, range } = light.kind else {
+                panic!("the rig has point lights");
+            };
+            assert!(position.distance(hi) < range && position.distance(lo) < range);
+        }
+        assert!(default_rig(&Scene::new(scene.camera)).is_none());
+    }
 }

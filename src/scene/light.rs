@@ -4,7 +4,7 @@ use glam::Vec3;
 
 use crate::error::{Error, LightError};
 
-/// The three punctual light types of the lighting model (see DESIGN.md).
+/// The three punctual light types of the lighting model (docs/ARCHITECTURE.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LightKind {
     /// Parallel light travelling along `direction`; never attenuates, never culled.

@@ -2,9 +2,13 @@
 
 use glam::Vec3;
 
+use crate::error::MaterialError;
+
 /// An RGBA8 image in sRGB encoding, used as a base-colour texture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextureImage {
+    /// What the texture is called in messages (a glTF image's index and name).
+    pub name: String,
     pub width: u32,
     pub height: u32,
     /// Tightly packed RGBA8, sRGB-encoded colour, linear alpha.
@@ -76,21 +80,16 @@ impl Material {
         }
     }
 
-    pub fn validate(&self) -> Result<(), String> {
-        let ok = self.base_color.is_finite()
-            && self.base_color.min_element() >= 0.0
-            && self.shininess.is_finite()
-            && self.shininess > 0.0
-            && self.specular.is_finite()
-            && self.specular >= 0.0;
-        if ok {
-            Ok(())
-        } else {
-            Err(format!(
-                "material '{}' needs a finite non-negative colour, shininess > 0 and specular >= 0 \
-                 (colour {:?}, shininess {}, specular {})",
-                self.name, self.base_color, self.shininess, self.specular
-            ))
+    pub fn validate(&self) -> Result<(), MaterialError> {
+        if !(self.base_color.is_finite() && self.base_color.min_element() >= 0.0) {
+            return Err(MaterialError::BaseColor(self.base_color));
         }
+        if !(self.shininess.is_finite() && self.shininess > 0.0) {
+            return Err(MaterialError::Shininess(self.shininess));
+        }
+        if !(self.specular.is_finite() && self.specular >= 0.0) {
+            return Err(MaterialError::Specular(self.specular));
+        }
+        Ok(())
     }
 }

@@ -2,6 +2,8 @@
 
 use glam::{Vec2, Vec3};
 
+use crate::error::MeshError;
+
 /// An indexed triangle list. `normals` and `uvs` run parallel to `positions`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Mesh {
@@ -14,45 +16,44 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// The largest coordinate a position may have: its square still fits in an f32.
+    pub const MAX_COORDINATE: f32 = 1e18;
+
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
 
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks counts, indices and finiteness; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), MeshError> {
         let n = self.positions.len();
         if self.normals.len() != n || !(self.uvs.is_empty() || self.uvs.len() == n) {
-            return Err(format!(
-                "mesh '{}' has {} positions, {} normals and {} uvs",
-                self.name,
-                n,
-                self.normals.len(),
-                self.uvs.len()
-            ));
+            return Err(MeshError::AttributeCounts {
+                positions: n,
+                normals: self.normals.len(),
+                uvs: self.uvs.len(),
+            });
         }
         if self.indices.is_empty() || self.indices.len() % 3 != 0 {
-            return Err(format!(
-                "mesh '{}' has {} indices: not a non-empty triangle list",
-                self.name,
-                self.indices.len()
-            ));
+            return Err(MeshError::NotTriangles(self.indices.len()));
         }
-        if let Some(&i) = self.indices.iter().find(|&&i| i as usize >= n) {
-            return Err(format!(
-                "mesh '{}': index {i} is out of range ({n} vertices)",
-                self.name
-            ));
+        if let Some(&index) = self.indices.iter().find(|&&i| i as usize >= n) {
+            return Err(MeshError::IndexOutOfRange { index, vertices: n });
         }
-        if let Some(p) = self.positions.iter().find(|p| !p.is_finite()) {
-            return Err(format!(
-                "mesh '{}' has a non-finite position {p}",
-                self.name
-            ));
+        if let Some(&p) = self.positions.iter().find(|p| !p.is_finite()) {
+            return Err(MeshError::NonFinitePosition(p));
         }
-        if let Some(v) = self.normals.iter().find(|v| !v.is_finite()) {
-            return Err(format!("mesh '{}' has a non-finite normal {v}", self.name));
+        if let Some(&p) = self
+            .positions
+            .iter()
+            .find(|p| p.abs().max_element() > Self::MAX_COORDINATE)
+        {
+            return Err(MeshError::PositionTooLarge(p));
         }
-        if let Some(uv) = self.uvs.iter().find(|uv| !uv.is_finite()) {
-            return Err(format!("mesh '{}' has a non-finite uv {uv}", self.name));
+        if let Some(&v) = self.normals.iter().find(|v| !v.is_finite()) {
+            return Err(MeshError::NonFiniteNormal(v));
+        }
+        if let Some(&uv) = self.uvs.iter().find(|uv| !uv.is_finite()) {
+            return Err(MeshError::NonFiniteUv(uv));
         }
         Ok(())
     }
@@ -199,23 +200,72 @@ impl Mesh {
     }
 
     /// The same surface with one normal per triangle (hard shading): every triangle gets its
-    /// own three vertices carrying the face normal.
+    /// own three vertices carrying the face normal. Degenerate triangles, which cover no
+    /// pixel, get +Y rather than a zero normal (which would shade as NaN). Expects indices in
+    /// range ([`Mesh::validate`]).
     pub fn faceted(&self) -> Self {
         let mut mesh = Self {
-            name: format!("{} (faceted)", self.name),
+            name: self.name.clone(),
             ..Default::default()
         };
+        let with_uvs = !self.uvs.is_empty();
         for tri in self.indices.chunks_exact(3) {
             let [a, b, c] = [0, 1, 2].map(|k| self.positions[tri[k] as usize]);
-            let n = (b - a).cross(c - a).normalize_or_zero();
+            let n = (b - a).cross(c - a).normalize_or(Vec3::Y);
             for &i in tri {
                 mesh.indices.push(mesh.positions.len() as u32);
                 mesh.positions.push(self.positions[i as usize]);
                 mesh.normals.push(n);
-                mesh.uvs
-                    .push(self.uvs.get(i as usize).copied().unwrap_or(Vec2::ZERO));
+                if with_uvs {
+                    mesh.uvs.push(self.uvs[i as usize]);
+                }
             }
         }
         mesh
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation_names_the_first_problem() {
+        assert_eq!(Mesh::plane(1.0).validate(), Ok(()));
+        let mut mesh = Mesh::plane(1.0);
+        mesh.indices[4] = 7;
+        assert_eq!(
+            mesh.validate(),
+            Err(MeshError::IndexOutOfRange {
+                index: 7,
+                vertices: 4
+            })
+        );
+        let mut mesh = Mesh::plane(1.0);
+        mesh.indices.pop();
+        assert_eq!(mesh.validate(), Err(MeshError::NotTriangles(5)));
+        let mut mesh = Mesh::plane(1.0);
+        mesh.normals.pop();
+        assert!(matches!(
+            mesh.validate(),
+            Err(MeshError::AttributeCounts { normals: 3, .. })
+        ));
+        let mut mesh = Mesh::plane(1.0);
+        mesh.uvs[2].x = f32::INFINITY;
+        assert!(matches!(mesh.validate(), Err(MeshError::NonFiniteUv(_))));
+    }
+
+    #[test]
+    fn faceted_meshes_carry_face_normals_and_survive_degenerate_triangles() {
+        let mut mesh = Mesh::plane(2.0);
+        mesh.indices.extend([0, 0, 0]);
+        let faceted = mesh.faceted();
+        assert_eq!(faceted.validate(), Ok(()));
+        assert_eq!(faceted.positions.len(), 9);
+        assert!(faceted.normals[..6]
+            .iter()
+            .all(|n| (*n - Vec3::Y).length() < 1e-6));
+        assert_eq!(faceted.normals[8], Vec3::Y);
+        assert_eq!(faceted.uvs.len(), 9);
     }
 }

@@ -15,7 +15,16 @@ pub use light::{validate_lights, Light, LightKind};
 pub use material::{BaseColorTexture, Material, SamplerDesc, TextureImage, Wrap};
 pub use mesh::Mesh;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, SceneError};
+
+/// An ambient colour must be finite and non-negative.
+pub fn validate_ambient(ambient: Vec3) -> Result<()> {
+    if ambient.is_finite() && ambient.min_element() >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidScene(SceneError::Ambient(ambient)))
+    }
+}
 
 /// One placement of a mesh with a material.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,56 +83,56 @@ impl Scene {
 
     /// Checks every part of the scene; the first problem found is returned as a typed error.
     pub fn validate(&self) -> Result<()> {
-        let bad = Error::InvalidScene;
         for mesh in &self.meshes {
-            mesh.validate().map_err(bad)?;
+            mesh.validate().map_err(|reason| Error::InvalidMesh {
+                mesh: mesh.name.clone(),
+                reason,
+            })?;
         }
         for material in &self.materials {
-            material.validate().map_err(bad)?;
+            material
+                .validate()
+                .map_err(|reason| Error::InvalidMaterial {
+                    material: material.name.clone(),
+                    reason,
+                })?;
             if let Some(t) = &material.base_color_texture {
                 if t.texture >= self.textures.len() {
-                    return Err(bad(format!(
-                        "material '{}' uses texture {} of {}",
-                        material.name,
-                        t.texture,
-                        self.textures.len()
-                    )));
+                    return Err(Error::InvalidScene(SceneError::MissingTexture {
+                        material: material.name.clone(),
+                        texture: t.texture,
+                        count: self.textures.len(),
+                    }));
                 }
             }
         }
-        for (i, t) in self.textures.iter().enumerate() {
-            if t.width == 0 || t.height == 0 || t.rgba8.len() != (t.width * t.height * 4) as usize {
-                return Err(bad(format!(
-                    "texture {i} is {}x{} with {} bytes of RGBA8",
-                    t.width,
-                    t.height,
-                    t.rgba8.len()
-                )));
+        for (index, t) in self.textures.iter().enumerate() {
+            let expected = u64::from(t.width) * u64::from(t.height) * 4;
+            if t.width == 0 || t.height == 0 || t.rgba8.len() as u64 != expected {
+                return Err(Error::InvalidScene(SceneError::BadTexture {
+                    index,
+                    width: t.width,
+                    height: t.height,
+                    bytes: t.rgba8.len(),
+                }));
             }
         }
-        for (i, inst) in self.instances.iter().enumerate() {
+        for (index, inst) in self.instances.iter().enumerate() {
             if inst.mesh >= self.meshes.len() || inst.material >= self.materials.len() {
-                return Err(bad(format!(
-                    "instance {i} uses mesh {} of {} and material {} of {}",
-                    inst.mesh,
-                    self.meshes.len(),
-                    inst.material,
-                    self.materials.len()
-                )));
+                return Err(Error::InvalidScene(SceneError::MissingPart {
+                    index,
+                    mesh: inst.mesh,
+                    meshes: self.meshes.len(),
+                    material: inst.material,
+                    materials: self.materials.len(),
+                }));
             }
             if !inst.transform.is_finite() || inst.transform.determinant() == 0.0 {
-                return Err(bad(format!(
-                    "instance {i} has a non-finite or singular transform"
-                )));
+                return Err(Error::InvalidScene(SceneError::BadTransform(index)));
             }
         }
-        if !self.ambient.is_finite() || self.ambient.min_element() < 0.0 {
-            return Err(bad(format!(
-                "ambient colour {} must be finite and non-negative",
-                self.ambient
-            )));
-        }
-        self.camera.validate().map_err(bad)?;
+        validate_ambient(self.ambient)?;
+        self.camera.validate().map_err(Error::InvalidCamera)?;
         validate_lights(&self.lights)
     }
 

@@ -1,0 +1,182 @@
+//! Headless stress runs: N animated frames offscreen, then a table of per-pass GPU times,
+//! frame time, light-update time and lights per tile, optionally as JSON.
+
+use std::time::Instant;
+
+use serde::Serialize;
+use tilelight::cli;
+use tilelight::gpu::GpuContext;
+use tilelight::render::{
+    DebugView, GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer,
+    RendererConfig, Spread, OFFSCREEN_FORMAT,
+};
+
+use crate::{Args, FramePacer, Stage};
+
+#[derive(Serialize)]
+struct Report {
+    adapter: String,
+    scene: String,
+    lights: usize,
+    width: u32,
+    height: u32,
+    mode: &'static str,
+    tile: u32,
+    frames: u64,
+    /// "gpu timestamps", or "cpu wall time" where the adapter has no timestamp queries.
+    timing_source: &'static str,
+    gbuffer_ms: Option<Spread>,
+    lighting_ms: Option<Spread>,
+    present_ms: Option<Spread>,
+    frame_ms: Spread,
+    light_update_ms: Spread,
+    lights_per_tile_mean: f64,
+    lights_per_tile_max: u32,
+}
+
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let gpu = GpuContext::new_headless()?;
+    println!("adapter: {}", gpu.adapter_summary());
+    let mut stage = Stage::new(args, args.lights, &gpu.device)?;
+    let config = RendererConfig {
+        width: args.frame.width,
+        height: args.frame.height,
+        output_format: OFFSCREEN_FORMAT,
+        tile_size: args.frame.tile,
+    };
+    let renderer = Renderer::new(&gpu.device, config)?;
+    let mut gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
+    let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
+    let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
+    if let (Some(t), Some(_)) = (timer.as_mut(), &args.trace) {
+        t.keep_trace();
+    }
+    let mut options = RenderOptions {
+        mode: args.frame.mode,
+        debug_view: args.frame.view,
+        ..Default::default()
+    };
+    let frames = args.frames.unwrap_or(120);
+    let progress = indicatif::ProgressBar::new(frames);
+    progress.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frames {elapsed} (eta {eta})",
+        )
+        .expect("progress template"),
+    );
+
+    let (mut pass_times, mut update_ms) = (Vec::new(), Vec::new());
+    // When each frame was seen complete; frame time is the interval between completions,
+    // the first measured from the start of the run.
+    let mut completions = vec![Instant::now()];
+    let mut pacer = FramePacer::default();
+    let camera = stage.scene.camera;
+    let render_frame =
+        |gpu_scene: &GpuScene, options: &RenderOptions, timer: Option<&mut GpuTimer>| {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            renderer.render(
+                &gpu.queue,
+                &mut encoder,
+                gpu_scene,
+                &camera,
+                options,
+                &output.view,
+                timer,
+            )?;
+            anyhow::Ok(gpu.queue.submit([encoder.finish()]))
+        };
+    for frame in 0..frames {
+        update_ms.push(stage.update(frame as f32 / 60.0, &gpu, &mut gpu_scene)?);
+        let submission = render_frame(&gpu_scene, &options, timer.as_mut())?;
+        if let Some(t) = timer.as_mut() {
+            t.after_submit();
+            pass_times.extend(t.collect(&gpu.device, false));
+        }
+        if pacer.submitted(&gpu.device, submission)? {
+            completions.push(Instant::now());
+        }
+        progress.inc(1);
+    }
+    gpu.finish()?;
+    completions.push(Instant::now());
+    progress.finish_and_clear();
+    if let Some(t) = timer.as_mut() {
+        pass_times.extend(t.collect(&gpu.device, true));
+    }
+    let frame_ms: Vec<f64> = completions
+        .windows(2)
+        .map(|w| (w[1] - w[0]).as_secs_f64() * 1e3)
+        .collect();
+    // Culling statistics from one more frame, outside the timed ones.
+    let stats = {
+        render_frame(&gpu_scene, &options, None)?;
+        renderer.read_tile_stats(&gpu.device, &gpu.queue)?
+    };
+    if let Some(path) = &args.screenshot {
+        if args.frame.view == DebugView::Heatmap {
+            options.heatmap_max = stats.heatmap_scale();
+        }
+        render_frame(&gpu_scene, &options, None)?;
+        cli::write_image(&output.read(&gpu.device, &gpu.queue)?, path)?;
+        println!("wrote {}", path.display());
+    }
+    gpu.finish()?;
+
+    let (mean, max) = stats.mean_max();
+    let pick = |f: fn(&PassTimes) -> f64| {
+        (!pass_times.is_empty()).then(|| Spread::of(pass_times.iter().map(f).collect()))
+    };
+    let report = Report {
+        adapter: gpu.adapter_summary(),
+        scene: args.scene.clone(),
+        lights: stage.light_count(),
+        width: args.frame.width,
+        height: args.frame.height,
+        mode: args.frame.mode.name(),
+        tile: args.frame.tile.pixels(),
+        frames,
+        timing_source: if pass_times.is_empty() {
+            "cpu wall time"
+        } else {
+            "gpu timestamps"
+        },
+        gbuffer_ms: pick(|t| t.gbuffer_ms),
+        lighting_ms: pick(|t| t.lighting_ms),
+        present_ms: pick(|t| t.present_ms),
+        frame_ms: Spread::of(frame_ms),
+        light_update_ms: Spread::of(update_ms),
+        lights_per_tile_mean: mean,
+        lights_per_tile_max: max,
+    };
+    print_table(&report);
+    if let Some(path) = &args.json {
+        cli::write_text(path, &serde_json::to_string_pretty(&report)?)?;
+        println!("wrote {}", path.display());
+    }
+    if let (Some(path), Some(t)) = (&args.trace, &timer) {
+        cli::write_atomically(path, |tmp| Ok(t.write_trace(tmp)?))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn print_table(r: &Report) {
+    println!(
+        "{} lights, {}x{}, {} mode, {}px tiles, {} frames, {}",
+        r.lights, r.width, r.height, r.mode, r.tile, r.frames, r.scene
+    );
+    println!("{:<22} {:>10} {:>10}", "", "median", "p95");
+    let row = |name: &str, s: Option<Spread>| match s {
+        Some(s) => println!("{name:<22} {:>8.2}ms {:>8.2}ms", s.median, s.p95),
+        None => println!("{name:<22} {:>10} {:>10}", "n/a", "n/a"),
+    };
+    row("G-buffer (GPU)", r.gbuffer_ms);
+    row("lighting (GPU)", r.lighting_ms);
+    row("present (GPU)", r.present_ms);
+    row("frame (wall)", Some(r.frame_ms));
+    row("light update (CPU)", Some(r.light_update_ms));
+    println!(
+        "lights per tile: mean {:.1}, max {}",
+        r.lights_per_tile_mean, r.lights_per_tile_max
+    );
+}

@@ -1,0 +1,185 @@
+//! `stress`: thousands of animated lights, in a window or headless, with per-pass GPU timings
+//! and debug views.
+//!
+//! Window keys: WASD move, Q/E down/up, drag with the left mouse button to look, M switch tiled
+//! and brute force, V cycle the debug views, Up/Down double/halve the light count, Esc quit.
+
+mod fly_camera;
+mod headless;
+mod window;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::Parser;
+use tilelight::cli::{self, load_scene, FrameArgs};
+use tilelight::gpu::GpuContext;
+use tilelight::render::{check_light_count, max_lights, GpuScene};
+use tilelight::scene::animation::LightAnimation;
+use tilelight::scene::gltf_import::ImportOptions;
+use tilelight::{Light, Scene};
+
+#[derive(Parser, Clone)]
+#[command(
+    name = "stress",
+    version,
+    about = "Thousands of animated lights: window or headless"
+)]
+pub struct Args {
+    #[command(flatten)]
+    frame: FrameArgs,
+    /// Animated point and spot lights added to the scene's own.
+    #[arg(long, default_value_t = 4096)]
+    lights: usize,
+    /// builtin:NAME (see `tilelight scenes`) or a glTF file.
+    #[arg(long, default_value = "builtin:boxes")]
+    scene: String,
+    /// Frames to render, 1 or more (headless default 120; a window runs until closed).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    frames: Option<u64>,
+    /// Render offscreen and print a timing table instead of opening a window.
+    #[arg(long)]
+    headless: bool,
+    /// Write the figures as JSON (headless).
+    #[arg(long, requires = "headless")]
+    json: Option<PathBuf>,
+    /// Save the last frame as a PNG or JPEG (headless).
+    #[arg(long, requires = "headless")]
+    screenshot: Option<PathBuf>,
+    /// Write the GPU scopes of every frame as a Chrome trace (.json; Perfetto opens it).
+    #[arg(long)]
+    trace: Option<PathBuf>,
+    /// Window: ask for a 3/4-size window at this frame (for smoke tests).
+    #[arg(long, conflicts_with = "headless")]
+    resize_at: Option<u64>,
+}
+
+fn main() -> ExitCode {
+    cli::init_logging();
+    let args: Args = match cli::parse_args() {
+        Ok(args) => args,
+        Err(code) => return code,
+    };
+    let result = check_outputs(&args).and_then(|()| {
+        if args.headless {
+            headless::run(&args)
+        } else {
+            window::run(&args)
+        }
+    });
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{}", cli::report(&e));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Every output path is checked before the first frame, so no run's figures are lost to a
+/// path that cannot be written.
+fn check_outputs(args: &Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.screenshot {
+        cli::check_output(path, &[])?;
+    }
+    for path in [&args.json, &args.trace].into_iter().flatten() {
+        cli::check_output(path, &["json"])?;
+        // The folder must take a file too.
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => std::path::Path::new("."),
+        };
+        anyhow::ensure!(
+            folder.is_dir(),
+            "{}: the folder {} does not exist",
+            path.display(),
+            folder.display()
+        );
+    }
+    Ok(())
+}
+
+/// The scene without its animated lights, and the animated ones.
+pub struct Stage {
+    pub scene: Scene,
+    /// The scene's own lights (they stay still).
+    fixed: Vec<Light>,
+    pub animation: LightAnimation,
+    /// The lights of the current frame, reused from frame to frame.
+    frame_lights: Vec<Light>,
+}
+
+impl Stage {
+    pub fn new(args: &Args, count: usize, device: &wgpu::Device) -> anyhow::Result<Self> {
+        let mut scene = load_scene(
+            &args.scene,
+            0,
+            args.frame.seed,
+            &ImportOptions::default(),
+            max_lights(device),
+        )?;
+        let total = scene.lights.len().saturating_add(count);
+        check_light_count(device, total)?;
+        let fixed = std::mem::take(&mut scene.lights);
+        let mut random = scene.clone();
+        if args.scene.starts_with("builtin:") {
+            tilelight::scene::generated::add_random_lights(&mut random, count, args.frame.seed);
+        } else {
+            tilelight::scene::generated::add_scaled_lights(&mut random, count, args.frame.seed);
+        }
+        Ok(Self {
+            animation: LightAnimation::new(random.lights, args.frame.seed),
+            scene,
+            fixed,
+            frame_lights: Vec::new(),
+        })
+    }
+
+    pub fn light_count(&self) -> usize {
+        self.fixed.len() + self.animation.len()
+    }
+
+    /// Moves the lights to time `t` and uploads them; returns the CPU milliseconds it took.
+    pub fn update(
+        &mut self,
+        t: f32,
+        gpu: &GpuContext,
+        gpu_scene: &mut GpuScene,
+    ) -> anyhow::Result<f64> {
+        let start = Instant::now();
+        self.animation.lights_at(t, &mut self.frame_lights);
+        self.frame_lights.extend_from_slice(&self.fixed);
+        gpu_scene.set_lights(&gpu.device, &gpu.queue, &self.frame_lights)?;
+        Ok(start.elapsed().as_secs_f64() * 1e3)
+    }
+}
+
+/// At most two frames in flight: before going on, wait for the frame before the one just
+/// submitted, so the queue never grows without bound when nothing else throttles it.
+#[derive(Default)]
+pub struct FramePacer {
+    previous: Option<wgpu::SubmissionIndex>,
+}
+
+impl FramePacer {
+    /// Records `submission`; returns once the one before it has finished (true if there was
+    /// one to wait for).
+    pub fn submitted(
+        &mut self,
+        device: &wgpu::Device,
+        submission: wgpu::SubmissionIndex,
+    ) -> anyhow::Result<bool> {
+        let Some(oldest) = self.previous.replace(submission) else {
+            return Ok(false);
+        };
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(oldest),
+                timeout: None,
+            })
+            .context("waiting for the GPU")?;
+        Ok(true)
+    }
+}

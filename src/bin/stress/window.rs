@@ -1,0 +1,449 @@
+//! The stress test in a window: winit's event loop, a surface that sets itself up again when
+//! it is lost or outdated, a fly camera, keys to switch mode, view and light count, and the
+//! frame rate and GPU times in the title.
+
+use std::collections::HashSet;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context};
+use glam::Vec2;
+use tilelight::cli;
+use tilelight::gpu::GpuContext;
+use tilelight::render::{GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig};
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::{Window, WindowId};
+
+use crate::fly_camera::FlyCamera;
+use crate::{Args, FramePacer, Stage};
+
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let event_loop = EventLoop::new()
+        .context("opening a window needs a display (X11 or Wayland); use --headless without one")?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut app = App {
+        args: args.clone(),
+        state: None,
+        error: None,
+    };
+    event_loop.run_app(&mut app)?;
+    if let Some(e) = app.error {
+        return Err(e);
+    }
+    if let (Some(path), Some(timer)) = (
+        &args.trace,
+        app.state.as_ref().and_then(|s| s.timer.as_ref()),
+    ) {
+        cli::write_atomically(path, |tmp| Ok(timer.write_trace(tmp)?))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// The window's surface and its configuration, set up again whenever it is lost, outdated or
+/// suboptimal, and left alone while the window is minimised (0x0).
+struct Surface {
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    minimized: bool,
+}
+
+/// A surface texture to draw into, and whether the surface wants setting up again after it is
+/// presented.
+struct Frame {
+    texture: wgpu::SurfaceTexture,
+    reconfigure: bool,
+}
+
+impl Surface {
+    fn new(
+        surface: wgpu::Surface<'static>,
+        gpu: &GpuContext,
+        size: winit::dpi::PhysicalSize<u32>,
+    ) -> anyhow::Result<Self> {
+        let capabilities = surface.get_capabilities(&gpu.adapter);
+        // Prefer an sRGB format: the hardware then encodes and the shader writes linear.
+        let format = capabilities
+            .formats
+            .iter()
+            .copied()
+            .find(wgpu::TextureFormat::is_srgb)
+            .or_else(|| capabilities.formats.first().copied())
+            .context("the surface supports no format")?;
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: wgpu::PresentMode::AutoVsync,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: capabilities.alpha_modes[0],
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&gpu.device, &config);
+        Ok(Self {
+            surface,
+            config,
+            minimized: false,
+        })
+    }
+
+    /// Follows a window resize; false while minimised.
+    fn resize(&mut self, device: &wgpu::Device, width: u32, height: u32) -> bool {
+        self.minimized = width == 0 || height == 0;
+        if !self.minimized {
+            self.config.width = width;
+            self.config.height = height;
+            self.surface.configure(device, &self.config);
+        }
+        !self.minimized
+    }
+
+    /// The next texture to draw into, or None when there is nothing to draw this time.
+    fn acquire(&mut self, device: &wgpu::Device) -> anyhow::Result<Option<Frame>> {
+        if self.minimized {
+            return Ok(None);
+        }
+        match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(texture) => Ok(Some(Frame {
+                texture,
+                reconfigure: false,
+            })),
+            // Draw this frame, then set the surface up again once its texture is presented:
+            // doing it while the texture is held crashes some drivers (lavapipe).
+            wgpu::CurrentSurfaceTexture::Suboptimal(texture) => Ok(Some(Frame {
+                texture,
+                reconfigure: true,
+            })),
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                Ok(None)
+            }
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                // The surface changed under us (resize, display change): set it up again.
+                self.surface.configure(device, &self.config);
+                Ok(None)
+            }
+            other => bail!("the window surface failed: {other:?}"),
+        }
+    }
+
+    fn present(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: Frame) {
+        queue.present(frame.texture);
+        if frame.reconfigure {
+            self.surface.configure(device, &self.config);
+        }
+    }
+}
+
+/// Frames presented, and the rate over the last half second for the title.
+struct FrameCounter {
+    presented: u64,
+    since: Instant,
+    since_count: u32,
+}
+
+impl FrameCounter {
+    fn new() -> Self {
+        Self {
+            presented: 0,
+            since: Instant::now(),
+            since_count: 0,
+        }
+    }
+
+    /// Counts a frame; every half second, the frames per second since the last report.
+    fn tick(&mut self) -> Option<f64> {
+        self.presented += 1;
+        self.since_count += 1;
+        let elapsed = self.since.elapsed();
+        if elapsed < Duration::from_millis(500) {
+            return None;
+        }
+        let fps = f64::from(self.since_count) / elapsed.as_secs_f64();
+        self.since = Instant::now();
+        self.since_count = 0;
+        Some(fps)
+    }
+}
+
+struct App {
+    args: Args,
+    state: Option<WindowState>,
+    error: Option<anyhow::Error>,
+}
+
+struct WindowState {
+    window: Arc<Window>,
+    surface: Surface,
+    gpu: GpuContext,
+    renderer: Renderer,
+    stage: Stage,
+    gpu_scene: GpuScene,
+    timer: Option<GpuTimer>,
+    options: RenderOptions,
+    fly: FlyCamera,
+    keys: HashSet<KeyCode>,
+    dragging: bool,
+    cursor: Option<Vec2>,
+    look: Vec2,
+    started: Instant,
+    last_frame: Instant,
+    counter: FrameCounter,
+    last_times: Option<PassTimes>,
+    pacer: FramePacer,
+}
+
+impl WindowState {
+    fn new(event_loop: &ActiveEventLoop, args: &Args) -> anyhow::Result<Self> {
+        let attributes = Window::default_attributes()
+            .with_title("tilelight stress")
+            .with_inner_size(winit::dpi::PhysicalSize::new(
+                args.frame.width,
+                args.frame.height,
+            ));
+        let window = Arc::new(event_loop.create_window(attributes)?);
+        let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
+        let surface = instance.create_surface(window.clone())?;
+        let gpu = pollster::block_on(GpuContext::from_instance(instance, Some(&surface)))?;
+        println!("adapter: {}", gpu.adapter_summary());
+        let surface = Surface::new(surface, &gpu, window.inner_size())?;
+        let stage = Stage::new(args, args.lights, &gpu.device)?;
+        let renderer = Renderer::new(
+            &gpu.device,
+            RendererConfig {
+                width: surface.config.width,
+                height: surface.config.height,
+                output_format: surface.config.format,
+                tile_size: args.frame.tile,
+            },
+        )?;
+        let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
+        let size_of_scene = stage
+            .scene
+            .bounds()
+            .map_or(10.0, |(lo, hi)| lo.distance(hi));
+        let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
+        if let (Some(t), Some(_)) = (timer.as_mut(), &args.trace) {
+            t.keep_trace();
+        }
+        Ok(Self {
+            fly: FlyCamera::new(stage.scene.camera, size_of_scene),
+            timer,
+            options: RenderOptions {
+                mode: args.frame.mode,
+                debug_view: args.frame.view,
+                ..Default::default()
+            },
+            window,
+            surface,
+            gpu,
+            renderer,
+            stage,
+            gpu_scene,
+            keys: HashSet::new(),
+            dragging: false,
+            cursor: None,
+            look: Vec2::ZERO,
+            started: Instant::now(),
+            last_frame: Instant::now(),
+            counter: FrameCounter::new(),
+            last_times: None,
+            pacer: FramePacer::default(),
+        })
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> anyhow::Result<()> {
+        if self.surface.resize(&self.gpu.device, width, height) {
+            self.renderer.resize(&self.gpu.device, width, height)?;
+        }
+        Ok(())
+    }
+
+    fn set_light_count(&mut self, args: &Args, count: usize) {
+        match Stage::new(args, count, &self.gpu.device) {
+            Ok(stage) => {
+                self.stage.animation = stage.animation;
+                println!("{} lights", self.stage.light_count());
+            }
+            Err(e) => eprintln!("{}", cli::report(&e)),
+        }
+    }
+
+    /// Draws and presents one frame; false when nothing was presented.
+    fn frame(&mut self) -> anyhow::Result<bool> {
+        let Some(frame) = self.surface.acquire(&self.gpu.device)? else {
+            return Ok(false);
+        };
+        let now = Instant::now();
+        let dt = (now - self.last_frame).as_secs_f32().min(0.1);
+        self.last_frame = now;
+        self.fly
+            .update(&self.keys, std::mem::take(&mut self.look), dt);
+        self.stage.update(
+            self.started.elapsed().as_secs_f32(),
+            &self.gpu,
+            &mut self.gpu_scene,
+        )?;
+        let texture = &frame.texture.texture;
+        if (texture.width(), texture.height())
+            != (self.renderer.config().width, self.renderer.config().height)
+        {
+            self.renderer
+                .resize(&self.gpu.device, texture.width(), texture.height())?;
+        }
+        let view = texture.create_view(&Default::default());
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        let mut camera = self.fly.camera;
+        camera.far = camera.far.max(self.stage.scene.camera.far);
+        self.renderer.render(
+            &self.gpu.queue,
+            &mut encoder,
+            &self.gpu_scene,
+            &camera,
+            &self.options,
+            &view,
+            self.timer.as_mut(),
+        )?;
+        let submission = self.gpu.queue.submit([encoder.finish()]);
+        self.pacer.submitted(&self.gpu.device, submission)?;
+        if let Some(t) = self.timer.as_mut() {
+            t.after_submit();
+            if let Some(latest) = t.collect(&self.gpu.device, false).pop() {
+                self.last_times = Some(latest);
+            }
+        }
+        self.window.pre_present_notify();
+        self.surface
+            .present(&self.gpu.device, &self.gpu.queue, frame);
+        let errors = self.gpu.errors.take();
+        if !errors.is_empty() {
+            bail!("GPU validation error: {}", errors.join("\n"));
+        }
+        if let Some(fps) = self.counter.tick() {
+            self.update_title(fps);
+        }
+        Ok(true)
+    }
+
+    fn update_title(&self, fps: f64) {
+        let times = self.last_times.map_or("GPU times n/a".to_string(), |t| {
+            format!(
+                "G {:.2} L {:.2} P {:.2} ms",
+                t.gbuffer_ms, t.lighting_ms, t.present_ms
+            )
+        });
+        self.window.set_title(&format!(
+            "tilelight stress - {} lights - {} {}px - {} - {fps:.1} fps - {times}",
+            self.stage.light_count(),
+            self.options.mode.name(),
+            self.renderer.config().tile_size.pixels(),
+            self.options.debug_view.name(),
+        ));
+    }
+}
+
+impl App {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: anyhow::Error) {
+        self.error = Some(error);
+        event_loop.exit();
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.state.is_none() {
+            match WindowState::new(event_loop, &self.args) {
+                Ok(state) => self.state = Some(state),
+                Err(e) => self.fail(event_loop, e),
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(state) = self.state.as_mut() else {
+            return;
+        };
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                if let Err(e) = state.resize(size.width, size.height) {
+                    return self.fail(event_loop, e);
+                }
+                if size.width > 0 && size.height > 0 {
+                    println!("resized to {}x{}", size.width, size.height);
+                }
+            }
+            WindowEvent::KeyboardInput { event, .. } => {
+                let PhysicalKey::Code(key) = event.physical_key else {
+                    return;
+                };
+                if event.state == ElementState::Released {
+                    state.keys.remove(&key);
+                    return;
+                }
+                state.keys.insert(key);
+                if event.repeat {
+                    return;
+                }
+                match key {
+                    KeyCode::Escape => event_loop.exit(),
+                    KeyCode::KeyM => state.options.mode = state.options.mode.toggled(),
+                    KeyCode::KeyV => state.options.debug_view = state.options.debug_view.next(),
+                    KeyCode::ArrowUp => {
+                        let count = (state.stage.animation.len() * 2).max(1);
+                        state.set_light_count(&self.args, count);
+                    }
+                    KeyCode::ArrowDown => {
+                        let count = state.stage.animation.len() / 2;
+                        state.set_light_count(&self.args, count);
+                    }
+                    _ => {}
+                }
+            }
+            WindowEvent::MouseInput {
+                state: pressed,
+                button: MouseButton::Left,
+                ..
+            } => {
+                state.dragging = pressed == ElementState::Pressed;
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let at = Vec2::new(position.x as f32, position.y as f32);
+                if let (true, Some(last)) = (state.dragging, state.cursor) {
+                    state.look += at - last;
+                }
+                state.cursor = Some(at);
+            }
+            WindowEvent::RedrawRequested => {
+                match state.frame() {
+                    Ok(true) => {}
+                    Ok(false) => return,
+                    Err(e) => return self.fail(event_loop, e),
+                }
+                let presented = state.counter.presented;
+                if self.args.resize_at == Some(presented) {
+                    let config = &state.surface.config;
+                    let (w, h) = (config.width * 3 / 4, config.height * 3 / 4);
+                    let _ = state
+                        .window
+                        .request_inner_size(winit::dpi::PhysicalSize::new(w.max(1), h.max(1)));
+                }
+                if self.args.frames.is_some_and(|n| presented >= n) {
+                    println!("presented {presented} frames");
+                    event_loop.exit();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(state) = &self.state {
+            state.window.request_redraw();
+        }
+    }
+}

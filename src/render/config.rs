@@ -1,0 +1,286 @@
+//! What a renderer is built for and what each frame asks of it: sizes, tile size, shading
+//! mode, tonemap and debug view, with the names the command lines use.
+
+use std::str::FromStr;
+
+use crate::error::OptionsError;
+
+/// What a renderer is built for: its size, tile size and the format of the views it renders
+/// into (a surface format or an offscreen one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RendererConfig {
+    pub width: u32,
+    pub height: u32,
+    pub output_format: wgpu::TextureFormat,
+    pub tile_size: TileSize,
+}
+
+/// Side of an 8x8-pixel cell: within a tile, pixels skip lights at this granularity. The
+/// shaders get it as `CELL_SIZE`.
+pub const CELL_SIZE: u32 = 8;
+
+/// Side of a screen tile in pixels. A tile of 8 or 16 is one invocation per pixel; a tile of
+/// 32 is a 16x16 workgroup with 2x2 pixels per invocation (256 invocations is the WebGPU limit).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum TileSize {
+    Px8,
+    #[default]
+    Px16,
+    Px32,
+}
+
+impl TileSize {
+    pub const ALL: [Self; 3] = [Self::Px8, Self::Px16, Self::Px32];
+
+    pub fn pixels(self) -> u32 {
+        match self {
+            Self::Px8 => 8,
+            Self::Px16 => 16,
+            Self::Px32 => 32,
+        }
+    }
+
+    /// Invocations per workgroup side.
+    pub fn group_size(self) -> u32 {
+        self.pixels().min(16)
+    }
+
+    /// Cells along a tile side.
+    pub fn cells_per_side(self) -> u32 {
+        self.pixels() / CELL_SIZE
+    }
+
+    /// Words a tile of the lighting pass's statistics takes (`STATS_WORDS` in the shaders):
+    /// the list length, then a count per cell.
+    pub fn stats_words(self) -> u32 {
+        1 + self.cells_per_side() * self.cells_per_side()
+    }
+
+    pub fn from_pixels(pixels: u32) -> Option<Self> {
+        Self::ALL.into_iter().find(|t| t.pixels() == pixels)
+    }
+}
+
+impl FromStr for TileSize {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let pixels: i64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+        u32::try_from(pixels)
+            .ok()
+            .and_then(Self::from_pixels)
+            .ok_or_else(|| format!("tile must be 8, 16 or 32, not {pixels}"))
+    }
+}
+
+/// Tiled (culled) shading or the brute-force reference, which runs the same shader code with
+/// culling compiled out: every pixel visits every light.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ShadingMode {
+    #[default]
+    Tiled,
+    BruteForce,
+}
+
+impl ShadingMode {
+    pub const ALL: [Self; 2] = [Self::Tiled, Self::BruteForce];
+
+    /// The name the command lines, reports and benchmarks use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Tiled => "tiled",
+            Self::BruteForce => "brute",
+        }
+    }
+
+    /// The other mode.
+    pub fn toggled(self) -> Self {
+        match self {
+            Self::Tiled => Self::BruteForce,
+            Self::BruteForce => Self::Tiled,
+        }
+    }
+}
+
+/// The operator that maps HDR radiance into the displayable range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Tonemap {
+    /// Clamp to 0..1.
+    None,
+    /// `c / (1 + c)` per channel.
+    Reinhard,
+    /// Narkowicz's fit of the ACES filmic curve.
+    #[default]
+    Aces,
+}
+
+impl Tonemap {
+    pub const ALL: [Self; 3] = [Self::None, Self::Reinhard, Self::Aces];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Reinhard => "reinhard",
+            Self::Aces => "aces",
+        }
+    }
+
+    /// The number the shader switches on (`TONEMAP_*`).
+    pub fn shader_id(self) -> u32 {
+        self as u32
+    }
+}
+
+/// What the present pass shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DebugView {
+    /// The lit image.
+    #[default]
+    Lit,
+    /// Lights each pixel evaluates (its 8x8 cell's), on a colour scale with a legend.
+    Heatmap,
+    /// World position, as a 4-unit colour grid.
+    Position,
+    /// Normal, mapped from -1..1 to 0..1.
+    Normal,
+    /// Surface colour (linear, shown sRGB-encoded).
+    Albedo,
+    /// Phong shininess, log2 scaled: black 1, white 4096.
+    Shininess,
+}
+
+impl DebugView {
+    pub const ALL: [Self; 6] = [
+        Self::Lit,
+        Self::Heatmap,
+        Self::Position,
+        Self::Normal,
+        Self::Albedo,
+        Self::Shininess,
+    ];
+
+    /// The number the shader switches on (`VIEW_*`).
+    pub fn shader_id(self) -> u32 {
+        self as u32
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Lit => "lit",
+            Self::Heatmap => "heatmap",
+            Self::Position => "position",
+            Self::Normal => "normal",
+            Self::Albedo => "albedo",
+            Self::Shininess => "shininess",
+        }
+    }
+
+    /// The view after this one, wrapping round.
+    pub fn next(self) -> Self {
+        Self::ALL[(self as usize + 1) % Self::ALL.len()]
+    }
+}
+
+/// `FromStr` by `name()` for the enums above, listing the names on failure.
+macro_rules! from_name {
+    ($($ty:ty: $what:literal),*) => {$(
+        impl FromStr for $ty {
+            type Err = String;
+
+            fn from_str(s: &str) -> Result<Self, String> {
+                Self::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
+                    let names: Vec<&str> = Self::ALL.iter().map(|v| v.name()).collect();
+                    format!("{} must be one of {}, not '{s}'", $what, names.join(", "))
+                })
+            }
+        }
+    )*};
+}
+from_name!(ShadingMode: "mode", Tonemap: "tonemap", DebugView: "view");
+
+/// Per-frame choices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    pub mode: ShadingMode,
+    pub tonemap: Tonemap,
+    /// Multiplies the HDR radiance before the tonemap; within [`RenderOptions::EXPOSURE`].
+    pub exposure: f32,
+    /// Tint specular highlights by the surface colour (off: white highlights).
+    pub specular_tint: bool,
+    pub debug_view: DebugView,
+    /// Lights per pixel at the top of the heatmap's scale; 0 means the scene's light count.
+    pub heatmap_max: u32,
+}
+
+impl RenderOptions {
+    /// The exposures accepted: 2^-20 to 2^20 (±20 stops) keeps every product with an HDR
+    /// value (at most 65504) finite in f32.
+    pub const EXPOSURE: std::ops::RangeInclusive<f32> = (1.0 / 1048576.0)..=1048576.0;
+
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        if !Self::EXPOSURE.contains(&self.exposure) {
+            return Err(OptionsError::Exposure(self.exposure));
+        }
+        Ok(())
+    }
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            mode: ShadingMode::Tiled,
+            tonemap: Tonemap::Aces,
+            exposure: 1.0,
+            specular_tint: false,
+            debug_view: DebugView::Lit,
+            heatmap_max: 0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for mode in ShadingMode::ALL {
+            assert_eq!(mode.name().parse(), Ok(mode));
+        }
+        for tonemap in Tonemap::ALL {
+            assert_eq!(tonemap.name().parse(), Ok(tonemap));
+        }
+        for view in DebugView::ALL {
+            assert_eq!(view.name().parse(), Ok(view));
+        }
+        assert_eq!("32".parse(), Ok(TileSize::Px32));
+        assert_eq!(
+            "-16".parse::<TileSize>(),
+            Err("tile must be 8, 16 or 32, not -16".into())
+        );
+        assert!("fast"
+            .parse::<ShadingMode>()
+            .unwrap_err()
+            .contains("tiled, brute"));
+    }
+
+    #[test]
+    fn exposure_outside_its_range_is_refused() {
+        for exposure in [0.0, -1.0, f32::NAN, f32::INFINITY, 1e30] {
+            let options = RenderOptions {
+                exposure,
+                ..Default::default()
+            };
+            assert!(options.validate().is_err(), "{exposure}");
+        }
+        assert_eq!(RenderOptions::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn tile_statistics_layout() {
+        assert_eq!(TileSize::Px8.stats_words(), 2);
+        assert_eq!(TileSize::Px16.stats_words(), 5);
+        assert_eq!(TileSize::Px32.stats_words(), 17);
+        assert_eq!(DebugView::Shininess.next(), DebugView::Lit);
+    }
+}

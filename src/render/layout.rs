@@ -1,0 +1,112 @@
+//! Bind-group layouts shared between the passes and the uploaded scene, and the entry helpers
+//! every layout is built from. Group 0 of every pass is the frame uniforms.
+
+use crate::render::gpu_data::FrameUniforms;
+
+/// A layout entry for a 2D float texture (read with textureLoad unless `filterable`).
+pub(crate) fn texture_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    filterable: bool,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+/// A layout entry for a storage buffer.
+pub(crate) fn storage_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    read_only: bool,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// Bind-group entries binding 0, 1, ... to `resources`, in order.
+pub(crate) fn entries<'a, const N: usize>(
+    resources: [wgpu::BindingResource<'a>; N],
+) -> [wgpu::BindGroupEntry<'a>; N] {
+    let mut binding = 0;
+    resources.map(|resource| {
+        binding += 1;
+        wgpu::BindGroupEntry {
+            binding: binding - 1,
+            resource,
+        }
+    })
+}
+
+/// Group 0 of every pass: the per-frame uniforms (`@group(0) @binding(0) frame`).
+pub(crate) fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("Renderer::frame_layout"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: wgpu::BufferSize::new(
+                    std::mem::size_of::<FrameUniforms>() as u64
+                ),
+            },
+            count: None,
+        }],
+    })
+}
+
+/// The layouts of what an uploaded scene binds: the passes' pipelines are built on them, and
+/// a `GpuScene` makes its bind groups from them.
+pub struct SceneLayouts {
+    /// G-buffer group 1: instance and material records.
+    pub(crate) instances: wgpu::BindGroupLayout,
+    /// G-buffer group 2: a material's base-colour texture and sampler.
+    pub(crate) material: wgpu::BindGroupLayout,
+    /// Lighting group 2: the light records.
+    pub(crate) lights: wgpu::BindGroupLayout,
+}
+
+impl SceneLayouts {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let storage = |binding| storage_entry(binding, wgpu::ShaderStages::VERTEX_FRAGMENT, true);
+        Self {
+            instances: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("GBufferPass::scene_layout"),
+                entries: &[storage(0), storage(1)],
+            }),
+            material: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("GBufferPass::material_layout"),
+                entries: &[
+                    texture_entry(0, wgpu::ShaderStages::FRAGMENT, true),
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 1,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    },
+                ],
+            }),
+            lights: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("LightingPass::lights_layout"),
+                entries: &[storage_entry(0, wgpu::ShaderStages::COMPUTE, true)],
+            }),
+        }
+    }
+}

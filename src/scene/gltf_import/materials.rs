@@ -1,0 +1,177 @@
+//! Materials (Phong from metallic-roughness, with `extras` overrides) and their base-colour
+//! textures, decoded within the pixel budget.
+
+use glam::Vec3;
+
+use super::importer::{display_name, Importer};
+use super::sources;
+use crate::error::GltfError;
+use crate::scene::{BaseColorTexture, Material, SamplerDesc, TextureImage, Wrap};
+
+/// Phong shininess and specular intensity for a glTF roughness (clamped to 0..1):
+/// shininess `2 / r^4 - 2` (the usual Blinn-Phong / GGX correspondence) within 1..4096,
+/// specular `(1 - r)^2`, so rough surfaces reflect little.
+pub fn phong_from_roughness(roughness: f32) -> (f32, f32) {
+    let r = roughness.clamp(0.0, 1.0);
+    let shininess = (2.0 / r.powi(4).max(1e-4) - 2.0).clamp(1.0, 4096.0);
+    (shininess, (1.0 - r).powi(2))
+}
+
+impl Importer<'_> {
+    pub(super) fn material(&mut self, material: gltf::Material) -> Result<usize, GltfError> {
+        if let Some(&known) = self.materials.get(&material.index()) {
+            return Ok(known);
+        }
+        let pbr = material.pbr_metallic_roughness();
+        let [r, g, b, _] = pbr.base_color_factor();
+        let (shininess, specular) = phong_from_roughness(pbr.roughness_factor());
+        let name = match material.index() {
+            Some(index) => display_name(material.name(), index),
+            None => "default".into(),
+        };
+        let mut converted = Material {
+            base_color: Vec3::new(r, g, b),
+            base_color_texture: None,
+            shininess: extra_number(&material, &name, "shininess")?.unwrap_or(shininess),
+            specular: extra_number(&material, &name, "specular")?.unwrap_or(specular),
+            double_sided: material.double_sided(),
+            name,
+        };
+        if let Some(info) = pbr.base_color_texture() {
+            let texture = info.texture();
+            converted.base_color_texture = Some(BaseColorTexture {
+                texture: self.texture(&texture)?,
+                sampler: sampler(&texture.sampler()),
+                texcoord: info.tex_coord(),
+            });
+        }
+        converted
+            .validate()
+            .map_err(|reason| GltfError::BadMaterial {
+                material: converted.name.clone(),
+                reason,
+            })?;
+        let index = self.scene.add_material(converted);
+        self.materials.insert(material.index(), index);
+        Ok(index)
+    }
+
+    /// Our texture for a glTF texture's image, decoded once.
+    fn texture(&mut self, texture: &gltf::Texture) -> Result<usize, GltfError> {
+        let image = texture.source();
+        if let Some(&known) = self.textures.get(&image.index()) {
+            return Ok(known);
+        }
+        let decoded = self.decode(&image)?;
+        self.scene.textures.push(decoded);
+        let index = self.scene.textures.len() - 1;
+        self.textures.insert(image.index(), index);
+        Ok(index)
+    }
+
+    /// Decodes a PNG or JPEG image as RGBA8, refusing one whose header claims more pixels
+    /// than the budget has left before any pixel is decoded.
+    fn decode(&mut self, image: &gltf::Image) -> Result<TextureImage, GltfError> {
+        let bad = |reason: String| GltfError::BadImage {
+            image: image.index(),
+            reason,
+        };
+        let bytes = sources::image_bytes(image, self.buffers, self.folder)?;
+        let reader = image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+            .with_guessed_format()
+            .map_err(|e| bad(format!("unreadable: {e}")))?;
+        let (width, height) = reader
+            .into_dimensions()
+            .map_err(|e| bad(format!("not a PNG or JPEG image: {e}")))?;
+        let pixels = u64::from(width) * u64::from(height);
+        let limit = self.options.budget.texture_pixels;
+        self.pixels_left =
+            self.pixels_left
+                .checked_sub(pixels)
+                .ok_or_else(|| GltfError::OverBudget {
+                    element: format!("image {}", image.index()),
+                    what: "texture pixels",
+                    count: (limit - self.pixels_left).saturating_add(pixels),
+                    limit,
+                })?;
+        let mut reader = image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+            .with_guessed_format()
+            .map_err(|e| bad(format!("unreadable: {e}")))?;
+        let mut limits = image::Limits::default();
+        // The decoder's own working memory, beside the RGBA8 result.
+        limits.max_alloc = Some(pixels.saturating_mul(8).max(1 << 20));
+        reader.limits(limits);
+        let decoded = reader
+            .decode()
+            .map_err(|e| bad(format!("cannot be decoded: {e}")))?;
+        Ok(TextureImage {
+            name: format!(
+                "image {} ('{}')",
+                image.index(),
+                image.name().unwrap_or("unnamed")
+            ),
+            width,
+            height,
+            rgba8: decoded.into_rgba8().into_raw(),
+        })
+    }
+}
+
+/// A number from the material's `extras` (`{"shininess": 64}`), if the key is there.
+fn extra_number(
+    material: &gltf::Material,
+    name: &str,
+    key: &str,
+) -> Result<Option<f32>, GltfError> {
+    let Some(extras) = material.extras() else {
+        return Ok(None);
+    };
+    let not_a_number = || GltfError::BadExtras {
+        material: name.to_owned(),
+        key: key.to_owned(),
+    };
+    let value: serde_json::Value =
+        serde_json::from_str(extras.get()).map_err(|_| not_a_number())?;
+    match value.get(key) {
+        None => Ok(None),
+        Some(v) => v.as_f64().map(|f| Some(f as f32)).ok_or_else(not_a_number),
+    }
+}
+
+fn sampler(sampler: &gltf::texture::Sampler) -> SamplerDesc {
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w| match w {
+        WrappingMode::Repeat => Wrap::Repeat,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+    };
+    let min = sampler.min_filter();
+    SamplerDesc {
+        mag_linear: sampler.mag_filter() != Some(MagFilter::Nearest),
+        min_linear: !matches!(
+            min,
+            Some(
+                MinFilter::Nearest
+                    | MinFilter::NearestMipmapNearest
+                    | MinFilter::NearestMipmapLinear
+            )
+        ),
+        wrap_u: wrap(sampler.wrap_s()),
+        wrap_v: wrap(sampler.wrap_t()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn roughness_maps_to_shininess_and_specular() {
+        assert_eq!(phong_from_roughness(1.0), (1.0, 0.0));
+        let (shininess, specular) = phong_from_roughness(0.5);
+        assert!((shininess - 30.0).abs() < 1e-3);
+        assert_eq!(specular, 0.25);
+        assert_eq!(phong_from_roughness(0.0), (4096.0, 1.0));
+        assert_eq!(phong_from_roughness(-3.0), phong_from_roughness(0.0));
+    }
+}

@@ -1,0 +1,192 @@
+//! glTF 2.0 import: the node hierarchy, meshes, materials and base-colour textures, cameras and
+//! KHR_lights_punctual lights, with a typed error naming the cause for every broken or hostile
+//! file.
+//!
+//! How glTF maps onto the Phong model of this renderer:
+//! - shininess = 2 / roughness^4 - 2 (the usual Blinn-Phong / GGX correspondence), clamped to
+//!   1..4096; specular intensity = (1 - roughness)^2, so rough surfaces reflect little. A
+//!   material's `extras` `{"shininess": 64, "specular": 0.5}` override either. Metalness is
+//!   not modelled.
+//! - Light intensity (candela, lux) is used as the light's intensity as it is; the falloff is
+//!   this renderer's windowed one. A point or spot light without `range` gets
+//!   `16 * sqrt(intensity)`, where an inverse-square light would fall below 1/256 of a unit,
+//!   so it stays finite and cullable; [`ImportOptions::default_light_range`] overrides it.
+//! - Without a camera (or with only orthographic ones) the view frames the scene's bounds.
+//!
+//! What a file may make the importer do is bounded (see `docs/ARCHITECTURE.md`):
+//! - external files only inside the glTF file's folder (`sources`);
+//! - nodes form strict trees of bounded depth, walked without recursion (`nodes`);
+//! - every accessor is checked against its buffer view and the [`ImportBudget`] before a
+//!   byte is read, and images against the pixel budget before they are decoded.
+//!
+//! The parts: `importer` (the state of one import), `sources` (files, buffers, images), `nodes`
+//! (hierarchy and cameras), `meshes`
+//! (primitives), `materials` (materials and textures), `lights` (KHR_lights_punctual).
+
+mod importer;
+mod lights;
+mod materials;
+mod meshes;
+mod nodes;
+mod sources;
+
+use std::path::Path;
+
+pub use materials::phong_from_roughness;
+
+use crate::error::{Error, GltfError, Result};
+use crate::scene::Scene;
+use importer::Importer;
+
+/// Choices a caller makes about an imported file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ImportOptions {
+    /// Use glTF camera N (`cameras[N]`) instead of the first perspective camera.
+    pub camera: Option<usize>,
+    /// Range of point and spot lights that have none (instead of `16 * sqrt(intensity)`).
+    pub default_light_range: Option<f32>,
+    /// How much a file may make the importer allocate.
+    pub budget: ImportBudget,
+}
+
+/// Upper bounds on what one file may contain, checked before anything of that size is
+/// allocated. The defaults fit a desktop; a caller with bigger files raises them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ImportBudget {
+    /// Vertices over all meshes (each accessor's count, sparse and zero-filled ones too).
+    pub vertices: u64,
+    /// Triangle-list indices over all meshes.
+    pub indices: u64,
+    /// Drawn mesh instances (node x primitive).
+    pub instances: u64,
+    /// Texture pixels over all images (4 bytes each once decoded).
+    pub texture_pixels: u64,
+    /// Depth of the node hierarchy.
+    pub node_depth: usize,
+}
+
+impl Default for ImportBudget {
+    fn default() -> Self {
+        Self {
+            vertices: 1 << 25,
+            indices: 3 << 25,
+            instances: 1 << 18,
+            texture_pixels: 1 << 28,
+            node_depth: 1024,
+        }
+    }
+}
+
+/// Extensions this importer implements; any other one in `extensionsUsed` gets a warning,
+/// and in `extensionsRequired` it is an error.
+const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual"];
+
+/// Loads a .gltf (external or embedded buffers) or .glb file as a [`Scene`]. External files
+/// are read only from the file's own folder.
+pub fn load(path: &Path, options: &ImportOptions) -> Result<Scene> {
+    let fail = |reason| Error::Gltf {
+        path: path.to_owned(),
+        reason,
+    };
+    let metadata = std::fs::metadata(path).map_err(|_| fail(GltfError::NotFound))?;
+    if !metadata.is_file() {
+        return Err(fail(GltfError::NotAFile));
+    }
+    let bytes = std::fs::read(path)
+        .map_err(|e| fail(GltfError::Load(format!("reading the file: {}", e.kind()))))?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    load_slice(&bytes, Some(folder), options).map_err(fail)
+}
+
+/// Imports a glTF document held in memory. `folder` is where its relative URIs point (none:
+/// only embedded data is allowed). This is the entry point the fuzzer drives.
+pub fn load_slice(
+    bytes: &[u8],
+    folder: Option<&Path>,
+    options: &ImportOptions,
+) -> Result<Scene, GltfError> {
+    check_attribute_accessors(bytes)?;
+    // Parsing validates the JSON and every index in it.
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| parse_error(bytes, e))?;
+    check_extensions(&gltf.document)?;
+    let buffers = sources::load_buffers(&gltf.document, folder, gltf.blob.clone())?;
+    let scene = Importer::new(&gltf.document, &buffers, folder, options).run()?;
+    scene
+        .validate()
+        .map_err(|e| GltfError::Scene(Box::new(e)))?;
+    Ok(scene)
+}
+
+/// gltf-json 1.4's validator indexes a primitive's attribute accessors without a bounds check
+/// and panics on a bad index; check those references first on the unvalidated JSON.
+fn check_attribute_accessors(bytes: &[u8]) -> Result<(), GltfError> {
+    let parse =
+        |e: &dyn std::fmt::Display| GltfError::Parse(format!("not a glTF file or malformed: {e}"));
+    let glb;
+    let json: &[u8] = if bytes.starts_with(b"glTF") {
+        glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| parse(&e))?;
+        &glb.json
+    } else {
+        bytes
+    };
+    let root = gltf::json::Root::from_slice(json).map_err(|e| parse(&e))?;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            for (semantic, accessor) in &primitive.attributes {
+                if accessor.value() >= root.accessors.len() {
+                    return Err(GltfError::Parse(format!(
+                        "meshes[{m}].primitives[{p}].attributes.{}: accessor {} does not exist \
+                         (the file has {})",
+                        match semantic {
+                            gltf::json::validation::Checked::Valid(s) => s.to_string(),
+                            gltf::json::validation::Checked::Invalid => "?".into(),
+                        },
+                        accessor.value(),
+                        root.accessors.len()
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A readable cause for a file the gltf crate refused.
+fn parse_error(bytes: &[u8], error: gltf::Error) -> GltfError {
+    match error {
+        gltf::Error::Validation(problems) => {
+            let required = gltf::json::Root::from_slice(bytes)
+                .ok()
+                .map(|root| root.extensions_required)
+                .unwrap_or_default();
+            for (path, _) in &problems {
+                if let Some(ext) = required.iter().find(|e| path.as_str().contains(e.as_str())) {
+                    return GltfError::UnsupportedExtension(ext.clone());
+                }
+            }
+            let list: Vec<String> = problems
+                .iter()
+                .map(|(path, problem)| format!("{}: {problem}", path.as_str()))
+                .collect();
+            GltfError::Parse(format!("invalid glTF: {}", list.join("; ")))
+        }
+        other => GltfError::Parse(format!("not a glTF file or malformed: {other}")),
+    }
+}
+
+/// A required extension this importer lacks is an error; a merely used one is a warning, once.
+fn check_extensions(document: &gltf::Document) -> Result<(), GltfError> {
+    if let Some(ext) = document
+        .extensions_required()
+        .find(|e| !SUPPORTED_EXTENSIONS.contains(e))
+    {
+        return Err(GltfError::UnsupportedExtension(ext.to_owned()));
+    }
+    for ext in document
+        .extensions_used()
+        .filter(|e| !SUPPORTED_EXTENSIONS.contains(e))
+    {
+        log::warn!("the file uses the extension {ext}, which is not supported: it is ignored");
+    }
+    Ok(())
+}
