@@ -19,6 +19,10 @@ struct MaterialData {
     double_sided: u32,
     _pad0: u32,
     _pad1: u32,
+    // The base-colour texture's UV transform (KHR_texture_transform): uv' = (row0.xyz .
+    // (u, v, 1), row1.xyz . (u, v, 1)).
+    uv_row0: vec4<f32>,
+    uv_row1: vec4<f32>,
 }
 
 @group(1) @binding(0) var<storage, read> instances: array<InstanceData>;
@@ -48,7 +52,10 @@ fn vs_main(v: VertexInput, @builtin(instance_index) instance: u32) -> VertexOutp
     out.clip = frame.view_proj * world;
     out.world = world.xyz;
     out.normal = (data.normal_matrix * vec4<f32>(v.normal, 0.0)).xyz;
-    out.uv = v.uv;
+    // Affine, so transforming at the vertices is exact after interpolation.
+    let material = materials[data.material];
+    let uv = vec3<f32>(v.uv, 1.0);
+    out.uv = vec2<f32>(dot(material.uv_row0.xyz, uv), dot(material.uv_row1.xyz, uv));
     out.instance = instance;
     return out;
 }

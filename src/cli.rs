@@ -19,18 +19,18 @@ use crate::Scene;
 /// What a frame is: its size, shading mode, tile size, light seed and view.
 #[derive(clap::Args, Clone, Debug)]
 pub struct FrameArgs {
-    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    #[arg(long, default_value_t = 1280, allow_hyphen_values = true, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub width: u32,
-    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    #[arg(long, default_value_t = 720, allow_hyphen_values = true, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub height: u32,
     /// tiled or brute (the brute-force reference).
     #[arg(long, default_value = "tiled")]
     pub mode: ShadingMode,
     /// Tile side in pixels: 8, 16 or 32.
-    #[arg(long, default_value = "16")]
+    #[arg(long, default_value = "16", allow_hyphen_values = true)]
     pub tile: TileSize,
     /// Seed of the random lights (and of their motion).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess.
     #[arg(long, default_value = "lit")]
@@ -77,32 +77,42 @@ pub fn load_scene(
     Ok(scene)
 }
 
-/// The image formats an output path may ask for, by extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ImageKind {
-    Png,
-    Jpeg,
-}
+/// The extensions an image output may have; the extension picks the format.
+pub const IMAGE_EXTENSIONS: &[&str] = &["png", "jpg", "jpeg"];
+/// The extension of JSON outputs (reports, traces).
+pub const JSON_EXTENSIONS: &[&str] = &["json"];
 
-/// The format for `path`'s extension, or why it cannot be written; checks too that an
-/// existing target may be replaced. Call it before rendering, so a bad path costs nothing.
-pub fn check_output(path: &Path, allowed: &[&str]) -> anyhow::Result<Option<ImageKind>> {
+/// Checks that `path` has one of `extensions` and that an existing target may be replaced.
+/// Call it before rendering, so a bad path costs nothing.
+pub fn check_output(path: &Path, extensions: &[&str]) -> anyhow::Result<()> {
     let extension = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let kind = match extension.as_deref() {
-        Some("png") => Some(ImageKind::Png),
-        Some("jpg" | "jpeg") => Some(ImageKind::Jpeg),
-        Some(e) if allowed.contains(&e) => None,
-        _ => bail!(
-            "{}: the extension must be one of {} (it picks the format)",
+    if !extension.is_some_and(|e| extensions.contains(&e.as_str())) {
+        bail!(
+            "{}: the file name must end in .{}",
             path.display(),
-            allowed.join(", ")
-        ),
-    };
-    check_replaceable(path)?;
-    Ok(kind)
+            extensions.join(", .")
+        );
+    }
+    let folder = folder_of(path);
+    if !folder.is_dir() {
+        bail!(
+            "{}: the folder {} does not exist",
+            path.display(),
+            folder.display()
+        );
+    }
+    check_replaceable(path)
+}
+
+/// The folder a file path lies in ("." for a bare name).
+fn folder_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
+        _ => PathBuf::from("."),
+    }
 }
 
 /// An existing target must be a regular file (not followed if it is a link).
@@ -125,10 +135,7 @@ pub fn write_atomically(
     write: impl FnOnce(&Path) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
     check_replaceable(path)?;
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
-        _ => PathBuf::from("."),
-    };
+    let folder = folder_of(path);
     let name = path
         .file_name()
         .with_context(|| format!("{}: not a file name", path.display()))?;
@@ -149,16 +156,18 @@ pub fn write_atomically(
     result.with_context(|| format!("writing {}", path.display()))
 }
 
-/// Writes an image in the format its extension names (see [`check_output`]).
+/// Writes an image in the format its extension names: PNG, or JPEG for .jpg and .jpeg.
 pub fn write_image(image: &image::RgbaImage, path: &Path) -> anyhow::Result<()> {
-    let kind = check_output(path, &[])?.context("not an image extension")?;
+    check_output(path, IMAGE_EXTENSIONS)?;
+    let format = image::ImageFormat::from_path(path)?;
     write_atomically(path, |tmp| {
-        match kind {
-            ImageKind::Png => image.save_with_format(tmp, image::ImageFormat::Png)?,
+        if format == image::ImageFormat::Jpeg {
             // JPEG has no alpha; the renderer's output is opaque.
-            ImageKind::Jpeg => image::DynamicImage::ImageRgba8(image.clone())
+            image::DynamicImage::ImageRgba8(image.clone())
                 .into_rgb8()
-                .save_with_format(tmp, image::ImageFormat::Jpeg)?,
+                .save_with_format(tmp, format)?;
+        } else {
+            image.save_with_format(tmp, format)?;
         }
         Ok(())
     })
@@ -190,4 +199,41 @@ pub fn init_logging() {
 /// An error as the binaries report it: the whole chain of causes on one line.
 pub fn report(error: &anyhow::Error) -> String {
     format!("error: {error:#}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failed_write_leaves_the_target_and_no_temporary_file() {
+        let dir = std::env::temp_dir().join(format!("tilelight-cli-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("out.png");
+        std::fs::write(&target, "before").unwrap();
+        let result = write_atomically(&target, |tmp| {
+            std::fs::write(tmp, "half")?;
+            bail!("the disk is full")
+        });
+        assert!(result.unwrap_err().to_string().contains("writing"));
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "before");
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("out.png")]);
+        write_text(&target, "after").unwrap();
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "after");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn outputs_need_a_known_extension_and_an_existing_folder() {
+        assert!(check_output(Path::new("a.png"), IMAGE_EXTENSIONS).is_ok());
+        assert!(check_output(Path::new("a.JPG"), IMAGE_EXTENSIONS).is_ok());
+        assert!(check_output(Path::new("a.exr"), IMAGE_EXTENSIONS).is_err());
+        assert!(check_output(Path::new("a"), IMAGE_EXTENSIONS).is_err());
+        assert!(check_output(Path::new("a.png"), JSON_EXTENSIONS).is_err());
+        assert!(check_output(Path::new("/no/such/folder/a.json"), JSON_EXTENSIONS).is_err());
+    }
 }

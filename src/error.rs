@@ -57,6 +57,8 @@ pub enum MaterialError {
     Shininess(f32),
     #[error("specular intensity {0} must be finite and not negative")]
     Specular(f32),
+    #[error("its texture transform is not finite")]
+    UvTransform,
 }
 
 /// Why a camera was rejected.

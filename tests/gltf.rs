@@ -9,6 +9,7 @@ use std::process::Command;
 
 use common::{f16_ulps, gpu, mode, render};
 use glam::{DVec3, Vec3};
+use tilelight::error::{GltfError, MeshError};
 use tilelight::reference::{self, ShadingInputs};
 use tilelight::render::{RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
@@ -31,37 +32,89 @@ fn load(path: &Path) -> tilelight::Result<tilelight::Scene> {
     gltf_import::load(path, &ImportOptions::default())
 }
 
-const BROKEN: &[(&str, &str)] = &[
-    ("does_not_exist.gltf", "file not found"),
-    ("not_gltf.gltf", "not a glTF file or malformed"),
+/// A broken file, the cause its error must have, and the words the CLI must print for it.
+type Broken = (&'static str, fn(&GltfError) -> bool, &'static str);
+
+const BROKEN: &[Broken] = &[
+    (
+        "does_not_exist.gltf",
+        |e| matches!(e, GltfError::NotFound),
+        "file not found",
+    ),
+    (
+        "not_gltf.gltf",
+        |e| matches!(e, GltfError::Parse(_)),
+        "not a glTF file or malformed",
+    ),
     (
         "malformed.gltf",
+        |e| matches!(e, GltfError::Parse(m) if m.contains("EOF while parsing")),
         "not a glTF file or malformed: EOF while parsing",
     ),
-    ("missing_bin.gltf", "buffer 'missing.bin' is missing"),
-    ("missing_image.gltf", "image 'missing.png' is missing"),
-    ("accessor_index.gltf", "accessor 17 does not exist"),
+    (
+        "missing_bin.gltf",
+        |e| matches!(e, GltfError::MissingFile { what: "buffer", uri } if uri == "missing.bin"),
+        "buffer 'missing.bin' is missing",
+    ),
+    (
+        "missing_image.gltf",
+        |e| matches!(e, GltfError::MissingFile { what: "image", uri } if uri == "missing.png"),
+        "image 'missing.png' is missing",
+    ),
+    (
+        "accessor_index.gltf",
+        |e| matches!(e, GltfError::Parse(m) if m.contains("accessor 17 does not exist")),
+        "accessor 17 does not exist",
+    ),
     (
         "accessor_overrun.gltf",
+        |e| {
+            matches!(e, GltfError::AccessorOutOfRange { mesh, what: "POSITION", accessor: 0 }
+                if mesh == "overrun")
+        },
         "mesh 'overrun': POSITION accessor 0 reads outside its buffer",
     ),
     (
         "index_out_of_range.gltf",
+        |e| {
+            matches!(e, GltfError::BadMesh { mesh, reason: MeshError::IndexOutOfRange {
+                index: 9, vertices: 4 } } if mesh == "bad_index")
+        },
         "mesh 'bad_index': index 9 is out of range (4 vertices)",
     ),
-    ("nan_position.gltf", "mesh 'nan': non-finite position"),
-    ("cycle.gltf", "the node graph has a cycle through node 'a'"),
-    ("no_triangles.gltf", "mesh 'dots' has no triangles"),
-    ("empty.gltf", "the file has no scene and no nodes"),
+    (
+        "nan_position.gltf",
+        |e| {
+            matches!(e, GltfError::BadMesh { mesh, reason: MeshError::NonFinitePosition(_) }
+                if mesh == "nan")
+        },
+        "mesh 'nan': non-finite position",
+    ),
+    (
+        "cycle.gltf",
+        |e| matches!(e, GltfError::Cycle(node) if node == "a"),
+        "the node graph has a cycle through node 'a'",
+    ),
+    (
+        "no_triangles.gltf",
+        |e| matches!(e, GltfError::NoTriangles(mesh) if mesh == "dots"),
+        "mesh 'dots' has no triangles",
+    ),
+    (
+        "empty.gltf",
+        |e| matches!(e, GltfError::Empty),
+        "the file has no scene and no nodes",
+    ),
     (
         "draco.gltf",
+        |e| matches!(e, GltfError::UnsupportedExtension(x) if x == "KHR_draco_mesh_compression"),
         "requires the extension KHR_draco_mesh_compression, which is not supported",
     ),
 ];
 
 #[test]
 fn broken_files_give_an_error_naming_the_file_and_the_cause() {
-    for (name, cause) in BROKEN {
+    for (name, cause, _) in BROKEN {
         let path = fixture(name);
         match load(&path) {
             Err(e @ Error::Gltf { .. }) => {
@@ -70,10 +123,10 @@ fn broken_files_give_an_error_naming_the_file_and_the_cause() {
                     message.starts_with(&path.display().to_string()),
                     "{name}: {message}"
                 );
-                assert!(
-                    message.contains(cause),
-                    "{name}: '{message}' does not say '{cause}'"
-                );
+                let Error::Gltf { reason, .. } = &e else {
+                    unreachable!()
+                };
+                assert!(cause(reason), "{name}: the wrong cause: {reason:?}");
             }
             Err(other) => panic!("{name}: not a glTF error: {other}"),
             Ok(_) => panic!("{name} loaded"),
@@ -84,7 +137,7 @@ fn broken_files_give_an_error_naming_the_file_and_the_cause() {
 #[test]
 fn the_cli_exits_1_on_broken_files_and_writes_no_png() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("broken.png");
-    for (name, cause) in BROKEN {
+    for (name, _, cause) in BROKEN {
         let _ = std::fs::remove_file(&out);
         let path = fixture(name);
         let result = Command::new(env!("CARGO_BIN_EXE_tilelight"))
@@ -419,14 +472,138 @@ fn camera_choice() {
         camera: Some(3),
         ..Default::default()
     };
-    let message = gltf_import::load(&asset("showcase.glb"), &options)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        message.contains("camera 3 does not exist (the file has 1 cameras)"),
-        "{message}"
-    );
+    assert!(matches!(
+        gltf_import::load(&asset("showcase.glb"), &options),
+        Err(Error::Gltf {
+            reason: GltfError::NoSuchCamera(3, 1),
+            ..
+        })
+    ));
     // Without a camera the view frames the scene's bounds.
     let scene = load(&fixture("no_materials.gltf")).unwrap();
     assert_eq!(scene.camera.target, Vec3::ZERO);
+}
+
+#[test]
+fn texture_transforms_match_the_same_transform_baked_into_the_uvs() {
+    let gpu = gpu();
+    let options = RenderOptions::default();
+    // Full ambient light: the image is the texture as mapped.
+    let shoot = |name: &str| {
+        let mut scene = load(&fixture(name)).unwrap();
+        scene.ambient = Vec3::ONE;
+        render(&gpu, &scene, 96, 96, TileSize::Px16, &options).image
+    };
+    let transformed = shoot("texture_transform.gltf");
+    common::save_for_review("texture_transform", &transformed);
+    let baked = shoot("texture_transform_baked.gltf");
+    // Nearest sampling: a rounding difference at a texel edge may flip a pixel, no more.
+    let differing = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels()
+            .zip(b.pixels())
+            .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2))
+            .count()
+    };
+    let flipped = differing(&transformed, &baked);
+    assert!(flipped <= 96, "{flipped} pixels differ from the baked UVs");
+    // And the transform does something: without it the image is another one.
+    let mut plain = load(&fixture("texture_transform.gltf")).unwrap();
+    plain.ambient = Vec3::ONE;
+    for material in &mut plain.materials {
+        if let Some(t) = material.base_color_texture.as_mut() {
+            t.transform = Default::default();
+        }
+    }
+    let untransformed = render(&gpu, &plain, 96, 96, TileSize::Px16, &options).image;
+    assert!(differing(&transformed, &untransformed) > 1000);
+}
+
+/// The brightest 1% of an image's pixels, by their brightest channel.
+fn top_percent(image: &image::RgbaImage) -> u8 {
+    let mut values: Vec<u8> = image
+        .pixels()
+        .map(|p| p.0[..3].iter().copied().max().unwrap())
+        .collect();
+    values.sort_unstable();
+    values[values.len() - values.len() / 100 - 1]
+}
+
+#[test]
+fn a_file_without_lights_is_visible_at_first_look() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("first-look");
+    std::fs::create_dir_all(&dir).unwrap();
+    let shot = |extra: &[&str]| {
+        let out = dir.join("look.png");
+        let result = Command::new(env!("CARGO_BIN_EXE_tilelight"))
+            .args(["render", fixture("no_materials.gltf").to_str().unwrap()])
+            .args([
+                "--width",
+                "96",
+                "--height",
+                "64",
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            result.status.success(),
+            "{}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        let stderr = String::from_utf8_lossy(&result.stderr).into_owned();
+        (image::open(&out).unwrap().to_rgba8(), stderr)
+    };
+    let (image, stderr) = shot(&[]);
+    assert!(
+        stderr.contains("has no lights: added a key and a fill light"),
+        "{stderr}"
+    );
+    assert!(
+        top_percent(&image) > 64,
+        "brightest 1%: {}",
+        top_percent(&image)
+    );
+    let (dark, stderr) = shot(&["--no-default-lights"]);
+    assert!(!stderr.contains("has no lights"), "{stderr}");
+    assert!(
+        top_percent(&dark) < 64,
+        "without the rig: {}",
+        top_percent(&dark)
+    );
+}
+
+#[test]
+fn random_lights_for_files_follow_the_scene_size() {
+    let gpu = gpu();
+    for size in [1.0f32, 100.0] {
+        // A box on a floor, both `size` across.
+        let mut scene = tilelight::Scene::new(tilelight::Camera::look_at(Vec3::ONE, Vec3::ZERO));
+        let floor = scene.add_mesh(tilelight::scene::Mesh::plane(size * 3.0));
+        let cube = scene.add_mesh(tilelight::scene::Mesh::cuboid(Vec3::splat(size)));
+        let white = scene.add_material(tilelight::scene::Material::default());
+        scene.add_instance(floor, white, glam::Mat4::IDENTITY);
+        scene.add_instance(
+            cube,
+            white,
+            glam::Mat4::from_translation(Vec3::Y * size * 0.5),
+        );
+        scene.camera = tilelight::Camera::framing(scene.bounds());
+        generated::add_scaled_lights(&mut scene, 64, 5);
+        let image = render(
+            &gpu,
+            &scene,
+            96,
+            64,
+            TileSize::Px16,
+            &RenderOptions::default(),
+        )
+        .image;
+        assert!(
+            top_percent(&image) > 64,
+            "{size}-unit scene: brightest 1% {}",
+            top_percent(&image)
+        );
+    }
 }

@@ -305,3 +305,40 @@ fn lights_per_pixel_heatmap() {
     let frame = render(&gpu(), &scene, 320, 180, TileSize::Px16, &options);
     check("heatmap", &frame.image);
 }
+
+/// A double-sided panel seen from behind, lit from the viewer's side: its back face shades
+/// with the normal turned to the viewer. Were the normal not flipped, the panel would be dark.
+#[test]
+fn double_sided_back_face() {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.5, 1.5, -6.0),
+        Vec3::new(0.0, 1.5, 0.0),
+    ));
+    scene.ambient = Vec3::splat(0.02);
+    // The plane faces +Y; turned up it faces +Z, away from the camera at -Z.
+    let panel = scene.add_mesh(Mesh::plane(3.0));
+    let floor = scene.add_mesh(Mesh::plane(20.0));
+    let grey = scene.add_material(Material::new(Vec3::splat(0.5), 16.0, 0.2));
+    let two_sided = scene.add_material(Material {
+        double_sided: true,
+        ..Material::new(Vec3::new(0.9, 0.6, 0.2), 32.0, 0.6)
+    });
+    scene.add_instance(floor, grey, Mat4::IDENTITY);
+    scene.add_instance(
+        panel,
+        two_sided,
+        Mat4::from_translation(Vec3::new(0.0, 1.6, 0.0))
+            * Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+    );
+    scene.lights = vec![Light::point(
+        Vec3::new(-1.0, 2.5, -2.5),
+        8.0,
+        Vec3::ONE,
+        2.0,
+    )];
+    let image = lit(&scene);
+    // The panel's middle is well lit from behind.
+    let middle = image.get_pixel(W / 2, H / 2 - 8);
+    assert!(middle.0[0] > 120, "the back face is dark: {middle:?}");
+    check("double_sided_back_face", &image);
+}

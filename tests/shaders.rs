@@ -114,7 +114,16 @@ fn rust_structs_match_wgsl_layouts() {
         wgsl_layout(&gbuffer, "MaterialData"),
         rust_layout!(
             MaterialData,
-            [base_color, shininess, specular, double_sided, _pad0, _pad1]
+            [
+                base_color,
+                shininess,
+                specular,
+                double_sided,
+                _pad0,
+                _pad1,
+                uv_row0,
+                uv_row1
+            ]
         ),
         "MaterialData"
     );

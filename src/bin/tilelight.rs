@@ -220,9 +220,9 @@ fn scene_for(args: &RenderArgs, max_lights: u64) -> anyhow::Result<Scene> {
 
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
     // Every output is checked before any work, so a bad path costs nothing.
-    check_output(&args.out, &[])?;
+    check_output(&args.out, cli::IMAGE_EXTENSIONS)?;
     if let Some(trace) = &args.trace {
-        check_output(trace, &["json"])?;
+        check_output(trace, cli::JSON_EXTENSIONS)?;
     }
     let gpu = GpuContext::new_headless()?;
     println!("adapter: {}", gpu.adapter_summary());

@@ -35,7 +35,7 @@ pub const LIGHT_SPOT: u32 = 2;
 const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 192);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
-const _: () = assert!(std::mem::size_of::<MaterialData>() == 32);
+const _: () = assert!(std::mem::size_of::<MaterialData>() == 64);
 const _: () = assert!(std::mem::size_of::<Vertex>() == 32);
 
 /// `GpuLight` of shaders/common.wgsl: 64 bytes a light.
@@ -131,10 +131,19 @@ pub struct MaterialData {
     pub double_sided: u32,
     pub _pad0: u32,
     pub _pad1: u32,
+    /// The base-colour texture's UV transform, two rows of a 2x3 matrix (w unused).
+    pub uv_row0: [f32; 4],
+    pub uv_row1: [f32; 4],
 }
 
 impl From<&Material> for MaterialData {
     fn from(material: &Material) -> Self {
+        let [row0, row1] = material
+            .base_color_texture
+            .as_ref()
+            .map(|t| t.transform)
+            .unwrap_or_default()
+            .rows();
         Self {
             base_color: material.base_color.to_array(),
             shininess: material.shininess,
@@ -142,6 +151,8 @@ impl From<&Material> for MaterialData {
             double_sided: u32::from(material.double_sided),
             _pad0: 0,
             _pad1: 0,
+            uv_row0: [row0[0], row0[1], row0[2], 0.0],
+            uv_row1: [row1[0], row1[1], row1[2], 0.0],
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Surface materials: linear colour tint, Phong shininess and specular intensity.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use crate::error::MaterialError;
 
@@ -32,7 +32,7 @@ pub enum Wrap {
     ClampToEdge,
 }
 
-/// A base-colour texture with its sampler and texture-coordinate set.
+/// A base-colour texture with its sampler, texture-coordinate set and UV transform.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BaseColorTexture {
     /// Index into `Scene::textures`.
@@ -40,6 +40,50 @@ pub struct BaseColorTexture {
     pub sampler: SamplerDesc,
     /// Which UV set of the mesh to read (0 or 1).
     pub texcoord: u32,
+    pub transform: UvTransform,
+}
+
+/// An affine map of texture coordinates, as glTF's KHR_texture_transform defines it:
+/// `uv' = translate(offset) * rotate(rotation) * scale(scale) * uv`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvTransform {
+    pub offset: Vec2,
+    /// Radians, counter-clockwise in UV space.
+    pub rotation: f32,
+    pub scale: Vec2,
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        Self {
+            offset: Vec2::ZERO,
+            rotation: 0.0,
+            scale: Vec2::ONE,
+        }
+    }
+}
+
+impl UvTransform {
+    /// The two rows of the 2x3 matrix: `uv'.x = row0 . (u, v, 1)`, `uv'.y = row1 . (u, v, 1)`.
+    pub fn rows(&self) -> [[f32; 3]; 2] {
+        let (sin, cos) = self.rotation.sin_cos();
+        [
+            [cos * self.scale.x, sin * self.scale.y, self.offset.x],
+            [-sin * self.scale.x, cos * self.scale.y, self.offset.y],
+        ]
+    }
+
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        let [a, b] = self.rows();
+        Vec2::new(
+            a[0] * uv.x + a[1] * uv.y + a[2],
+            b[0] * uv.x + b[1] * uv.y + b[2],
+        )
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.offset.is_finite() && self.rotation.is_finite() && self.scale.is_finite()
+    }
 }
 
 /// Phong material. Colours are linear.
@@ -89,6 +133,11 @@ impl Material {
         }
         if !(self.specular.is_finite() && self.specular >= 0.0) {
             return Err(MaterialError::Specular(self.specular));
+        }
+        if let Some(t) = &self.base_color_texture {
+            if !t.transform.is_finite() {
+                return Err(MaterialError::UvTransform);
+            }
         }
         Ok(())
     }

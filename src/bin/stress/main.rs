@@ -82,21 +82,10 @@ fn main() -> ExitCode {
 /// path that cannot be written.
 fn check_outputs(args: &Args) -> anyhow::Result<()> {
     if let Some(path) = &args.screenshot {
-        cli::check_output(path, &[])?;
+        cli::check_output(path, cli::IMAGE_EXTENSIONS)?;
     }
     for path in [&args.json, &args.trace].into_iter().flatten() {
-        cli::check_output(path, &["json"])?;
-        // The folder must take a file too.
-        let folder = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => std::path::Path::new("."),
-        };
-        anyhow::ensure!(
-            folder.is_dir(),
-            "{}: the folder {} does not exist",
-            path.display(),
-            folder.display()
-        );
+        cli::check_output(path, cli::JSON_EXTENSIONS)?;
     }
     Ok(())
 }

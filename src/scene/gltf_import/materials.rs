@@ -6,7 +6,7 @@ use glam::Vec3;
 use super::importer::{display_name, Importer};
 use super::sources;
 use crate::error::GltfError;
-use crate::scene::{BaseColorTexture, Material, SamplerDesc, TextureImage, Wrap};
+use crate::scene::{BaseColorTexture, Material, SamplerDesc, TextureImage, UvTransform, Wrap};
 
 /// Phong shininess and specular intensity for a glTF roughness (clamped to 0..1):
 /// shininess `2 / r^4 - 2` (the usual Blinn-Phong / GGX correspondence) within 1..4096,
@@ -39,10 +39,23 @@ impl Importer<'_> {
         };
         if let Some(info) = pbr.base_color_texture() {
             let texture = info.texture();
+            // KHR_texture_transform: an affine UV map, and maybe another UV set.
+            let (transform, texcoord) = match info.texture_transform() {
+                Some(t) => (
+                    UvTransform {
+                        offset: t.offset().into(),
+                        rotation: t.rotation(),
+                        scale: t.scale().into(),
+                    },
+                    t.tex_coord().unwrap_or(info.tex_coord()),
+                ),
+                None => (UvTransform::default(), info.tex_coord()),
+            };
             converted.base_color_texture = Some(BaseColorTexture {
                 texture: self.texture(&texture)?,
                 sampler: sampler(&texture.sampler()),
-                texcoord: info.tex_coord(),
+                texcoord,
+                transform,
             });
         }
         converted

@@ -79,7 +79,7 @@ impl Default for ImportBudget {
 
 /// Extensions this importer implements; any other one in `extensionsUsed` gets a warning,
 /// and in `extensionsRequired` it is an error.
-const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual"];
+const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual", "KHR_texture_transform"];
 
 /// Loads a .gltf (external or embedded buffers) or .glb file as a [`Scene`]. External files
 /// are read only from the file's own folder.
@@ -117,13 +117,26 @@ pub fn load_slice(
     Ok(scene)
 }
 
-/// gltf-json 1.4's validator indexes a primitive's attribute accessors without a bounds check
-/// and panics on a bad index; check those references first on the unvalidated JSON.
+/// What the gltf crate 1.4 would panic on, checked first: a GLB header declaring less than
+/// itself, and (its validator indexes a primitive's attribute accessors without a bounds
+/// check) attribute references to accessors that do not exist, on the unvalidated JSON.
 fn check_attribute_accessors(bytes: &[u8]) -> Result<(), GltfError> {
     let parse =
         |e: &dyn std::fmt::Display| GltfError::Parse(format!("not a glTF file or malformed: {e}"));
     let glb;
     let json: &[u8] = if bytes.starts_with(b"glTF") {
+        // gltf 1.4 subtracts the header size from the declared length unchecked (a panic in
+        // debug builds): a declared length shorter than the header is refused first.
+        let declared = bytes
+            .get(8..12)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        if declared.is_none_or(|length| length < 12) {
+            return Err(GltfError::Parse(
+                "not a glTF file or malformed: the GLB header declares a length shorter than \
+                 the header"
+                    .into(),
+            ));
+        }
         glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| parse(&e))?;
         &glb.json
     } else {
