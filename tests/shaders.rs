@@ -4,6 +4,7 @@
 use naga::{valid, Module, TypeInner};
 use tilelight::render::gpu_data::{FrameUniforms, GpuLight, InstanceData, MaterialData, Vertex};
 use tilelight::render::shaders::ShaderVariant;
+use tilelight::render::{DebugView, ShadingMode, TileSize, CELL_SIZE};
 
 fn parse(variant: &ShaderVariant) -> Result<Module, String> {
     let source = variant.source();
@@ -162,4 +163,38 @@ fn vertex_attributes_match_the_gbuffer_vertex_input() {
         end = end.max(attribute.offset + attribute.format.size());
     }
     assert_eq!(end, std::mem::size_of::<Vertex>() as u64);
+}
+
+/// The value of a `const NAME: u32` of a module, as naga evaluated it.
+fn u32_constant(module: &Module, name: &str) -> u32 {
+    let (_, constant) = module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no constant {name}"));
+    match module.global_expressions[constant.init] {
+        naga::Expression::Literal(naga::Literal::U32(v)) => v,
+        ref other => panic!("{name} is {other:?}"),
+    }
+}
+
+#[test]
+fn the_tile_statistics_layout_agrees_with_rust() {
+    for tile in TileSize::ALL {
+        for mode in [ShadingMode::Tiled, ShadingMode::BruteForce] {
+            let module = parse(&ShaderVariant::Lighting { tile, mode }).unwrap();
+            assert_eq!(
+                u32_constant(&module, "STATS_WORDS"),
+                tile.stats_words(),
+                "{tile:?}"
+            );
+            assert_eq!(u32_constant(&module, "CELL_SIZE"), CELL_SIZE);
+            assert_eq!(u32_constant(&module, "TILE_SIZE"), tile.pixels());
+        }
+    }
+    let present = parse(&ShaderVariant::Present { encode_srgb: false }).unwrap();
+    for view in DebugView::ALL {
+        let name = format!("VIEW_{}", view.name().to_uppercase());
+        assert_eq!(u32_constant(&present, &name), view.shader_id(), "{name}");
+    }
 }
