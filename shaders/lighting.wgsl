@@ -368,8 +368,10 @@ fn main(
     }
     workgroupBarrier();
 
-    // The same values in every invocation: control flow below stays workgroup-uniform.
-    let tile = boxes[0];
+    // The same values in every invocation: control flow below stays workgroup-uniform. Values
+    // read from workgroup memory that steer loops around barriers are read through
+    // workgroupUniformLoad, which WGSL's uniformity analysis (Tint's) requires.
+    let tile = workgroupUniformLoad(&boxes[0]);
     let light_count = select(0u, frame.light_count, tile.occupied);
     let eye_l1 = dot(abs(frame.camera_position), vec3<f32>(1.0));
     var totals: array<vec3<f32>, PIXELS>;
@@ -380,7 +382,7 @@ fn main(
         // Rounds: cull CHUNK lights onto the list while it has room for a whole round; then
         // the list is shaded and emptied.
         loop {
-            if base >= light_count || tile_list_length + CHUNK > LIST_CAPACITY {
+            if base >= light_count || workgroupUniformLoad(&tile_list_length) + CHUNK > LIST_CAPACITY {
                 break;
             }
             cull_round(base, light_count, index, tile, eye_l1);
