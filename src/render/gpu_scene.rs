@@ -5,8 +5,9 @@ use wgpu::util::DeviceExt;
 use crate::error::{Error, Result};
 use crate::render::gpu_data::{GpuLight, InstanceData, MaterialData, Vertex};
 use crate::render::layout::{entries, SceneLayouts};
+use crate::render::mipmaps::{self, MipmapPass};
 use crate::scene::{
-    validate_ambient, validate_lights, Light, SamplerDesc, Scene, TextureImage, Wrap,
+    validate_ambient, validate_lights, Light, MipFilter, SamplerDesc, Scene, TextureImage, Wrap,
 };
 
 /// Vertex and index buffers of one mesh.
@@ -35,7 +36,8 @@ pub struct GpuScene {
     // Kept alive for the bind groups that read them.
     _instances: wgpu::Buffer,
     _materials: wgpu::Buffer,
-    _textures: Vec<wgpu::Texture>,
+    /// The scene's textures, then the white one of untextured materials.
+    textures: Vec<wgpu::Texture>,
 }
 
 /// Bytes of light data per light on the GPU.
@@ -113,12 +115,21 @@ impl GpuScene {
             height: 1,
             rgba8: vec![255; 4],
         };
-        let mut textures: Vec<wgpu::Texture> = scene
+        // Every texture gets its full mip chain, drawn level by level on the GPU.
+        let mipmaps = MipmapPass::new(device, BASE_COLOR_FORMAT);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("MipmapPass::encoder"),
+        });
+        let textures: Vec<wgpu::Texture> = scene
             .textures
             .iter()
+            .chain([&white])
             .map(|image| upload_texture(device, queue, image))
             .collect();
-        textures.push(upload_texture(device, queue, &white));
+        for texture in &textures {
+            mipmaps.encode(device, &mut encoder, texture);
+        }
+        queue.submit([encoder.finish()]);
         let white_index = textures.len() - 1;
         let views: Vec<wgpu::TextureView> = textures
             .iter()
@@ -166,7 +177,7 @@ impl GpuScene {
             ambient: scene.ambient,
             _instances: instances,
             _materials: materials,
-            _textures: textures,
+            textures,
         })
     }
 
@@ -194,6 +205,11 @@ impl GpuScene {
 
     pub fn light_count(&self) -> u32 {
         self.lights.count
+    }
+
+    /// The uploaded textures, in `Scene::textures` order, with their mip chains.
+    pub fn textures(&self) -> &[wgpu::Texture] {
+        &self.textures[..self.textures.len() - 1]
     }
 
     pub fn lights_bind_group(&self) -> &wgpu::BindGroup {
@@ -346,30 +362,44 @@ impl LightBuffer {
     }
 }
 
+/// sRGB-encoded colour, linear alpha: sampling decodes to linear.
+const BASE_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// A texture with room for its full mip chain and the image in level 0.
 fn upload_texture(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     image: &TextureImage,
 ) -> wgpu::Texture {
-    device.create_texture_with_data(
-        queue,
-        &wgpu::TextureDescriptor {
-            label: Some("GBufferPass::base_color_texture"),
-            size: wgpu::Extent3d {
-                width: image.width,
-                height: image.height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8UnormSrgb,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
+    let size = wgpu::Extent3d {
+        width: image.width,
+        height: image.height,
+        depth_or_array_layers: 1,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("GBufferPass::base_color_texture"),
+        size,
+        mip_level_count: mipmaps::level_count(image.width, image.height),
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: BASE_COLOR_FORMAT,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_DST
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        texture.as_image_copy(),
         &image.rgba8,
-    )
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(4 * image.width),
+            rows_per_image: Some(image.height),
+        },
+        size,
+    );
+    texture
 }
 
 fn create_sampler(device: &wgpu::Device, desc: &SamplerDesc) -> wgpu::Sampler {
@@ -385,12 +415,26 @@ fn create_sampler(device: &wgpu::Device, desc: &SamplerDesc) -> wgpu::Sampler {
         Wrap::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
         Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
     };
+    let all_linear = desc.mag_linear && desc.min_linear && desc.mip_filter == MipFilter::Linear;
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("GBufferPass::base_color_sampler"),
         address_mode_u: wrap(desc.wrap_u),
         address_mode_v: wrap(desc.wrap_v),
         mag_filter: filter(desc.mag_linear),
         min_filter: filter(desc.min_linear),
+        mipmap_filter: match desc.mip_filter {
+            MipFilter::Linear => wgpu::MipmapFilterMode::Linear,
+            MipFilter::None | MipFilter::Nearest => wgpu::MipmapFilterMode::Nearest,
+        },
+        // Without a mip filter only level 0 is read (glTF's plain NEAREST and LINEAR).
+        lod_max_clamp: if desc.mip_filter == MipFilter::None {
+            0.0
+        } else {
+            32.0
+        },
+        // Anisotropic filtering needs every filter linear; 16 is the most WebGPU allows and
+        // devices clamp it to what they support.
+        anisotropy_clamp: if all_linear { 16 } else { 1 },
         ..Default::default()
     })
 }

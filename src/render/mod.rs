@@ -7,6 +7,7 @@ pub mod gpu_data;
 pub mod gpu_scene;
 pub mod layout;
 pub mod lighting;
+pub mod mipmaps;
 pub mod offscreen;
 pub mod present;
 pub mod readback;

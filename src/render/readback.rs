@@ -9,13 +9,24 @@ pub fn read_texture(
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<Vec<u8>> {
+    read_texture_level(device, queue, texture, 0)
+}
+
+/// The bytes of one mip level of a 2D texture, rows tightly packed.
+pub fn read_texture_level(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    level: u32,
+) -> Result<Vec<u8>> {
     let format = texture.format();
     let texel = u64::from(format.block_copy_size(None).ok_or_else(|| {
         Error::Readback(format!(
             "{format:?} has no single copy size (depth-stencil?)"
         ))
     })?);
-    let (width, height) = (texture.width(), texture.height());
+    let size = texture.size().mip_level_size(level, texture.dimension());
+    let (width, height) = (size.width, size.height);
     let row = u64::from(width) * texel;
     let padded = row.next_multiple_of(u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT));
     let staging = device.create_buffer(&wgpu::BufferDescriptor {
@@ -26,7 +37,10 @@ pub fn read_texture(
     });
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
+        wgpu::TexelCopyTextureInfo {
+            mip_level: level,
+            ..texture.as_image_copy()
+        },
         wgpu::TexelCopyBufferInfo {
             buffer: &staging,
             layout: wgpu::TexelCopyBufferLayout {
@@ -35,7 +49,7 @@ pub fn read_texture(
                 rows_per_image: Some(height),
             },
         },
-        texture.size(),
+        size,
     );
     queue.submit([encoder.finish()]);
     let bytes = map_and_read(device, &staging)?;

@@ -10,6 +10,7 @@ const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.
 const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
 const PRESENT: &str = include_str!("../../shaders/present.wgsl");
+const MIPMAP: &str = include_str!("../../shaders/mipmap.wgsl");
 
 /// Every shader module the renderer can build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,6 +18,7 @@ pub enum ShaderVariant {
     GBuffer,
     Lighting { tile: TileSize, mode: ShadingMode },
     Present { encode_srgb: bool },
+    Mipmap,
 }
 
 impl ShaderVariant {
@@ -30,6 +32,7 @@ impl ShaderVariant {
         }
         all.push(Self::Present { encode_srgb: true });
         all.push(Self::Present { encode_srgb: false });
+        all.push(Self::Mipmap);
         all
     }
 
@@ -40,6 +43,7 @@ impl ShaderVariant {
                 format!("LightingPass::shader({mode:?}, {}px)", tile.pixels())
             }
             Self::Present { encode_srgb } => format!("PresentPass::shader(srgb={encode_srgb})"),
+            Self::Mipmap => "MipmapPass::shader".into(),
         }
     }
 
@@ -61,6 +65,7 @@ impl ShaderVariant {
                 let constants = format!("const ENCODE_SRGB: bool = {encode_srgb};\n");
                 [&shared, &constants, COMMON, PRESENT].concat()
             }
+            Self::Mipmap => MIPMAP.to_owned(),
         }
     }
 

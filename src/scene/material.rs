@@ -15,13 +15,41 @@ pub struct TextureImage {
     pub rgba8: Vec<u8>,
 }
 
-/// How a base-colour texture is filtered and wrapped (a subset of glTF samplers).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// How a base-colour texture is filtered and wrapped (glTF's sampler). The default is
+/// trilinear: linear within and between mip levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SamplerDesc {
     pub mag_linear: bool,
     pub min_linear: bool,
+    /// How levels of the mip chain are used when the texture shrinks; with
+    /// [`MipFilter::None`] only the full-size level is sampled.
+    pub mip_filter: MipFilter,
     pub wrap_u: Wrap,
     pub wrap_v: Wrap,
+}
+
+impl Default for SamplerDesc {
+    fn default() -> Self {
+        Self {
+            mag_linear: true,
+            min_linear: true,
+            mip_filter: MipFilter::Linear,
+            wrap_u: Wrap::Repeat,
+            wrap_v: Wrap::Repeat,
+        }
+    }
+}
+
+/// Which mip levels a minified sample reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MipFilter {
+    /// Level 0 only (glTF's plain NEAREST or LINEAR min filter).
+    None,
+    /// The nearest level.
+    Nearest,
+    /// A blend of the two nearest levels (trilinear).
+    #[default]
+    Linear,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

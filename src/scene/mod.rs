@@ -12,7 +12,9 @@ use glam::{Mat4, Vec3};
 
 pub use camera::Camera;
 pub use light::{validate_lights, Light, LightKind};
-pub use material::{BaseColorTexture, Material, SamplerDesc, TextureImage, UvTransform, Wrap};
+pub use material::{
+    BaseColorTexture, Material, MipFilter, SamplerDesc, TextureImage, UvTransform, Wrap,
+};
 pub use mesh::Mesh;
 
 use crate::error::{Error, Result, SceneError};

@@ -6,7 +6,9 @@ use glam::Vec3;
 use super::importer::{display_name, Importer};
 use super::sources;
 use crate::error::GltfError;
-use crate::scene::{BaseColorTexture, Material, SamplerDesc, TextureImage, UvTransform, Wrap};
+use crate::scene::{
+    BaseColorTexture, Material, MipFilter, SamplerDesc, TextureImage, UvTransform, Wrap,
+};
 
 /// Phong shininess and specular intensity for a glTF roughness (clamped to 0..1):
 /// shininess `2 / r^4 - 2` (the usual Blinn-Phong / GGX correspondence) within 1..4096,
@@ -158,17 +160,19 @@ fn sampler(sampler: &gltf::texture::Sampler) -> SamplerDesc {
         WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
         WrappingMode::ClampToEdge => Wrap::ClampToEdge,
     };
-    let min = sampler.min_filter();
+    // No min filter: the file leaves it to us, and trilinear is what looks right.
+    let (min_linear, mip_filter) = match sampler.min_filter() {
+        None | Some(MinFilter::LinearMipmapLinear) => (true, MipFilter::Linear),
+        Some(MinFilter::Nearest) => (false, MipFilter::None),
+        Some(MinFilter::Linear) => (true, MipFilter::None),
+        Some(MinFilter::NearestMipmapNearest) => (false, MipFilter::Nearest),
+        Some(MinFilter::LinearMipmapNearest) => (true, MipFilter::Nearest),
+        Some(MinFilter::NearestMipmapLinear) => (false, MipFilter::Linear),
+    };
     SamplerDesc {
         mag_linear: sampler.mag_filter() != Some(MagFilter::Nearest),
-        min_linear: !matches!(
-            min,
-            Some(
-                MinFilter::Nearest
-                    | MinFilter::NearestMipmapNearest
-                    | MinFilter::NearestMipmapLinear
-            )
-        ),
+        min_linear,
+        mip_filter,
         wrap_u: wrap(sampler.wrap_s()),
         wrap_v: wrap(sampler.wrap_t()),
     }
