@@ -182,8 +182,8 @@ fn a_checker_at_a_grazing_angle_matches_a_supersampled_reference() {
         for dy in 0..4 {
             for dx in 0..4 {
                 let p = big.get_pixel(x * 4 + dx, y * 4 + dy);
-                for c in 0..3 {
-                    sum[c] += srgb_to_linear(p.0[c]);
+                for (total, &channel) in sum.iter_mut().zip(&p.0[..3]) {
+                    *total += srgb_to_linear(channel);
                 }
             }
         }
