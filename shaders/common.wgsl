@@ -19,9 +19,10 @@ struct FrameUniforms {
     heatmap_max: u32,
     // Side of a lighting tile in pixels (for reading the per-tile statistics).
     tile_size: u32,
+    // Render size in pixels (the light markers are sized in pixels).
+    viewport_width: u32,
+    viewport_height: u32,
     _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;

@@ -342,3 +342,37 @@ fn double_sided_back_face() {
     assert!(middle.0[0] > 120, "the back face is dark: {middle:?}");
     check("double_sided_back_face", &image);
 }
+
+/// The lights themselves, drawn as glowing discs in their colours; the one behind the sphere
+/// is hidden by it.
+#[test]
+fn light_markers() {
+    let scene = with_lights(
+        stage(),
+        vec![
+            Light::point(
+                Vec3::new(-2.5, 1.5, 1.5),
+                5.0,
+                Vec3::new(1.0, 0.3, 0.2),
+                1.5,
+            ),
+            Light::point(Vec3::new(2.5, 2.0, 1.0), 5.0, Vec3::new(0.2, 0.5, 1.0), 1.5),
+            Light::spot(
+                Vec3::new(0.0, 3.0, 1.0),
+                Vec3::NEG_Y,
+                6.0,
+                0.3,
+                0.5,
+                Vec3::new(0.3, 1.0, 0.3),
+                2.0,
+            ),
+            // Behind the smooth sphere, seen from the camera.
+            Light::point(Vec3::new(-1.4, 1.0, -1.5), 3.0, Vec3::ONE, 1.0),
+        ],
+    );
+    let options = RenderOptions {
+        show_lights: true,
+        ..Default::default()
+    };
+    check("light_markers", &shoot(&scene, &options).image);
+}

@@ -84,9 +84,9 @@ fn rust_structs_match_wgsl_layouts() {
             debug_view,
             heatmap_max,
             tile_size,
+            viewport_width,
+            viewport_height,
             _pad0,
-            _pad1,
-            _pad2,
         ]
     );
     for module in [&gbuffer, &lighting, &present] {

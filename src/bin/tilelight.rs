@@ -75,6 +75,9 @@ struct RenderArgs {
     /// Tint specular highlights by the surface colour.
     #[arg(long)]
     specular_tint: bool,
+    /// Draw a small glowing disc at every point and spot light.
+    #[arg(long)]
+    show_lights: bool,
     /// Output image; its extension picks the format: .png, .jpg or .jpeg.
     #[arg(long, default_value = "tilelight.png")]
     out: PathBuf,
@@ -245,6 +248,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         tonemap: args.tonemap,
         exposure: args.exposure,
         specular_tint: args.specular_tint,
+        show_lights: args.show_lights,
         debug_view: args.frame.view,
         ..Default::default()
     };
@@ -302,9 +306,14 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     );
     match times.last() {
         Some(t) => println!(
-            "GPU: G-buffer {:.2} ms, lighting {:.2} ms, present {:.2} ms, total {:.2} ms",
+            "GPU: G-buffer {:.2} ms, lighting {:.2} ms, {}present {:.2} ms, total {:.2} ms",
             t.gbuffer_ms,
             t.lighting_ms,
+            if options.show_lights {
+                format!("light markers {:.2} ms, ", t.markers_ms)
+            } else {
+                String::new()
+            },
             t.present_ms,
             t.total_ms()
         ),

@@ -210,6 +210,8 @@ pub struct RenderOptions {
     pub debug_view: DebugView,
     /// Lights per pixel at the top of the heatmap's scale; 0 means the scene's light count.
     pub heatmap_max: u32,
+    /// Draw a small glowing disc at every point and spot light.
+    pub show_lights: bool,
 }
 
 impl RenderOptions {
@@ -234,6 +236,7 @@ impl Default for RenderOptions {
             specular_tint: false,
             debug_view: DebugView::Lit,
             heatmap_max: 0,
+            show_lights: false,
         }
     }
 }

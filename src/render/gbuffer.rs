@@ -82,6 +82,7 @@ impl GBufferPass {
         targets: &RenderTargets,
         frame: &wgpu::BindGroup,
         scene: &GpuScene,
+        keep_depth: bool,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let clear = |view| {
@@ -106,7 +107,12 @@ impl GBufferPass {
                 view: &targets.depth.view,
                 depth_ops: Some(wgpu::Operations {
                     load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
+                    // Kept only for the light markers' depth test.
+                    store: if keep_depth {
+                        wgpu::StoreOp::Store
+                    } else {
+                        wgpu::StoreOp::Discard
+                    },
                 }),
                 stencil_ops: None,
             }),

@@ -21,9 +21,9 @@ pub struct FrameUniforms {
     pub debug_view: u32,
     pub heatmap_max: u32,
     pub tile_size: u32,
+    pub viewport_width: u32,
+    pub viewport_height: u32,
     pub _pad0: u32,
-    pub _pad1: u32,
-    pub _pad2: u32,
 }
 
 /// Light kinds as the shaders number them (emitted into every shader as `LIGHT_*`).

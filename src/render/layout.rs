@@ -79,7 +79,7 @@ pub struct SceneLayouts {
     pub(crate) instances: wgpu::BindGroupLayout,
     /// G-buffer group 2: a material's base-colour texture and sampler.
     pub(crate) material: wgpu::BindGroupLayout,
-    /// Lighting group 2: the light records.
+    /// Lighting group 2 and marker group 1: the light records.
     pub(crate) lights: wgpu::BindGroupLayout,
 }
 
@@ -105,7 +105,11 @@ impl SceneLayouts {
             }),
             lights: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("LightingPass::lights_layout"),
-                entries: &[storage_entry(0, wgpu::ShaderStages::COMPUTE, true)],
+                entries: &[storage_entry(
+                    0,
+                    wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::VERTEX,
+                    true,
+                )],
             }),
         }
     }

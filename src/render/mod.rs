@@ -7,6 +7,7 @@ pub mod gpu_data;
 pub mod gpu_scene;
 pub mod layout;
 pub mod lighting;
+pub mod markers;
 pub mod mipmaps;
 pub mod offscreen;
 pub mod present;
@@ -25,6 +26,7 @@ pub use gbuffer::GBufferPass;
 pub use gpu_scene::{check_light_count, max_lights, GpuScene, LIGHT_BYTES};
 pub use layout::SceneLayouts;
 pub use lighting::LightingPass;
+pub use markers::MarkerPass;
 pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
 pub use present::PresentPass;
 pub use readback::{GBufferImage, HdrImage, TileStats};
@@ -39,6 +41,7 @@ pub struct Renderer {
     scene_layouts: SceneLayouts,
     gbuffer: GBufferPass,
     lighting: LightingPass,
+    markers: MarkerPass,
     present: PresentPass,
     targets: RenderTargets,
     frame_uniforms: wgpu::Buffer,
@@ -65,6 +68,7 @@ impl Renderer {
         });
         let gbuffer = GBufferPass::new(device, &frame_layout, &scene_layouts);
         let lighting = LightingPass::new(device, &frame_layout, &scene_layouts, config.tile_size);
+        let markers = MarkerPass::new(device, &frame_layout, &scene_layouts);
         let present = PresentPass::new(device, &frame_layout, config.output_format);
         let lighting_targets = lighting.bind_targets(device, &targets);
         let present_targets = present.bind_targets(device, &targets);
@@ -73,6 +77,7 @@ impl Renderer {
             scene_layouts,
             gbuffer,
             lighting,
+            markers,
             present,
             targets,
             frame_uniforms,
@@ -148,9 +153,9 @@ impl Renderer {
                 options.heatmap_max
             },
             tile_size: self.config.tile_size.pixels(),
+            viewport_width: self.config.width,
+            viewport_height: self.config.height,
             _pad0: 0,
-            _pad1: 0,
-            _pad2: 0,
         };
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
 
@@ -168,6 +173,7 @@ impl Renderer {
             &self.targets,
             &self.frame_bind_group,
             scene,
+            options.show_lights,
             query
                 .as_ref()
                 .and_then(|q| q.render_pass_timestamp_writes()),
@@ -186,6 +192,20 @@ impl Renderer {
                 .and_then(|q| q.compute_pass_timestamp_writes()),
         );
         end(&timer, query, encoder);
+        if options.show_lights && scene.light_count() > 0 {
+            let query = begin(&timer, timing::MARKER_SCOPE, encoder);
+            self.markers.encode(
+                encoder,
+                &self.targets,
+                &self.frame_bind_group,
+                scene.lights_bind_group(),
+                scene.light_count(),
+                query
+                    .as_ref()
+                    .and_then(|q| q.render_pass_timestamp_writes()),
+            );
+            end(&timer, query, encoder);
+        }
         let query = begin(&timer, timing::SCOPES[2], encoder);
         self.present.encode(
             encoder,

@@ -11,6 +11,7 @@ const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
 const PRESENT: &str = include_str!("../../shaders/present.wgsl");
 const MIPMAP: &str = include_str!("../../shaders/mipmap.wgsl");
+const MARKERS: &str = include_str!("../../shaders/markers.wgsl");
 
 /// Every shader module the renderer can build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,6 +20,7 @@ pub enum ShaderVariant {
     Lighting { tile: TileSize, mode: ShadingMode },
     Present { encode_srgb: bool },
     Mipmap,
+    Markers,
 }
 
 impl ShaderVariant {
@@ -33,6 +35,7 @@ impl ShaderVariant {
         all.push(Self::Present { encode_srgb: true });
         all.push(Self::Present { encode_srgb: false });
         all.push(Self::Mipmap);
+        all.push(Self::Markers);
         all
     }
 
@@ -44,6 +47,7 @@ impl ShaderVariant {
             }
             Self::Present { encode_srgb } => format!("PresentPass::shader(srgb={encode_srgb})"),
             Self::Mipmap => "MipmapPass::shader".into(),
+            Self::Markers => "MarkerPass::shader".into(),
         }
     }
 
@@ -66,6 +70,7 @@ impl ShaderVariant {
                 [&shared, &constants, COMMON, PRESENT].concat()
             }
             Self::Mipmap => MIPMAP.to_owned(),
+            Self::Markers => [&shared, COMMON, MARKERS].concat(),
         }
     }
 

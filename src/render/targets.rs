@@ -92,6 +92,7 @@ impl RenderTargets {
                 HDR_FORMAT,
                 wgpu::TextureUsages::STORAGE_BINDING
                     | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::RENDER_ATTACHMENT
                     | wgpu::TextureUsages::COPY_SRC,
             ),
             tile_stats: device.create_buffer(&wgpu::BufferDescriptor {

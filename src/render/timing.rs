@@ -8,8 +8,10 @@ use wgpu_profiler::{GpuProfiler, GpuProfilerQuery, GpuProfilerSettings, GpuTimer
 
 use crate::error::{Error, Result};
 
-/// Timing scopes, named as the passes' labels.
+/// Timing scopes of every frame, named as the passes' labels.
 pub const SCOPES: [&str; 3] = ["GBufferPass", "LightingPass", "PresentPass"];
+/// The scope of the light markers, in frames that draw them.
+pub const MARKER_SCOPE: &str = "MarkerPass";
 
 /// GPU milliseconds of each pass of one frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -17,11 +19,13 @@ pub struct PassTimes {
     pub gbuffer_ms: f64,
     pub lighting_ms: f64,
     pub present_ms: f64,
+    /// The light markers (0 in frames without them).
+    pub markers_ms: f64,
 }
 
 impl PassTimes {
     pub fn total_ms(&self) -> f64 {
-        self.gbuffer_ms + self.lighting_ms + self.present_ms
+        self.gbuffer_ms + self.lighting_ms + self.markers_ms + self.present_ms
     }
 
     /// The times of one frame's scopes; None unless every pass was timed.
@@ -35,6 +39,7 @@ impl PassTimes {
             gbuffer_ms: ms(SCOPES[0])?,
             lighting_ms: ms(SCOPES[1])?,
             present_ms: ms(SCOPES[2])?,
+            markers_ms: ms(MARKER_SCOPE).unwrap_or(0.0),
         })
     }
 }

@@ -28,6 +28,8 @@ struct Report {
     gbuffer_ms: Option<Spread>,
     lighting_ms: Option<Spread>,
     present_ms: Option<Spread>,
+    /// The light markers, when drawn.
+    markers_ms: Option<Spread>,
     frame_ms: Spread,
     light_update_ms: Spread,
     lights_per_tile_mean: f64,
@@ -54,6 +56,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut options = RenderOptions {
         mode: args.frame.mode,
         debug_view: args.frame.view,
+        show_lights: args.show_lights(),
         ..Default::default()
     };
     let frames = args.frames.unwrap_or(120);
@@ -143,6 +146,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         gbuffer_ms: pick(|t| t.gbuffer_ms),
         lighting_ms: pick(|t| t.lighting_ms),
         present_ms: pick(|t| t.present_ms),
+        markers_ms: pick(|t| t.markers_ms).filter(|_| options.show_lights),
         frame_ms: Spread::of(frame_ms),
         light_update_ms: Spread::of(update_ms),
         lights_per_tile_mean: mean,
@@ -172,6 +176,9 @@ fn print_table(r: &Report) {
     };
     row("G-buffer (GPU)", r.gbuffer_ms);
     row("lighting (GPU)", r.lighting_ms);
+    if r.markers_ms.is_some() {
+        row("light markers (GPU)", r.markers_ms);
+    }
     row("present (GPU)", r.present_ms);
     row("frame (wall)", Some(r.frame_ms));
     row("light update (CPU)", Some(r.light_update_ms));

@@ -2,7 +2,8 @@
 //! and debug views.
 //!
 //! Window keys: WASD move, Q/E down/up, drag with the left mouse button to look, M switch tiled
-//! and brute force, V cycle the debug views, Up/Down double/halve the light count, Esc quit.
+//! and brute force, V cycle the debug views, L show or hide the light markers, Up/Down
+//! double/halve the light count, Esc quit.
 
 mod fly_camera;
 mod headless;
@@ -42,6 +43,10 @@ pub struct Args {
     /// Render offscreen and print a timing table instead of opening a window.
     #[arg(long)]
     headless: bool,
+    /// Draw a small glowing disc at every light: true or false [default: true in a window,
+    /// false headless].
+    #[arg(long, num_args = 0..=1, default_missing_value = "true")]
+    show_lights: Option<bool>,
     /// Write the figures as JSON (headless).
     #[arg(long, requires = "headless")]
     json: Option<PathBuf>,
@@ -75,6 +80,13 @@ fn main() -> ExitCode {
             eprintln!("{}", cli::report(&e));
             ExitCode::FAILURE
         }
+    }
+}
+
+impl Args {
+    /// Whether the light markers are drawn (in a window unless asked not to).
+    pub fn show_lights(&self) -> bool {
+        self.show_lights.unwrap_or(!self.headless)
     }
 }
 

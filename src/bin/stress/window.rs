@@ -236,6 +236,7 @@ impl WindowState {
             options: RenderOptions {
                 mode: args.frame.mode,
                 debug_view: args.frame.view,
+                show_lights: args.show_lights(),
                 ..Default::default()
             },
             window,
@@ -393,6 +394,7 @@ impl ApplicationHandler for App {
                     KeyCode::Escape => event_loop.exit(),
                     KeyCode::KeyM => state.options.mode = state.options.mode.toggled(),
                     KeyCode::KeyV => state.options.debug_view = state.options.debug_view.next(),
+                    KeyCode::KeyL => state.options.show_lights = !state.options.show_lights,
                     KeyCode::ArrowUp => {
                         let count = (state.stage.animation.len() * 2).max(1);
                         state.set_light_count(&self.args, count);
