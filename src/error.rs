@@ -28,11 +28,13 @@ pub enum LightError {
 /// Why a mesh was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeshError {
-    #[error("{positions} positions, {normals} normals and {uvs} uvs (normals must match positions; uvs too, or be absent)")]
+    #[error("{positions} positions, {normals} normals, {uvs} uvs, {tangents} tangents and {colors} colours (normals must match positions; the others too, or be absent)")]
     AttributeCounts {
         positions: usize,
         normals: usize,
         uvs: usize,
+        tangents: usize,
+        colors: usize,
     },
     #[error("{0} indices: not a non-empty triangle list")]
     NotTriangles(usize),
@@ -46,6 +48,8 @@ pub enum MeshError {
     NonFiniteNormal(Vec3),
     #[error("non-finite uv {0}")]
     NonFiniteUv(Vec2),
+    #[error("non-finite tangent or colour {0}")]
+    NonFiniteAttribute(glam::Vec4),
 }
 
 /// Why a material was rejected.
@@ -57,8 +61,10 @@ pub enum MaterialError {
     Shininess(f32),
     #[error("specular intensity {0} must be finite and not negative")]
     Specular(f32),
-    #[error("its texture transform is not finite")]
+    #[error("its texture transform or normal scale is not finite")]
     UvTransform,
+    #[error("its alpha or alpha cutoff is not finite and non-negative")]
+    Alpha,
 }
 
 /// Why a camera was rejected.

@@ -120,10 +120,16 @@ fn rust_structs_match_wgsl_layouts() {
                 shininess,
                 specular,
                 double_sided,
+                alpha_cutoff,
+                normal_scale,
+                uv_row0,
+                uv_row1,
+                normal_uv_row0,
+                normal_uv_row1,
+                base_alpha,
+                has_normal_map,
                 _pad0,
                 _pad1,
-                uv_row0,
-                uv_row1
             ]
         ),
         "MaterialData"

@@ -105,6 +105,7 @@ fn checker(size: u32, square: u32) -> TextureImage {
         width: size,
         height: size,
         rgba8,
+        srgb: true,
     }
 }
 
@@ -121,6 +122,7 @@ fn the_mip_chain_is_the_linear_mean_of_the_level_above() {
         width,
         height,
         rgba8: rgba8.clone(),
+        srgb: true,
     };
     let scene = textured_scene(image, SamplerDesc::default());
     let renderer = Renderer::new(

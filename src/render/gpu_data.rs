@@ -4,7 +4,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
-use crate::scene::{Instance, Light, LightKind, Material};
+use crate::scene::{AlphaMode, Instance, Light, LightKind, Material, UvTransform};
 
 /// `FrameUniforms` of shaders/common.wgsl: camera, light count and present settings.
 #[repr(C)]
@@ -35,8 +35,8 @@ pub const LIGHT_SPOT: u32 = 2;
 const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 192);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
-const _: () = assert!(std::mem::size_of::<MaterialData>() == 64);
-const _: () = assert!(std::mem::size_of::<Vertex>() == 32);
+const _: () = assert!(std::mem::size_of::<MaterialData>() == 112);
+const _: () = assert!(std::mem::size_of::<Vertex>() == 64);
 
 /// `GpuLight` of shaders/common.wgsl: 64 bytes a light.
 #[repr(C)]
@@ -129,30 +129,48 @@ pub struct MaterialData {
     pub shininess: f32,
     pub specular: f32,
     pub double_sided: u32,
-    pub _pad0: u32,
-    pub _pad1: u32,
+    /// Fragments with less alpha are dropped; -1 for opaque materials.
+    pub alpha_cutoff: f32,
+    pub normal_scale: f32,
     /// The base-colour texture's UV transform, two rows of a 2x3 matrix (w unused).
     pub uv_row0: [f32; 4],
     pub uv_row1: [f32; 4],
+    /// The normal map's UV transform, likewise.
+    pub normal_uv_row0: [f32; 4],
+    pub normal_uv_row1: [f32; 4],
+    pub base_alpha: f32,
+    pub has_normal_map: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
 }
 
 impl From<&Material> for MaterialData {
     fn from(material: &Material) -> Self {
-        let [row0, row1] = material
-            .base_color_texture
-            .as_ref()
-            .map(|t| t.transform)
-            .unwrap_or_default()
-            .rows();
+        let rows = |t: Option<UvTransform>| {
+            let [a, b] = t.unwrap_or_default().rows();
+            [[a[0], a[1], a[2], 0.0], [b[0], b[1], b[2], 0.0]]
+        };
+        let [uv_row0, uv_row1] = rows(material.base_color_texture.as_ref().map(|t| t.transform));
+        let [normal_uv_row0, normal_uv_row1] =
+            rows(material.normal_texture.as_ref().map(|t| t.transform));
         Self {
             base_color: material.base_color.to_array(),
             shininess: material.shininess,
             specular: material.specular,
             double_sided: u32::from(material.double_sided),
+            alpha_cutoff: match material.alpha_mode {
+                AlphaMode::Opaque => -1.0,
+                AlphaMode::Mask(cutoff) => cutoff,
+            },
+            normal_scale: material.normal_texture.as_ref().map_or(0.0, |t| t.scale),
+            uv_row0,
+            uv_row1,
+            normal_uv_row0,
+            normal_uv_row1,
+            base_alpha: material.base_alpha,
+            has_normal_map: u32::from(material.normal_texture.is_some()),
             _pad0: 0,
             _pad1: 0,
-            uv_row0: [row0[0], row0[1], row0[2], 0.0],
-            uv_row1: [row1[0], row1[1], row1[2], 0.0],
         }
     }
 }
@@ -164,11 +182,16 @@ pub struct Vertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
     pub uv: [f32; 2],
+    /// xyz the tangent, w the bitangent's sign; (1, 0, 0, 1) where the mesh has none.
+    pub tangent: [f32; 4],
+    /// Linear RGBA; white where the mesh has none.
+    pub color: [f32; 4],
 }
 
 impl Vertex {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+        0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Float32x4
+    ];
 
     pub fn layout() -> wgpu::VertexBufferLayout<'static> {
         wgpu::VertexBufferLayout {

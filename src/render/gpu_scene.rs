@@ -36,7 +36,7 @@ pub struct GpuScene {
     // Kept alive for the bind groups that read them.
     _instances: wgpu::Buffer,
     _materials: wgpu::Buffer,
-    /// The scene's textures, then the white one of untextured materials.
+    /// The scene's textures, then the white and the flat-normal texel of materials without.
     textures: Vec<wgpu::Texture>,
 }
 
@@ -62,6 +62,11 @@ impl GpuScene {
                         position: mesh.positions[i].to_array(),
                         normal: mesh.normals[i].to_array(),
                         uv: mesh.uvs.get(i).copied().unwrap_or_default().to_array(),
+                        tangent: mesh
+                            .tangents
+                            .get(i)
+                            .map_or([1.0, 0.0, 0.0, 1.0], |t| t.to_array()),
+                        color: mesh.colors.get(i).map_or([1.0; 4], |c| c.to_array()),
                     })
                     .collect();
                 GpuMesh {
@@ -108,29 +113,34 @@ impl GpuScene {
             entries: &entries([instances.as_entire_binding(), materials.as_entire_binding()]),
         });
 
-        // Materials without a texture sample a 1x1 white texel: one shader path for all.
-        let white = TextureImage {
-            name: "white".into(),
+        // Materials without a texture sample a 1x1 white texel, and without a normal map a
+        // flat one (which the shader does not apply): one shader path for all.
+        let texel = |name: &str, rgba8: [u8; 4], srgb| TextureImage {
+            name: name.into(),
             width: 1,
             height: 1,
-            rgba8: vec![255; 4],
+            rgba8: rgba8.to_vec(),
+            srgb,
         };
+        let white = texel("white", [255; 4], true);
+        let flat = texel("flat normal", [128, 128, 255, 255], false);
         // Every texture gets its full mip chain, drawn level by level on the GPU.
-        let mipmaps = MipmapPass::new(device, BASE_COLOR_FORMAT);
+        let mipmaps = [true, false].map(|srgb| MipmapPass::new(device, texture_format(srgb)));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("MipmapPass::encoder"),
         });
         let textures: Vec<wgpu::Texture> = scene
             .textures
             .iter()
-            .chain([&white])
-            .map(|image| upload_texture(device, queue, image))
+            .chain([&white, &flat])
+            .map(|image| {
+                let texture = upload_texture(device, queue, image);
+                mipmaps[usize::from(!image.srgb)].encode(device, &mut encoder, &texture);
+                texture
+            })
             .collect();
-        for texture in &textures {
-            mipmaps.encode(device, &mut encoder, texture);
-        }
         queue.submit([encoder.finish()]);
-        let white_index = textures.len() - 1;
+        let (white_index, flat_index) = (textures.len() - 2, textures.len() - 1);
         let views: Vec<wgpu::TextureView> = textures
             .iter()
             .map(|t| t.create_view(&Default::default()))
@@ -143,13 +153,20 @@ impl GpuScene {
                     Some(t) => (&views[t.texture], t.sampler),
                     None => (&views[white_index], SamplerDesc::default()),
                 };
+                let (normal_view, normal_sampler) = match &material.normal_texture {
+                    Some(t) => (&views[t.texture], t.sampler),
+                    None => (&views[flat_index], SamplerDesc::default()),
+                };
                 let sampler = create_sampler(device, &sampler);
+                let normal_sampler = create_sampler(device, &normal_sampler);
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("GBufferPass::material"),
                     layout: &layouts.material,
                     entries: &entries([
                         wgpu::BindingResource::TextureView(view),
                         wgpu::BindingResource::Sampler(&sampler),
+                        wgpu::BindingResource::TextureView(normal_view),
+                        wgpu::BindingResource::Sampler(&normal_sampler),
                     ]),
                 })
             })
@@ -209,7 +226,7 @@ impl GpuScene {
 
     /// The uploaded textures, in `Scene::textures` order, with their mip chains.
     pub fn textures(&self) -> &[wgpu::Texture] {
-        &self.textures[..self.textures.len() - 1]
+        &self.textures[..self.textures.len() - 2]
     }
 
     pub fn lights_bind_group(&self) -> &wgpu::BindGroup {
@@ -362,8 +379,14 @@ impl LightBuffer {
     }
 }
 
-/// sRGB-encoded colour, linear alpha: sampling decodes to linear.
-const BASE_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Colour is stored sRGB-encoded (sampling decodes it to linear), data such as normals as is.
+fn texture_format(srgb: bool) -> wgpu::TextureFormat {
+    if srgb {
+        wgpu::TextureFormat::Rgba8UnormSrgb
+    } else {
+        wgpu::TextureFormat::Rgba8Unorm
+    }
+}
 
 /// A texture with room for its full mip chain and the image in level 0.
 fn upload_texture(
@@ -382,7 +405,7 @@ fn upload_texture(
         mip_level_count: mipmaps::level_count(image.width, image.height),
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: BASE_COLOR_FORMAT,
+        format: texture_format(image.srgb),
         usage: wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::COPY_DST

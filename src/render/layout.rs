@@ -21,6 +21,16 @@ pub(crate) fn texture_entry(
     }
 }
 
+/// A layout entry for a filtering sampler of the fragment stage.
+pub(crate) fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        count: None,
+    }
+}
+
 /// A layout entry for a storage buffer.
 pub(crate) fn storage_entry(
     binding: u32,
@@ -77,7 +87,7 @@ pub(crate) fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 pub struct SceneLayouts {
     /// G-buffer group 1: instance and material records.
     pub(crate) instances: wgpu::BindGroupLayout,
-    /// G-buffer group 2: a material's base-colour texture and sampler.
+    /// G-buffer group 2: a material's base-colour texture and normal map, with their samplers.
     pub(crate) material: wgpu::BindGroupLayout,
     /// Lighting group 2 and marker group 1: the light records.
     pub(crate) lights: wgpu::BindGroupLayout,
@@ -95,12 +105,9 @@ impl SceneLayouts {
                 label: Some("GBufferPass::material_layout"),
                 entries: &[
                     texture_entry(0, wgpu::ShaderStages::FRAGMENT, true),
-                    wgpu::BindGroupLayoutEntry {
-                        binding: 1,
-                        visibility: wgpu::ShaderStages::FRAGMENT,
-                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                        count: None,
-                    },
+                    sampler_entry(1),
+                    texture_entry(2, wgpu::ShaderStages::FRAGMENT, true),
+                    sampler_entry(3),
                 ],
             }),
             lights: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

@@ -1,7 +1,7 @@
 //! Mip-chain pass: fills every level of a texture from the level above it, at upload, so that
 //! textures are sampled trilinearly (and anisotropically) instead of aliasing in the distance.
 
-use crate::render::layout::{entries, texture_entry};
+use crate::render::layout::{entries, sampler_entry, texture_entry};
 use crate::render::shaders::ShaderVariant;
 
 /// Levels of a full mip chain for a `width` x `height` texture (down to 1x1).
@@ -22,12 +22,7 @@ impl MipmapPass {
             label: Some("MipmapPass::layout"),
             entries: &[
                 texture_entry(0, wgpu::ShaderStages::FRAGMENT, true),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                sampler_entry(1),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

@@ -4,15 +4,17 @@ use glam::{Vec2, Vec3};
 
 use crate::error::MaterialError;
 
-/// An RGBA8 image in sRGB encoding, used as a base-colour texture.
+/// An RGBA8 image: a base-colour texture (sRGB-encoded colour) or a normal map (linear).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextureImage {
     /// What the texture is called in messages (a glTF image's index and name).
     pub name: String,
     pub width: u32,
     pub height: u32,
-    /// Tightly packed RGBA8, sRGB-encoded colour, linear alpha.
+    /// Tightly packed RGBA8; alpha is always linear.
     pub rgba8: Vec<u8>,
+    /// Colour in sRGB encoding (base colour); false for data such as normal maps.
+    pub srgb: bool,
 }
 
 /// How a base-colour texture is filtered and wrapped (glTF's sampler). The default is
@@ -71,6 +73,29 @@ pub struct BaseColorTexture {
     pub transform: UvTransform,
 }
 
+/// A tangent-space normal map (glTF `normalTexture`): RGB holds the normal, each component
+/// mapped from -1..1 to 0..1; it is read with the base-colour texture's UV set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NormalTexture {
+    /// Index into `Scene::textures` (a linear, not sRGB, image).
+    pub texture: usize,
+    pub sampler: SamplerDesc,
+    /// Scales the map's X and Y: 0 flattens it, 1 is the map as baked.
+    pub scale: f32,
+    pub transform: UvTransform,
+}
+
+/// How a material's alpha (colour x texture x vertex alpha) is used. A deferred renderer has
+/// no transparency pass: glTF's BLEND is drawn as `Mask(0.5)` by the importer.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum AlphaMode {
+    /// Alpha is ignored.
+    #[default]
+    Opaque,
+    /// Fragments with alpha below the cutoff are not drawn (foliage, grilles).
+    Mask(f32),
+}
+
 /// An affine map of texture coordinates, as glTF's KHR_texture_transform defines it:
 /// `uv' = translate(offset) * rotate(rotation) * scale(scale) * uv`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,7 +145,11 @@ pub struct Material {
     pub name: String,
     /// Linear colour tint (glTF `baseColorFactor`); multiplied by the texture where present.
     pub base_color: Vec3,
+    /// The alpha of `baseColorFactor`, multiplied by the texture's and the vertices' alpha.
+    pub base_alpha: f32,
     pub base_color_texture: Option<BaseColorTexture>,
+    pub normal_texture: Option<NormalTexture>,
+    pub alpha_mode: AlphaMode,
     /// Phong exponent, > 0.
     pub shininess: f32,
     /// Specular intensity `s` of the lighting model, >= 0 (1 by default).
@@ -134,7 +163,10 @@ impl Default for Material {
         Self {
             name: "default".into(),
             base_color: Vec3::splat(0.8),
+            base_alpha: 1.0,
             base_color_texture: None,
+            normal_texture: None,
+            alpha_mode: AlphaMode::Opaque,
             shininess: 32.0,
             specular: 1.0,
             double_sided: false,
@@ -166,6 +198,18 @@ impl Material {
             if !t.transform.is_finite() {
                 return Err(MaterialError::UvTransform);
             }
+        }
+        if let Some(t) = &self.normal_texture {
+            if !(t.transform.is_finite() && t.scale.is_finite()) {
+                return Err(MaterialError::UvTransform);
+            }
+        }
+        let alpha_ok = match self.alpha_mode {
+            AlphaMode::Opaque => true,
+            AlphaMode::Mask(cutoff) => cutoff.is_finite() && cutoff >= 0.0,
+        };
+        if !(alpha_ok && self.base_alpha.is_finite() && self.base_alpha >= 0.0) {
+            return Err(MaterialError::Alpha);
         }
         Ok(())
     }

@@ -1,10 +1,11 @@
 //! Triangle meshes and the primitive shapes the generated scenes are built from.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use crate::error::MeshError;
 
-/// An indexed triangle list. `normals` and `uvs` run parallel to `positions`.
+/// An indexed triangle list. `normals`, `uvs`, `tangents` and `colors` run parallel to
+/// `positions`; the last three may be empty.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Mesh {
     pub name: String,
@@ -12,6 +13,11 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Texture coordinates; empty means all zero.
     pub uvs: Vec<Vec2>,
+    /// Tangent-space basis for normal maps: xyz the tangent, w (±1) the bitangent's sign, as
+    /// glTF's TANGENT. Empty: none (see [`Mesh::with_tangents`]).
+    pub tangents: Vec<Vec4>,
+    /// Linear vertex colours (RGBA) multiplying the material's colour; empty means white.
+    pub colors: Vec<Vec4>,
     pub indices: Vec<u32>,
 }
 
@@ -26,11 +32,18 @@ impl Mesh {
     /// Checks counts, indices and finiteness; the first problem found is returned.
     pub fn validate(&self) -> Result<(), MeshError> {
         let n = self.positions.len();
-        if self.normals.len() != n || !(self.uvs.is_empty() || self.uvs.len() == n) {
+        let optional = |len: usize| len == 0 || len == n;
+        if self.normals.len() != n
+            || !optional(self.uvs.len())
+            || !optional(self.tangents.len())
+            || !optional(self.colors.len())
+        {
             return Err(MeshError::AttributeCounts {
                 positions: n,
                 normals: self.normals.len(),
                 uvs: self.uvs.len(),
+                tangents: self.tangents.len(),
+                colors: self.colors.len(),
             });
         }
         if self.indices.is_empty() || self.indices.len() % 3 != 0 {
@@ -54,6 +67,14 @@ impl Mesh {
         }
         if let Some(&uv) = self.uvs.iter().find(|uv| !uv.is_finite()) {
             return Err(MeshError::NonFiniteUv(uv));
+        }
+        if let Some(&v) = self
+            .tangents
+            .iter()
+            .chain(&self.colors)
+            .find(|v| !v.is_finite())
+        {
+            return Err(MeshError::NonFiniteAttribute(v));
         }
         Ok(())
     }
@@ -83,6 +104,7 @@ impl Mesh {
             uvs: vec![Vec2::ZERO, Vec2::Y, Vec2::ONE, Vec2::X],
             positions,
             indices: vec![0, 1, 2, 0, 2, 3],
+            ..Default::default()
         }
     }
 
@@ -199,8 +221,49 @@ impl Mesh {
         mesh
     }
 
+    /// The same mesh with MikkTSpace tangents (the basis normal maps are baked against), every
+    /// triangle corner getting its own vertex since the algorithm may split a shared one.
+    /// Expects a validated mesh with UVs.
+    pub fn with_tangents(&self) -> Self {
+        let corner = |values: &[Vec4]| -> Vec<Vec4> {
+            self.indices
+                .iter()
+                .map(|&i| values.get(i as usize).copied().unwrap_or(Vec4::ONE))
+                .collect()
+        };
+        let mut mesh = Self {
+            name: self.name.clone(),
+            positions: self
+                .indices
+                .iter()
+                .map(|&i| self.positions[i as usize])
+                .collect(),
+            normals: self
+                .indices
+                .iter()
+                .map(|&i| self.normals[i as usize])
+                .collect(),
+            uvs: self
+                .indices
+                .iter()
+                .map(|&i| self.uvs.get(i as usize).copied().unwrap_or_default())
+                .collect(),
+            tangents: vec![Vec4::new(1.0, 0.0, 0.0, 1.0); self.indices.len()],
+            colors: if self.colors.is_empty() {
+                Vec::new()
+            } else {
+                corner(&self.colors)
+            },
+            indices: (0..self.indices.len() as u32).collect(),
+        };
+        // Degenerate triangles or UVs leave the default tangent in place.
+        let _ = bevy_mikktspace::generate_tangents(&mut mesh);
+        mesh
+    }
+
     /// The same surface with one normal per triangle (hard shading): every triangle gets its
-    /// own three vertices carrying the face normal. Degenerate triangles, which cover no
+    /// own three vertices carrying the face normal (tangents are dropped: they belong to the
+    /// smooth normals; see [`Mesh::with_tangents`]). Degenerate triangles, which cover no
     /// pixel, get +Y rather than a zero normal (which would shade as NaN). Expects indices in
     /// range ([`Mesh::validate`]).
     pub fn faceted(&self) -> Self {
@@ -209,6 +272,7 @@ impl Mesh {
             ..Default::default()
         };
         let with_uvs = !self.uvs.is_empty();
+        let with_colors = !self.colors.is_empty();
         for tri in self.indices.chunks_exact(3) {
             let [a, b, c] = [0, 1, 2].map(|k| self.positions[tri[k] as usize]);
             let n = (b - a).cross(c - a).normalize_or(Vec3::Y);
@@ -219,9 +283,47 @@ impl Mesh {
                 if with_uvs {
                     mesh.uvs.push(self.uvs[i as usize]);
                 }
+                if with_colors {
+                    mesh.colors.push(self.colors[i as usize]);
+                }
             }
         }
         mesh
+    }
+}
+
+/// MikkTSpace reads an unwelded mesh corner by corner and writes each corner's tangent.
+impl bevy_mikktspace::Geometry for Mesh {
+    fn num_faces(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    fn num_vertices_of_face(&self, _face: usize) -> usize {
+        3
+    }
+
+    fn position(&self, face: usize, vert: usize) -> [f32; 3] {
+        self.positions[self.indices[face * 3 + vert] as usize].to_array()
+    }
+
+    fn normal(&self, face: usize, vert: usize) -> [f32; 3] {
+        self.normals[self.indices[face * 3 + vert] as usize].to_array()
+    }
+
+    fn tex_coord(&self, face: usize, vert: usize) -> [f32; 2] {
+        self.uvs[self.indices[face * 3 + vert] as usize].to_array()
+    }
+
+    fn set_tangent(
+        &mut self,
+        tangent_space: Option<bevy_mikktspace::TangentSpace>,
+        face: usize,
+        vert: usize,
+    ) {
+        if let Some(space) = tangent_space {
+            let i = self.indices[face * 3 + vert] as usize;
+            self.tangents[i] = Vec4::from_array(space.tangent_encoded());
+        }
     }
 }
 
@@ -267,5 +369,27 @@ mod tests {
             .all(|n| (*n - Vec3::Y).length() < 1e-6));
         assert_eq!(faceted.normals[8], Vec3::Y);
         assert_eq!(faceted.uvs.len(), 9);
+    }
+
+    #[test]
+    fn mikktspace_tangents_follow_the_uvs() {
+        // The plane's u runs along +x and v along +z (its normal is +Y).
+        let mesh = Mesh::plane(2.0).with_tangents();
+        assert_eq!(mesh.validate(), Ok(()));
+        assert_eq!(mesh.tangents.len(), 6);
+        for t in &mesh.tangents {
+            assert!((t.truncate() - Vec3::X).length() < 1e-5, "tangent {t}");
+            assert!(t.w.abs() == 1.0);
+        }
+        // Mirrored UVs flip the handedness.
+        let mut mirrored = Mesh::plane(2.0);
+        for uv in &mut mirrored.uvs {
+            uv.x = 1.0 - uv.x;
+        }
+        let mirrored = mirrored.with_tangents();
+        assert!(mirrored
+            .tangents
+            .iter()
+            .all(|t| (t.truncate() + Vec3::X).length() < 1e-5));
     }
 }

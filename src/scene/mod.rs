@@ -13,7 +13,8 @@ use glam::{Mat4, Vec3};
 pub use camera::Camera;
 pub use light::{validate_lights, Light, LightKind};
 pub use material::{
-    BaseColorTexture, Material, MipFilter, SamplerDesc, TextureImage, UvTransform, Wrap,
+    AlphaMode, BaseColorTexture, Material, MipFilter, NormalTexture, SamplerDesc, TextureImage,
+    UvTransform, Wrap,
 };
 pub use mesh::Mesh;
 
@@ -98,14 +99,20 @@ impl Scene {
                     material: material.name.clone(),
                     reason,
                 })?;
-            if let Some(t) = &material.base_color_texture {
-                if t.texture >= self.textures.len() {
-                    return Err(Error::InvalidScene(SceneError::MissingTexture {
-                        material: material.name.clone(),
-                        texture: t.texture,
-                        count: self.textures.len(),
-                    }));
-                }
+            let textures = [
+                material.base_color_texture.as_ref().map(|t| t.texture),
+                material.normal_texture.as_ref().map(|t| t.texture),
+            ];
+            if let Some(texture) = textures
+                .into_iter()
+                .flatten()
+                .find(|&t| t >= self.textures.len())
+            {
+                return Err(Error::InvalidScene(SceneError::MissingTexture {
+                    material: material.name.clone(),
+                    texture,
+                    count: self.textures.len(),
+                }));
             }
         }
         for (index, t) in self.textures.iter().enumerate() {

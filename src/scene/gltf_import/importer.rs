@@ -18,7 +18,8 @@ pub(super) struct Importer<'a> {
     /// (glTF mesh, primitive) -> (our mesh, our material); None for skipped primitives.
     pub(super) primitives: HashMap<(usize, usize), Option<(usize, usize)>>,
     pub(super) materials: HashMap<Option<usize>, usize>,
-    pub(super) textures: HashMap<usize, usize>,
+    /// (glTF image, decoded as sRGB colour) -> our texture.
+    pub(super) textures: HashMap<(usize, bool), usize>,
     /// (glTF camera index, world transform) in traversal order.
     pub(super) cameras: Vec<(usize, glam::Mat4)>,
     /// What the budget has left.

@@ -7,7 +7,8 @@ use super::importer::{display_name, Importer};
 use super::sources;
 use crate::error::GltfError;
 use crate::scene::{
-    BaseColorTexture, Material, MipFilter, SamplerDesc, TextureImage, UvTransform, Wrap,
+    AlphaMode, BaseColorTexture, Material, MipFilter, NormalTexture, SamplerDesc, TextureImage,
+    UvTransform, Wrap,
 };
 
 /// Phong shininess and specular intensity for a glTF roughness (clamped to 0..1):
@@ -25,15 +26,32 @@ impl Importer<'_> {
             return Ok(known);
         }
         let pbr = material.pbr_metallic_roughness();
-        let [r, g, b, _] = pbr.base_color_factor();
+        let [r, g, b, a] = pbr.base_color_factor();
         let (shininess, specular) = phong_from_roughness(pbr.roughness_factor());
         let name = match material.index() {
             Some(index) => display_name(material.name(), index),
             None => "default".into(),
         };
+        let alpha_mode = match material.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+            gltf::material::AlphaMode::Mask => {
+                AlphaMode::Mask(material.alpha_cutoff().unwrap_or(0.5))
+            }
+            // A deferred renderer has no transparency pass: blended surfaces become cut-outs.
+            gltf::material::AlphaMode::Blend => {
+                log::warn!(
+                    "material '{name}' is alpha-blended (BLEND); drawn as an alpha mask at 0.5, \
+                     since deferred shading has no transparency pass"
+                );
+                AlphaMode::Mask(0.5)
+            }
+        };
         let mut converted = Material {
             base_color: Vec3::new(r, g, b),
+            base_alpha: a,
+            alpha_mode,
             base_color_texture: None,
+            normal_texture: None,
             shininess: extra_number(&material, &name, "shininess")?.unwrap_or(shininess),
             specular: extra_number(&material, &name, "specular")?.unwrap_or(specular),
             double_sided: material.double_sided(),
@@ -54,9 +72,32 @@ impl Importer<'_> {
                 None => (UvTransform::default(), info.tex_coord()),
             };
             converted.base_color_texture = Some(BaseColorTexture {
-                texture: self.texture(&texture)?,
+                texture: self.texture(&texture, true)?,
                 sampler: sampler(&texture.sampler()),
                 texcoord,
+                transform,
+            });
+        }
+        if let Some(info) = material.normal_texture() {
+            let texture = info.texture();
+            let (transform, texcoord) =
+                texture_transform(info.extension_value("KHR_texture_transform"));
+            let texcoord = texcoord.unwrap_or(info.tex_coord());
+            let uv_set = converted
+                .base_color_texture
+                .as_ref()
+                .map_or(texcoord, |t| t.texcoord);
+            if texcoord != uv_set {
+                log::warn!(
+                    "material '{}': the normal map reads UV set {texcoord} and the base colour \
+                     set {uv_set}; both read set {uv_set}",
+                    converted.name
+                );
+            }
+            converted.normal_texture = Some(NormalTexture {
+                texture: self.texture(&texture, false)?,
+                sampler: sampler(&texture.sampler()),
+                scale: info.scale(),
                 transform,
             });
         }
@@ -71,16 +112,17 @@ impl Importer<'_> {
         Ok(index)
     }
 
-    /// Our texture for a glTF texture's image, decoded once.
-    fn texture(&mut self, texture: &gltf::Texture) -> Result<usize, GltfError> {
+    /// Our texture for a glTF texture's image, as sRGB colour or as linear data, decoded once.
+    fn texture(&mut self, texture: &gltf::Texture, srgb: bool) -> Result<usize, GltfError> {
         let image = texture.source();
-        if let Some(&known) = self.textures.get(&image.index()) {
+        if let Some(&known) = self.textures.get(&(image.index(), srgb)) {
             return Ok(known);
         }
-        let decoded = self.decode(&image)?;
+        let mut decoded = self.decode(&image)?;
+        decoded.srgb = srgb;
         self.scene.textures.push(decoded);
         let index = self.scene.textures.len() - 1;
-        self.textures.insert(image.index(), index);
+        self.textures.insert((image.index(), srgb), index);
         Ok(index)
     }
 
@@ -128,8 +170,33 @@ impl Importer<'_> {
             width,
             height,
             rgba8: decoded.into_rgba8().into_raw(),
+            srgb: true,
         })
     }
+}
+
+/// A KHR_texture_transform object (as JSON, where the gltf crate gives no typed accessor): the
+/// transform and the UV set it may name.
+fn texture_transform(json: Option<&serde_json::Value>) -> (UvTransform, Option<u32>) {
+    let Some(json) = json else {
+        return (UvTransform::default(), None);
+    };
+    let pair = |key: &str, default: [f32; 2]| {
+        json.get(key)
+            .and_then(|v| v.as_array())
+            .and_then(|a| Some([a.first()?.as_f64()? as f32, a.get(1)?.as_f64()? as f32]))
+            .unwrap_or(default)
+    };
+    let transform = UvTransform {
+        offset: pair("offset", [0.0, 0.0]).into(),
+        rotation: json.get("rotation").and_then(|v| v.as_f64()).unwrap_or(0.0) as f32,
+        scale: pair("scale", [1.0, 1.0]).into(),
+    };
+    let texcoord = json
+        .get("texCoord")
+        .and_then(|v| v.as_u64())
+        .and_then(|v| u32::try_from(v).ok());
+    (transform, texcoord)
 }
 
 /// A number from the material's `extras` (`{"shininess": 64}`), if the key is there.

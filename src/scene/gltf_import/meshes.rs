@@ -2,7 +2,7 @@
 //! budgets before it is read, triangle strips and fans turned into lists, face normals made
 //! where the file has none.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
 use gltf::Semantic;
@@ -27,11 +27,10 @@ impl Importer<'_> {
         let converted = match primitive.mode() {
             Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan => {
                 let material = self.material(primitive.material())?;
-                let uv_set = self.scene.materials[material]
-                    .base_color_texture
-                    .as_ref()
-                    .map_or(0, |t| t.texcoord);
-                let mut converted = self.mesh(&name, primitive, uv_set)?;
+                let ours = &self.scene.materials[material];
+                let uv_set = ours.base_color_texture.as_ref().map_or(0, |t| t.texcoord);
+                let needs_tangents = ours.normal_texture.is_some();
+                let mut converted = self.mesh(&name, primitive, uv_set, needs_tangents)?;
                 converted.name = format!("{name}/{}", primitive.index());
                 Some((self.scene.add_mesh(converted), material))
             }
@@ -52,6 +51,7 @@ impl Importer<'_> {
         name: &str,
         primitive: &gltf::Primitive,
         uv_set: u32,
+        needs_tangents: bool,
     ) -> Result<Mesh, GltfError> {
         let buffers = self.buffers;
         let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d[..]));
@@ -120,6 +120,41 @@ impl Importer<'_> {
             }
             None => Vec::new(),
         };
+        let tangents: Vec<Vec4> = match primitive.get(&Semantic::Tangents) {
+            Some(accessor) if needs_tangents => {
+                self.check_attribute(name, "TANGENT", &accessor, vertex_count)?;
+                let float = [(DataType::F32, false)];
+                self.check_accessor(name, "TANGENT", &accessor, Dimensions::Vec4, &float)?;
+                reader
+                    .read_tangents()
+                    .ok_or_else(|| out_of_range("TANGENT", &accessor))?
+                    .map(Vec4::from)
+                    .collect()
+            }
+            _ => Vec::new(),
+        };
+        let colors: Vec<Vec4> = match primitive.get(&Semantic::Colors(0)) {
+            Some(accessor) => {
+                self.check_attribute(name, "COLOR_0", &accessor, vertex_count)?;
+                let kinds = [
+                    (DataType::F32, false),
+                    (DataType::U8, true),
+                    (DataType::U16, true),
+                ];
+                let dimensions = match accessor.dimensions() {
+                    Dimensions::Vec3 => Dimensions::Vec3,
+                    _ => Dimensions::Vec4,
+                };
+                self.check_accessor(name, "COLOR_0", &accessor, dimensions, &kinds)?;
+                reader
+                    .read_colors(0)
+                    .ok_or_else(|| out_of_range("COLOR_0", &accessor))?
+                    .into_rgba_f32()
+                    .map(Vec4::from)
+                    .collect()
+            }
+            None => Vec::new(),
+        };
         let vertex_indices: Vec<u32> = match primitive.indices() {
             Some(accessor) if accessor.count() > 0 => {
                 self.indices_left = take_budget(
@@ -158,12 +193,14 @@ impl Importer<'_> {
             return Err(GltfError::NoTriangles(name.to_owned()));
         }
         let generate_normals = normals.is_none();
-        let mesh = Mesh {
+        let mut mesh = Mesh {
             name: name.to_owned(),
             // Placeholder normals until the face normals are made, after validation.
             normals: normals.unwrap_or_else(|| vec![Vec3::Y; positions.len()]),
             positions,
             uvs,
+            tangents,
+            colors,
             indices,
         };
         mesh.validate().map_err(|reason| GltfError::BadMesh {
@@ -172,7 +209,11 @@ impl Importer<'_> {
         })?;
         if generate_normals {
             log::warn!("mesh '{name}' has no normals: generated face normals");
-            return Ok(mesh.faceted());
+            mesh = mesh.faceted();
+        }
+        // A normal map needs a tangent basis: MikkTSpace's, which is what maps are baked with.
+        if needs_tangents && mesh.tangents.is_empty() {
+            mesh = mesh.with_tangents();
         }
         Ok(mesh)
     }
