@@ -1,0 +1,233 @@
+//! Real-asset material features on a fixture that has them all (tests/fixtures/normal_mapped.gltf):
+//! the G-buffer holds the normal-mapped normal the CPU computes from the tangent basis and the
+//! map, MikkTSpace tangents made by the importer match the file's own, cut-outs show what is
+//! behind them, vertex colours multiply in, and the lighting is the CPU reference's and the
+//! same tiled and brute force.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::golden::check;
+use common::{gpu, render};
+use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
+use tilelight::reference::{self, ShadingInputs};
+use tilelight::render::{RenderOptions, ShadingMode, TileSize};
+use tilelight::scene::gltf_import::{self, ImportOptions};
+use tilelight::scene::{AlphaMode, Material, Mesh};
+use tilelight::{Camera, Light, Scene};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+fn load(name: &str) -> Scene {
+    gltf_import::load(&fixture(name), &ImportOptions::default()).expect(name)
+}
+
+/// The panel's UV at a world position on it: it spans -1..1 in x and y at z = 0, with u
+/// along +x and v down along -y.
+fn panel_uv(position: Vec3) -> Option<Vec2> {
+    (position.z.abs() < 1e-3 && position.x.abs() <= 1.0 && position.y.abs() <= 1.0)
+        .then(|| Vec2::new((position.x + 1.0) / 2.0, (1.0 - position.y) / 2.0))
+}
+
+#[test]
+fn the_gbuffer_holds_the_normal_mapped_normal() {
+    let scene = load("normal_mapped.gltf");
+    let material = &scene.materials[scene.instances[0].material];
+    let map = &scene.textures[material.normal_texture.as_ref().unwrap().texture];
+    assert!(!map.srgb, "a normal map is linear data");
+    let frame = render(
+        &gpu(),
+        &scene,
+        W,
+        H,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    let (mut checked, mut off) = (0, 0);
+    for i in 0..(W * H) as usize {
+        let [x, y, z, w] = frame.gbuffer.position[i];
+        let Some(uv) = panel_uv(Vec3::new(x, y, z)).filter(|_| w > 0.0) else {
+            continue;
+        };
+        // Nearest sampling: the texel under the UV (pixels at a texel edge may go either way).
+        let texel = |t: f32| ((t * map.width as f32) as u32).min(map.width - 1);
+        let (tx, ty) = (texel(uv.x), texel(uv.y));
+        let at = ((ty * map.width + tx) * 4) as usize;
+        let m = Vec3::new(
+            map.rgba8[at] as f32 / 255.0,
+            map.rgba8[at + 1] as f32 / 255.0,
+            map.rgba8[at + 2] as f32 / 255.0,
+        ) * 2.0
+            - 1.0;
+        // The basis: T = +x, N = +z, B = cross(N, T) * w = -y (the file's w is -1).
+        let want = (Vec3::X * m.x + Vec3::NEG_Y * m.y + Vec3::Z * m.z).normalize();
+        let got = Vec3::from_slice(&frame.gbuffer.normal[i][..3]);
+        checked += 1;
+        if (got - want).length() > 4e-3 {
+            off += 1;
+        }
+    }
+    assert!(checked > 1000, "only {checked} panel pixels");
+    // Only pixels on a texel edge may disagree.
+    assert!(
+        off * 10 < checked,
+        "{off} of {checked} normals differ from the CPU's"
+    );
+}
+
+#[test]
+fn mikktspace_tangents_match_the_files_own() {
+    let with = load("normal_mapped.gltf");
+    let without = load("normal_mapped_no_tangents.gltf");
+    let panel = |s: &Scene| s.meshes[s.instances[0].mesh].clone();
+    assert!(panel(&without)
+        .tangents
+        .iter()
+        .all(|t| (*t - Vec4::new(1.0, 0.0, 0.0, -1.0)).length() < 1e-5));
+    let gpu = gpu();
+    let options = RenderOptions::default();
+    let a = render(&gpu, &with, W, H, TileSize::Px16, &options);
+    let b = render(&gpu, &without, W, H, TileSize::Px16, &options);
+    for (i, (p, q)) in a.gbuffer.normal.iter().zip(&b.gbuffer.normal).enumerate() {
+        let d = Vec4::from_array(*p) - Vec4::from_array(*q);
+        assert!(
+            d.length() < 2e-3,
+            "pixel {i}: {p:?} with TANGENT, {q:?} without"
+        );
+    }
+}
+
+#[test]
+fn the_fixture_lights_as_the_cpu_says_and_alike_tiled_and_brute_force() {
+    let gpu = gpu();
+    let scene = load("normal_mapped.gltf");
+    let tiled = render(
+        &gpu,
+        &scene,
+        W,
+        H,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    let brute = render(
+        &gpu,
+        &scene,
+        W,
+        H,
+        TileSize::Px16,
+        &RenderOptions {
+            mode: ShadingMode::BruteForce,
+            ..Default::default()
+        },
+    );
+    assert_eq!(
+        tiled.hdr.bits, brute.hdr.bits,
+        "tiled differs from brute force"
+    );
+    let inputs = ShadingInputs {
+        lights: &scene.lights,
+        ambient: scene.ambient.as_dvec3(),
+        eye: scene.camera.eye.as_dvec3(),
+        specular_tint: false,
+    };
+    let expected = reference::shade_gbuffer(&tiled.gbuffer, &inputs);
+    for (i, (want, got)) in expected.iter().zip(tiled.hdr.pixels()).enumerate() {
+        let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+        let error = ((got - *want).abs() / want.abs().max(DVec3::splat(1e-4))).max_element();
+        assert!(error <= 1e-3, "pixel {i}: GPU {got}, CPU {want}");
+    }
+    // Cut-outs show the backdrop (at z = -1) through the panel.
+    let through = tiled
+        .gbuffer
+        .position
+        .iter()
+        .filter(|p| p[3] > 0.0 && p[0].abs() < 0.9 && p[1].abs() < 0.9 && (p[2] + 1.0).abs() < 1e-3)
+        .count();
+    assert!(
+        through > 100,
+        "only {through} pixels see the backdrop through the holes"
+    );
+    check("normal_mapped_cutout", &tiled.image);
+}
+
+#[test]
+fn vertex_colours_multiply_the_material() {
+    let mut scene = Scene::new(Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO));
+    scene.ambient = Vec3::splat(0.6);
+    let mut quad = Mesh::plane(2.0);
+    // Red, green, blue and white corners.
+    quad.colors = vec![
+        Vec4::new(1.0, 0.1, 0.1, 1.0),
+        Vec4::new(0.1, 1.0, 0.1, 1.0),
+        Vec4::new(0.1, 0.1, 1.0, 1.0),
+        Vec4::ONE,
+    ];
+    let quad = scene.add_mesh(quad);
+    let material = scene.add_material(Material::new(Vec3::splat(0.9), 16.0, 0.3));
+    scene.add_instance(
+        quad,
+        material,
+        Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+    );
+    scene.lights = vec![Light::point(Vec3::new(0.5, 0.5, 2.0), 6.0, Vec3::ONE, 1.0)];
+    let frame = render(
+        &gpu(),
+        &scene,
+        W,
+        H,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    // The G-buffer's albedo is the material's colour times the interpolated vertex colour.
+    let centre = (H / 2 * W + W / 2) as usize;
+    let albedo = frame.gbuffer.albedo[centre];
+    // The centre lies on the diagonal from corner 0 to corner 2, both triangles' shared edge.
+    let mean = (Vec3::new(1.0, 0.1, 0.1) + Vec3::new(0.1, 0.1, 1.0)) / 2.0;
+    for (c, &expected) in mean.to_array().iter().enumerate() {
+        assert!(
+            (albedo[c] - 0.9 * expected).abs() < 0.05,
+            "centre albedo {albedo:?}"
+        );
+    }
+    check("vertex_colours", &frame.image);
+}
+
+#[test]
+fn alpha_modes_import_as_masks() {
+    let scene = load("normal_mapped.gltf");
+    assert_eq!(scene.materials[0].alpha_mode, AlphaMode::Mask(0.5));
+    let blend = load("blend.gltf");
+    assert_eq!(blend.materials[0].alpha_mode, AlphaMode::Mask(0.5));
+    // The CLI says once which material was turned from BLEND into a mask.
+    let out = Command::new(env!("CARGO_BIN_EXE_tilelight"))
+        .args([
+            "render",
+            fixture("blend.gltf").to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "16",
+        ])
+        .arg("--out")
+        .arg(Path::new(env!("CARGO_TARGET_TMPDIR")).join("blend.png"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert_eq!(
+        stderr
+            .matches("material 'glass' is alpha-blended (BLEND); drawn as an alpha mask at 0.5")
+            .count(),
+        1,
+        "{stderr}"
+    );
+}
