@@ -15,7 +15,7 @@ use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 use tilelight::reference::{self, ShadingInputs};
 use tilelight::render::{RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
-use tilelight::scene::{AlphaMode, Material, Mesh};
+use tilelight::scene::{AlphaMode, LightKind, Material, Mesh};
 use tilelight::{Camera, Light, Scene};
 
 const W: u32 = 160;
@@ -109,54 +109,105 @@ fn mikktspace_tangents_match_the_files_own() {
 #[test]
 fn the_fixture_lights_as_the_cpu_says_and_alike_tiled_and_brute_force() {
     let gpu = gpu();
-    let scene = load("normal_mapped.gltf");
-    let tiled = render(
-        &gpu,
-        &scene,
-        W,
-        H,
-        TileSize::Px16,
-        &RenderOptions::default(),
-    );
-    let brute = render(
-        &gpu,
-        &scene,
-        W,
-        H,
-        TileSize::Px16,
-        &RenderOptions {
-            mode: ShadingMode::BruteForce,
-            ..Default::default()
-        },
-    );
-    assert_eq!(
-        tiled.hdr.bits, brute.hdr.bits,
-        "tiled differs from brute force"
-    );
-    let inputs = ShadingInputs {
-        lights: &scene.lights,
-        ambient: scene.ambient.as_dvec3(),
-        eye: scene.camera.eye.as_dvec3(),
-        specular_tint: false,
-    };
-    let expected = reference::shade_gbuffer(&tiled.gbuffer, &inputs);
-    for (i, (want, got)) in expected.iter().zip(tiled.hdr.pixels()).enumerate() {
-        let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
-        let error = ((got - *want).abs() / want.abs().max(DVec3::splat(1e-4))).max_element();
-        assert!(error <= 1e-3, "pixel {i}: GPU {got}, CPU {want}");
+    let mut scene = load("normal_mapped.gltf");
+    // The lamp moves across the panel: the ridges catch it from each side.
+    for x in [-1.5f32, 0.0, 1.5] {
+        if let LightKind::Point { position, .. } = &mut scene.lights[0].kind {
+            *position = Vec3::new(x, 0.8, 1.2);
+        }
+        let tiled = render(
+            &gpu,
+            &scene,
+            W,
+            H,
+            TileSize::Px16,
+            &RenderOptions::default(),
+        );
+        let brute = render(
+            &gpu,
+            &scene,
+            W,
+            H,
+            TileSize::Px16,
+            &RenderOptions {
+                mode: ShadingMode::BruteForce,
+                ..Default::default()
+            },
+        );
+        assert_eq!(
+            tiled.hdr.bits, brute.hdr.bits,
+            "lamp at x = {x}: tiled differs from brute force"
+        );
+        let inputs = ShadingInputs {
+            lights: &scene.lights,
+            ambient: scene.ambient.as_dvec3(),
+            eye: scene.camera.eye.as_dvec3(),
+            specular_tint: false,
+        };
+        let expected = reference::shade_gbuffer(&tiled.gbuffer, &inputs);
+        for (i, (want, got)) in expected.iter().zip(tiled.hdr.pixels()).enumerate() {
+            let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+            let error = ((got - *want).abs() / want.abs().max(DVec3::splat(1e-4))).max_element();
+            assert!(
+                error <= 1e-3,
+                "lamp at x = {x}, pixel {i}: GPU {got}, CPU {want}"
+            );
+        }
+        if x == 1.5 {
+            // Cut-outs show the backdrop (at z = -1) through the panel.
+            let through = tiled
+                .gbuffer
+                .position
+                .iter()
+                .filter(|p| {
+                    p[3] > 0.0 && p[0].abs() < 0.9 && p[1].abs() < 0.9 && (p[2] + 1.0).abs() < 1e-3
+                })
+                .count();
+            assert!(
+                through > 100,
+                "only {through} pixels see the backdrop through the holes"
+            );
+            check("normal_mapped_cutout", &tiled.image);
+        }
     }
-    // Cut-outs show the backdrop (at z = -1) through the panel.
-    let through = tiled
-        .gbuffer
-        .position
-        .iter()
-        .filter(|p| p[3] > 0.0 && p[0].abs() < 0.9 && p[1].abs() < 0.9 && (p[2] + 1.0).abs() < 1e-3)
-        .count();
+}
+
+#[test]
+fn a_mirrored_panel_mirrors_its_normal_map() {
+    let gpu = gpu();
+    let scene = load("normal_mapped.gltf");
+    let mut mirrored = scene.clone();
+    mirrored.instances[0].transform = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+    let options = RenderOptions::default();
+    let a = render(&gpu, &scene, W, H, TileSize::Px16, &options);
+    let b = render(&gpu, &mirrored, W, H, TileSize::Px16, &options);
+    // The camera looks straight down -z at x = 0: the mirrored panel is the image flipped
+    // left to right, its normals' x turned round.
+    let (mut compared, mut off) = (0, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let i = (y * W + x) as usize;
+            let j = (y * W + (W - 1 - x)) as usize;
+            if a.gbuffer.position[i][2].abs() > 1e-3 || a.gbuffer.position[i][3] <= 0.0 {
+                continue;
+            }
+            let n = a.gbuffer.normal[i];
+            let m = b.gbuffer.normal[j];
+            compared += 1;
+            if (n[0] + m[0]).abs() > 4e-3
+                || (n[1] - m[1]).abs() > 4e-3
+                || (n[2] - m[2]).abs() > 4e-3
+            {
+                off += 1;
+            }
+        }
+    }
+    assert!(compared > 1000, "{compared} panel pixels");
+    // Only pixels on a texel edge may sample the neighbouring texel.
     assert!(
-        through > 100,
-        "only {through} pixels see the backdrop through the holes"
+        off * 10 < compared,
+        "{off} of {compared} mirrored normals are wrong"
     );
-    check("normal_mapped_cutout", &tiled.image);
 }
 
 #[test]
