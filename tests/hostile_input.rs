@@ -174,6 +174,30 @@ fn chain(depth: usize) -> String {
 }
 
 #[test]
+fn a_camera_whose_far_plane_is_not_beyond_its_near_plane_is_refused() {
+    for (znear, zfar) in ["(1.0, 0.5)", "(1.0, 1.0)", "(0.0, 10.0)", "(-1.0, 10.0)"]
+        .iter()
+        .map(|s| {
+            let (a, b) = s.trim_matches(|c| c == '(' || c == ')').split_once(", ").unwrap();
+            (a.to_owned(), b.to_owned())
+        })
+    {
+        let json = with_nodes(r#"[{"mesh":0},{"camera":0,"translation":[0,0,5]}]"#, "[0, 1]")
+            .replacen(
+                r#""nodes":[{"mesh":0}"#,
+                &format!(
+                    r#""cameras":[{{"type":"perspective","perspective":{{"yfov":0.8,"znear":{znear},"zfar":{zfar}}}}}],"nodes":[{{"mesh":0}}"#
+                ),
+                1,
+            );
+        match load_slice(json.as_bytes(), None, &ImportOptions::default()) {
+            Err(GltfError::UnusableCamera(0, _)) | Err(GltfError::Parse(_)) => {}
+            other => panic!("znear {znear}, zfar {zfar}: {other:?}"),
+        }
+    }
+}
+
+#[test]
 fn deep_and_shared_hierarchies_are_bounded() {
     let options = ImportOptions::default();
     // Deep chains are walked without recursion: within the depth budget they load...

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::bail;
+use anyhow::{bail, Context};
 use clap::{Parser, Subcommand};
 use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
@@ -241,7 +241,13 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         tile_size: args.frame.tile,
     };
     let renderer = Renderer::new(&gpu.device, config)?;
-    let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &scene)?;
+    // What the device cannot hold is named by the library; the file is named here.
+    let gpu_scene = renderer
+        .upload_scene(&gpu.device, &gpu.queue, &scene)
+        .with_context(|| match &args.file {
+            Some(file) => format!("{}: uploading the scene", file.display()),
+            None => "uploading the scene".into(),
+        })?;
     let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
     let mut options = RenderOptions {
         mode: args.frame.mode,

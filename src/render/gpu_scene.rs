@@ -151,11 +151,11 @@ impl GpuScene {
             .map(|material| {
                 let (view, sampler) = match &material.base_color_texture {
                     Some(t) => (&views[t.texture], t.sampler),
-                    None => (&views[white_index], SamplerDesc::default()),
+                    None => (&views[white_index], TEXEL_SAMPLER),
                 };
                 let (normal_view, normal_sampler) = match &material.normal_texture {
                     Some(t) => (&views[t.texture], t.sampler),
-                    None => (&views[flat_index], SamplerDesc::default()),
+                    None => (&views[flat_index], TEXEL_SAMPLER),
                 };
                 let sampler = create_sampler(device, &sampler);
                 let normal_sampler = create_sampler(device, &normal_sampler);
@@ -378,6 +378,16 @@ impl LightBuffer {
         Ok(())
     }
 }
+
+/// How the 1x1 stand-in textures are read: a single texel needs no filtering, and anisotropic
+/// sampling costs some devices (lavapipe) dearly even then.
+const TEXEL_SAMPLER: SamplerDesc = SamplerDesc {
+    mag_linear: false,
+    min_linear: false,
+    mip_filter: MipFilter::None,
+    wrap_u: Wrap::Repeat,
+    wrap_v: Wrap::Repeat,
+};
 
 /// Colour is stored sRGB-encoded (sampling decodes it to linear), data such as normals as is.
 fn texture_format(srgb: bool) -> wgpu::TextureFormat {
