@@ -175,16 +175,12 @@ fn chain(depth: usize) -> String {
 
 #[test]
 fn a_camera_whose_far_plane_is_not_beyond_its_near_plane_is_refused() {
-    for (znear, zfar) in ["(1.0, 0.5)", "(1.0, 1.0)", "(0.0, 10.0)", "(-1.0, 10.0)"]
-        .iter()
-        .map(|s| {
-            let (a, b) = s
-                .trim_matches(|c| c == '(' || c == ')')
-                .split_once(", ")
-                .unwrap();
-            (a.to_owned(), b.to_owned())
-        })
-    {
+    for (znear, zfar) in [
+        ("1.0", "0.5"),
+        ("1.0", "1.0"),
+        ("0.0", "10.0"),
+        ("-1.0", "10.0"),
+    ] {
         let json = with_nodes(r#"[{"mesh":0},{"camera":0,"translation":[0,0,5]}]"#, "[0, 1]")
             .replacen(
                 r#""nodes":[{"mesh":0}"#,
