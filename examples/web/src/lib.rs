@@ -1,0 +1,229 @@
+//! tilelight in a browser: the stress scene (or a dropped glTF file) with animated lights in a
+//! canvas, on the browser's WebGPU. The page (index.html, main.js) drives it: one `frame` call
+//! per animation frame, and setters for its controls.
+
+use tilelight::render::{
+    DebugView, GpuScene, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize,
+};
+use tilelight::scene::animation::LightAnimation;
+use tilelight::scene::generated;
+use tilelight::scene::gltf_import::{self, ImportOptions};
+use tilelight::{Light, Scene};
+use wasm_bindgen::prelude::*;
+
+/// The most lights the page offers.
+const MAX_LIGHTS: u32 = 65_536;
+
+fn js_error(e: impl std::fmt::Display) -> JsValue {
+    JsValue::from_str(&e.to_string())
+}
+
+#[wasm_bindgen]
+pub struct App {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    adapter_name: String,
+    renderer: Renderer,
+    scene: Scene,
+    gpu_scene: GpuScene,
+    fixed: Vec<Light>,
+    animation: LightAnimation,
+    frame_lights: Vec<Light>,
+    options: RenderOptions,
+    seed: u64,
+    light_count: u32,
+}
+
+#[wasm_bindgen]
+impl App {
+    /// Sets up WebGPU on `canvas` and the stress scene with `lights` animated lights.
+    pub async fn create(
+        canvas: web_sys::HtmlCanvasElement,
+        lights: u32,
+        seed: u32,
+    ) -> Result<App, JsValue> {
+        console_error_panic_hook::set_once();
+        let (width, height) = (canvas.width().max(1), canvas.height().max(1));
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::BROWSER_WEBGPU,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let surface = instance
+            .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
+            .map_err(js_error)?;
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                compatible_surface: Some(&surface),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| js_error(format!("this browser offers no WebGPU adapter ({e})")))?;
+        let (device, queue) = tilelight::gpu::request_device(&adapter)
+            .await
+            .map_err(js_error)?;
+        let capabilities = surface.get_capabilities(&adapter);
+        let format = capabilities
+            .formats
+            .first()
+            .copied()
+            .ok_or_else(|| js_error("the canvas supports no format"))?;
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width,
+            height,
+            present_mode: wgpu::PresentMode::Fifo,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: wgpu::CompositeAlphaMode::Opaque,
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&device, &config);
+        let renderer = Renderer::new(
+            &device,
+            RendererConfig {
+                width,
+                height,
+                output_format: format,
+                tile_size: TileSize::Px16,
+            },
+        )
+        .map_err(js_error)?;
+        let scene = generated::boxes();
+        let gpu_scene = renderer
+            .upload_scene(&device, &queue, &scene)
+            .map_err(js_error)?;
+        let mut app = App {
+            adapter_name: match adapter.get_info().name {
+                name if name.is_empty() => "WebGPU adapter".into(),
+                name => name,
+            },
+            device,
+            queue,
+            surface,
+            config,
+            renderer,
+            gpu_scene,
+            fixed: Vec::new(),
+            animation: LightAnimation::new(Vec::new(), u64::from(seed)),
+            frame_lights: Vec::new(),
+            scene,
+            options: RenderOptions {
+                show_lights: true,
+                ..Default::default()
+            },
+            seed: u64::from(seed),
+            light_count: 0,
+        };
+        app.set_light_count(lights)?;
+        Ok(app)
+    }
+
+    pub fn adapter(&self) -> String {
+        self.adapter_name.clone()
+    }
+
+    /// Draws the frame of time `t` (seconds) into the canvas.
+    pub fn frame(&mut self, t: f32) -> Result<(), JsValue> {
+        self.animation.lights_at(t, &mut self.frame_lights);
+        self.frame_lights.extend_from_slice(&self.fixed);
+        self.gpu_scene
+            .set_lights(&self.device, &self.queue, &self.frame_lights)
+            .map_err(js_error)?;
+        let texture = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            _ => {
+                self.surface.configure(&self.device, &self.config);
+                return Ok(());
+            }
+        };
+        let view = texture.texture.create_view(&Default::default());
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        self.renderer
+            .render(
+                &self.queue,
+                &mut encoder,
+                &self.gpu_scene,
+                &self.scene.camera,
+                &self.options,
+                &view,
+                None,
+            )
+            .map_err(js_error)?;
+        self.queue.submit([encoder.finish()]);
+        self.queue.present(texture);
+        Ok(())
+    }
+
+    /// Follows the canvas to a new size in pixels.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), JsValue> {
+        if width == 0 || height == 0 {
+            return Ok(());
+        }
+        self.config.width = width;
+        self.config.height = height;
+        self.surface.configure(&self.device, &self.config);
+        self.renderer
+            .resize(&self.device, width, height)
+            .map_err(js_error)
+    }
+
+    /// Replaces the animated lights with `count` new ones (at most 65,536).
+    pub fn set_light_count(&mut self, count: u32) -> Result<(), JsValue> {
+        let count = count.min(MAX_LIGHTS);
+        let mut field = self.scene.clone();
+        field.lights.clear();
+        generated::add_random_lights(&mut field, count as usize, self.seed);
+        self.animation = LightAnimation::new(field.lights, self.seed);
+        self.light_count = count;
+        Ok(())
+    }
+
+    pub fn set_tiled(&mut self, tiled: bool) {
+        self.options.mode = if tiled {
+            ShadingMode::Tiled
+        } else {
+            ShadingMode::BruteForce
+        };
+    }
+
+    /// A debug view by name: lit, heatmap, position, normal, albedo, shininess.
+    pub fn set_view(&mut self, name: &str) -> Result<(), JsValue> {
+        self.options.debug_view = name.parse::<DebugView>().map_err(js_error)?;
+        // The heatmap's scale: a hundred lights a pixel at most, or the count if fewer.
+        self.options.heatmap_max = self.light_count.clamp(1, 100);
+        Ok(())
+    }
+
+    pub fn set_show_lights(&mut self, show: bool) {
+        self.options.show_lights = show;
+    }
+
+    /// Replaces the scene with a glTF file's (.glb, or .gltf with embedded data); its own
+    /// lights stay still, the animated ones are spread over it. A broken file changes nothing
+    /// and returns the importer's message.
+    pub fn load_gltf(&mut self, bytes: &[u8]) -> Result<(), JsValue> {
+        let mut scene =
+            gltf_import::load_slice(bytes, None, &ImportOptions::default()).map_err(js_error)?;
+        if scene.lights.is_empty() {
+            if let Some((lights, ambient)) = generated::default_rig(&scene) {
+                scene.lights = lights;
+                scene.ambient = ambient;
+            }
+        }
+        let gpu_scene = self
+            .renderer
+            .upload_scene(&self.device, &self.queue, &scene)
+            .map_err(js_error)?;
+        self.fixed = std::mem::take(&mut scene.lights);
+        let mut field = scene.clone();
+        generated::add_scaled_lights(&mut field, self.light_count as usize, self.seed);
+        self.animation = LightAnimation::new(field.lights, self.seed);
+        self.scene = scene;
+        self.gpu_scene = gpu_scene;
+        Ok(())
+    }
+}

@@ -1,0 +1,94 @@
+//! The web build in a real browser: headless Chromium (Debian's) with WebGPU on SwiftShader
+//! loads examples/web, renders the stress scene at a fixed size, light count, seed and time,
+//! and its canvas matches the native renderer's frame of the same configuration on the same
+//! driver. The page must log no error, throw nothing, and show the importer's message for a
+//! broken glTF while it keeps rendering (tests/web/browser_test.mjs drives it).
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use common::golden::compare;
+
+const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
+
+fn run(command: &mut Command, what: &str) -> String {
+    let out = command
+        .output()
+        .unwrap_or_else(|e| panic!("{what}: could not start: {e}"));
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{what} failed:\n{text}");
+    text
+}
+
+#[test]
+fn the_web_build_renders_in_chromium_as_natively() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let web_tests = root.join("tests/web");
+    assert!(
+        Path::new("/usr/bin/chromium").is_file(),
+        "the browser test needs Chromium: apt-get install -y chromium"
+    );
+    assert!(
+        web_tests.join("node_modules/puppeteer-core").is_dir(),
+        "the browser test needs puppeteer-core: npm ci --prefix tests/web"
+    );
+    // The page's wasm module (wasm32 target and wasm-bindgen-cli, see examples/web/build.sh).
+    run(
+        Command::new("bash").arg(root.join("examples/web/build.sh")),
+        "building the web page (rustup target add wasm32-unknown-unknown; cargo install \
+         wasm-bindgen-cli --version 0.2.130)",
+    );
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser");
+    std::fs::create_dir_all(&dir).unwrap();
+    let web_png = dir.join("web.png");
+    let log = run(
+        Command::new("node")
+            .arg(web_tests.join("browser_test.mjs"))
+            .arg(root.join("examples/web"))
+            .arg(&web_png)
+            .arg(root.join("tests/fixtures/malformed.gltf")),
+        "the browser test",
+    );
+    println!("{log}");
+    // The same frame natively, on the same driver: the stress scene, 256 lights of seed 3,
+    // the animation at t = 0.
+    let native_png = dir.join("native.png");
+    run(
+        Command::new(env!("CARGO_BIN_EXE_stress"))
+            .args(["--headless", "--lights", "256", "--seed", "3", "--width", "320"])
+            .args(["--height", "180", "--frames", "1", "--screenshot"])
+            .arg(&native_png)
+            .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD),
+        "the native frame",
+    );
+    let web = image::open(&web_png).unwrap().to_rgba8();
+    // Something was drawn: the lit floor, not a blank canvas.
+    let lit = web.pixels().filter(|p| p.0[..3].iter().any(|&c| c > 40)).count();
+    assert!(lit * 10 > (web.width() * web.height()) as usize, "the canvas is nearly blank");
+    let native = image::open(&native_png).unwrap().to_rgba8();
+    let (comparison, _) = compare(&native, &web);
+    // The browser's canvas is Bgra8Unorm, so the present shader encodes sRGB itself, where the
+    // native image's Rgba8UnormSrgb target encodes in hardware: values may round to the
+    // neighbouring 8-bit step. Nothing else differs, so the images agree far inside the
+    // golden suite's limits (FLIP mean 0.005, 0.2% of pixels more than 4 steps apart).
+    println!(
+        "web against native: FLIP mean {:.5}, {:.3}% of pixels more than 4 steps apart",
+        comparison.flip_mean,
+        comparison.differing_fraction * 100.0
+    );
+    assert!(
+        comparison.passes(),
+        "the browser's frame differs from the native one: FLIP mean {:.4}, {:.2}% of pixels \
+         more than 4 steps apart; see {} and {}",
+        comparison.flip_mean,
+        comparison.differing_fraction * 100.0,
+        web_png.display(),
+        native_png.display()
+    );
+}

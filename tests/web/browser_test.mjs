@@ -1,0 +1,95 @@
+// Loads the web build (examples/web) in headless Chromium with WebGPU on SwiftShader, waits
+// for frames, saves the canvas, and checks the page's health: no console error, no page
+// exception, and a broken glTF dropped on it shows the importer's message while it keeps
+// rendering; and a browser without WebGPU gets a message instead of a blank canvas.
+// Usage: node browser_test.mjs WEB_FOLDER OUT.png BROKEN.gltf [PAGE_SCREENSHOT.png]
+import { createServer } from 'node:http';
+import { readFile, writeFile } from 'node:fs/promises';
+import { extname, join } from 'node:path';
+import puppeteer from 'puppeteer-core';
+
+const [root, out, broken, pageShot] = process.argv.slice(2);
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
+const server = createServer(async (req, res) => {
+  const path = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+  try {
+    const data = await readFile(join(root, path === '/' ? 'index.html' : path));
+    res.writeHead(200, { 'Content-Type': types[extname(path)] || 'application/octet-stream' });
+    res.end(data);
+  } catch {
+    res.writeHead(404);
+    res.end();
+  }
+});
+await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+const port = server.address().port;
+
+const browser = await puppeteer.launch({
+  executablePath: '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
+    '--use-webgpu-adapter=swiftshader', '--use-angle=swiftshader', '--disable-vulkan-surface',
+    '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+const problems = [];
+let failed = false;
+try {
+  const page = await browser.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page exception: ${e.message}`));
+  await page.setViewport({ width: 400, height: 260 });
+  await page.goto(`http://127.0.0.1:${port}/index.html?width=320&height=180&lights=256&seed=3&t=0&markers=0`);
+  const waitFrames = (n) => page.waitForFunction(
+    (n) => window.tilelight.error !== null || window.tilelight.frames >= n, { timeout: 120000, polling: 200 }, n);
+  await waitFrames(3);
+  const state = await page.evaluate(() => ({ ...window.tilelight, status: document.getElementById('status').textContent }));
+  console.log(`page: ${JSON.stringify(state)}`);
+  if (state.error) throw new Error(`the page failed: ${state.error}`);
+  const dataUrl = await page.evaluate(() => document.getElementById('canvas').toDataURL('image/png'));
+  await waitFrames(13);
+  console.log(`after 13 frames: ${await page.evaluate(() => document.getElementById('status').textContent)}`);
+  await writeFile(out, Buffer.from(dataUrl.split(',')[1], 'base64'));
+  // A broken file: the importer's message on the page, and frames go on.
+  const bytes = [...await readFile(broken)];
+  const before = await page.evaluate(() => window.tilelight.frames);
+  await page.evaluate((bytes) => window.tilelight.loadFile('broken.gltf', new Uint8Array(bytes)), bytes);
+  await waitFrames(before + 3);
+  const errorText = await page.evaluate(() => document.getElementById('error').textContent);
+  console.log(`after the broken file: ${errorText}`);
+  if (!errorText.startsWith('broken.gltf: ')) problems.push(`no importer message on the page: '${errorText}'`);
+  if (pageShot) {
+    // The page as a person sees it: 1024 animated lights with their markers.
+    await page.setViewport({ width: 800, height: 450 });
+    await page.goto(`http://127.0.0.1:${port}/index.html?lights=1024&seed=3`);
+    await waitFrames(8);
+    // Headless Chromium does not composite a WebGPU canvas into page screenshots: lay the
+    // canvas's own pixels over it first.
+    await page.evaluate(() => {
+      const shot = document.createElement('img');
+      shot.src = document.getElementById('canvas').toDataURL('image/png');
+      shot.style.cssText = 'position: fixed; inset: 0; width: 100%; height: 100%';
+      document.body.insertBefore(shot, document.getElementById('panel'));
+      return new Promise((resolve) => { shot.onload = resolve; });
+    });
+    await page.screenshot({ path: pageShot });
+  }
+  // Without WebGPU: a message, not a blank canvas.
+  const plain = await browser.newPage();
+  await plain.evaluateOnNewDocument(() => {
+    Object.defineProperty(Navigator.prototype, 'gpu', { get: () => undefined });
+  });
+  await plain.goto(`http://127.0.0.1:${port}/index.html`);
+  await plain.waitForFunction(() => document.getElementById('message').style.display === 'flex', { timeout: 30000 });
+  const message = await plain.evaluate(() => document.getElementById('message').textContent);
+  console.log(`without WebGPU: ${message}`);
+  if (!message.includes('no WebGPU')) problems.push(`without WebGPU the page says '${message}'`);
+} catch (e) {
+  problems.push(String(e));
+} finally {
+  await browser.close();
+  server.close();
+}
+for (const p of problems) console.log(p);
+failed = problems.length > 0;
+console.log(failed ? 'browser test FAILED' : 'browser test passed');
+process.exit(failed ? 1 : 0);
