@@ -61,7 +61,15 @@ fn the_web_build_renders_in_chromium_as_natively() {
     let native_png = dir.join("native.png");
     run(
         Command::new(env!("CARGO_BIN_EXE_stress"))
-            .args(["--headless", "--lights", "256", "--seed", "3", "--width", "320"])
+            .args([
+                "--headless",
+                "--lights",
+                "256",
+                "--seed",
+                "3",
+                "--width",
+                "320",
+            ])
             .args(["--height", "180", "--frames", "1", "--screenshot"])
             .arg(&native_png)
             .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD),
@@ -69,8 +77,14 @@ fn the_web_build_renders_in_chromium_as_natively() {
     );
     let web = image::open(&web_png).unwrap().to_rgba8();
     // Something was drawn: the lit floor, not a blank canvas.
-    let lit = web.pixels().filter(|p| p.0[..3].iter().any(|&c| c > 40)).count();
-    assert!(lit * 10 > (web.width() * web.height()) as usize, "the canvas is nearly blank");
+    let lit = web
+        .pixels()
+        .filter(|p| p.0[..3].iter().any(|&c| c > 40))
+        .count();
+    assert!(
+        lit * 10 > (web.width() * web.height()) as usize,
+        "the canvas is nearly blank"
+    );
     let native = image::open(&native_png).unwrap().to_rgba8();
     let (comparison, _) = compare(&native, &web);
     // The browser's canvas is Bgra8Unorm, so the present shader encodes sRGB itself, where the
