@@ -83,17 +83,23 @@ async function main() {
   let frameMs = 0;
   const frame = (now) => {
     started ??= now;
+    let drawn = false;
     try {
-      app.frame(fixedTime ?? (now - started) / 1000);
+      drawn = app.frame(fixedTime ?? (now - started) / 1000);
     } catch (e) {
       window.tilelight.error = String(e);
       errorLine.textContent = String(e);
     }
-    if (last !== null) frameMs = frameMs === 0 ? now - last : 0.9 * frameMs + 0.1 * (now - last);
-    last = now;
-    window.tilelight.frames += 1;
-    if (window.tilelight.frames % 10 === 1) {
-      status.textContent = `${app.adapter()} · ${canvas.width}x${canvas.height} · frame ${frameMs.toFixed(1)} ms (wall)`;
+    // Frames count, and are timed, only when drawn.
+    if (drawn) {
+      if (last !== null) frameMs = frameMs === 0 ? now - last : 0.9 * frameMs + 0.1 * (now - last);
+      last = now;
+      window.tilelight.frames += 1;
+      if (window.tilelight.frames % 10 === 1) {
+        const gpu = app.gpu_times();
+        status.textContent = `${app.adapter()} · ${canvas.width}x${canvas.height} · frame ${frameMs.toFixed(1)} ms (wall)` +
+          (gpu ? ` · ${gpu}` : ' · no GPU timestamps on this adapter');
+      }
     }
     requestAnimationFrame(frame);
   };

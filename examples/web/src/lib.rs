@@ -3,7 +3,8 @@
 //! per animation frame, and setters for its controls.
 
 use tilelight::render::{
-    DebugView, GpuScene, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize,
+    DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig, ShadingMode,
+    TileSize,
 };
 use tilelight::scene::animation::LightAnimation;
 use tilelight::scene::generated;
@@ -34,6 +35,9 @@ pub struct App {
     options: RenderOptions,
     seed: u64,
     light_count: u32,
+    /// Timestamp scopes where the adapter offers `timestamp-query`.
+    timer: Option<GpuTimer>,
+    last_times: Option<PassTimes>,
 }
 
 #[wasm_bindgen]
@@ -116,7 +120,10 @@ impl App {
             },
             seed: u64::from(seed),
             light_count: 0,
+            timer: None,
+            last_times: None,
         };
+        app.timer = GpuTimer::new(&app.device, &app.queue);
         app.set_light_count(lights)?;
         Ok(app)
     }
@@ -125,8 +132,23 @@ impl App {
         self.adapter_name.clone()
     }
 
-    /// Draws the frame of time `t` (seconds) into the canvas.
-    pub fn frame(&mut self, t: f32) -> Result<(), JsValue> {
+    /// The latest frame's GPU time per pass, where the adapter has timestamp queries.
+    pub fn gpu_times(&self) -> Option<String> {
+        let t = self.last_times?;
+        let markers = if self.options.show_lights {
+            format!(", markers {:.2}", t.markers_ms)
+        } else {
+            String::new()
+        };
+        Some(format!(
+            "GPU: G-buffer {:.2}, lighting {:.2}{markers}, present {:.2} ms",
+            t.gbuffer_ms, t.lighting_ms, t.present_ms
+        ))
+    }
+
+    /// Draws the frame of time `t` (seconds) into the canvas; false when the canvas had no
+    /// texture to draw into this time (it is set up again for the next).
+    pub fn frame(&mut self, t: f32) -> Result<bool, JsValue> {
         self.animation.lights_at(t, &mut self.frame_lights);
         self.frame_lights.extend_from_slice(&self.fixed);
         self.gpu_scene
@@ -137,7 +159,7 @@ impl App {
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             _ => {
                 self.surface.configure(&self.device, &self.config);
-                return Ok(());
+                return Ok(false);
             }
         };
         let view = texture.texture.create_view(&Default::default());
@@ -150,12 +172,19 @@ impl App {
                 &self.scene.camera,
                 &self.options,
                 &view,
-                None,
+                self.timer.as_mut(),
             )
             .map_err(js_error)?;
         self.queue.submit([encoder.finish()]);
+        if let Some(timer) = self.timer.as_mut() {
+            timer.after_submit();
+            // Results arrive a few frames late, as their buffers map; never waited for.
+            if let Some(times) = timer.collect(&self.device, false).pop() {
+                self.last_times = Some(times);
+            }
+        }
         self.queue.present(texture);
-        Ok(())
+        Ok(true)
     }
 
     /// Follows the canvas to a new size in pixels.
