@@ -98,7 +98,7 @@ async function main() {
       if (window.tilelight.frames % 10 === 1) {
         const gpu = app.gpu_times();
         status.textContent = `${app.adapter()} · ${canvas.width}x${canvas.height} · frame ${frameMs.toFixed(1)} ms (wall)` +
-          (gpu ? ` · ${gpu}` : ' · no GPU timestamps on this adapter');
+          (gpu ? ` · ${gpu}` : app.has_gpu_timer() ? ' · GPU times pending' : ' · no GPU timestamps on this adapter');
       }
     }
     requestAnimationFrame(frame);

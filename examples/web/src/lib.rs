@@ -132,6 +132,11 @@ impl App {
         self.adapter_name.clone()
     }
 
+    /// Whether the adapter offers timestamp queries (their results arrive frames late).
+    pub fn has_gpu_timer(&self) -> bool {
+        self.timer.is_some()
+    }
+
     /// The latest frame's GPU time per pass, where the adapter has timestamp queries.
     pub fn gpu_times(&self) -> Option<String> {
         let t = self.last_times?;
