@@ -316,6 +316,30 @@ fn accessor_counts_are_checked_before_anything_is_read() {
 }
 
 #[test]
+fn buffers_declared_beyond_the_budget_are_not_read() {
+    // A buffer that claims a terabyte is refused before it is opened or decoded.
+    let json = triangle_json(
+        &format!(
+            "data:application/octet-stream;base64,{}",
+            b64(&triangle_bytes())
+        ),
+        None,
+    )
+    .replace(
+        r#""byteLength":36,"uri""#,
+        r#""byteLength":1099511627776,"uri""#,
+    );
+    match load_slice(json.as_bytes(), None, &ImportOptions::default()) {
+        Err(GltfError::OverBudget {
+            what: "bytes",
+            count: 1099511627776,
+            ..
+        }) => {}
+        other => panic!("a terabyte buffer: {other:?}"),
+    }
+}
+
+#[test]
 fn instance_and_texture_budgets_hold() {
     // 101 drawn nodes against a budget of 100 instances.
     let nodes: Vec<&str> = vec![r#"{"mesh":0}"#; 101];

@@ -14,6 +14,7 @@ fuzz_target!(|data: &[u8]| {
             instances: 1 << 12,
             texture_pixels: 1 << 20,
             node_depth: 256,
+            buffer_bytes: 1 << 22,
         },
         ..Default::default()
     };

@@ -60,7 +60,8 @@ struct RenderArgs {
     #[arg(long, allow_hyphen_values = true, value_parser = parse_positive)]
     light_range: Option<f32>,
     /// Limits on what a glTF file may contain, KEY=N[,KEY=N]: vertices, indices, instances,
-    /// texture-pixels, node-depth [default: 33554432, 100663296, 262144, 268435456, 1024].
+    /// texture-pixels, node-depth, buffer-bytes [default: 33554432, 100663296, 262144,
+    /// 268435456, 1024, 4294967296].
     #[arg(long, value_parser = parse_budget)]
     budget: Option<ImportBudget>,
     /// none, reinhard or aces.
@@ -134,10 +135,11 @@ fn parse_budget(s: &str) -> Result<ImportBudget, String> {
             "instances" => budget.instances = n,
             "texture-pixels" => budget.texture_pixels = n,
             "node-depth" => budget.node_depth = n as usize,
+            "buffer-bytes" => budget.buffer_bytes = n,
             other => {
                 return Err(format!(
                     "unknown budget '{other}' (vertices, indices, instances, texture-pixels, \
-                     node-depth)"
+                     node-depth, buffer-bytes)"
                 ))
             }
         }

@@ -133,7 +133,7 @@ impl Importer<'_> {
             image: image.index(),
             reason,
         };
-        let bytes = sources::image_bytes(image, self.buffers, self.folder)?;
+        let bytes = sources::image_bytes(image, self.buffers, self.folder, &self.options.budget)?;
         let reader = image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
             .with_guessed_format()
             .map_err(|e| bad(format!("unreadable: {e}")))?;

@@ -63,6 +63,8 @@ pub struct ImportBudget {
     pub texture_pixels: u64,
     /// Depth of the node hierarchy.
     pub node_depth: usize,
+    /// Bytes of buffer data over all buffers (as declared, before any is read).
+    pub buffer_bytes: u64,
 }
 
 impl Default for ImportBudget {
@@ -73,6 +75,7 @@ impl Default for ImportBudget {
             instances: 1 << 18,
             texture_pixels: 1 << 28,
             node_depth: 1024,
+            buffer_bytes: 1 << 32,
         }
     }
 }
@@ -109,7 +112,8 @@ pub fn load_slice(
     // Parsing validates the JSON and every index in it.
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| parse_error(bytes, e))?;
     check_extensions(&gltf.document)?;
-    let buffers = sources::load_buffers(&gltf.document, folder, gltf.blob.clone())?;
+    let buffers =
+        sources::load_buffers(&gltf.document, folder, gltf.blob.clone(), &options.budget)?;
     let scene = Importer::new(&gltf.document, &buffers, folder, options).run()?;
     scene
         .validate()

@@ -8,6 +8,7 @@ use std::path::{Component, Path, PathBuf};
 
 use base64::Engine;
 
+use super::ImportBudget;
 use crate::error::GltfError;
 
 /// The bytes of every buffer, in document order, each at least as long as it claims.
@@ -15,7 +16,20 @@ pub(super) fn load_buffers(
     document: &gltf::Document,
     folder: Option<&Path>,
     mut blob: Option<Vec<u8>>,
+    budget: &ImportBudget,
 ) -> Result<Vec<Vec<u8>>, GltfError> {
+    // What the buffers declare is checked against the budget before any is read.
+    let declared_total = document
+        .buffers()
+        .fold(0u64, |sum, b| sum.saturating_add(b.length() as u64));
+    if declared_total > budget.buffer_bytes {
+        return Err(GltfError::OverBudget {
+            element: "the buffers".into(),
+            what: "bytes",
+            count: declared_total,
+            limit: budget.buffer_bytes,
+        });
+    }
     let mut buffers = Vec::with_capacity(document.buffers().len());
     for buffer in document.buffers() {
         let declared = buffer.length() as u64;
@@ -40,11 +54,13 @@ pub(super) fn load_buffers(
     Ok(buffers)
 }
 
-/// The encoded bytes of an image: from a buffer view or a URI.
+/// The encoded bytes of an image: from a buffer view or a URI. A file is read only up to what
+/// the pixel budget could decode from (4 bytes a pixel and a mebibyte of headers).
 pub(super) fn image_bytes<'b>(
     image: &gltf::Image,
     buffers: &'b [Vec<u8>],
     folder: Option<&Path>,
+    budget: &ImportBudget,
 ) -> Result<std::borrow::Cow<'b, [u8]>, GltfError> {
     match image.source() {
         gltf::image::Source::View { view, .. } => {
@@ -60,9 +76,22 @@ pub(super) fn image_bytes<'b>(
                 })?;
             Ok(std::borrow::Cow::Borrowed(&data[range]))
         }
-        gltf::image::Source::Uri { uri, .. } => Ok(std::borrow::Cow::Owned(read_uri(
-            "image", uri, folder, None,
-        )?)),
+        gltf::image::Source::Uri { uri, .. } => {
+            let limit = budget
+                .texture_pixels
+                .saturating_mul(4)
+                .saturating_add(1 << 20);
+            let bytes = read_uri("image", uri, folder, Some(limit))?;
+            if bytes.len() as u64 > limit {
+                return Err(GltfError::OverBudget {
+                    element: format!("image {}", image.index()),
+                    what: "bytes of encoded image",
+                    count: bytes.len() as u64,
+                    limit,
+                });
+            }
+            Ok(std::borrow::Cow::Owned(bytes))
+        }
     }
 }
 
