@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 
-use crate::render::{DebugView, ShadingMode, TileSize};
+use crate::render::{DebugView, GpuTimer, ShadingMode, TileSize};
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
 use crate::Scene;
@@ -65,16 +65,46 @@ pub fn load_scene(
             ),
         }
     };
-    if let Some(name) = spec.strip_prefix("builtin:") {
-        let mut scene = generated::builtin(name, 0, seed)?;
-        check(scene.lights.len())?;
-        generated::add_random_lights(&mut scene, extra_lights, seed);
-        return Ok(scene);
-    }
-    let mut scene = gltf_import::load(Path::new(spec), import)?;
+    let mut scene = match spec.strip_prefix("builtin:") {
+        Some(name) => generated::builtin(name, 0, seed)?,
+        None => gltf_import::load(Path::new(spec), import)?,
+    };
     check(scene.lights.len())?;
-    generated::add_scaled_lights(&mut scene, extra_lights, seed);
+    add_lights(spec, &mut scene, extra_lights, seed);
     Ok(scene)
+}
+
+/// Adds `count` seeded random lights to the scene `spec` names: ranges of 2 to 6 units for a
+/// built-in scene (what the benchmarks measure), sized to the bounds for a file.
+pub fn add_lights(spec: &str, scene: &mut Scene, count: usize, seed: u64) {
+    if spec.starts_with("builtin:") {
+        generated::add_random_lights(scene, count, seed);
+    } else {
+        generated::add_scaled_lights(scene, count, seed);
+    }
+}
+
+/// GPU timing where the device has timestamp queries, keeping every frame when a trace file
+/// is asked for.
+pub fn gpu_timer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    trace: Option<&Path>,
+) -> Option<GpuTimer> {
+    let mut timer = GpuTimer::new(device, queue)?;
+    if trace.is_some() {
+        timer.keep_trace();
+    }
+    Some(timer)
+}
+
+/// Writes the trace `timer` kept to `path` (nothing without both), safely, and says so.
+pub fn write_trace(timer: Option<&GpuTimer>, path: Option<&Path>) -> anyhow::Result<()> {
+    if let (Some(timer), Some(path)) = (timer, path) {
+        write_atomically(path, |tmp| Ok(timer.write_trace(tmp)?))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 /// The extensions an image output may have; the extension picks the format.

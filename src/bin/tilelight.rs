@@ -10,8 +10,8 @@ use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    max_lights, DebugView, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
-    Tonemap, OFFSCREEN_FORMAT,
+    max_lights, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
+    OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
 use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
@@ -260,10 +260,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         debug_view: args.frame.view,
         ..Default::default()
     };
-    let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
-    if let (Some(t), Some(_)) = (timer.as_mut(), &args.trace) {
-        t.keep_trace();
-    }
+    let mut timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
 
     // The first frame pays for lazy driver work; the second is the one timed.
     let mut frame_ms = 0.0;
@@ -328,9 +325,5 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         None => println!("GPU: no timestamp queries on this adapter (wall time only)"),
     }
     println!("wrote {}", args.out.display());
-    if let (Some(path), Some(t)) = (&args.trace, &timer) {
-        cli::write_atomically(path, |tmp| Ok(t.write_trace(tmp)?))?;
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+    cli::write_trace(timer.as_ref(), args.trace.as_deref())
 }

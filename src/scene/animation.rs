@@ -79,6 +79,50 @@ impl LightAnimation {
     }
 }
 
+/// A scene's lights for animated frames: its own lights, which stay still, and moving ones,
+/// combined into one list per frame in a buffer that is reused (no allocation per frame).
+#[derive(Debug, Clone)]
+pub struct AnimatedLights {
+    fixed: Vec<Light>,
+    moving: LightAnimation,
+    frame: Vec<Light>,
+}
+
+impl AnimatedLights {
+    pub fn new(fixed: Vec<Light>, moving: Vec<Light>, seed: u64) -> Self {
+        Self {
+            fixed,
+            moving: LightAnimation::new(moving, seed),
+            frame: Vec::new(),
+        }
+    }
+
+    /// Replaces the moving lights (the still ones stay).
+    pub fn set_moving(&mut self, moving: Vec<Light>, seed: u64) {
+        self.moving = LightAnimation::new(moving, seed);
+    }
+
+    pub fn moving_len(&self) -> usize {
+        self.moving.len()
+    }
+
+    /// All lights: the still ones and the moving ones.
+    pub fn len(&self) -> usize {
+        self.fixed.len() + self.moving.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Every light at `t` seconds: the moving ones, then the still ones.
+    pub fn at(&mut self, t: f32) -> &[Light] {
+        self.moving.lights_at(t, &mut self.frame);
+        self.frame.extend_from_slice(&self.fixed);
+        &self.frame
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,5 +147,18 @@ mod tests {
         assert_eq!(x, y);
         assert_ne!(x[0], lights[0], "the point light moved");
         assert_eq!(x[1], lights[1], "the directional light stays");
+    }
+
+    #[test]
+    fn animated_lights_put_the_still_ones_after_the_moving_ones() {
+        let still = vec![Light::directional(Vec3::NEG_Y, Vec3::ONE, 0.5)];
+        let moving = vec![Light::point(Vec3::ZERO, 2.0, Vec3::ONE, 1.0); 3];
+        let mut lights = AnimatedLights::new(still.clone(), moving, 4);
+        assert_eq!((lights.len(), lights.moving_len()), (4, 3));
+        let frame = lights.at(1.0).to_vec();
+        assert_eq!(frame.len(), 4);
+        assert_eq!(frame[3], still[0]);
+        lights.set_moving(Vec::new(), 4);
+        assert_eq!(lights.at(1.0), &still[..]);
     }
 }

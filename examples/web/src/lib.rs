@@ -6,10 +6,10 @@ use tilelight::render::{
     DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig, ShadingMode,
     TileSize,
 };
-use tilelight::scene::animation::LightAnimation;
+use tilelight::scene::animation::AnimatedLights;
 use tilelight::scene::generated;
 use tilelight::scene::gltf_import::{self, ImportOptions};
-use tilelight::{Light, Scene};
+use tilelight::Scene;
 use wasm_bindgen::prelude::*;
 
 /// The most lights the page offers.
@@ -29,9 +29,7 @@ pub struct App {
     renderer: Renderer,
     scene: Scene,
     gpu_scene: GpuScene,
-    fixed: Vec<Light>,
-    animation: LightAnimation,
-    frame_lights: Vec<Light>,
+    lights: AnimatedLights,
     options: RenderOptions,
     seed: u64,
     light_count: u32,
@@ -110,9 +108,7 @@ impl App {
             config,
             renderer,
             gpu_scene,
-            fixed: Vec::new(),
-            animation: LightAnimation::new(Vec::new(), u64::from(seed)),
-            frame_lights: Vec::new(),
+            lights: AnimatedLights::new(Vec::new(), Vec::new(), u64::from(seed)),
             scene,
             options: RenderOptions {
                 show_lights: true,
@@ -154,10 +150,8 @@ impl App {
     /// Draws the frame of time `t` (seconds) into the canvas; false when the canvas had no
     /// texture to draw into this time (it is set up again for the next).
     pub fn frame(&mut self, t: f32) -> Result<bool, JsValue> {
-        self.animation.lights_at(t, &mut self.frame_lights);
-        self.frame_lights.extend_from_slice(&self.fixed);
         self.gpu_scene
-            .set_lights(&self.device, &self.queue, &self.frame_lights)
+            .set_lights(&self.device, &self.queue, self.lights.at(t))
             .map_err(js_error)?;
         let texture = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
@@ -211,7 +205,7 @@ impl App {
         let mut field = self.scene.clone();
         field.lights.clear();
         generated::add_random_lights(&mut field, count as usize, self.seed);
-        self.animation = LightAnimation::new(field.lights, self.seed);
+        self.lights.set_moving(field.lights, self.seed);
         self.light_count = count;
         Ok(())
     }
@@ -252,10 +246,10 @@ impl App {
             .renderer
             .upload_scene(&self.device, &self.queue, &scene)
             .map_err(js_error)?;
-        self.fixed = std::mem::take(&mut scene.lights);
+        let fixed = std::mem::take(&mut scene.lights);
         let mut field = scene.clone();
         generated::add_scaled_lights(&mut field, self.light_count as usize, self.seed);
-        self.animation = LightAnimation::new(field.lights, self.seed);
+        self.lights = AnimatedLights::new(fixed, field.lights, self.seed);
         self.scene = scene;
         self.gpu_scene = gpu_scene;
         Ok(())

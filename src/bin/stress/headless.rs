@@ -49,10 +49,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let renderer = Renderer::new(&gpu.device, config)?;
     let mut gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
     let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
-    let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
-    if let (Some(t), Some(_)) = (timer.as_mut(), &args.trace) {
-        t.keep_trace();
-    }
+    let mut timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
     let mut options = RenderOptions {
         mode: args.frame.mode,
         debug_view: args.frame.view,
@@ -157,11 +154,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         cli::write_text(path, &serde_json::to_string_pretty(&report)?)?;
         println!("wrote {}", path.display());
     }
-    if let (Some(path), Some(t)) = (&args.trace, &timer) {
-        cli::write_atomically(path, |tmp| Ok(t.write_trace(tmp)?))?;
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+    cli::write_trace(timer.as_ref(), args.trace.as_deref())
 }
 
 fn print_table(r: &Report) {

@@ -18,9 +18,9 @@ use clap::Parser;
 use tilelight::cli::{self, load_scene, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{check_light_count, max_lights, GpuScene};
-use tilelight::scene::animation::LightAnimation;
+use tilelight::scene::animation::AnimatedLights;
 use tilelight::scene::gltf_import::ImportOptions;
-use tilelight::{Light, Scene};
+use tilelight::Scene;
 
 #[derive(Parser, Clone)]
 #[command(
@@ -102,14 +102,10 @@ fn check_outputs(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The scene without its animated lights, and the animated ones.
+/// The scene without its lights, and its lights: its own (still) and the animated ones.
 pub struct Stage {
     pub scene: Scene,
-    /// The scene's own lights (they stay still).
-    fixed: Vec<Light>,
-    pub animation: LightAnimation,
-    /// The lights of the current frame, reused from frame to frame.
-    frame_lights: Vec<Light>,
+    pub lights: AnimatedLights,
 }
 
 impl Stage {
@@ -125,21 +121,15 @@ impl Stage {
         check_light_count(device, total)?;
         let fixed = std::mem::take(&mut scene.lights);
         let mut random = scene.clone();
-        if args.scene.starts_with("builtin:") {
-            tilelight::scene::generated::add_random_lights(&mut random, count, args.frame.seed);
-        } else {
-            tilelight::scene::generated::add_scaled_lights(&mut random, count, args.frame.seed);
-        }
+        cli::add_lights(&args.scene, &mut random, count, args.frame.seed);
         Ok(Self {
-            animation: LightAnimation::new(random.lights, args.frame.seed),
+            lights: AnimatedLights::new(fixed, random.lights, args.frame.seed),
             scene,
-            fixed,
-            frame_lights: Vec::new(),
         })
     }
 
     pub fn light_count(&self) -> usize {
-        self.fixed.len() + self.animation.len()
+        self.lights.len()
     }
 
     /// Moves the lights to time `t` and uploads them; returns the CPU milliseconds it took.
@@ -150,9 +140,7 @@ impl Stage {
         gpu_scene: &mut GpuScene,
     ) -> anyhow::Result<f64> {
         let start = Instant::now();
-        self.animation.lights_at(t, &mut self.frame_lights);
-        self.frame_lights.extend_from_slice(&self.fixed);
-        gpu_scene.set_lights(&gpu.device, &gpu.queue, &self.frame_lights)?;
+        gpu_scene.set_lights(&gpu.device, &gpu.queue, self.lights.at(t))?;
         Ok(start.elapsed().as_secs_f64() * 1e3)
     }
 }

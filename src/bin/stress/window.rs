@@ -33,14 +33,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if let Some(e) = app.error {
         return Err(e);
     }
-    if let (Some(path), Some(timer)) = (
-        &args.trace,
+    cli::write_trace(
         app.state.as_ref().and_then(|s| s.timer.as_ref()),
-    ) {
-        cli::write_atomically(path, |tmp| Ok(timer.write_trace(tmp)?))?;
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+        args.trace.as_deref(),
+    )
 }
 
 /// The window's surface and its configuration, set up again whenever it is lost, outdated or
@@ -226,10 +222,7 @@ impl WindowState {
             .scene
             .bounds()
             .map_or(10.0, |(lo, hi)| lo.distance(hi));
-        let mut timer = GpuTimer::new(&gpu.device, &gpu.queue);
-        if let (Some(t), Some(_)) = (timer.as_mut(), &args.trace) {
-            t.keep_trace();
-        }
+        let timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
         Ok(Self {
             fly: FlyCamera::new(stage.scene.camera, size_of_scene),
             timer,
@@ -267,7 +260,7 @@ impl WindowState {
     fn set_light_count(&mut self, args: &Args, count: usize) {
         match Stage::new(args, count, &self.gpu.device) {
             Ok(stage) => {
-                self.stage.animation = stage.animation;
+                self.stage.lights = stage.lights;
                 println!("{} lights", self.stage.light_count());
             }
             Err(e) => eprintln!("{}", cli::report(&e)),
@@ -396,11 +389,11 @@ impl ApplicationHandler for App {
                     KeyCode::KeyV => state.options.debug_view = state.options.debug_view.next(),
                     KeyCode::KeyL => state.options.show_lights = !state.options.show_lights,
                     KeyCode::ArrowUp => {
-                        let count = (state.stage.animation.len() * 2).max(1);
+                        let count = (state.stage.lights.moving_len() * 2).max(1);
                         state.set_light_count(&self.args, count);
                     }
                     KeyCode::ArrowDown => {
-                        let count = state.stage.animation.len() / 2;
+                        let count = state.stage.lights.moving_len() / 2;
                         state.set_light_count(&self.args, count);
                     }
                     _ => {}
