@@ -22,6 +22,17 @@ struct FrameUniforms {
     // Render size in pixels (the light markers are sized in pixels).
     viewport_width: u32,
     viewport_height: u32,
+    // The camera's near plane and projection scale (x, y): what light binning projects with.
+    near: f32,
+    projection_scale: vec2<f32>,
+    // Light binning (binning.wgsl): the side of a coarse tile in pixels, the coarse grid, and
+    // per coarse tile its summary words (a bit per 1024 lights: any of them binned here) then
+    // its mask words (a bit per light).
+    coarse_size: u32,
+    coarse_tiles_x: u32,
+    coarse_tiles_y: u32,
+    summary_words: u32,
+    mask_words: u32,
     _pad0: u32,
 }
 

@@ -1,15 +1,20 @@
-// lighting.wgsl — tiled deferred lighting: per screen tile, cull every light into an ordered
-// list in workgroup memory, marking which 8x8-pixel cells of the tile each light reaches, then
-// shade each pixel with the listed lights of its cell.
+// lighting.wgsl — tiled deferred lighting: per screen tile, cull the lights that may reach it
+// into an ordered list in workgroup memory, marking which 8x8-pixel cells of the tile each
+// light reaches, then shade each pixel with the listed lights of its cell.
 //
-// The loader prefixes three constants: TILE_SIZE (pixels per tile side), GROUP_SIZE
-// (invocations per workgroup side; TILE_SIZE / GROUP_SIZE pixels per invocation per axis) and
-// CULL (false gives the brute-force reference: every pixel visits every light, same code).
+// The loader prefixes the constants of a variant: TILE_SIZE (pixels per tile side),
+// GROUP_SIZE (invocations per workgroup side; TILE_SIZE / GROUP_SIZE pixels per invocation
+// per axis), CULL (false gives the brute-force reference: every pixel visits every light,
+// same code), BINNED (a tile's candidates are the lights binning.wgsl set in its coarse
+// tile's bitmask, not every light) and DEPTH_SLICES (cells also cull by 32 depth slices).
 //
 // Written for GPUs that branch and for lavapipe, which does not: it runs both sides of every
 // `if` under a lane mask, and only loops end early. So work that most lights or pixels skip
 // is not put behind an `if` but into loops over just the items that need it, and rounds of
 // culling are few and large.
+//
+// Every workgroup variable is written before it is read, so the pipeline is built without
+// the implicit zeroing of workgroup memory (SwiftShader paid 0.6 s a frame for it at 640x360).
 
 const SPAN: u32 = TILE_SIZE / GROUP_SIZE;
 const PIXELS: u32 = SPAN * SPAN;
@@ -17,10 +22,11 @@ const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
 // Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile).
 const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL_SIZE;
 const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
-// Lights culled per round: 4 per invocation in a 16x16 workgroup, 16 in an 8x8 one.
+// Lights per round of culling (a window of light indices; WINDOW in binning.wgsl), 16 for
+// each invocation of an 8x8 workgroup.
 const CHUNK: u32 = 1024u;
 const CHUNK_WORDS: u32 = CHUNK / 32u;
-const TESTS_PER_INVOCATION: u32 = CHUNK / INVOCATIONS;
+const LIGHTS_PER_INVOCATION: u32 = CHUNK / INVOCATIONS;
 // Lights the tile list holds. Rounds run while it has room for a whole round; then the list
 // is shaded and emptied: no tile ever drops a light, however many touch it.
 const LIST_CAPACITY: u32 = 2048u;
@@ -36,6 +42,8 @@ const STATS_WORDS: u32 = 1u + CELLS;
 // Per-tile culling statistics (STATS_WORDS a tile), for benchmarks and the heatmap.
 @group(1) @binding(4) var<storage, read_write> tile_stats: array<u32>;
 @group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
+// Written by binning.wgsl: per coarse tile, summary words then mask words (see FrameUniforms).
+@group(3) @binding(0) var<storage, read> coarse_masks: array<u32>;
 
 // Bounds of each cell's G-buffer points as order-preserving keys, 6 a cell: world x, y, z then
 // view x, y, z. Bounds of the actual points are tighter than the tile frustum cut at the depth
@@ -46,14 +54,14 @@ var<workgroup> bounds_hi: array<atomic<u32>, CELLS * 6u>;
 var<workgroup> boxes: array<TileBox, CELLS + 1u>;
 // One bit per light of the round that passed the first test, set by atomicOr only on a hit.
 var<workgroup> chunk_words: array<atomic<u32>, CHUNK_WORDS>;
-// The tile's lights in ascending light index, the brute-force order, and where this round's
-// began. Plain memory: every invocation reads the list, and atomic loads are serialised per
-// lane on some devices.
+// The tile's lights in ascending light index, the brute-force order. Plain memory: every
+// invocation reads the list, and atomic loads are serialised per lane on some devices.
 var<workgroup> tile_list: array<u32, LIST_CAPACITY>;
 var<workgroup> tile_list_length: u32;
-var<workgroup> round_start: u32;
 // Per cell, one bit per list entry: the entry's light reaches the cell.
 var<workgroup> cell_masks: array<array<atomic<u32>, LIST_WORDS>, CELLS>;
+// DEPTH_SLICES: per cell, a bit per slice of its view-depth range that holds one of its points.
+var<workgroup> cell_slices: array<atomic<u32>, CELLS>;
 
 struct TileBox {
     world_lo: vec3<f32>,
@@ -131,8 +139,24 @@ fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool 
     return distance_to_cone > radius || along > radius + light.range || along < -radius;
 }
 
-// Conservative: false only when the light adds exactly zero to every point of the box.
-fn light_touches_box(light: GpuLight, view_center: vec3<f32>, radius: vec2<f32>, box: TileBox) -> bool {
+// The depth slice (0..31) of view-space z within a box's view-z range. Monotone in z: a
+// point inside a light's depth interval lies in a slice of the interval's mask.
+fn depth_slice(z: f32, box: TileBox) -> u32 {
+    let span = box.view_hi.z - box.view_lo.z;
+    let scale = select(0.0, 32.0 / span, span > 1e-20);
+    return u32(clamp(floor((z - box.view_lo.z) * scale), 0.0, 31.0));
+}
+
+// The slices a depth interval centred on view-space z overlaps, as a mask.
+fn slice_mask(z: f32, radius: f32, box: TileBox) -> u32 {
+    let first = depth_slice(z - radius, box);
+    let last = depth_slice(z + radius, box);
+    return (0xffffffffu << first) & (0xffffffffu >> (31u - last));
+}
+
+// Conservative: false only when the light adds exactly zero to every point of the box, whose
+// points occupy the depth slices `slices` (DEPTH_SLICES only).
+fn light_touches_box(light: GpuLight, view_center: vec3<f32>, radius: vec2<f32>, box: TileBox, slices: u32) -> bool {
     if light.kind == LIGHT_DIRECTIONAL {
         return box.occupied;
     }
@@ -141,18 +165,19 @@ fn light_touches_box(light: GpuLight, view_center: vec3<f32>, radius: vec2<f32>,
     return box.occupied
         && sphere_hits_box(light.position, radius.x, box.world_lo, box.world_hi)
         && sphere_hits_box(view_center, radius.x, box.view_lo, box.view_hi)
+        && (!DEPTH_SLICES || (slice_mask(view_center.z, radius.x, box) & slices) != 0u)
         && !(light.kind == LIGHT_SPOT && sphere_outside_cone(center, extent * 1.0001 + radius.y, light));
 }
 
 // Second test, only for survivors of the first: the cells light `i` can reach, by its world
-// and view range boxes and, for a spot, its cone.
+// and view range boxes, the cells' depth slices and, for a spot, its cone.
 fn cells_reached(i: u32, eye_l1: f32) -> u32 {
     let light = lights[i];
     let view_center = (frame.view * vec4<f32>(light.position, 1.0)).xyz;
     let radius = cull_radius(light.position, light.range, eye_l1);
     var cells = 0u;
     for (var c = 0u; c < CELLS; c++) {
-        cells |= u32(light_touches_box(light, view_center, radius, boxes[1u + c])) << c;
+        cells |= u32(light_touches_box(light, view_center, radius, boxes[1u + c], atomicLoad(&cell_slices[c]))) << c;
     }
     return cells;
 }
@@ -180,9 +205,10 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>) -> Texel {
     return texel;
 }
 
-// Pixel k of an invocation: with 2x2 pixels an invocation, its pixels are GROUP_SIZE apart.
+// Pixel k of an invocation: an invocation has a SPAN x SPAN block of neighbours, all in one
+// cell, so it bounds its pixels itself before the workgroup atomics.
 fn pixel_coord(group: vec3<u32>, local: vec3<u32>, k: u32) -> vec2<u32> {
-    return group.xy * TILE_SIZE + local.xy + vec2<u32>(k % SPAN, k / SPAN) * GROUP_SIZE;
+    return group.xy * TILE_SIZE + local.xy * SPAN + vec2<u32>(k % SPAN, k / SPAN);
 }
 
 fn cell_of(coord: vec2<u32>) -> u32 {
@@ -204,14 +230,14 @@ fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>
 // `last`. The surfaces are read again here rather than kept from before the barriers: values
 // held across a barrier are spilled on some devices (lavapipe), which made shading twice as
 // slow.
-fn shade_cells(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
+fn shade_cells(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, length: u32, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
     let specular_tint = frame.specular_tint != 0u;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, local, k);
         let texel = load_surface(coord, size);
         let cell = cell_of(coord);
         // Off-screen and background pixels shade nothing: their loop is empty.
-        let words = select(0u, (tile_list_length + 31u) / 32u, texel.valid);
+        let words = select(0u, (length + 31u) / 32u, texel.valid);
         var total = (*totals)[k];
         for (var word = 0u; word < words; word++) {
             var bits = atomicLoad(&cell_masks[cell][word]);
@@ -229,37 +255,80 @@ fn shade_cells(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, totals: ptr<
     }
 }
 
-// Culls lights base.. base + CHUNK onto the end of the tile list (ascending light index) and
-// marks the cells each reaches; ready after the last barrier.
-fn cull_round(base: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f32) {
-    // First test for every light of the round.
-    for (var j = 0u; j < TESTS_PER_INVOCATION; j++) {
-        let slot = index + j * INVOCATIONS;
-        let light_index = base + slot;
-        if light_index < light_count && may_reach_tile(light_index, tile, eye_l1) {
-            atomicOr(&chunk_words[slot / 32u], 1u << (slot % 32u));
+// The first window of CHUNK lights at or after `window` that may hold candidates for the
+// tile: any window for flat culling, the next set summary bit of the coarse tile (at word
+// `coarse`) when binned; `windows` when none is left.
+fn next_window(window: u32, windows: u32, coarse: u32) -> u32 {
+    if !BINNED {
+        return window;
+    }
+    var w = window;
+    loop {
+        if w >= windows {
+            break;
+        }
+        let bits = coarse_masks[coarse + w / 32u] >> (w % 32u);
+        if bits != 0u {
+            return min(w + countTrailingZeros(bits), windows);
+        }
+        w = (w / 32u + 1u) * 32u;
+    }
+    return windows;
+}
+
+// This invocation's candidates among lights first.. first + LIGHTS_PER_INVOCATION, as bits:
+// every light of the scene (flat), or those binned into the coarse tile.
+fn window_candidates(first: u32, light_count: u32, coarse: u32) -> u32 {
+    let n = select(0u, min(light_count - first, LIGHTS_PER_INVOCATION), first < light_count);
+    let present = (1u << n) - 1u;
+    if !BINNED {
+        return present;
+    }
+    let word = coarse_masks[coarse + frame.summary_words + first / 32u];
+    return (word >> (first % 32u)) & present;
+}
+
+// Culls the window of lights `window` * CHUNK.. onto the end of the tile list (`start`
+// entries long) in ascending light index, marks the cells each new entry reaches, and
+// returns the list's new length; ready after the last barrier.
+fn cull_round(window: u32, start: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f32, coarse: u32) -> u32 {
+    // First test, for this invocation's candidates; a loop over them, not an `if` per light.
+    let first = window * CHUNK + index * LIGHTS_PER_INVOCATION;
+    var candidates = window_candidates(first, light_count, coarse);
+    var hits = 0u;
+    while candidates != 0u {
+        let k = countTrailingZeros(candidates);
+        candidates &= candidates - 1u;
+        hits |= select(0u, 1u << k, may_reach_tile(first + k, tile, eye_l1));
+    }
+    let slot = index * LIGHTS_PER_INVOCATION;
+    atomicOr(&chunk_words[slot / 32u], hits << (slot % 32u));
+    workgroupBarrier();
+    // Invocation w appends the survivors of word w after those of words 0..w-1 (a prefix sum
+    // of their counts), low bit to high: the list stays in ascending light index, and no
+    // invocation walks the whole round.
+    if index < CHUNK_WORDS {
+        var end = start;
+        for (var w = 0u; w < index; w++) {
+            end += countOneBits(atomicLoad(&chunk_words[w]));
+        }
+        var bits = atomicLoad(&chunk_words[index]);
+        while bits != 0u {
+            tile_list[end] = window * CHUNK + index * 32u + countTrailingZeros(bits);
+            end += 1u;
+            bits &= bits - 1u;
+        }
+        if index == CHUNK_WORDS - 1u {
+            tile_list_length = end;
         }
     }
-    workgroupBarrier();
-    // One invocation appends the survivors word by word, low bit to high: ascending light
-    // index. Reading a word clears it for the next round.
-    if index == 0u {
-        var end = tile_list_length;
-        round_start = end;
-        for (var word = 0u; word < CHUNK_WORDS; word++) {
-            var bits = atomicExchange(&chunk_words[word], 0u);
-            while bits != 0u {
-                tile_list[end] = base + word * 32u + countTrailingZeros(bits);
-                end += 1u;
-                bits &= bits - 1u;
-            }
-        }
-        tile_list_length = end;
+    let end = workgroupUniformLoad(&tile_list_length);
+    // Every word has been read: clear them for the next round.
+    if index < CHUNK_WORDS {
+        atomicStore(&chunk_words[index], 0u);
     }
-    workgroupBarrier();
     // Second test, a new entry per invocation: the cells each one reaches.
-    let end = tile_list_length;
-    for (var e = round_start + index; e < end; e += INVOCATIONS) {
+    for (var e = start + index; e < end; e += INVOCATIONS) {
         var cells = cells_reached(tile_list[e], eye_l1);
         while cells != 0u {
             atomicOr(&cell_masks[countTrailingZeros(cells)][e / 32u], 1u << (e % 32u));
@@ -267,12 +336,13 @@ fn cull_round(base: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f3
         }
     }
     workgroupBarrier();
+    return end;
 }
 
 // Adds each cell's share of the list to the statistics (invocation c counts cell c) and, when
 // `clear`, empties the cell masks for the next fill.
-fn count_and_clear_cells(index: u32, cell_lights: ptr<function, u32>, clear: bool) {
-    let words = (tile_list_length + 31u) / 32u;
+fn count_and_clear_cells(index: u32, length: u32, cell_lights: ptr<function, u32>, clear: bool) {
+    let words = (length + 31u) / 32u;
     if index < CELLS {
         for (var word = 0u; word < words; word++) {
             *cell_lights += countOneBits(atomicLoad(&cell_masks[index][word]));
@@ -330,12 +400,18 @@ fn main(
     for (var w = index; w < CELLS * LIST_WORDS; w += INVOCATIONS) {
         atomicStore(&cell_masks[w / LIST_WORDS][w % LIST_WORDS], 0u);
     }
-    if index == 0u {
-        tile_list_length = 0u;
+    if index < CELLS {
+        atomicStore(&cell_slices[index], 0u);
     }
     workgroupBarrier();
     // Off-screen pixels of edge tiles stay in the workgroup with nothing to do: every
-    // invocation must reach every barrier.
+    // invocation must reach every barrier. The bounds of this invocation's pixels first,
+    // then one atomic per axis and side for all of them.
+    var world_lo = vec3<f32>(3.0e38);
+    var world_hi = vec3<f32>(-3.0e38);
+    var view_lo = vec3<f32>(3.0e38);
+    var view_hi = vec3<f32>(-3.0e38);
+    var occupied = false;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, local, k);
         if all(coord < size) {
@@ -343,14 +419,21 @@ fn main(
             if position.w > 0.0 {
                 let p = position.xyz;
                 let v = (frame.view * vec4<f32>(p, 1.0)).xyz;
-                let o = cell_of(coord) * 6u;
-                for (var axis = 0u; axis < 3u; axis++) {
-                    atomicMin(&bounds_lo[o + axis], order_key(p[axis]));
-                    atomicMax(&bounds_hi[o + axis], order_key(p[axis]));
-                    atomicMin(&bounds_lo[o + axis + 3u], order_key(v[axis]));
-                    atomicMax(&bounds_hi[o + axis + 3u], order_key(v[axis]));
-                }
+                world_lo = min(world_lo, p);
+                world_hi = max(world_hi, p);
+                view_lo = min(view_lo, v);
+                view_hi = max(view_hi, v);
+                occupied = true;
             }
+        }
+    }
+    if occupied {
+        let o = cell_of(pixel_coord(group, local, 0u)) * 6u;
+        for (var axis = 0u; axis < 3u; axis++) {
+            atomicMin(&bounds_lo[o + axis], order_key(world_lo[axis]));
+            atomicMax(&bounds_hi[o + axis], order_key(world_hi[axis]));
+            atomicMin(&bounds_lo[o + axis + 3u], order_key(view_lo[axis]));
+            atomicMax(&bounds_hi[o + axis + 3u], order_key(view_hi[axis]));
         }
     }
     workgroupBarrier();
@@ -366,6 +449,22 @@ fn main(
         }
         boxes[0] = tile;
     }
+    if DEPTH_SLICES {
+        let cell = cell_of(pixel_coord(group, local, 0u));
+        let box = boxes[1u + cell];
+        var slices = 0u;
+        for (var k = 0u; k < PIXELS; k++) {
+            let coord = pixel_coord(group, local, k);
+            if all(coord < size) {
+                let position = textureLoad(gbuffer_position, coord, 0);
+                if position.w > 0.0 {
+                    let z = (frame.view * vec4<f32>(position.xyz, 1.0)).z;
+                    slices |= 1u << depth_slice(z, box);
+                }
+            }
+        }
+        atomicOr(&cell_slices[cell], slices);
+    }
     workgroupBarrier();
 
     // The same values in every invocation: control flow below stays workgroup-uniform. Values
@@ -377,34 +476,37 @@ fn main(
     var totals: array<vec3<f32>, PIXELS>;
     var tile_lights = 0u;
     var cell_lights = 0u;
-    var base = 0u;
+    // The coarse tile's first word in the binning masks.
+    let coarse_tile = group.xy * TILE_SIZE / max(frame.coarse_size, 1u);
+    let coarse = (coarse_tile.y * frame.coarse_tiles_x + coarse_tile.x) * (frame.summary_words + frame.mask_words);
+    let windows = (light_count + CHUNK - 1u) / CHUNK;
+    var window = next_window(0u, windows, coarse);
+    var length = 0u;
     loop {
-        // Rounds: cull CHUNK lights onto the list while it has room for a whole round; then
-        // the list is shaded and emptied.
+        // Rounds: cull a window of lights onto the list while it has room for a whole
+        // window; then the list is shaded and emptied.
         loop {
-            if base >= light_count || workgroupUniformLoad(&tile_list_length) + CHUNK > LIST_CAPACITY {
+            if window >= windows || length + CHUNK > LIST_CAPACITY {
                 break;
             }
-            cull_round(base, light_count, index, tile, eye_l1);
-            base += CHUNK;
+            length = cull_round(window, length, light_count, index, tile, eye_l1, coarse);
+            window = next_window(window + 1u, windows, coarse);
         }
-        if base >= light_count {
+        if window >= windows {
             break;
         }
         // The list is nearly full and lights remain (a tile touched by very many lights):
         // shade what it holds, then empty it.
-        shade_cells(group, local, size, &totals, false);
-        tile_lights += tile_list_length;
-        count_and_clear_cells(index, &cell_lights, true);
-        if index == 0u {
-            tile_list_length = 0u;
-        }
+        shade_cells(group, local, size, length, &totals, false);
+        tile_lights += length;
+        count_and_clear_cells(index, length, &cell_lights, true);
+        length = 0u;
         workgroupBarrier();
     }
-    shade_cells(group, local, size, &totals, true);
+    shade_cells(group, local, size, length, &totals, true);
 
-    tile_lights += tile_list_length;
-    count_and_clear_cells(index, &cell_lights, false);
+    tile_lights += length;
+    count_and_clear_cells(index, length, &cell_lights, false);
     if index < CELLS {
         tile_stats[stats + 1u + index] = cell_lights;
     }

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 
-use crate::render::{DebugView, GpuTimer, ShadingMode, TileSize};
+use crate::render::{Culling, DebugView, GpuTimer, RenderOptions, ShadingMode, TileSize};
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
 use crate::Scene;
@@ -26,6 +26,11 @@ pub struct FrameArgs {
     /// tiled or brute (the brute-force reference).
     #[arg(long, default_value = "tiled")]
     pub mode: ShadingMode,
+    /// How tiled shading finds a tile's lights: binned (a pre-pass bins lights into 64-pixel
+    /// coarse tiles), binned-depth (binned, and 32 depth slices a cell) or flat (every tile
+    /// tests every light). All three give the same image.
+    #[arg(long, default_value = "binned")]
+    pub culling: Culling,
     /// Tile side in pixels: 8, 16 or 32.
     #[arg(long, default_value = "16", allow_hyphen_values = true)]
     pub tile: TileSize,
@@ -35,6 +40,26 @@ pub struct FrameArgs {
     /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess.
     #[arg(long, default_value = "lit")]
     pub view: DebugView,
+}
+
+impl FrameArgs {
+    /// The render options these arguments choose, the rest at their defaults.
+    pub fn render_options(&self) -> RenderOptions {
+        RenderOptions {
+            mode: self.mode,
+            culling: self.culling,
+            debug_view: self.view,
+            ..Default::default()
+        }
+    }
+}
+
+/// How a frame is shaded, for reports: `brute`, or `tiled` with its culling (`tiled/binned`).
+pub fn shading_name(options: &RenderOptions) -> String {
+    match options.mode {
+        ShadingMode::Tiled => format!("tiled/{}", options.culling.name()),
+        ShadingMode::BruteForce => options.mode.name().into(),
+    }
 }
 
 /// A finite number above 0.

@@ -39,7 +39,7 @@ fn renders_into_the_callers_texture_with_the_callers_encoder() {
         view_formats: &[],
     });
     let view = target.create_view(&Default::default());
-    let renderer = Renderer::new(
+    let mut renderer = Renderer::new(
         &device,
         RendererConfig {
             width,
@@ -65,7 +65,7 @@ fn renders_into_the_callers_texture_with_the_callers_encoder() {
     let bgra = read_texture(&device, &queue, &target).unwrap();
 
     // The same frame through the hardware sRGB encoder of the offscreen path.
-    let srgb_renderer = Renderer::new(
+    let mut srgb_renderer = Renderer::new(
         &device,
         RendererConfig {
             output_format: tilelight::render::OFFSCREEN_FORMAT,

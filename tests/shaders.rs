@@ -2,9 +2,10 @@
 //! the size and field offsets naga computes for the WGSL declaration.
 
 use naga::{valid, Module, TypeInner};
+use tilelight::render::binning::{GROUP as BINNING_GROUP, SUMMARY_LIGHTS};
 use tilelight::render::gpu_data::{FrameUniforms, GpuLight, InstanceData, MaterialData, Vertex};
 use tilelight::render::shaders::ShaderVariant;
-use tilelight::render::{DebugView, ShadingMode, TileSize, CELL_SIZE};
+use tilelight::render::{Culling, DebugView, ShadingMode, TileSize, CELL_SIZE};
 
 fn parse(variant: &ShaderVariant) -> Result<Module, String> {
     let source = variant.source();
@@ -67,6 +68,7 @@ fn rust_structs_match_wgsl_layouts() {
     let lighting = parse(&ShaderVariant::Lighting {
         tile: Default::default(),
         mode: Default::default(),
+        culling: Default::default(),
     })
     .unwrap();
     let present = parse(&ShaderVariant::Present { encode_srgb: true }).unwrap();
@@ -86,6 +88,13 @@ fn rust_structs_match_wgsl_layouts() {
             tile_size,
             viewport_width,
             viewport_height,
+            near,
+            projection_scale,
+            coarse_size,
+            coarse_tiles_x,
+            coarse_tiles_y,
+            summary_words,
+            mask_words,
             _pad0,
         ]
     );
@@ -187,8 +196,16 @@ fn u32_constant(module: &Module, name: &str) -> u32 {
 #[test]
 fn the_tile_statistics_layout_agrees_with_rust() {
     for tile in TileSize::ALL {
-        for mode in [ShadingMode::Tiled, ShadingMode::BruteForce] {
-            let module = parse(&ShaderVariant::Lighting { tile, mode }).unwrap();
+        for (mode, culling) in [
+            (ShadingMode::Tiled, Culling::Binned),
+            (ShadingMode::BruteForce, Culling::Flat),
+        ] {
+            let module = parse(&ShaderVariant::Lighting {
+                tile,
+                mode,
+                culling,
+            })
+            .unwrap();
             assert_eq!(
                 u32_constant(&module, "STATS_WORDS"),
                 tile.stats_words(),
@@ -196,8 +213,12 @@ fn the_tile_statistics_layout_agrees_with_rust() {
             );
             assert_eq!(u32_constant(&module, "CELL_SIZE"), CELL_SIZE);
             assert_eq!(u32_constant(&module, "TILE_SIZE"), tile.pixels());
+            assert_eq!(u32_constant(&module, "CHUNK"), SUMMARY_LIGHTS);
         }
     }
+    let binning = parse(&ShaderVariant::Binning).unwrap();
+    assert_eq!(u32_constant(&binning, "WINDOW"), SUMMARY_LIGHTS);
+    assert_eq!(u32_constant(&binning, "GROUP"), BINNING_GROUP);
     let present = parse(&ShaderVariant::Present { encode_srgb: false }).unwrap();
     for view in DebugView::ALL {
         let name = format!("VIEW_{}", view.name().to_uppercase());

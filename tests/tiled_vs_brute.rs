@@ -1,13 +1,14 @@
-//! Tiled shading must equal the brute-force reference: culling is conservative, no tile list
-//! overflows, and the light order is the same, so the HDR output is expected bit-identical
-//! (one unit in the last place of Rgba16Float is allowed).
+//! Tiled shading must equal the brute-force reference with every culling variant (flat,
+//! binned, binned-depth): culling is conservative, no tile list overflows, and the light order
+//! is the same, so the HDR output is expected bit-identical (one unit in the last place of
+//! Rgba16Float is allowed).
 
 mod common;
 
-use common::{f16_ulps, gpu, mode, render, save_for_review, Frame};
+use common::{f16_ulps, gpu, render, save_for_review, Frame};
 use glam::{Quat, Vec3};
 use tilelight::gpu::GpuContext;
-use tilelight::render::{ShadingMode, TileSize};
+use tilelight::render::{Culling, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::generated;
 use tilelight::{Light, Scene};
 
@@ -47,8 +48,39 @@ fn compare(name: &str, tiled: &Frame, brute: &Frame) -> (u32, usize) {
     (worst.0, differing)
 }
 
-fn shade(gpu: &GpuContext, scene: &Scene, tile: TileSize, shading: ShadingMode) -> Frame {
-    render(gpu, scene, WIDTH, HEIGHT, tile, &mode(shading))
+fn brute(gpu: &GpuContext, scene: &Scene) -> Frame {
+    let options = RenderOptions {
+        mode: ShadingMode::BruteForce,
+        ..Default::default()
+    };
+    render(gpu, scene, WIDTH, HEIGHT, TileSize::Px16, &options)
+}
+
+fn tiled(gpu: &GpuContext, scene: &Scene, tile: TileSize, culling: Culling) -> Frame {
+    let options = RenderOptions {
+        culling,
+        ..Default::default()
+    };
+    render(gpu, scene, WIDTH, HEIGHT, tile, &options)
+}
+
+/// Every culling variant of `scene` at `tile` against one brute-force frame.
+fn every_variant_equals(
+    gpu: &GpuContext,
+    name: &str,
+    scene: &Scene,
+    tile: TileSize,
+    brute: &Frame,
+) {
+    for culling in Culling::ALL {
+        let frame = tiled(gpu, scene, tile, culling);
+        let (ulps, differing) = compare(&format!("{name}-{}", culling.name()), &frame, brute);
+        println!(
+            "{name}, {}, {}px: max {ulps} ULP, {differing} channels differ",
+            culling.name(),
+            tile.pixels()
+        );
+    }
 }
 
 fn seeded_scene(seed: u64, lights: usize) -> Scene {
@@ -74,15 +106,18 @@ fn tiled_equals_brute_force_on_seeded_random_scenes() {
     let gpu = gpu();
     for seed in 1..=5 {
         let scene = seeded_scene(seed, 2000 + seed as usize * 37);
-        let tiled = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
-        let brute = shade(&gpu, &scene, TileSize::Px16, ShadingMode::BruteForce);
-        let (ulps, differing) = compare(&format!("seed-{seed}"), &tiled, &brute);
-        println!(
-            "seed {seed}: {} lights, max {ulps} ULP, {differing} channels differ",
-            scene.lights.len()
+        let reference = brute(&gpu, &scene);
+        every_variant_equals(
+            &gpu,
+            &format!("seed-{seed}"),
+            &scene,
+            TileSize::Px16,
+            &reference,
         );
         // Culling did real work: the mean tile shades far fewer lights than exist.
-        let (mean, _) = tiled.tile_stats.mean_max();
+        let (mean, _) = tiled(&gpu, &scene, TileSize::Px16, Culling::Binned)
+            .tile_stats
+            .mean_max();
         assert!(
             mean < scene.lights.len() as f64 / 4.0,
             "seed {seed}: culling kept {mean:.0} of {} lights per tile",
@@ -101,9 +136,8 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
     // More lights than the 2048-entry tile list holds: the list fills, is shaded and emptied,
     // and the last round of culling is partial.
     scene.lights = field.generate(2100, 99);
-    let tiled = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
-    let brute = shade(&gpu, &scene, TileSize::Px16, ShadingMode::BruteForce);
-    compare("adversarial", &tiled, &brute);
+    let reference = brute(&gpu, &scene);
+    every_variant_equals(&gpu, "adversarial", &scene, TileSize::Px16, &reference);
 
     // Every tile with geometry shaded all 2100 lights: nothing was capped or dropped. Spots
     // may be culled by their cone, so count the point lights only as a lower bound.
@@ -112,7 +146,7 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
         .iter()
         .filter(|l| matches!(l.kind, tilelight::scene::LightKind::Point { .. }))
         .count() as u32;
-    let counts = &tiled.tile_stats;
+    let counts = &tiled(&gpu, &scene, TileSize::Px16, Culling::Binned).tile_stats;
     assert!(counts.has_geometry.iter().filter(|&&g| g).count() > 100);
     let tiles_with_geometry = counts
         .lights
@@ -132,11 +166,11 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
 fn tiled_equals_brute_force_for_every_tile_size() {
     let gpu = gpu();
     let scene = seeded_scene(11, 600);
-    let brute = shade(&gpu, &scene, TileSize::Px16, ShadingMode::BruteForce);
+    let reference = brute(&gpu, &scene);
     for tile in TileSize::ALL {
-        let tiled = shade(&gpu, &scene, tile, ShadingMode::Tiled);
-        compare(&format!("tile-{}", tile.pixels()), &tiled, &brute);
-        assert_eq!(tiled.tiles_x, WIDTH.div_ceil(tile.pixels()));
+        every_variant_equals(&gpu, "tile", &scene, tile, &reference);
+        let frame = tiled(&gpu, &scene, tile, Culling::Binned);
+        assert_eq!(frame.tiles_x, WIDTH.div_ceil(tile.pixels()));
     }
 }
 
@@ -144,11 +178,103 @@ fn tiled_equals_brute_force_for_every_tile_size() {
 fn tiled_output_is_identical_run_to_run() {
     let gpu = gpu();
     let scene = seeded_scene(7, 1500);
-    let first = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
-    let second = shade(&gpu, &scene, TileSize::Px16, ShadingMode::Tiled);
-    assert!(
-        first.hdr.bits == second.hdr.bits,
-        "two tiled renders of one scene differ"
-    );
-    assert_eq!(first.tile_stats, second.tile_stats);
+    for culling in Culling::ALL {
+        let first = tiled(&gpu, &scene, TileSize::Px16, culling);
+        let second = tiled(&gpu, &scene, TileSize::Px16, culling);
+        assert!(
+            first.hdr.bits == second.hdr.bits,
+            "two {} renders of one scene differ",
+            culling.name()
+        );
+        assert_eq!(first.tile_stats, second.tile_stats, "{}", culling.name());
+    }
+}
+
+/// The point at pixel (x, y) of a `WIDTH` x `HEIGHT` frame, `depth` in front of the eye.
+fn unproject(camera: &tilelight::Camera, x: f32, y: f32, depth: f32) -> Vec3 {
+    let aspect = WIDTH as f32 / HEIGHT as f32;
+    let inverse = (camera.projection(aspect) * camera.view()).inverse();
+    let ndc = glam::Vec2::new(2.0 * x / WIDTH as f32 - 1.0, 1.0 - 2.0 * y / HEIGHT as f32);
+    let far = inverse.project_point3(ndc.extend(0.5));
+    camera.eye + (far - camera.eye).normalize() * depth
+}
+
+/// Lights where screen-space binning is easiest to get wrong: containing the eye, straddling
+/// the near plane, behind the camera, centred exactly on tile and coarse-tile borders, and a
+/// spot pointing straight at the eye.
+fn edge_case_scene() -> Scene {
+    let mut scene = generated::grid();
+    let camera = scene.camera;
+    let forward = (camera.target - camera.eye).normalize();
+    let color = Vec3::new(1.0, 0.8, 0.6);
+    let mut lights = vec![
+        // Contains the eye.
+        Light::point(camera.eye + Vec3::new(0.3, -0.2, 0.1), 6.0, color, 2.0),
+        // Centre just behind the near plane, reaching well in front of it.
+        Light::point(camera.eye + forward * (camera.near * 0.5), 4.0, color, 1.5),
+        // Straddles the near plane off to the side.
+        Light::point(
+            camera.eye + forward * camera.near + Vec3::new(2.0, -1.0, 0.0),
+            3.0,
+            color,
+            1.5,
+        ),
+        // Behind the camera: must reach nothing it is culled for, and must not be lost.
+        Light::point(camera.eye - forward * 3.0, 2.5, color, 3.0),
+        Light::point(
+            camera.eye - forward * 1.0 + Vec3::new(0.0, -2.0, 0.0),
+            5.0,
+            color,
+            3.0,
+        ),
+        // A spot at the target pointing straight at the eye, and one from the eye forwards.
+        Light::spot(
+            camera.target,
+            camera.eye - camera.target,
+            40.0,
+            0.2,
+            0.35,
+            color,
+            4.0,
+        ),
+        Light::spot(camera.eye, forward, 60.0, 0.3, 0.6, color, 3.0),
+    ];
+    // Centred on tile borders (multiples of 8 and 16 pixels) and coarse-tile borders (64),
+    // on the ground and in the air, small and large.
+    for (i, &(x, y)) in [
+        (64.0, 64.0),
+        (128.0, 64.0),
+        (16.0, 48.0),
+        (192.0, 128.0),
+        (320.0, 192.0),
+        (256.0, 0.0),
+    ]
+    .iter()
+    .enumerate()
+    {
+        for (j, depth) in [8.0, 20.0, 45.0].into_iter().enumerate() {
+            let range = [0.5, 2.0, 7.0][(i + j) % 3];
+            lights.push(Light::point(
+                unproject(&camera, x, y, depth),
+                range,
+                color,
+                1.0,
+            ));
+        }
+    }
+    scene.lights = lights;
+    scene
+}
+
+#[test]
+fn tiled_equals_brute_force_for_lights_at_the_edges_of_binning() {
+    let gpu = gpu();
+    let scene = edge_case_scene();
+    for light in &scene.lights {
+        light.validate().expect("a valid light");
+    }
+    let reference = brute(&gpu, &scene);
+    for tile in TileSize::ALL {
+        every_variant_equals(&gpu, "edges", &scene, tile, &reference);
+    }
 }

@@ -10,8 +10,8 @@ use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    max_lights, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
-    OFFSCREEN_FORMAT,
+    max_lights, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
+    Tonemap, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
 use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
@@ -242,7 +242,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         output_format: OFFSCREEN_FORMAT,
         tile_size: args.frame.tile,
     };
-    let renderer = Renderer::new(&gpu.device, config)?;
+    let mut renderer = Renderer::new(&gpu.device, config)?;
     // What the device cannot hold is named by the library; the file is named here.
     let gpu_scene = renderer
         .upload_scene(&gpu.device, &gpu.queue, &scene)
@@ -252,13 +252,11 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         })?;
     let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
     let mut options = RenderOptions {
-        mode: args.frame.mode,
         tonemap: args.tonemap,
         exposure: args.exposure,
         specular_tint: args.specular_tint,
         show_lights: args.show_lights,
-        debug_view: args.frame.view,
-        ..Default::default()
+        ..args.frame.render_options()
     };
     let mut timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
 
@@ -306,13 +304,18 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
             |f| f.display().to_string()
         ),
         scene.lights.len(),
-        options.mode.name(),
+        cli::shading_name(&options),
         args.frame.tile.pixels()
     );
     match times.last() {
         Some(t) => println!(
-            "GPU: G-buffer {:.2} ms, lighting {:.2} ms, {}present {:.2} ms, total {:.2} ms",
+            "GPU: G-buffer {:.2} ms, {}lighting {:.2} ms, {}present {:.2} ms, total {:.2} ms",
             t.gbuffer_ms,
+            if options.mode == ShadingMode::Tiled && options.culling.binned() {
+                format!("binning {:.2} ms, ", t.binning_ms)
+            } else {
+                String::new()
+            },
             t.lighting_ms,
             if options.show_lights {
                 format!("light markers {:.2} ms, ", t.markers_ms)

@@ -1,5 +1,5 @@
 //! What a renderer is built for and what each frame asks of it: sizes, tile size, shading
-//! mode, tonemap and debug view, with the names the command lines use.
+//! mode, culling, tonemap and debug view, with the names the command lines use.
 
 use std::str::FromStr;
 
@@ -19,8 +19,10 @@ pub struct RendererConfig {
 /// shaders get it as `CELL_SIZE`.
 pub const CELL_SIZE: u32 = 8;
 
-/// Side of a screen tile in pixels. A tile of 8 or 16 is one invocation per pixel; a tile of
-/// 32 is a 16x16 workgroup with 2x2 pixels per invocation (256 invocations is the WebGPU limit).
+/// Side of a screen tile in pixels. Every tile is one 8x8 workgroup: 1, 2x2 or 4x4 pixels an
+/// invocation for tiles of 8, 16 and 32. Small workgroups, because a workgroup barrier costs
+/// some devices per invocation: on SwiftShader 256 invocations a 16-pixel tile made the pass
+/// cost 3.7 times as much as 64 with 2x2 pixels each, and lavapipe was faster with 64 too.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum TileSize {
     Px8,
@@ -42,7 +44,7 @@ impl TileSize {
 
     /// Invocations per workgroup side.
     pub fn group_size(self) -> u32 {
-        self.pixels().min(16)
+        8
     }
 
     /// Cells along a tile side.
@@ -99,6 +101,44 @@ impl ShadingMode {
             Self::Tiled => Self::BruteForce,
             Self::BruteForce => Self::Tiled,
         }
+    }
+}
+
+/// How the tiled lighting pass finds the lights of a tile. Every variant shades the same
+/// lights in the same order, so all three give the brute-force image bit for bit; they differ
+/// in what they cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Culling {
+    /// Every tile tests every light of the scene (the baseline).
+    Flat,
+    /// A pre-pass bins each light into the coarse tiles (64x64 pixels) its range can reach;
+    /// a tile tests only its coarse tile's lights.
+    #[default]
+    Binned,
+    /// Binned, and a cell also rejects lights whose depth interval misses the depth slices
+    /// its pixels occupy (Harada's 2.5D culling: 32 slices a cell).
+    BinnedDepth,
+}
+
+impl Culling {
+    pub const ALL: [Self; 3] = [Self::Flat, Self::Binned, Self::BinnedDepth];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Flat => "flat",
+            Self::Binned => "binned",
+            Self::BinnedDepth => "binned-depth",
+        }
+    }
+
+    /// Whether the light-binning pre-pass runs.
+    pub fn binned(self) -> bool {
+        self != Self::Flat
+    }
+
+    /// The variant after this one, wrapping round.
+    pub fn next(self) -> Self {
+        Self::ALL[(self as usize + 1) % Self::ALL.len()]
     }
 }
 
@@ -196,12 +236,14 @@ macro_rules! from_name {
         }
     )*};
 }
-from_name!(ShadingMode: "mode", Tonemap: "tonemap", DebugView: "view");
+from_name!(ShadingMode: "mode", Culling: "culling", Tonemap: "tonemap", DebugView: "view");
 
 /// Per-frame choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RenderOptions {
     pub mode: ShadingMode,
+    /// How tiled shading culls (brute force does not).
+    pub culling: Culling,
     pub tonemap: Tonemap,
     /// Multiplies the HDR radiance before the tonemap; within [`RenderOptions::EXPOSURE`].
     pub exposure: f32,
@@ -231,6 +273,7 @@ impl Default for RenderOptions {
     fn default() -> Self {
         Self {
             mode: ShadingMode::Tiled,
+            culling: Culling::Binned,
             tonemap: Tonemap::Aces,
             exposure: 1.0,
             specular_tint: false,
@@ -249,6 +292,9 @@ mod tests {
     fn names_round_trip() {
         for mode in ShadingMode::ALL {
             assert_eq!(mode.name().parse(), Ok(mode));
+        }
+        for culling in Culling::ALL {
+            assert_eq!(culling.name().parse(), Ok(culling));
         }
         for tonemap in Tonemap::ALL {
             assert_eq!(tonemap.name().parse(), Ok(tonemap));

@@ -23,6 +23,13 @@ pub struct FrameUniforms {
     pub tile_size: u32,
     pub viewport_width: u32,
     pub viewport_height: u32,
+    pub near: f32,
+    pub projection_scale: [f32; 2],
+    pub coarse_size: u32,
+    pub coarse_tiles_x: u32,
+    pub coarse_tiles_y: u32,
+    pub summary_words: u32,
+    pub mask_words: u32,
     pub _pad0: u32,
 }
 
@@ -32,7 +39,7 @@ pub const LIGHT_POINT: u32 = 1;
 pub const LIGHT_SPOT: u32 = 2;
 
 // The sizes the shaders and the memory budget expect; tests/shaders.rs checks every offset.
-const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 192);
+const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 224);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
 const _: () = assert!(std::mem::size_of::<MaterialData>() == 112);

@@ -1,6 +1,7 @@
-//! The renderer: G-buffer pass, tiled lighting pass and present pass, driven on the caller's
-//! device, queue and encoder into the caller's texture view.
+//! The renderer: G-buffer pass, light binning, tiled lighting pass and present pass, driven
+//! on the caller's device, queue and encoder into the caller's texture view.
 
+pub mod binning;
 pub mod config;
 pub mod gbuffer;
 pub mod gpu_data;
@@ -19,8 +20,9 @@ pub mod timing;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 
+pub use binning::{BinningGrid, BinningMasks, BinningPass};
 pub use config::{
-    DebugView, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap, CELL_SIZE,
+    Culling, DebugView, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap, CELL_SIZE,
 };
 pub use gbuffer::GBufferPass;
 pub use gpu_scene::{check_light_count, max_lights, GpuScene, LIGHT_BYTES};
@@ -35,11 +37,13 @@ pub use timing::{GpuTimer, PassTimes, Spread};
 
 use gpu_data::FrameUniforms;
 
-/// The three passes, their size-dependent targets and the per-frame uniform buffer.
+/// The passes, their size-dependent targets and the per-frame uniform buffer.
 pub struct Renderer {
+    device: wgpu::Device,
     config: RendererConfig,
     scene_layouts: SceneLayouts,
     gbuffer: GBufferPass,
+    binning: BinningPass,
     lighting: LightingPass,
     markers: MarkerPass,
     present: PresentPass,
@@ -68,14 +72,22 @@ impl Renderer {
         });
         let gbuffer = GBufferPass::new(device, &frame_layout, &scene_layouts);
         let lighting = LightingPass::new(device, &frame_layout, &scene_layouts, config.tile_size);
+        let binning = BinningPass::new(
+            device,
+            &frame_layout,
+            &scene_layouts.lights,
+            lighting.coarse_masks_layout(),
+        );
         let markers = MarkerPass::new(device, &frame_layout, &scene_layouts);
         let present = PresentPass::new(device, &frame_layout, config.output_format);
         let lighting_targets = lighting.bind_targets(device, &targets);
         let present_targets = present.bind_targets(device, &targets);
         Ok(Self {
+            device: device.clone(),
             config,
             scene_layouts,
             gbuffer,
+            binning,
             lighting,
             markers,
             present,
@@ -119,12 +131,23 @@ impl Renderer {
         GpuScene::new(device, queue, &self.scene_layouts, scene)
     }
 
-    /// Records one frame into `encoder`: G-buffer, lighting, then present into `output`, a
-    /// view of this renderer's size and output format. The frame uniforms are written through
-    /// `queue` and take effect at the next submit.
+    /// The coarse grid light binning uses at this size for `lights` lights, and so the bytes
+    /// of masks a binned frame clears and fills.
+    pub fn binning_grid(&self, lights: u32) -> BinningGrid {
+        let limits = self.device.limits();
+        let limit = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        BinningGrid::new(self.config.width, self.config.height, lights, limit)
+    }
+
+    /// Records one frame into `encoder`: G-buffer, light binning (tiled shading with binned
+    /// culling), lighting, then present into `output`, a view of this renderer's size and
+    /// output format. The frame uniforms are written through `queue` and take effect at the
+    /// next submit. Grows the binning masks when the size or light count needs more.
     #[allow(clippy::too_many_arguments)]
     pub fn render(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         scene: &GpuScene,
@@ -137,6 +160,14 @@ impl Renderer {
         camera.validate().map_err(Error::InvalidCamera)?;
         let aspect = self.config.width as f32 / self.config.height as f32;
         let (view_proj, view, eye) = gpu_data::camera_matrices(camera, aspect);
+        let projection = camera.projection(aspect);
+        let binned = options.mode == ShadingMode::Tiled && options.culling.binned();
+        let grid = self.binning.prepare(
+            &self.device,
+            self.config.width,
+            self.config.height,
+            scene.light_count(),
+        )?;
         let uniforms = FrameUniforms {
             view_proj: view_proj.to_cols_array_2d(),
             view: view.to_cols_array_2d(),
@@ -155,6 +186,13 @@ impl Renderer {
             tile_size: self.config.tile_size.pixels(),
             viewport_width: self.config.width,
             viewport_height: self.config.height,
+            near: camera.near,
+            projection_scale: [projection.x_axis.x, projection.y_axis.y],
+            coarse_size: grid.coarse_size,
+            coarse_tiles_x: grid.tiles_x,
+            coarse_tiles_y: grid.tiles_y,
+            summary_words: grid.summary_words,
+            mask_words: grid.mask_words,
             _pad0: 0,
         };
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
@@ -179,6 +217,20 @@ impl Renderer {
                 .and_then(|q| q.render_pass_timestamp_writes()),
         );
         end(&timer, query, encoder);
+        if binned {
+            let query = begin(&timer, timing::BINNING_SCOPE, encoder);
+            self.binning.encode(
+                encoder,
+                &grid,
+                &self.frame_bind_group,
+                scene.lights_bind_group(),
+                scene.light_count(),
+                query
+                    .as_ref()
+                    .and_then(|q| q.compute_pass_timestamp_writes()),
+            );
+            end(&timer, query, encoder);
+        }
         let query = begin(&timer, timing::SCOPES[1], encoder);
         self.lighting.encode(
             encoder,
@@ -186,7 +238,9 @@ impl Renderer {
             &self.frame_bind_group,
             &self.lighting_targets,
             scene.lights_bind_group(),
+            self.binning.read_group(),
             options.mode,
+            options.culling,
             query
                 .as_ref()
                 .and_then(|q| q.compute_pass_timestamp_writes()),
@@ -252,6 +306,15 @@ impl Renderer {
         let t = &self.targets;
         let bytes = readback::read_texture(device, queue, &t.hdr.texture)?;
         Ok(HdrImage::from_bytes(t.width, t.height, &bytes))
+    }
+
+    /// Reads back the light-binning masks of the last binned frame (None before one).
+    pub fn read_binning_masks(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Option<BinningMasks>> {
+        self.binning.read(device, queue)
     }
 
     /// Reads back how many lights passed culling in each tile of the last frame.

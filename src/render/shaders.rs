@@ -2,13 +2,14 @@
 //! own compile-time constants and the shared files it needs. WGSL has no includes, so modules
 //! are assembled by concatenation.
 
-use crate::render::config::{DebugView, ShadingMode, TileSize, Tonemap, CELL_SIZE};
+use crate::render::config::{Culling, DebugView, ShadingMode, TileSize, Tonemap, CELL_SIZE};
 use crate::render::gpu_data::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
 const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
+const BINNING: &str = include_str!("../../shaders/binning.wgsl");
 const PRESENT: &str = include_str!("../../shaders/present.wgsl");
 const MIPMAP: &str = include_str!("../../shaders/mipmap.wgsl");
 const MARKERS: &str = include_str!("../../shaders/markers.wgsl");
@@ -17,8 +18,16 @@ const MARKERS: &str = include_str!("../../shaders/markers.wgsl");
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShaderVariant {
     GBuffer,
-    Lighting { tile: TileSize, mode: ShadingMode },
-    Present { encode_srgb: bool },
+    /// The lighting pass; `culling` only matters for tiled shading.
+    Lighting {
+        tile: TileSize,
+        mode: ShadingMode,
+        culling: Culling,
+    },
+    Binning,
+    Present {
+        encode_srgb: bool,
+    },
     Mipmap,
     Markers,
 }
@@ -28,10 +37,20 @@ impl ShaderVariant {
     pub fn all() -> Vec<Self> {
         let mut all = vec![Self::GBuffer];
         for tile in TileSize::ALL {
-            for mode in [ShadingMode::Tiled, ShadingMode::BruteForce] {
-                all.push(Self::Lighting { tile, mode });
+            for culling in Culling::ALL {
+                all.push(Self::Lighting {
+                    tile,
+                    mode: ShadingMode::Tiled,
+                    culling,
+                });
             }
+            all.push(Self::Lighting {
+                tile,
+                mode: ShadingMode::BruteForce,
+                culling: Culling::Flat,
+            });
         }
+        all.push(Self::Binning);
         all.push(Self::Present { encode_srgb: true });
         all.push(Self::Present { encode_srgb: false });
         all.push(Self::Mipmap);
@@ -42,9 +61,19 @@ impl ShaderVariant {
     pub fn label(&self) -> String {
         match self {
             Self::GBuffer => "GBufferPass::shader".into(),
-            Self::Lighting { tile, mode } => {
-                format!("LightingPass::shader({mode:?}, {}px)", tile.pixels())
+            Self::Lighting {
+                tile,
+                mode: ShadingMode::Tiled,
+                culling,
+            } => format!(
+                "LightingPass::shader(tiled, {}, {}px)",
+                culling.name(),
+                tile.pixels()
+            ),
+            Self::Lighting { tile, .. } => {
+                format!("LightingPass::shader(brute, {}px)", tile.pixels())
             }
+            Self::Binning => "BinningPass::shader".into(),
             Self::Present { encode_srgb } => format!("PresentPass::shader(srgb={encode_srgb})"),
             Self::Mipmap => "MipmapPass::shader".into(),
             Self::Markers => "MarkerPass::shader".into(),
@@ -56,15 +85,23 @@ impl ShaderVariant {
         let shared = shared_constants();
         match *self {
             Self::GBuffer => [&shared, COMMON, GBUFFER].concat(),
-            Self::Lighting { tile, mode } => {
+            Self::Lighting {
+                tile,
+                mode,
+                culling,
+            } => {
                 let constants = format!(
-                    "const TILE_SIZE: u32 = {}u;\nconst GROUP_SIZE: u32 = {}u;\nconst CULL: bool = {};\n",
+                    "const TILE_SIZE: u32 = {}u;\nconst GROUP_SIZE: u32 = {}u;\nconst CULL: bool = {};\n\
+                     const BINNED: bool = {};\nconst DEPTH_SLICES: bool = {};\n",
                     tile.pixels(),
                     tile.group_size(),
-                    mode == ShadingMode::Tiled
+                    mode == ShadingMode::Tiled,
+                    culling.binned(),
+                    culling == Culling::BinnedDepth,
                 );
                 [&shared, &constants, COMMON, LIGHTING_EQUATIONS, LIGHTING].concat()
             }
+            Self::Binning => [&shared, COMMON, BINNING].concat(),
             Self::Present { encode_srgb } => {
                 let constants = format!("const ENCODE_SRGB: bool = {encode_srgb};\n");
                 [&shared, &constants, COMMON, PRESENT].concat()

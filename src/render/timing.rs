@@ -12,11 +12,15 @@ use crate::error::{Error, Result};
 pub const SCOPES: [&str; 3] = ["GBufferPass", "LightingPass", "PresentPass"];
 /// The scope of the light markers, in frames that draw them.
 pub const MARKER_SCOPE: &str = "MarkerPass";
+/// The scope of the light-binning pre-pass, in frames that bin.
+pub const BINNING_SCOPE: &str = "BinningPass";
 
 /// GPU milliseconds of each pass of one frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PassTimes {
     pub gbuffer_ms: f64,
+    /// The light-binning pre-pass (0 in frames without it).
+    pub binning_ms: f64,
     pub lighting_ms: f64,
     pub present_ms: f64,
     /// The light markers (0 in frames without them).
@@ -25,7 +29,7 @@ pub struct PassTimes {
 
 impl PassTimes {
     pub fn total_ms(&self) -> f64 {
-        self.gbuffer_ms + self.lighting_ms + self.markers_ms + self.present_ms
+        self.gbuffer_ms + self.binning_ms + self.lighting_ms + self.markers_ms + self.present_ms
     }
 
     /// The times of one frame's scopes; None unless every pass was timed.
@@ -37,6 +41,7 @@ impl PassTimes {
         };
         Some(Self {
             gbuffer_ms: ms(SCOPES[0])?,
+            binning_ms: ms(BINNING_SCOPE).unwrap_or(0.0),
             lighting_ms: ms(SCOPES[1])?,
             present_ms: ms(SCOPES[2])?,
             markers_ms: ms(MARKER_SCOPE).unwrap_or(0.0),
@@ -71,7 +76,7 @@ impl Spread {
     }
 }
 
-/// Timestamp scopes around the three passes. Create with [`GpuTimer::new`] (None where the
+/// Timestamp scopes around the passes. Create with [`GpuTimer::new`] (None where the
 /// device lacks `TIMESTAMP_QUERY`), pass to `Renderer::render`, call [`GpuTimer::after_submit`]
 /// after each submit and [`GpuTimer::collect`] whenever results are wanted.
 pub struct GpuTimer {

@@ -55,7 +55,7 @@ pub fn try_render(
         output_format: OFFSCREEN_FORMAT,
         tile_size,
     };
-    let renderer = Renderer::new(&gpu.device, config)?;
+    let mut renderer = Renderer::new(&gpu.device, config)?;
     let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, scene)?;
     let output = OffscreenTarget::new(&gpu.device, width, height)?;
     let mut encoder = gpu.device.create_command_encoder(&Default::default());

@@ -8,7 +8,7 @@ use tilelight::cli;
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     DebugView, GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer,
-    RendererConfig, Spread, OFFSCREEN_FORMAT,
+    RendererConfig, ShadingMode, Spread, OFFSCREEN_FORMAT,
 };
 
 use crate::{Args, FramePacer, Stage};
@@ -21,11 +21,15 @@ struct Report {
     width: u32,
     height: u32,
     mode: &'static str,
+    /// The culling of tiled shading (flat, binned, binned-depth); absent for brute force.
+    culling: Option<&'static str>,
     tile: u32,
     frames: u64,
     /// "gpu timestamps", or "cpu wall time" where the adapter has no timestamp queries.
     timing_source: &'static str,
     gbuffer_ms: Option<Spread>,
+    /// The light-binning pre-pass, when it runs.
+    binning_ms: Option<Spread>,
     lighting_ms: Option<Spread>,
     present_ms: Option<Spread>,
     /// The light markers, when drawn.
@@ -46,15 +50,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         output_format: OFFSCREEN_FORMAT,
         tile_size: args.frame.tile,
     };
-    let renderer = Renderer::new(&gpu.device, config)?;
+    let mut renderer = Renderer::new(&gpu.device, config)?;
     let mut gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
     let output = OffscreenTarget::new(&gpu.device, args.frame.width, args.frame.height)?;
     let mut timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
     let mut options = RenderOptions {
-        mode: args.frame.mode,
-        debug_view: args.frame.view,
         show_lights: args.show_lights(),
-        ..Default::default()
+        ..args.frame.render_options()
     };
     let frames = args.frames.unwrap_or(120);
     let progress = indicatif::ProgressBar::new(frames);
@@ -71,23 +73,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut completions = vec![Instant::now()];
     let mut pacer = FramePacer::default();
     let camera = stage.scene.camera;
-    let render_frame =
-        |gpu_scene: &GpuScene, options: &RenderOptions, timer: Option<&mut GpuTimer>| {
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            renderer.render(
-                &gpu.queue,
-                &mut encoder,
-                gpu_scene,
-                &camera,
-                options,
-                &output.view,
-                timer,
-            )?;
-            anyhow::Ok(gpu.queue.submit([encoder.finish()]))
-        };
+    let render_frame = |renderer: &mut Renderer,
+                        gpu_scene: &GpuScene,
+                        options: &RenderOptions,
+                        timer: Option<&mut GpuTimer>| {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        renderer.render(
+            &gpu.queue,
+            &mut encoder,
+            gpu_scene,
+            &camera,
+            options,
+            &output.view,
+            timer,
+        )?;
+        anyhow::Ok(gpu.queue.submit([encoder.finish()]))
+    };
     for frame in 0..frames {
         update_ms.push(stage.update(frame as f32 / 60.0, &gpu, &mut gpu_scene)?);
-        let submission = render_frame(&gpu_scene, &options, timer.as_mut())?;
+        let submission = render_frame(&mut renderer, &gpu_scene, &options, timer.as_mut())?;
         if let Some(t) = timer.as_mut() {
             t.after_submit();
             pass_times.extend(t.collect(&gpu.device, false));
@@ -109,14 +113,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .collect();
     // Culling statistics from one more frame, outside the timed ones.
     let stats = {
-        render_frame(&gpu_scene, &options, None)?;
+        render_frame(&mut renderer, &gpu_scene, &options, None)?;
         renderer.read_tile_stats(&gpu.device, &gpu.queue)?
     };
     if let Some(path) = &args.screenshot {
         if args.frame.view == DebugView::Heatmap {
             options.heatmap_max = stats.heatmap_scale();
         }
-        render_frame(&gpu_scene, &options, None)?;
+        render_frame(&mut renderer, &gpu_scene, &options, None)?;
         cli::write_image(&output.read(&gpu.device, &gpu.queue)?, path)?;
         println!("wrote {}", path.display());
     }
@@ -133,6 +137,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         width: args.frame.width,
         height: args.frame.height,
         mode: args.frame.mode.name(),
+        culling: (options.mode == ShadingMode::Tiled).then(|| options.culling.name()),
         tile: args.frame.tile.pixels(),
         frames,
         timing_source: if pass_times.is_empty() {
@@ -141,6 +146,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "gpu timestamps"
         },
         gbuffer_ms: pick(|t| t.gbuffer_ms),
+        binning_ms: pick(|t| t.binning_ms)
+            .filter(|_| options.mode == ShadingMode::Tiled && options.culling.binned()),
         lighting_ms: pick(|t| t.lighting_ms),
         present_ms: pick(|t| t.present_ms),
         markers_ms: pick(|t| t.markers_ms).filter(|_| options.show_lights),
@@ -159,8 +166,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 
 fn print_table(r: &Report) {
     println!(
-        "{} lights, {}x{}, {} mode, {}px tiles, {} frames, {}",
-        r.lights, r.width, r.height, r.mode, r.tile, r.frames, r.scene
+        "{} lights, {}x{}, {} mode{}, {}px tiles, {} frames, {}",
+        r.lights,
+        r.width,
+        r.height,
+        r.mode,
+        r.culling
+            .map(|c| format!(" ({c} culling)"))
+            .unwrap_or_default(),
+        r.tile,
+        r.frames,
+        r.scene
     );
     println!("{:<22} {:>10} {:>10}", "", "median", "p95");
     let row = |name: &str, s: Option<Spread>| match s {
@@ -168,6 +184,9 @@ fn print_table(r: &Report) {
         None => println!("{name:<22} {:>10} {:>10}", "n/a", "n/a"),
     };
     row("G-buffer (GPU)", r.gbuffer_ms);
+    if r.binning_ms.is_some() {
+        row("binning (GPU)", r.binning_ms);
+    }
     row("lighting (GPU)", r.lighting_ms);
     if r.markers_ms.is_some() {
         row("light markers (GPU)", r.markers_ms);

@@ -2,8 +2,8 @@
 //! and debug views.
 //!
 //! Window keys: WASD move, Q/E down/up, drag with the left mouse button to look, M switch tiled
-//! and brute force, V cycle the debug views, L show or hide the light markers, Up/Down
-//! double/halve the light count, Esc quit.
+//! and brute force, C cycle the culling (binned, binned-depth, flat), V cycle the debug views,
+//! L show or hide the light markers, Up/Down double/halve the light count, Esc quit.
 
 mod fly_camera;
 mod headless;

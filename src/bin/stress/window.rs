@@ -227,10 +227,8 @@ impl WindowState {
             fly: FlyCamera::new(stage.scene.camera, size_of_scene),
             timer,
             options: RenderOptions {
-                mode: args.frame.mode,
-                debug_view: args.frame.view,
                 show_lights: args.show_lights(),
-                ..Default::default()
+                ..args.frame.render_options()
             },
             window,
             surface,
@@ -326,14 +324,14 @@ impl WindowState {
     fn update_title(&self, fps: f64) {
         let times = self.last_times.map_or("GPU times n/a".to_string(), |t| {
             format!(
-                "G {:.2} L {:.2} P {:.2} ms",
-                t.gbuffer_ms, t.lighting_ms, t.present_ms
+                "G {:.2} B {:.2} L {:.2} P {:.2} ms",
+                t.gbuffer_ms, t.binning_ms, t.lighting_ms, t.present_ms
             )
         });
         self.window.set_title(&format!(
             "tilelight stress - {} lights - {} {}px - {} - {fps:.1} fps - {times}",
             self.stage.light_count(),
-            self.options.mode.name(),
+            cli::shading_name(&self.options),
             self.renderer.config().tile_size.pixels(),
             self.options.debug_view.name(),
         ));
@@ -386,6 +384,7 @@ impl ApplicationHandler for App {
                 match key {
                     KeyCode::Escape => event_loop.exit(),
                     KeyCode::KeyM => state.options.mode = state.options.mode.toggled(),
+                    KeyCode::KeyC => state.options.culling = state.options.culling.next(),
                     KeyCode::KeyV => state.options.debug_view = state.options.debug_view.next(),
                     KeyCode::KeyL => state.options.show_lights = !state.options.show_lights,
                     KeyCode::ArrowUp => {

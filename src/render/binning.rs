@@ -1,0 +1,269 @@
+//! Light-binning pass (compute): each light marks the coarse screen tiles its range can reach
+//! in per-coarse-tile bitmasks, which the lighting pass's tiles read instead of every light.
+
+use crate::error::{Error, Result};
+use crate::render::layout::{entries, storage_entry};
+use crate::render::readback;
+use crate::render::shaders::ShaderVariant;
+
+/// Side of a coarse tile in pixels, unless the masks would not fit one storage binding; then
+/// it doubles until they do (see [`BinningGrid::new`]). Unreal's light grid and HDRP
+/// pre-cull on 64-pixel tiles too.
+pub const COARSE_SIZE: u32 = 64;
+/// Lights a summary bit stands for: a round of the lighting pass (`CHUNK`, `WINDOW`).
+pub const SUMMARY_LIGHTS: u32 = 1024;
+/// Invocations of a binning workgroup, one a light (`GROUP` in binning.wgsl).
+pub const GROUP: u32 = 64;
+/// Most workgroups along one dispatch dimension (the WebGPU limit).
+const MAX_GROUPS_X: u32 = 65535;
+
+/// The coarse grid and the layout of its masks for one size and light count: per coarse
+/// tile, `summary_words` (a bit per 1024 lights) then `mask_words` (a bit per light).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BinningGrid {
+    pub coarse_size: u32,
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+    pub summary_words: u32,
+    pub mask_words: u32,
+}
+
+impl BinningGrid {
+    /// The grid for `width` x `height` and `lights`: 64-pixel coarse tiles, or larger ones
+    /// where the masks would pass `limit` bytes (one storage binding). A single coarse tile
+    /// needs only a bit a light, far less than the lights' own 64 bytes, so a grid always
+    /// exists for lights that fit the device.
+    pub fn new(width: u32, height: u32, lights: u32, limit: u64) -> Self {
+        let summary_words = lights.div_ceil(32 * SUMMARY_LIGHTS);
+        let mask_words = lights.div_ceil(32);
+        let mut coarse_size = COARSE_SIZE;
+        loop {
+            let grid = Self {
+                coarse_size,
+                tiles_x: width.div_ceil(coarse_size),
+                tiles_y: height.div_ceil(coarse_size),
+                summary_words,
+                mask_words,
+            };
+            if grid.bytes() <= limit || (grid.tiles_x == 1 && grid.tiles_y == 1) {
+                return grid;
+            }
+            coarse_size *= 2;
+        }
+    }
+
+    pub fn coarse_tiles(&self) -> u64 {
+        u64::from(self.tiles_x) * u64::from(self.tiles_y)
+    }
+
+    /// Bytes of masks the binning pass clears and fills each frame.
+    pub fn bytes(&self) -> u64 {
+        self.coarse_tiles() * u64::from(self.summary_words + self.mask_words) * 4
+    }
+}
+
+/// The binning pipeline and the mask buffer, grown as sizes and light counts need.
+pub struct BinningPass {
+    pipeline: wgpu::ComputePipeline,
+    /// Group 1 of the binning pass: the masks, written.
+    masks_layout: wgpu::BindGroupLayout,
+    /// Group 3 of the lighting pass: the masks, read.
+    read_layout: wgpu::BindGroupLayout,
+    masks: wgpu::Buffer,
+    write_group: wgpu::BindGroup,
+    read_group: wgpu::BindGroup,
+    /// The grid of the last frame binned.
+    binned: Option<BinningGrid>,
+}
+
+/// The binning masks of a frame, read back: which lights each coarse tile holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BinningMasks {
+    pub grid: BinningGrid,
+    /// Per coarse tile, row-major: `summary_words` then `mask_words`.
+    pub words: Vec<u32>,
+}
+
+impl BinningMasks {
+    fn tile(&self, x: u32, y: u32) -> &[u32] {
+        let stride = (self.grid.summary_words + self.grid.mask_words) as usize;
+        let start = (y * self.grid.tiles_x + x) as usize * stride;
+        &self.words[start..start + stride]
+    }
+
+    /// The lights binned into coarse tile (x, y), ascending.
+    pub fn lights(&self, x: u32, y: u32) -> Vec<u32> {
+        let masks = &self.tile(x, y)[self.grid.summary_words as usize..];
+        bits(masks).collect()
+    }
+
+    /// The 1024-light windows whose summary bit coarse tile (x, y) has set, ascending.
+    pub fn windows(&self, x: u32, y: u32) -> Vec<u32> {
+        bits(&self.tile(x, y)[..self.grid.summary_words as usize]).collect()
+    }
+}
+
+/// The indices of the set bits of `words`, low bit of word 0 first.
+fn bits(words: &[u32]) -> impl Iterator<Item = u32> + '_ {
+    words.iter().enumerate().flat_map(|(w, &word)| {
+        (0..32)
+            .filter(move |b| word & (1 << b) != 0)
+            .map(move |b| w as u32 * 32 + b)
+    })
+}
+
+impl BinningPass {
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        lights_layout: &wgpu::BindGroupLayout,
+        read_layout: &wgpu::BindGroupLayout,
+    ) -> Self {
+        let masks_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("BinningPass::masks_layout"),
+            entries: &[storage_entry(0, wgpu::ShaderStages::COMPUTE, false)],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("BinningPass::pipeline_layout"),
+            bind_group_layouts: &[Some(frame_layout), Some(&masks_layout), Some(lights_layout)],
+            immediate_size: 0,
+        });
+        let variant = ShaderVariant::Binning;
+        let module = variant.create_module(device);
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("BinningPass"),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let (masks, write_group, read_group) =
+            Self::allocate(device, &masks_layout, read_layout, 4);
+        Self {
+            pipeline,
+            masks_layout,
+            read_layout: read_layout.clone(),
+            masks,
+            write_group,
+            read_group,
+            binned: None,
+        }
+    }
+
+    /// The masks of the last frame binned (None before one), read back.
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Option<BinningMasks>> {
+        let Some(grid) = self.binned else {
+            return Ok(None);
+        };
+        let bytes = readback::read_buffer(device, queue, &self.masks)?;
+        let mut words: Vec<u32> = bytemuck::pod_collect_to_vec(&bytes);
+        words.truncate((grid.bytes() / 4) as usize);
+        Ok(Some(BinningMasks { grid, words }))
+    }
+
+    fn allocate(
+        device: &wgpu::Device,
+        masks_layout: &wgpu::BindGroupLayout,
+        read_layout: &wgpu::BindGroupLayout,
+        bytes: u64,
+    ) -> (wgpu::Buffer, wgpu::BindGroup, wgpu::BindGroup) {
+        let masks = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("BinningPass::masks"),
+            size: bytes.max(4),
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let group = |layout, label| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout,
+                entries: &entries([masks.as_entire_binding()]),
+            })
+        };
+        let write_group = group(masks_layout, "BinningPass::masks");
+        let read_group = group(read_layout, "LightingPass::coarse_masks");
+        (masks, write_group, read_group)
+    }
+
+    /// The grid for this frame, with the mask buffer grown to hold it (by half as much
+    /// again, so that a slowly growing light count does not reallocate every frame).
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        lights: u32,
+    ) -> Result<BinningGrid> {
+        let limits = device.limits();
+        let limit = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        let grid = BinningGrid::new(width, height, lights, limit);
+        if grid.bytes() > limit {
+            return Err(Error::ExceedsDevice {
+                what: format!("the light-binning masks of {lights} lights"),
+                size: grid.bytes(),
+                limit,
+                unit: "bytes",
+            });
+        }
+        if grid.bytes() > self.masks.size() {
+            let bytes = (grid.bytes() + grid.bytes() / 2).min(limit);
+            (self.masks, self.write_group, self.read_group) =
+                Self::allocate(device, &self.masks_layout, &self.read_layout, bytes);
+        }
+        Ok(grid)
+    }
+
+    /// Group 3 of the lighting pass.
+    pub fn read_group(&self) -> &wgpu::BindGroup {
+        &self.read_group
+    }
+
+    /// Clears the masks of `grid` and bins `lights` lights into them.
+    pub fn encode(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        grid: &BinningGrid,
+        frame: &wgpu::BindGroup,
+        lights_group: &wgpu::BindGroup,
+        lights: u32,
+        timestamp_writes: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        self.binned = Some(*grid);
+        encoder.clear_buffer(&self.masks, 0, Some(grid.bytes().max(4)));
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("BinningPass"),
+            timestamp_writes,
+        });
+        let groups = lights.div_ceil(GROUP);
+        if groups > 0 {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(1, &self.write_group, &[]);
+            pass.set_bind_group(2, lights_group, &[]);
+            pass.dispatch_workgroups(groups.min(MAX_GROUPS_X), groups.div_ceil(MAX_GROUPS_X), 1);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coarse_tiles_grow_until_the_masks_fit() {
+        let grid = BinningGrid::new(1280, 720, 65536, 128 << 20);
+        assert_eq!((grid.coarse_size, grid.tiles_x, grid.tiles_y), (64, 20, 12));
+        assert_eq!((grid.summary_words, grid.mask_words), (2, 2048));
+        assert_eq!(grid.bytes(), 240 * 2050 * 4);
+        let small = BinningGrid::new(1280, 720, 65536, 1 << 20);
+        assert_eq!(small.coarse_size, 256);
+        assert!(small.bytes() <= 1 << 20);
+        let none = BinningGrid::new(640, 360, 0, 1 << 20);
+        assert_eq!(none.bytes(), 0);
+    }
+}
