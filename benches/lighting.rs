@@ -1,11 +1,13 @@
-//! GPU timing benchmarks: tiled vs brute force across light counts, resolutions and tile
-//! sizes on the fixed benchmark scene, with culling tightness, memory figures and plots.
+//! GPU timing benchmarks: brute force and the three culling variants of tiled shading (flat,
+//! binned, binned-depth) across light counts, resolutions and tile sizes on the fixed
+//! benchmark scene, side by side in one run, with culling tightness, memory figures and plots.
 //!
 //! `cargo bench --bench lighting` runs the default sweep, sized for a 2-core machine with
 //! software Vulkan (configurations predicted to take too long are skipped and listed);
 //! `cargo bench --bench lighting -- --full` runs every configuration (for a real GPU).
-//! `--lights 1024,4096 --res 1280x720 --tile 16 --mode tiled` restrict the sweep (quick A/B runs).
-//! Results go to target/bench/: results.json, results.csv and three PNG plots.
+//! `--lights 1024,4096 --res 1280x720 --tile 16 --mode tiled --culling flat,binned` restrict
+//! the sweep (quick A/B runs); `--out DIR` writes elsewhere than target/bench (one folder per
+//! driver). Results: results.json, results.csv and PNG plots.
 //!
 //! The scene: `generated::boxes()` (96-unit ground plane, 12x12 boxes) with a seeded light
 //! field over its footprint, 75% point / 25% spot lights, ranges 2 to 6 units, seed 2024.
@@ -18,12 +20,12 @@ use serde::Serialize;
 use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
-    GpuTimer, OffscreenTarget, PassTimes, RenderOptions, RenderTargets, Renderer, RendererConfig,
-    ShadingMode, Spread, TileSize, LIGHT_BYTES, OFFSCREEN_FORMAT,
+    Culling, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, RenderTargets, Renderer,
+    RendererConfig, ShadingMode, Spread, TileSize, CELL_SIZE, LIGHT_BYTES, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, LightField};
 
-const LIGHTS: [usize; 5] = [256, 1024, 4096, 16384, 65536];
+const LIGHTS: [usize; 6] = [256, 1024, 4096, 16384, 65536, 262144];
 const RESOLUTIONS: [(u32, u32); 3] = [(640, 360), (1280, 720), (1920, 1080)];
 const SEED: u64 = 2024;
 /// The configurations the README sets targets for; never skipped.
@@ -36,11 +38,28 @@ struct Config {
     height: u32,
     #[serde(serialize_with = "mode_name")]
     mode: ShadingMode,
+    /// The culling of tiled shading; None for brute force.
+    #[serde(serialize_with = "culling_name")]
+    culling: Option<Culling>,
     tile: u32,
+}
+
+impl Config {
+    /// brute, flat, binned or binned-depth.
+    fn variant(&self) -> &'static str {
+        self.culling.map_or(self.mode.name(), Culling::name)
+    }
 }
 
 fn mode_name<S: serde::Serializer>(mode: &ShadingMode, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(mode.name())
+}
+
+fn culling_name<S: serde::Serializer>(c: &Option<Culling>, s: S) -> Result<S::Ok, S::Error> {
+    match c {
+        Some(c) => s.serialize_str(c.name()),
+        None => s.serialize_none(),
+    }
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -48,6 +67,8 @@ struct Measurement {
     config: Config,
     frames: usize,
     gbuffer_ms: Spread,
+    /// The light-binning pre-pass (zeros for flat and brute force).
+    binning_ms: Spread,
     lighting_ms: Spread,
     present_ms: Spread,
     frame_wall_ms: Spread,
@@ -59,6 +80,9 @@ struct Measurement {
     reaching_per_pixel: Option<f64>,
     /// shaded_per_pixel / reaching_per_pixel (1.0 is the limit).
     culling_tightness: Option<f64>,
+    /// The least tightness culling with one list per 8x8 cell can reach: per pixel, the
+    /// lights that truly reach any pixel of its cell, over those that reach it.
+    cell_limit_tightness: Option<f64>,
     /// Brute-force lighting ms / this lighting ms, brute force measured in the same run.
     speedup_vs_brute: Option<f64>,
     /// Bytes of render targets per pixel: the G-buffer, depth and HDR textures plus the RGBA8
@@ -67,6 +91,11 @@ struct Measurement {
     /// Bytes of per-tile culling statistics per pixel (a buffer, not a render target).
     tile_stats_bytes_per_pixel: f64,
     light_bytes_per_light: u64,
+    /// Bytes of light-binning masks cleared and filled each frame (0 without binning).
+    binning_mask_bytes: u64,
+    binning_mask_bytes_per_light: f64,
+    /// Side of a coarse tile in pixels (0 without binning).
+    coarse_tile: u32,
     /// GPU objects (buffers, textures, views, bind groups) created during the timed frames.
     gpu_objects_created_per_frame: f64,
 }
@@ -77,6 +106,8 @@ struct Options {
     resolutions: Vec<(u32, u32)>,
     tiles: Vec<TileSize>,
     modes: Vec<ShadingMode>,
+    cullings: Vec<Culling>,
+    out: std::path::PathBuf,
 }
 
 fn list<T>(value: Option<String>, parse: impl Fn(&str) -> Option<T>) -> Vec<T> {
@@ -94,8 +125,10 @@ fn main() {
         full: false,
         lights: LIGHTS.to_vec(),
         resolutions: RESOLUTIONS.to_vec(),
-        tiles: TileSize::ALL.to_vec(),
+        tiles: vec![TileSize::Px16],
         modes: vec![ShadingMode::BruteForce, ShadingMode::Tiled],
+        cullings: Culling::ALL.to_vec(),
+        out: Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench"),
     };
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
@@ -111,9 +144,17 @@ fn main() {
             }
             "--tile" => options.tiles = list(args.next(), |v| v.parse().ok()),
             "--mode" => options.modes = list(args.next(), |v| v.parse().ok()),
+            "--culling" => options.cullings = list(args.next(), |v| v.parse().ok()),
+            "--out" => match args.next() {
+                Some(dir) => options.out = dir.into(),
+                None => {
+                    eprintln!("--out needs a folder");
+                    std::process::exit(1);
+                }
+            },
             other => {
                 eprintln!(
-                    "unknown argument '{other}' (known: --full, --lights, --res, --tile, --mode)"
+                    "unknown argument '{other}' (known: --full, --lights, --res, --tile, --mode, --culling, --out)"
                 );
                 std::process::exit(1);
             }
@@ -136,9 +177,9 @@ fn main() {
         update.lights, update.ms.median, update.ms.p95
     );
     let results = sweep(&gpu, &options);
-    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench");
-    std::fs::create_dir_all(&out).expect("create target/bench");
-    write_outputs(&out, &adapter, &update, &results);
+    let out = &options.out;
+    std::fs::create_dir_all(out).expect("create the output folder");
+    write_outputs(out, &adapter, &update, &results);
     println!(
         "{} configurations in {:.0} s; wrote {}",
         results.len(),
@@ -158,8 +199,9 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     let mut results: Vec<Measurement> = Vec::new();
     // Lighting ms per (resolution, tile, mode) at the last light count measured, to predict
     // the next: lighting cost grows about linearly with the light count.
-    let mut last: HashMap<(u32, u32, u32, ShadingMode), (usize, f64)> = HashMap::new();
-    let mut reaching: HashMap<(usize, u32), Vec<u32>> = HashMap::new();
+    let mut last: HashMap<(u32, u32, u32, &str), (usize, f64)> = HashMap::new();
+    // Per pixel: lights truly reaching it, and lights truly reaching its cell.
+    let mut reaching: HashMap<(usize, u32), (Vec<u32>, Vec<u32>)> = HashMap::new();
     let mut skipped = Vec::new();
     for &(width, height) in &options.resolutions {
         for &tile in &options.tiles {
@@ -169,7 +211,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                 output_format: OFFSCREEN_FORMAT,
                 tile_size: tile,
             };
-            let renderer = Renderer::new(&gpu.device, config).expect("renderer");
+            let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
             let mut scene = base.clone();
             let mut gpu_scene = renderer
                 .upload_scene(&gpu.device, &gpu.queue, &scene)
@@ -180,12 +222,19 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                 gpu_scene
                     .set_lights(&gpu.device, &gpu.queue, &scene.lights)
                     .expect("lights");
-                for &mode in &options.modes {
+                let variants = options.modes.iter().flat_map(|&mode| match mode {
+                    ShadingMode::BruteForce => vec![(mode, None)],
+                    ShadingMode::Tiled => {
+                        options.cullings.iter().map(|&c| (mode, Some(c))).collect()
+                    }
+                });
+                for (mode, culling) in variants {
                     let c = Config {
                         lights,
                         width,
                         height,
                         mode,
+                        culling,
                         tile: tile.pixels(),
                     };
                     // Brute force does the same work at every tile size: once is enough.
@@ -193,7 +242,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                     {
                         continue;
                     }
-                    let key = (width, height, tile.pixels(), mode);
+                    let key = (width, height, tile.pixels(), c.variant());
                     let predicted = last.get(&key).map(|&(n, ms)| ms * lights as f64 / n as f64);
                     let cap = match mode {
                         ShadingMode::Tiled => TILED_CAP_MS,
@@ -209,30 +258,38 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         (false, Some(p)) => ((6000.0 / p) as usize).clamp(2, 10),
                         (false, None) => 5,
                     };
-                    let m = measure(gpu, &renderer, &gpu_scene, &scene, &output, c, frames);
+                    let mut m = measure(gpu, &mut renderer, &gpu_scene, &scene, &output, c, frames);
                     last.insert(key, (lights, m.lighting_ms.median));
+                    // Culling tightness: shaded lights per pixel over the lights that truly
+                    // reach it (from the CPU reference on the read-back G-buffer).
+                    if mode == ShadingMode::Tiled {
+                        let gbuffer = renderer
+                            .read_gbuffer(&gpu.device, &gpu.queue)
+                            .expect("gbuffer");
+                        let (counts, per_cell) =
+                            reaching.entry((lights, width)).or_insert_with(|| {
+                                (
+                                    reference::count_reaching_lights(&gbuffer, &scene.lights),
+                                    reference::count_reaching_per_block(
+                                        &gbuffer,
+                                        &scene.lights,
+                                        CELL_SIZE,
+                                    ),
+                                )
+                            });
+                        let covered = (0..counts.len())
+                            .filter(|&i| gbuffer.surface(i).is_some())
+                            .count() as f64;
+                        let mean = |c: &[u32]| {
+                            c.iter().map(|&c| f64::from(c)).sum::<f64>() / covered.max(1.0)
+                        };
+                        let reach = mean(counts).max(f64::MIN_POSITIVE);
+                        m.reaching_per_pixel = Some(reach);
+                        m.culling_tightness = Some(m.shaded_per_pixel / reach);
+                        m.cell_limit_tightness = Some(mean(per_cell) / reach);
+                    }
                     print_row(&m);
                     results.push(m);
-                }
-                // Culling tightness: shaded lights per pixel over the lights that truly
-                // reach it (from the CPU reference on the read-back G-buffer).
-                if let Some(m) = results
-                    .last_mut()
-                    .filter(|m| m.config.mode == ShadingMode::Tiled && m.config.lights == lights)
-                {
-                    let gbuffer = renderer
-                        .read_gbuffer(&gpu.device, &gpu.queue)
-                        .expect("gbuffer");
-                    let counts = reaching.entry((lights, width)).or_insert_with(|| {
-                        reference::count_reaching_lights(&gbuffer, &scene.lights)
-                    });
-                    let covered = (0..counts.len())
-                        .filter(|&i| gbuffer.surface(i).is_some())
-                        .count() as f64;
-                    let reach =
-                        counts.iter().map(|&c| f64::from(c)).sum::<f64>() / covered.max(1.0);
-                    m.reaching_per_pixel = Some(reach);
-                    m.culling_tightness = Some(m.shaded_per_pixel / reach.max(f64::MIN_POSITIVE));
                 }
             }
         }
@@ -255,8 +312,12 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         println!("skipped (predicted over {TILED_CAP_MS} ms tiled / {BRUTE_CAP_MS} ms brute per frame; run with --full):");
         for c in skipped {
             println!(
-                "  {:?} {} lights {}x{} tile {}",
-                c.mode, c.lights, c.width, c.height, c.tile
+                "  {} {} lights {}x{} tile {}",
+                c.variant(),
+                c.lights,
+                c.width,
+                c.height,
+                c.tile
             );
         }
     }
@@ -281,7 +342,7 @@ fn gpu_objects(gpu: &GpuContext) -> usize {
 
 fn measure(
     gpu: &GpuContext,
-    renderer: &Renderer,
+    renderer: &mut Renderer,
     gpu_scene: &tilelight::GpuScene,
     scene: &tilelight::Scene,
     output: &OffscreenTarget,
@@ -291,9 +352,12 @@ fn measure(
     let mut timer = GpuTimer::new(&gpu.device, &gpu.queue).expect("timestamps");
     let options = RenderOptions {
         mode: config.mode,
+        culling: config.culling.unwrap_or(Culling::Flat),
         ..Default::default()
     };
-    let frame = |timer: &mut GpuTimer| -> (PassTimes, f64) {
+    let binned = config.culling.is_some_and(Culling::binned);
+    let grid = renderer.binning_grid(config.lights as u32);
+    let mut frame = |timer: &mut GpuTimer| -> (PassTimes, f64) {
         let start = Instant::now();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         renderer
@@ -341,6 +405,7 @@ fn measure(
         config,
         frames,
         gbuffer_ms: pick(|t| t.gbuffer_ms),
+        binning_ms: pick(|t| t.binning_ms),
         lighting_ms: pick(|t| t.lighting_ms),
         present_ms: pick(|t| t.present_ms),
         frame_wall_ms: Spread::of(samples.iter().map(|(_, w)| *w).collect()),
@@ -349,12 +414,20 @@ fn measure(
         shaded_per_pixel: shaded as f64 / covered.max(1) as f64,
         reaching_per_pixel: None,
         culling_tightness: None,
+        cell_limit_tightness: None,
         speedup_vs_brute: None,
         // The caller's output texture (RGBA8) counts as a target too.
         render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel() + 4,
         tile_stats_bytes_per_pixel: f64::from(renderer.config().tile_size.stats_words() * 4)
             / f64::from(config.tile * config.tile),
         light_bytes_per_light: LIGHT_BYTES,
+        binning_mask_bytes: if binned { grid.bytes() } else { 0 },
+        binning_mask_bytes_per_light: if binned {
+            grid.bytes() as f64 / config.lights.max(1) as f64
+        } else {
+            0.0
+        },
+        coarse_tile: if binned { grid.coarse_size } else { 0 },
         gpu_objects_created_per_frame: (objects_after.saturating_sub(objects_before)) as f64
             / frames as f64,
     }
@@ -363,21 +436,22 @@ fn measure(
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>5} {:>6} lights {:>4}x{:<4} tile {:>2}: lighting {:>9.2} ms (p95 {:>9.2}), gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), {} frames",
-        match c.mode {
-            ShadingMode::Tiled => "tiled",
-            ShadingMode::BruteForce => "brute",
-        },
+        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
+        c.variant(),
         c.lights,
         c.width,
         c.height,
         c.tile,
         m.lighting_ms.median,
         m.lighting_ms.p95,
+        m.binning_ms.median,
         m.gbuffer_ms.median,
         m.present_ms.median,
         m.lights_per_tile_mean,
         m.lights_per_tile_max,
+        m.culling_tightness
+            .zip(m.cell_limit_tightness)
+            .map_or("n/a".into(), |(t, l)| format!("{t:.2} (cell limit {l:.2})")),
         m.frames
     );
 }
@@ -444,21 +518,22 @@ fn write_outputs(out: &Path, adapter: &str, update: &UpdateCost, results: &[Meas
     .expect("write results.json");
 
     let mut csv = String::from(
-        "mode,lights,width,height,tile,frames,gbuffer_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,gpu_objects_per_frame\n",
+        "variant,lights,width,height,tile,frames,gbuffer_ms,binning_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,gpu_objects_per_frame\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
         let c = &m.config;
         csv +=
             &format!(
-            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{:.3},{},{}\n",
-            if c.mode == ShadingMode::Tiled { "tiled" } else { "brute" },
+            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{}\n",
+            c.variant(),
             c.lights,
             c.width,
             c.height,
             c.tile,
             m.frames,
             m.gbuffer_ms.median,
+            m.binning_ms.median,
             m.lighting_ms.median,
             m.lighting_ms.p95,
             m.present_ms.median,
@@ -468,10 +543,13 @@ fn write_outputs(out: &Path, adapter: &str, update: &UpdateCost, results: &[Meas
             m.shaded_per_pixel,
             opt(m.reaching_per_pixel),
             opt(m.culling_tightness),
+            opt(m.cell_limit_tightness),
             opt(m.speedup_vs_brute),
             m.render_target_bytes_per_pixel,
             m.tile_stats_bytes_per_pixel,
             m.light_bytes_per_light,
+            m.binning_mask_bytes,
+            m.coarse_tile,
             m.gpu_objects_created_per_frame
         );
     }
@@ -482,7 +560,9 @@ fn write_outputs(out: &Path, adapter: &str, update: &UpdateCost, results: &[Meas
 }
 
 mod plots {
-    //! PNG plots of the results, drawn with plotters into a buffer and encoded by `image`.
+    //! PNG plots of the results, drawn with plotters into a buffer and encoded by `image`:
+    //! one panel per resolution, one line per variant (and tile size), the legend in a strip
+    //! of its own so that it never covers a line.
 
     use std::path::Path;
 
@@ -491,9 +571,23 @@ mod plots {
     use super::{Measurement, ShadingMode};
 
     const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-    const SIZE: (u32, u32) = (900, 600);
+    const PANEL: (u32, u32) = (420, 460);
+    const LEGEND_WIDTH: u32 = 190;
+    const VARIANTS: [&str; 4] = ["brute", "flat", "binned", "binned-depth"];
+    const COLORS: [RGBColor; 4] = [
+        RGBColor(40, 40, 40),
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+    ];
 
-    type Series = (String, Vec<(f64, f64)>);
+    /// One line: its label, colour, dash (for tile sizes beyond the first) and points.
+    struct Line {
+        label: String,
+        color: RGBColor,
+        dashed: bool,
+        points: Vec<(f64, f64)>,
+    }
 
     pub fn draw(out: &Path, results: &[Measurement]) -> Result<(), String> {
         let font = std::fs::read(FONT)
@@ -504,132 +598,202 @@ mod plots {
             Box::leak(font.into_boxed_slice()),
         )
         .map_err(|_| format!("{FONT} is not a usable font"))?;
-        let series = |mode: Option<ShadingMode>,
-                      y: fn(&Measurement) -> Option<f64>|
-         -> Vec<Series> {
-            let mut keys: Vec<(ShadingMode, u32, u32)> = results
-                .iter()
-                .filter(|m| mode.is_none_or(|md| m.config.mode == md))
-                .map(|m| (m.config.mode, m.config.width, m.config.tile))
-                .collect();
-            keys.sort_by_key(|k| (k.0 as u8, k.1, k.2));
-            keys.dedup();
-            keys.into_iter()
-                .map(|(md, w, t)| {
-                    let points = results
-                        .iter()
-                        .filter(|m| (m.config.mode, m.config.width, m.config.tile) == (md, w, t))
-                        .filter_map(|m| y(m).map(|v| (m.config.lights as f64, v)))
-                        .collect();
-                    let name = match md {
-                        ShadingMode::Tiled => format!("tiled {w}w tile {t}"),
-                        ShadingMode::BruteForce => format!("brute {w}w"),
-                    };
-                    (name, points)
-                })
-                .filter(|(_, p): &Series| !p.is_empty())
-                .collect()
-        };
+        let all = |_: &Measurement| true;
+        let tiled = |m: &Measurement| m.config.mode == ShadingMode::Tiled;
         chart(
             &out.join("ms_vs_lights.png"),
             "Lighting pass GPU ms vs lights",
             "GPU ms (median)",
             true,
-            &series(None, |m| Some(m.lighting_ms.median)),
+            results,
+            all,
+            |m| Some(m.lighting_ms.median),
         )?;
         chart(
             &out.join("speedup_vs_lights.png"),
-            "Tiled speedup over brute force",
+            "Speedup of tiled shading over brute force",
             "brute ms / tiled ms",
             false,
-            &series(Some(ShadingMode::Tiled), |m| m.speedup_vs_brute),
+            results,
+            tiled,
+            |m| m.speedup_vs_brute,
         )?;
         chart(
             &out.join("tightness_vs_lights.png"),
-            "Culling tightness (shaded / truly reaching)",
-            "lights shaded / lights reaching",
+            "Culling tightness (lights shaded / lights truly reaching)",
+            "shaded / reaching per pixel",
             false,
-            &series(Some(ShadingMode::Tiled), |m| m.culling_tightness),
-        )?;
-        Ok(())
+            results,
+            tiled,
+            |m| m.culling_tightness,
+        )
     }
 
+    fn lines(
+        results: &[Measurement],
+        size: (u32, u32),
+        keep: impl Fn(&Measurement) -> bool,
+        y: impl Fn(&Measurement) -> Option<f64>,
+    ) -> Vec<Line> {
+        let mut tiles: Vec<u32> = results.iter().map(|m| m.config.tile).collect();
+        tiles.sort_unstable();
+        tiles.dedup();
+        let mut lines = Vec::new();
+        for (v, variant) in VARIANTS.iter().enumerate() {
+            for (t, &tile) in tiles.iter().enumerate() {
+                let points: Vec<(f64, f64)> = results
+                    .iter()
+                    .filter(|m| keep(m) && m.config.variant() == *variant)
+                    .filter(|m| (m.config.width, m.config.height) == size && m.config.tile == tile)
+                    .filter_map(|m| y(m).map(|v| (m.config.lights as f64, v)))
+                    .collect();
+                if points.is_empty() {
+                    continue;
+                }
+                let label = if *variant == "brute" || tiles.len() == 1 {
+                    variant.to_string()
+                } else {
+                    format!("{variant}, {tile}px tiles")
+                };
+                lines.push(Line {
+                    label,
+                    color: COLORS[v],
+                    dashed: t > 0,
+                    points,
+                });
+            }
+        }
+        lines
+    }
+
+    #[allow(clippy::too_many_arguments)]
     fn chart(
         path: &Path,
         title: &str,
         y_label: &str,
         log_y: bool,
-        series: &[Series],
+        results: &[Measurement],
+        keep: impl Fn(&Measurement) -> bool + Copy,
+        y: impl Fn(&Measurement) -> Option<f64> + Copy,
     ) -> Result<(), String> {
         let err = |e: String| format!("{}: {e}", path.display());
-        let points = series.iter().flat_map(|(_, p)| p.iter());
-        let (mut y_lo, mut y_hi) = points
-            .clone()
-            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
-        if series.is_empty() || y_lo > y_hi {
+        let mut sizes: Vec<(u32, u32)> = results
+            .iter()
+            .filter(|m| keep(m) && y(m).is_some())
+            .map(|m| (m.config.width, m.config.height))
+            .collect();
+        sizes.sort_unstable();
+        sizes.dedup();
+        if sizes.is_empty() {
             return Ok(());
         }
-        if !log_y {
-            y_lo = 0.0;
-        }
-        y_hi *= if log_y { 2.0 } else { 1.15 };
-        let mut buffer = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+        let panels: Vec<Vec<Line>> = sizes.iter().map(|&s| lines(results, s, keep, y)).collect();
+        let points = || panels.iter().flatten().flat_map(|l| l.points.iter());
+        let (y_lo, y_hi) =
+            points().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        let (x_lo, x_hi) =
+            points().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
+        let (y_lo, y_hi) = if log_y {
+            (y_lo.max(1e-3) / 1.5, y_hi * 1.5)
+        } else {
+            (0.0, y_hi * 1.1)
+        };
+        let x_range = (x_lo / 1.3)..(x_hi * 1.3);
+        let size = (PANEL.0 * sizes.len() as u32 + LEGEND_WIDTH, PANEL.1 + 40);
+        let mut buffer = vec![0u8; (size.0 * size.1 * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut buffer, SIZE).into_drawing_area();
+            let root = BitMapBackend::with_buffer(&mut buffer, size).into_drawing_area();
             root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-            let x_range = (200f64..80000f64).log_scale();
-            let mut builder = ChartBuilder::on(&root);
-            builder
-                .caption(title, ("sans-serif", 24))
-                .margin(16)
-                .x_label_area_size(44)
-                .y_label_area_size(70);
-            let palette = |i: usize| Palette99::pick(i).to_rgba();
-            macro_rules! body {
-                ($chart:expr) => {{
-                    let mut chart = $chart;
-                    chart
-                        .configure_mesh()
-                        .x_desc("lights")
-                        .y_desc(y_label)
-                        .draw()
-                        .map_err(|e| err(e.to_string()))?;
-                    for (i, (name, pts)) in series.iter().enumerate() {
-                        let color = palette(i);
+            let root = root
+                .titled(title, ("sans-serif", 22))
+                .map_err(|e| err(e.to_string()))?;
+            let (charts, legend) = root.split_horizontally(size.0 - LEGEND_WIDTH);
+            let areas = charts.split_evenly((1, sizes.len()));
+            for ((area, &(w, h)), lines) in areas.iter().zip(&sizes).zip(&panels) {
+                let mut builder = ChartBuilder::on(area);
+                builder
+                    .caption(format!("{w}x{h}"), ("sans-serif", 18))
+                    .margin(12)
+                    .x_label_area_size(40)
+                    .y_label_area_size(60);
+                macro_rules! body {
+                    ($chart:expr) => {{
+                        let mut chart = $chart;
                         chart
-                            .draw_series(LineSeries::new(
-                                pts.iter().copied(),
-                                color.stroke_width(2),
-                            ))
-                            .map_err(|e| err(e.to_string()))?
-                            .label(name.as_str())
-                            .legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                            });
-                        chart
-                            .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                            .configure_mesh()
+                            .x_desc("lights")
+                            .y_desc(y_label)
+                            .draw()
                             .map_err(|e| err(e.to_string()))?;
-                    }
-                    chart
-                        .configure_series_labels()
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(BLACK)
-                        .draw()
-                        .map_err(|e| err(e.to_string()))?;
-                }};
+                        for line in lines {
+                            let style = line.color.stroke_width(2);
+                            if line.dashed {
+                                chart
+                                    .draw_series(DashedLineSeries::new(
+                                        line.points.iter().copied(),
+                                        6,
+                                        4,
+                                        style,
+                                    ))
+                                    .map_err(|e| err(e.to_string()))?;
+                            } else {
+                                chart
+                                    .draw_series(LineSeries::new(
+                                        line.points.iter().copied(),
+                                        style,
+                                    ))
+                                    .map_err(|e| err(e.to_string()))?;
+                            }
+                            chart
+                                .draw_series(
+                                    line.points
+                                        .iter()
+                                        .map(|&p| Circle::new(p, 3, line.color.filled())),
+                                )
+                                .map_err(|e| err(e.to_string()))?;
+                        }
+                    }};
+                }
+                if log_y {
+                    body!(builder
+                        .build_cartesian_2d(x_range.clone().log_scale(), (y_lo..y_hi).log_scale())
+                        .map_err(|e| err(e.to_string()))?);
+                } else {
+                    body!(builder
+                        .build_cartesian_2d(x_range.clone().log_scale(), y_lo..y_hi)
+                        .map_err(|e| err(e.to_string()))?);
+                }
             }
-            if log_y {
-                body!(builder
-                    .build_cartesian_2d(x_range, (y_lo.max(1e-3) / 2.0..y_hi).log_scale())
-                    .map_err(|e| err(e.to_string()))?);
-            } else {
-                body!(builder
-                    .build_cartesian_2d(x_range, y_lo..y_hi)
-                    .map_err(|e| err(e.to_string()))?);
+            // The legend: every label of every panel, once.
+            let mut labels: Vec<(&str, RGBColor, bool)> = Vec::new();
+            for line in panels.iter().flatten() {
+                if !labels.iter().any(|(l, _, _)| *l == line.label) {
+                    labels.push((&line.label, line.color, line.dashed));
+                }
+            }
+            for (i, (label, color, dashed)) in labels.iter().enumerate() {
+                let y = 60 + 26 * i as i32;
+                let segments = if *dashed {
+                    vec![vec![(10, y), (17, y)], vec![(23, y), (30, y)]]
+                } else {
+                    vec![vec![(10, y), (30, y)]]
+                };
+                for segment in segments {
+                    legend
+                        .draw(&PathElement::new(segment, color.stroke_width(3)))
+                        .map_err(|e| err(e.to_string()))?;
+                }
+                legend
+                    .draw(&Text::new(
+                        label.to_string(),
+                        (38, y - 8),
+                        ("sans-serif", 15),
+                    ))
+                    .map_err(|e| err(e.to_string()))?;
             }
             root.present().map_err(|e| err(e.to_string()))?;
         }
-        image::RgbImage::from_raw(SIZE.0, SIZE.1, buffer)
+        image::RgbImage::from_raw(size.0, size.1, buffer)
             .ok_or_else(|| err("plot buffer has the wrong size".into()))?
             .save(path)
             .map_err(|e| err(e.to_string()))

@@ -178,9 +178,19 @@ pub fn present(hdr: DVec3, exposure: f64, operator: Tonemap) -> [u8; 3] {
 
 /// For every pixel, how many lights truly reach it (inside the range and, for spots, the outer
 /// cone; directional lights reach everything); 0 for background. The denominator of culling
-/// tightness. Lights are binned into a uniform grid over the G-buffer's bounds so that tens of
-/// thousands of lights stay cheap; rows are split across threads.
+/// tightness.
 pub fn count_reaching_lights(gbuffer: &GBufferImage, lights: &[Light]) -> Vec<u32> {
+    count_reaching_per_block(gbuffer, lights, 1)
+}
+
+/// For every pixel, how many lights truly reach some pixel of its `block` x `block` square
+/// (aligned to the image origin); 0 for background. With `block` the cell size this is the
+/// least any culling that keeps one light list per cell can shade: the tightness it gives
+/// over [`count_reaching_lights`] is the limit of per-cell culling.
+///
+/// Lights are binned into a uniform grid over the G-buffer's bounds so that tens of
+/// thousands of lights stay cheap; block rows are split across threads.
+pub fn count_reaching_per_block(gbuffer: &GBufferImage, lights: &[Light], block: u32) -> Vec<u32> {
     let surfaces: Vec<Option<Surface>> = (0..gbuffer.position.len())
         .map(|i| gbuffer.surface(i))
         .collect();
@@ -219,23 +229,44 @@ pub fn count_reaching_lights(gbuffer: &GBufferImage, lights: &[Light]) -> Vec<u3
             }
         }
     }
+    let (width, block) = (gbuffer.width as usize, block.max(1) as usize);
+    let rows = block * width;
     let mut counts = vec![0u32; surfaces.len()];
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let chunk = surfaces.len().div_ceil(threads).max(1);
+    let chunk = surfaces.len().div_ceil(rows).div_ceil(threads).max(1) * rows;
     std::thread::scope(|scope| {
         for (out, input) in counts.chunks_mut(chunk).zip(surfaces.chunks(chunk)) {
             let grid = &grid;
             scope.spawn(move || {
-                for (count, surface) in out.iter_mut().zip(input) {
-                    if let Some(s) = surface {
-                        let c = cell_of(s.position);
-                        let cell =
-                            &grid[(c.z as usize * CELLS + c.y as usize) * CELLS + c.x as usize];
-                        *count = everywhere
-                            + cell
-                                .iter()
-                                .filter(|&&i| light_reaches(&lights[i as usize], s.position))
-                                .count() as u32;
+                let mut reaching = Vec::new();
+                for (out, input) in out.chunks_mut(rows).zip(input.chunks(rows)) {
+                    let height = input.len() / width;
+                    for x0 in (0..width).step_by(block) {
+                        let pixels = || {
+                            (0..height).flat_map(move |y| {
+                                (x0..(x0 + block).min(width)).map(move |x| y * width + x)
+                            })
+                        };
+                        reaching.clear();
+                        for i in pixels() {
+                            if let Some(s) = &input[i] {
+                                let c = cell_of(s.position);
+                                let cell = &grid
+                                    [(c.z as usize * CELLS + c.y as usize) * CELLS + c.x as usize];
+                                reaching.extend(
+                                    cell.iter().copied().filter(|&l| {
+                                        light_reaches(&lights[l as usize], s.position)
+                                    }),
+                                );
+                            }
+                        }
+                        reaching.sort_unstable();
+                        reaching.dedup();
+                        for i in pixels() {
+                            if input[i].is_some() {
+                                out[i] = everywhere + reaching.len() as u32;
+                            }
+                        }
                     }
                 }
             });
