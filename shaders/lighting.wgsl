@@ -22,6 +22,8 @@ const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
 // Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile).
 const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL_SIZE;
 const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
+const INVOCATIONS_PER_CELL: u32 = INVOCATIONS / CELLS;
+const BLOCKS_PER_CELL_SIDE: u32 = CELL_SIZE / SPAN;
 // Lights per round of culling (a window of light indices; WINDOW in binning.wgsl), 16 for
 // each invocation of an 8x8 workgroup.
 const CHUNK: u32 = 1024u;
@@ -205,10 +207,16 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>) -> Texel {
     return texel;
 }
 
-// Pixel k of an invocation: an invocation has a SPAN x SPAN block of neighbours, all in one
-// cell, so it bounds its pixels itself before the workgroup atomics.
-fn pixel_coord(group: vec3<u32>, local: vec3<u32>, k: u32) -> vec2<u32> {
-    return group.xy * TILE_SIZE + local.xy * SPAN + vec2<u32>(k % SPAN, k / SPAN);
+// Pixel k of invocation `index`. An invocation has a SPAN x SPAN block of neighbours in one
+// cell, so it bounds its pixels itself before the workgroup atomics; and invocations are
+// numbered cell by cell, so consecutive ones (a SIMD group, a warp) share a cell and walk
+// the same light list in step.
+fn pixel_coord(group: vec3<u32>, index: u32, k: u32) -> vec2<u32> {
+    let cell = index / INVOCATIONS_PER_CELL;
+    let block = index % INVOCATIONS_PER_CELL;
+    let cell_origin = vec2<u32>(cell % CELLS_PER_SIDE, cell / CELLS_PER_SIDE) * CELL_SIZE;
+    let block_origin = vec2<u32>(block % BLOCKS_PER_CELL_SIDE, block / BLOCKS_PER_CELL_SIDE) * SPAN;
+    return group.xy * TILE_SIZE + cell_origin + block_origin + vec2<u32>(k % SPAN, k / SPAN);
 }
 
 fn cell_of(coord: vec2<u32>) -> u32 {
@@ -230,10 +238,10 @@ fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>
 // `last`. The surfaces are read again here rather than kept from before the barriers: values
 // held across a barrier are spilled on some devices (lavapipe), which made shading twice as
 // slow.
-fn shade_cells(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>, length: u32, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
+fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
     let specular_tint = frame.specular_tint != 0u;
     for (var k = 0u; k < PIXELS; k++) {
-        let coord = pixel_coord(group, local, k);
+        let coord = pixel_coord(group, index, k);
         let texel = load_surface(coord, size);
         let cell = cell_of(coord);
         // Off-screen and background pixels shade nothing: their loop is empty.
@@ -357,10 +365,10 @@ fn count_and_clear_cells(index: u32, length: u32, cell_lights: ptr<function, u32
 }
 
 // The reference: every pixel visits every light, in index order, with the same shading code.
-fn brute_force(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>) {
+fn brute_force(group: vec3<u32>, index: u32, size: vec2<u32>) {
     let specular_tint = frame.specular_tint != 0u;
     for (var k = 0u; k < PIXELS; k++) {
-        let coord = pixel_coord(group, local, k);
+        let coord = pixel_coord(group, index, k);
         let texel = load_surface(coord, size);
         var total = vec3<f32>(0.0);
         let count = select(0u, frame.light_count, texel.valid);
@@ -375,7 +383,6 @@ fn brute_force(group: vec3<u32>, local: vec3<u32>, size: vec2<u32>) {
 fn main(
     @builtin(workgroup_id) group: vec3<u32>,
     @builtin(num_workgroups) groups: vec3<u32>,
-    @builtin(local_invocation_id) local: vec3<u32>,
     @builtin(local_invocation_index) index: u32,
 ) {
     let size = textureDimensions(hdr_output);
@@ -383,7 +390,7 @@ fn main(
     // CULL is a constant: every invocation takes the same branch, and the brute-force variant
     // has no barriers at all.
     if !CULL {
-        brute_force(group, local, size);
+        brute_force(group, index, size);
         if index < STATS_WORDS {
             tile_stats[stats + index] = frame.light_count;
         }
@@ -413,7 +420,7 @@ fn main(
     var view_hi = vec3<f32>(-3.0e38);
     var occupied = false;
     for (var k = 0u; k < PIXELS; k++) {
-        let coord = pixel_coord(group, local, k);
+        let coord = pixel_coord(group, index, k);
         if all(coord < size) {
             let position = textureLoad(gbuffer_position, coord, 0);
             if position.w > 0.0 {
@@ -428,7 +435,7 @@ fn main(
         }
     }
     if occupied {
-        let o = cell_of(pixel_coord(group, local, 0u)) * 6u;
+        let o = cell_of(pixel_coord(group, index, 0u)) * 6u;
         for (var axis = 0u; axis < 3u; axis++) {
             atomicMin(&bounds_lo[o + axis], order_key(world_lo[axis]));
             atomicMax(&bounds_hi[o + axis], order_key(world_hi[axis]));
@@ -450,11 +457,11 @@ fn main(
         boxes[0] = tile;
     }
     if DEPTH_SLICES {
-        let cell = cell_of(pixel_coord(group, local, 0u));
+        let cell = cell_of(pixel_coord(group, index, 0u));
         let box = boxes[1u + cell];
         var slices = 0u;
         for (var k = 0u; k < PIXELS; k++) {
-            let coord = pixel_coord(group, local, k);
+            let coord = pixel_coord(group, index, k);
             if all(coord < size) {
                 let position = textureLoad(gbuffer_position, coord, 0);
                 if position.w > 0.0 {
@@ -497,13 +504,13 @@ fn main(
         }
         // The list is nearly full and lights remain (a tile touched by very many lights):
         // shade what it holds, then empty it.
-        shade_cells(group, local, size, length, &totals, false);
+        shade_cells(group, index, size, length, &totals, false);
         tile_lights += length;
         count_and_clear_cells(index, length, &cell_lights, true);
         length = 0u;
         workgroupBarrier();
     }
-    shade_cells(group, local, size, length, &totals, true);
+    shade_cells(group, index, size, length, &totals, true);
 
     tile_lights += length;
     count_and_clear_cells(index, length, &cell_lights, false);
