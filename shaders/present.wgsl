@@ -3,7 +3,8 @@
 // lights-per-pixel heatmap with its legend, or a G-buffer channel.
 //
 // The loader prefixes ENCODE_SRGB: true when the target format stores its bytes as given
-// (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb).
+// (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb); and
+// DEBUG_VIEWS: false builds the lit image alone, true the debug views (frame.debug_view).
 
 // The largest finite half float: the HDR image cannot hold more.
 const MAX_HDR: f32 = 65504.0;
@@ -149,7 +150,7 @@ fn debug_color(coord: vec2<u32>) -> vec3<f32> {
 fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let coord = vec2<u32>(position.xy);
     var color: vec3<f32>;
-    if frame.debug_view == VIEW_LIT {
+    if !DEBUG_VIEWS {
         let hdr = textureLoad(hdr_image, coord, 0).rgb;
         // Clamped to the largest half float first, so no exposure can overflow a tonemap's
         // products into infinity or NaN.

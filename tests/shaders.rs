@@ -71,7 +71,11 @@ fn rust_structs_match_wgsl_layouts() {
         culling: Default::default(),
     })
     .unwrap();
-    let present = parse(&ShaderVariant::Present { encode_srgb: true }).unwrap();
+    let present = parse(&ShaderVariant::Present {
+        encode_srgb: true,
+        debug_views: false,
+    })
+    .unwrap();
     let frame = rust_layout!(
         FrameUniforms,
         [
@@ -219,7 +223,11 @@ fn the_tile_statistics_layout_agrees_with_rust() {
     let binning = parse(&ShaderVariant::Binning).unwrap();
     assert_eq!(u32_constant(&binning, "WINDOW"), SUMMARY_LIGHTS);
     assert_eq!(u32_constant(&binning, "GROUP"), BINNING_GROUP);
-    let present = parse(&ShaderVariant::Present { encode_srgb: false }).unwrap();
+    let present = parse(&ShaderVariant::Present {
+        encode_srgb: false,
+        debug_views: true,
+    })
+    .unwrap();
     for view in DebugView::ALL {
         let name = format!("VIEW_{}", view.name().to_uppercase());
         assert_eq!(u32_constant(&present, &name), view.shader_id(), "{name}");

@@ -266,6 +266,7 @@ impl Renderer {
             &self.frame_bind_group,
             &self.present_targets,
             output,
+            options.debug_view,
             query
                 .as_ref()
                 .and_then(|q| q.render_pass_timestamp_writes()),

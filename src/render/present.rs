@@ -1,13 +1,17 @@
 //! Present pass: exposure, tonemap and sRGB encoding into a surface or offscreen texture, or
 //! one of the debug views.
 
+use crate::render::config::DebugView;
 use crate::render::layout::{entries, storage_entry, texture_entry};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::RenderTargets;
 
-/// Pipeline of the present pass for one output format.
+/// Pipelines of the present pass for one output format: the lit image, and the debug views.
+/// Two pipelines, not a branch: devices that run both sides of a branch (SwiftShader) paid
+/// for the debug views in every lit frame, three times the cost of the pass.
 pub struct PresentPass {
-    pipeline: wgpu::RenderPipeline,
+    lit: wgpu::RenderPipeline,
+    debug: wgpu::RenderPipeline,
     /// Group 1: the HDR image, the G-buffer and the tile statistics (group 0 is the frame).
     targets_layout: wgpu::BindGroupLayout,
 }
@@ -36,34 +40,38 @@ impl PresentPass {
             bind_group_layouts: &[Some(frame_layout), Some(&targets_layout)],
             immediate_size: 0,
         });
-        // A format that is not sRGB stores what the shader writes: encode in the shader.
-        let variant = ShaderVariant::Present {
-            encode_srgb: !format.is_srgb(),
+        let pipeline = |debug_views| {
+            // A format that is not sRGB stores what the shader writes: encode in the shader.
+            let variant = ShaderVariant::Present {
+                encode_srgb: !format.is_srgb(),
+                debug_views,
+            };
+            let module = variant.create_module(device);
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(&variant.label()),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
         };
-        let module = variant.create_module(device);
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("PresentPass::pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
         Self {
-            pipeline,
+            lit: pipeline(false),
+            debug: pipeline(true),
             targets_layout,
         }
     }
@@ -83,12 +91,14 @@ impl PresentPass {
         })
     }
 
+    #[allow(clippy::too_many_arguments)]
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         frame: &wgpu::BindGroup,
         targets: &wgpu::BindGroup,
         output: &wgpu::TextureView,
+        view: DebugView,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -107,7 +117,11 @@ impl PresentPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(if view == DebugView::Lit {
+            &self.lit
+        } else {
+            &self.debug
+        });
         pass.set_bind_group(0, frame, &[]);
         pass.set_bind_group(1, targets, &[]);
         pass.draw(0..3, 0..1);

@@ -25,8 +25,10 @@ pub enum ShaderVariant {
         culling: Culling,
     },
     Binning,
+    /// The present pass; `debug_views` builds the debug views instead of the lit image.
     Present {
         encode_srgb: bool,
+        debug_views: bool,
     },
     Mipmap,
     Markers,
@@ -51,8 +53,14 @@ impl ShaderVariant {
             });
         }
         all.push(Self::Binning);
-        all.push(Self::Present { encode_srgb: true });
-        all.push(Self::Present { encode_srgb: false });
+        for encode_srgb in [true, false] {
+            for debug_views in [false, true] {
+                all.push(Self::Present {
+                    encode_srgb,
+                    debug_views,
+                });
+            }
+        }
         all.push(Self::Mipmap);
         all.push(Self::Markers);
         all
@@ -74,7 +82,10 @@ impl ShaderVariant {
                 format!("LightingPass::shader(brute, {}px)", tile.pixels())
             }
             Self::Binning => "BinningPass::shader".into(),
-            Self::Present { encode_srgb } => format!("PresentPass::shader(srgb={encode_srgb})"),
+            Self::Present {
+                encode_srgb,
+                debug_views,
+            } => format!("PresentPass::shader(srgb={encode_srgb}, debug={debug_views})"),
             Self::Mipmap => "MipmapPass::shader".into(),
             Self::Markers => "MarkerPass::shader".into(),
         }
@@ -102,8 +113,13 @@ impl ShaderVariant {
                 [&shared, &constants, COMMON, LIGHTING_EQUATIONS, LIGHTING].concat()
             }
             Self::Binning => [&shared, COMMON, BINNING].concat(),
-            Self::Present { encode_srgb } => {
-                let constants = format!("const ENCODE_SRGB: bool = {encode_srgb};\n");
+            Self::Present {
+                encode_srgb,
+                debug_views,
+            } => {
+                let constants = format!(
+                    "const ENCODE_SRGB: bool = {encode_srgb};\nconst DEBUG_VIEWS: bool = {debug_views};\n"
+                );
                 [&shared, &constants, COMMON, PRESENT].concat()
             }
             Self::Mipmap => MIPMAP.to_owned(),
