@@ -30,6 +30,8 @@ const RESOLUTIONS: [(u32, u32); 3] = [(640, 360), (1280, 720), (1920, 1080)];
 const SEED: u64 = 2024;
 /// The configurations the README sets targets for; never skipped.
 const TARGETS: [(usize, u32, u32); 2] = [(1024, 1280, 720), (4096, 1280, 720)];
+/// Where tiled shading (every culling variant) has a target besides those.
+const TILED_TARGETS: [(usize, u32, u32); 1] = [(65536, 1280, 720)];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 struct Config {
@@ -237,8 +239,11 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         culling,
                         tile: tile.pixels(),
                     };
-                    // Brute force does the same work at every tile size: once is enough.
-                    if mode == ShadingMode::BruteForce && tile != options.tiles[0] && !options.full
+                    // Brute force does the same work at every tile size: once is enough; and at
+                    // 1920x1080 it takes minutes a frame here, with no target to check.
+                    if mode == ShadingMode::BruteForce
+                        && (tile != options.tiles[0] || width > 1280)
+                        && !options.full
                     {
                         continue;
                     }
@@ -248,13 +253,17 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         ShadingMode::Tiled => TILED_CAP_MS,
                         ShadingMode::BruteForce => BRUTE_CAP_MS,
                     };
-                    let target = TARGETS.contains(&(lights, width, height));
+                    let target = TARGETS.contains(&(lights, width, height))
+                        || (mode == ShadingMode::Tiled
+                            && TILED_TARGETS.contains(&(lights, width, height)));
                     if !options.full && !target && predicted.is_some_and(|p| p > cap) {
                         skipped.push(c);
                         continue;
                     }
                     let frames = match (options.full, predicted) {
                         (true, _) => 20,
+                        // Brute force at tens of seconds a frame: one frame says enough.
+                        (false, Some(p)) if p > 10000.0 => 1,
                         (false, Some(p)) => ((6000.0 / p) as usize).clamp(2, 10),
                         (false, None) => 5,
                     };
@@ -377,8 +386,11 @@ fn measure(
         let wall = start.elapsed().as_secs_f64() * 1e3;
         (times.last().copied().expect("frame timing"), wall)
     };
-    // One warm-up frame (pipeline and driver caches), then the timed ones.
-    frame(&mut timer);
+    // One warm-up frame (pipeline and driver caches), then the timed ones; none before a
+    // single frame of many seconds, where it would double the run for nothing.
+    if frames > 1 {
+        frame(&mut timer);
+    }
     let objects_before = gpu_objects(gpu);
     let samples: Vec<(PassTimes, f64)> = (0..frames).map(|_| frame(&mut timer)).collect();
     let objects_after = gpu_objects(gpu);
@@ -645,6 +657,8 @@ mod plots {
                     .iter()
                     .filter(|m| keep(m) && m.config.variant() == *variant)
                     .filter(|m| (m.config.width, m.config.height) == size && m.config.tile == tile)
+                    // A log axis has no 0: runs without lights are in the tables only.
+                    .filter(|m| m.config.lights > 0)
                     .filter_map(|m| y(m).map(|v| (m.config.lights as f64, v)))
                     .collect();
                 if points.is_empty() {
