@@ -2,6 +2,7 @@
 //! scene offscreen with everything read back.
 #![allow(dead_code)]
 
+pub mod culling;
 pub mod golden;
 
 use tilelight::gpu::GpuContext;

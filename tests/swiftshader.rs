@@ -1,0 +1,63 @@
+//! The culling variants on the second software driver, SwiftShader: every variant equals brute
+//! force and repeats itself exactly, as on lavapipe (`tiled_vs_brute.rs`). The Vulkan loader
+//! picks its drivers when a process starts, so the test runs itself again in a child process
+//! with `VK_ICD_FILENAMES` naming SwiftShader, and the child does the rendering.
+
+mod common;
+
+use std::process::Command;
+
+use common::culling::{brute, edge_case_scene, every_variant_equals, seeded_scene, tiled};
+use tilelight::render::{Culling, TileSize};
+
+/// SwiftShader's Vulkan driver manifest, from Debian's `chromium-common`.
+const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
+const TEST: &str = "every_culling_variant_equals_brute_force_on_swiftshader";
+
+#[test]
+fn every_culling_variant_equals_brute_force_on_swiftshader() {
+    if std::env::var_os("VK_ICD_FILENAMES").is_some_and(|v| v == SWIFTSHADER_ICD) {
+        return on_swiftshader();
+    }
+    assert!(
+        std::path::Path::new(SWIFTSHADER_ICD).exists(),
+        "SwiftShader is missing: {SWIFTSHADER_ICD} (on Debian: apt-get install -y chromium-common)"
+    );
+    let output = Command::new(std::env::current_exe().expect("the test binary"))
+        .args(["--exact", TEST, "--nocapture", "--test-threads=1"])
+        .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD)
+        .output()
+        .expect("run the test again on SwiftShader");
+    let log = String::from_utf8_lossy(&output.stdout) + String::from_utf8_lossy(&output.stderr);
+    println!("{log}");
+    assert!(output.status.success(), "on SwiftShader:\n{log}");
+    assert!(
+        log.contains("adapter: SwiftShader"),
+        "the child did not run on SwiftShader:\n{log}"
+    );
+}
+
+fn on_swiftshader() {
+    let gpu = common::gpu();
+    let adapter = gpu.adapter_summary();
+    println!("adapter: {adapter}");
+    assert!(adapter.starts_with("SwiftShader"), "got {adapter}");
+    for (name, scene) in [
+        ("seeded", seeded_scene(3, 1500)),
+        ("edges", edge_case_scene()),
+    ] {
+        let reference = brute(&gpu, &scene);
+        for tile in [TileSize::Px8, TileSize::Px16, TileSize::Px32] {
+            every_variant_equals(&gpu, name, &scene, tile, &reference);
+        }
+        for culling in Culling::ALL {
+            let first = tiled(&gpu, &scene, TileSize::Px16, culling);
+            let second = tiled(&gpu, &scene, TileSize::Px16, culling);
+            assert!(
+                first.hdr.bits == second.hdr.bits && first.tile_stats == second.tile_stats,
+                "{name}: two {} frames differ",
+                culling.name()
+            );
+        }
+    }
+}
