@@ -28,6 +28,16 @@ fn bin(scene: &Scene) -> BinningMasks {
     let gpu_scene = renderer
         .upload_scene(&gpu.device, &gpu.queue, scene)
         .expect("upload");
+    bin_with(&gpu, &mut renderer, &gpu_scene, scene)
+}
+
+/// One binned frame of `scene` (already uploaded as `gpu_scene`), its masks read back.
+fn bin_with(
+    gpu: &tilelight::gpu::GpuContext,
+    renderer: &mut Renderer,
+    gpu_scene: &tilelight::GpuScene,
+    scene: &Scene,
+) -> BinningMasks {
     let output = OffscreenTarget::new(&gpu.device, WIDTH, HEIGHT).expect("output");
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     let options = RenderOptions {
@@ -38,7 +48,7 @@ fn bin(scene: &Scene) -> BinningMasks {
         .render(
             &gpu.queue,
             &mut encoder,
-            &gpu_scene,
+            gpu_scene,
             &scene.camera,
             &options,
             &output.view,
@@ -265,4 +275,36 @@ fn binning_matches_the_projection_of_thousands_of_lights() {
     assert_eq!(masks.grid.summary_words, 1);
     assert_eq!(masks.grid.mask_words, 3000_u32.div_ceil(32));
     check(&scene, &masks, 2.0);
+}
+
+#[test]
+fn the_masks_grow_with_the_light_count() {
+    // Counts that are not whole words or windows, growing and shrinking on one renderer: the
+    // mask buffer grows by half again (to whole words), and each frame bins only its lights.
+    let gpu = common::gpu();
+    let mut scene = generated::grid();
+    let field = generated::LightField::for_bounds(Vec3::splat(-20.0), Vec3::splat(20.0));
+    let config = RendererConfig {
+        width: WIDTH,
+        height: HEIGHT,
+        output_format: OFFSCREEN_FORMAT,
+        tile_size: TileSize::Px16,
+    };
+    let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
+    let mut gpu_scene = renderer
+        .upload_scene(&gpu.device, &gpu.queue, &scene)
+        .expect("upload");
+    for count in [0, 1, 33, 1030, 77, 2500] {
+        scene.lights = field.generate(count, count as u64);
+        gpu_scene
+            .set_lights(&gpu.device, &gpu.queue, &scene.lights)
+            .expect("lights");
+        let masks = bin_with(&gpu, &mut renderer, &gpu_scene, &scene);
+        assert_eq!(
+            masks.grid.mask_words,
+            (count as u32).div_ceil(32),
+            "{count}"
+        );
+        check(&scene, &masks, 2.0);
+    }
 }

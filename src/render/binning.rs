@@ -103,6 +103,12 @@ impl BinningMasks {
     }
 }
 
+/// The size a mask buffer grows to for `bytes`: half as much again, in whole words (a
+/// storage binding's size is a multiple of 4), within `limit`.
+fn grown_size(bytes: u64, limit: u64) -> u64 {
+    (bytes + bytes / 2).next_multiple_of(4).min(limit & !3)
+}
+
 /// The indices of the set bits of `words`, low bit of word 0 first.
 fn bits(words: &[u32]) -> impl Iterator<Item = u32> + '_ {
     words.iter().enumerate().flat_map(|(w, &word)| {
@@ -211,7 +217,7 @@ impl BinningPass {
             });
         }
         if grid.bytes() > self.masks.size() {
-            let bytes = (grid.bytes() + grid.bytes() / 2).min(limit);
+            let bytes = grown_size(grid.bytes(), limit);
             (self.masks, self.write_group, self.read_group) =
                 Self::allocate(device, &self.masks_layout, &self.read_layout, bytes);
         }
@@ -261,9 +267,18 @@ mod tests {
         assert_eq!((grid.summary_words, grid.mask_words), (2, 2048));
         assert_eq!(grid.bytes(), 240 * 2050 * 4);
         let small = BinningGrid::new(1280, 720, 65536, 1 << 20);
-        assert_eq!(small.coarse_size, 256);
+        // 64-pixel tiles would need 1.9 MiB; 128-pixel ones need 492 KiB.
+        assert_eq!(small.coarse_size, 128);
         assert!(small.bytes() <= 1 << 20);
         let none = BinningGrid::new(640, 360, 0, 1 << 20);
         assert_eq!(none.bytes(), 0);
+    }
+
+    #[test]
+    fn the_mask_buffer_grows_in_whole_words() {
+        // 135 words: half again is 202.5 words, bound as 203.
+        assert_eq!(grown_size(540, 1 << 20), 812);
+        assert_eq!(grown_size(1 << 20, 1 << 20), 1 << 20);
+        assert_eq!(grown_size(1000, 1203), 1200);
     }
 }
