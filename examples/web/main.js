@@ -53,7 +53,7 @@ async function main() {
     try { apply(event.target); errorLine.textContent = ''; } catch (e) { errorLine.textContent = String(e); }
   });
   control('lights', (el) => app.set_light_count(Math.max(0, Math.min(65536, Number(el.value) | 0))));
-  control('mode', (el) => app.set_tiled(el.value === 'tiled'));
+  control('shading', (el) => app.set_shading(el.value));
   control('view', (el) => app.set_view(el.value));
   control('markers', (el) => app.set_show_lights(el.checked));
 

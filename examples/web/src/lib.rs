@@ -3,8 +3,8 @@
 //! per animation frame, and setters for its controls.
 
 use tilelight::render::{
-    DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig, ShadingMode,
-    TileSize,
+    Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig,
+    ShadingMode, TileSize,
 };
 use tilelight::scene::animation::AnimatedLights;
 use tilelight::scene::generated;
@@ -142,8 +142,8 @@ impl App {
             String::new()
         };
         Some(format!(
-            "GPU: G-buffer {:.2}, lighting {:.2}{markers}, present {:.2} ms",
-            t.gbuffer_ms, t.lighting_ms, t.present_ms
+            "GPU: G-buffer {:.2}, binning {:.2}, lighting {:.2}{markers}, present {:.2} ms",
+            t.gbuffer_ms, t.binning_ms, t.lighting_ms, t.present_ms
         ))
     }
 
@@ -210,12 +210,16 @@ impl App {
         Ok(())
     }
 
-    pub fn set_tiled(&mut self, tiled: bool) {
-        self.options.mode = if tiled {
-            ShadingMode::Tiled
+    /// How to shade: `brute` (the brute-force reference), or tiled with a culling variant:
+    /// `binned`, `binned-depth` or `flat`.
+    pub fn set_shading(&mut self, name: &str) -> Result<(), JsValue> {
+        if name == ShadingMode::BruteForce.name() {
+            self.options.mode = ShadingMode::BruteForce;
         } else {
-            ShadingMode::BruteForce
-        };
+            self.options.culling = name.parse::<Culling>().map_err(js_error)?;
+            self.options.mode = ShadingMode::Tiled;
+        }
+        Ok(())
     }
 
     /// A debug view by name: lit, heatmap, position, normal, albedo, shininess.
