@@ -302,8 +302,32 @@ fn lights_per_pixel_heatmap() {
         ..Default::default()
     };
     // Large enough for the legend (a 256-pixel colour bar with its numbers).
-    let frame = render(&gpu(), &scene, 320, 180, TileSize::Px16, &options);
+    let gpu = gpu();
+    let frame = render(&gpu, &scene, 320, 180, TileSize::Px16, &options);
     check("heatmap", &frame.image);
+    // The default culling is binned: binning only ever removes lights from a cell's list,
+    // so no cell shades more lights than with flat culling (and a few shade fewer).
+    let flat = RenderOptions {
+        culling: tilelight::render::Culling::Flat,
+        ..options
+    };
+    let flat = render(&gpu, &scene, 320, 180, TileSize::Px16, &flat);
+    let (mut fewer, mut total) = (0, 0);
+    for y in 0..180 {
+        for x in 0..320 {
+            let (binned, flat) = (
+                frame.tile_stats.at_pixel(x, y),
+                flat.tile_stats.at_pixel(x, y),
+            );
+            assert!(
+                binned <= flat,
+                "pixel ({x}, {y}): binned {binned}, flat {flat}"
+            );
+            fewer += usize::from(binned < flat);
+            total += 1;
+        }
+    }
+    println!("{fewer} of {total} pixels shade fewer lights binned than flat");
 }
 
 /// A double-sided panel seen from behind, lit from the viewer's side: its back face shades
