@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use tilelight::render::timing::SCOPES;
+use tilelight::render::timing::{BINNING_SCOPE, SCOPES};
 
 fn events(path: &Path) -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(path).unwrap();
@@ -17,13 +17,15 @@ fn events(path: &Path) -> Vec<serde_json::Value> {
 }
 
 /// Complete ("X") events with a name, a start, a duration and a process and thread id, the
-/// passes of each frame one after the other.
+/// passes of each frame one after the other: with the default (binned) culling, the binning
+/// pass between the G-buffer and lighting passes.
 fn check_frames(events: &[serde_json::Value], frames: usize) {
-    assert_eq!(events.len(), frames * SCOPES.len(), "{events:?}");
+    let scopes = [SCOPES[0], BINNING_SCOPE, SCOPES[1], SCOPES[2]];
+    assert_eq!(events.len(), frames * scopes.len(), "{events:?}");
     let mut last_end = f64::MIN;
     for (i, event) in events.iter().enumerate() {
         assert_eq!(event["ph"], "X", "{event}");
-        assert_eq!(event["name"], SCOPES[i % SCOPES.len()], "{event}");
+        assert_eq!(event["name"], scopes[i % scopes.len()], "{event}");
         assert!(event["pid"].is_u64() && event["tid"].is_u64(), "{event}");
         let (ts, dur) = (
             event["ts"].as_f64().unwrap(),
