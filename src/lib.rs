@@ -30,7 +30,7 @@
 //!     output_format: OFFSCREEN_FORMAT,
 //!     tile_size: TileSize::Px16,
 //! };
-//! let renderer = Renderer::new(&gpu.device, config)?;
+//! let mut renderer = Renderer::new(&gpu.device, config)?;
 //! let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &scene)?;
 //! let output = OffscreenTarget::new(&gpu.device, 320, 180)?;
 //! let mut encoder = gpu.device.create_command_encoder(&Default::default());
