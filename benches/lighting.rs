@@ -292,10 +292,13 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         let mean = |c: &[u32]| {
                             c.iter().map(|&c| f64::from(c)).sum::<f64>() / covered.max(1.0)
                         };
-                        let reach = mean(counts).max(f64::MIN_POSITIVE);
+                        let reach = mean(counts);
                         m.reaching_per_pixel = Some(reach);
-                        m.culling_tightness = Some(m.shaded_per_pixel / reach);
-                        m.cell_limit_tightness = Some(mean(per_cell) / reach);
+                        // Undefined where no light reaches anything (a run without lights).
+                        if reach > 0.0 {
+                            m.culling_tightness = Some(m.shaded_per_pixel / reach);
+                            m.cell_limit_tightness = Some(mean(per_cell) / reach);
+                        }
                     }
                     print_row(&m);
                     results.push(m);
@@ -693,7 +696,7 @@ mod plots {
         let err = |e: String| format!("{}: {e}", path.display());
         let mut sizes: Vec<(u32, u32)> = results
             .iter()
-            .filter(|m| keep(m) && y(m).is_some())
+            .filter(|m| keep(m) && y(m).is_some() && m.config.lights > 0)
             .map(|m| (m.config.width, m.config.height))
             .collect();
         sizes.sort_unstable();
