@@ -49,6 +49,45 @@ try {
   await waitFrames(13);
   console.log(`after 13 frames: ${await page.evaluate(() => document.getElementById('status').textContent)}`);
   await writeFile(out, Buffer.from(dataUrl.split(',')[1], 'base64'));
+  // The shading control: every culling variant and brute force draw the same frame (the
+  // time is fixed). The canvas's pixels, through a 2D canvas, against the first frame's.
+  // (A WebGPU canvas drawn straight into a 2D one comes out blank in headless Chromium; its
+  // PNG, decoded, does not.)
+  const grab = (keep) => page.evaluate(async (keep) => {
+    const source = document.getElementById('canvas');
+    const image = new Image();
+    image.src = source.toDataURL('image/png');
+    await image.decode();
+    const copy = document.createElement('canvas');
+    [copy.width, copy.height] = [source.width, source.height];
+    const context = copy.getContext('2d');
+    context.drawImage(image, 0, 0);
+    const data = context.getImageData(0, 0, copy.width, copy.height).data;
+    if (keep) {
+      window.firstFrame = data;
+      let lit = 0;
+      for (let i = 0; i < data.length; i += 4) lit += data[i] + data[i + 1] + data[i + 2] > 30 ? 1 : 0;
+      return lit;
+    }
+    let [worst, differing] = [0, 0];
+    for (let i = 0; i < data.length; i++) {
+      const d = Math.abs(data[i] - window.firstFrame[i]);
+      worst = Math.max(worst, d);
+      differing += d > 0 ? 1 : 0;
+    }
+    return { worst, differing };
+  }, keep);
+  // A blank copy would make every comparison pass: the frame must be mostly lit.
+  const lit = await grab(true);
+  if (!(lit > 320 * 180 / 4)) problems.push(`the canvas copy has only ${lit} lit pixels`);
+  for (const shading of ['flat', 'binned-depth', 'brute', 'binned']) {
+    await page.select('#shading', shading);
+    await waitFrames((await page.evaluate(() => window.tilelight.frames)) + 2);
+    const { worst, differing } = await grab(false);
+    console.log(`shading ${shading}: ${differing} channels differ from binned, by at most ${worst}`);
+    // One 8-bit step is what a one-ULP difference in HDR can become.
+    if (worst > 1) problems.push(`shading ${shading} differs from binned by ${worst} steps`);
+  }
   // A broken file: the importer's message on the page, and frames go on.
   const bytes = [...await readFile(broken)];
   const before = await page.evaluate(() => window.tilelight.frames);
