@@ -16,15 +16,20 @@ use tilelight::{Light, Scene};
 const WIDTH: u32 = 333;
 const HEIGHT: u32 = 197;
 
-fn bin(scene: &Scene) -> BinningMasks {
-    let gpu = common::gpu();
+/// A renderer of the tests' size.
+fn renderer(gpu: &tilelight::gpu::GpuContext) -> Renderer {
     let config = RendererConfig {
         width: WIDTH,
         height: HEIGHT,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
     };
-    let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
+    Renderer::new(&gpu.device, config).expect("renderer")
+}
+
+fn bin(scene: &Scene) -> BinningMasks {
+    let gpu = common::gpu();
+    let mut renderer = renderer(&gpu);
     let gpu_scene = renderer
         .upload_scene(&gpu.device, &gpu.queue, scene)
         .expect("upload");
@@ -284,13 +289,7 @@ fn the_masks_grow_with_the_light_count() {
     let gpu = common::gpu();
     let mut scene = generated::grid();
     let field = generated::LightField::for_bounds(Vec3::splat(-20.0), Vec3::splat(20.0));
-    let config = RendererConfig {
-        width: WIDTH,
-        height: HEIGHT,
-        output_format: OFFSCREEN_FORMAT,
-        tile_size: TileSize::Px16,
-    };
-    let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
+    let mut renderer = renderer(&gpu);
     let mut gpu_scene = renderer
         .upload_scene(&gpu.device, &gpu.queue, &scene)
         .expect("upload");
