@@ -52,7 +52,7 @@ fn every_light_type() -> Scene {
 
 /// What bounds the comparison: the HDR target is Rgba16Float (11 significant bits) and
 /// lavapipe's storage writes round toward zero, so a channel can lie up to one f16 ULP below
-/// the exact value: 2^-10 = 9.77e-4 relative just above a power of two. The 1e-3
+/// the exact value: 2^-10 = 9.77e-4 relative just above a power of two. A 1e-3
 /// limit therefore leaves about 2e-5 for the f32 arithmetic, which is what it uses.
 const LIMIT: f64 = 1e-3;
 
