@@ -14,7 +14,8 @@
 // culling are few and large.
 //
 // Every workgroup variable is written before it is read, so the pipeline is built without
-// the implicit zeroing of workgroup memory (SwiftShader paid 0.6 s a frame for it at 640x360).
+// the implicit zeroing of workgroup memory (with 256-invocation workgroups it cost
+// SwiftShader 0.9 s of an empty 640x360 frame's 1.5 s).
 
 const SPAN: u32 = TILE_SIZE / GROUP_SIZE;
 const PIXELS: u32 = SPAN * SPAN;
