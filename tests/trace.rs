@@ -18,9 +18,9 @@ fn events(path: &Path) -> Vec<serde_json::Value> {
 
 /// Complete ("X") events with a name, a start, a duration and a process and thread id, the
 /// passes of each frame one after the other: with the default (binned) culling, the binning
-/// pass between the G-buffer and lighting passes.
+/// pass first.
 fn check_frames(events: &[serde_json::Value], frames: usize) {
-    let scopes = [SCOPES[0], BINNING_SCOPE, SCOPES[1], SCOPES[2]];
+    let scopes = [BINNING_SCOPE, SCOPES[0], SCOPES[1], SCOPES[2]];
     assert_eq!(events.len(), frames * scopes.len(), "{events:?}");
     let mut last_end = f64::MIN;
     for (i, event) in events.iter().enumerate() {

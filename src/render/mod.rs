@@ -141,8 +141,8 @@ impl Renderer {
         BinningGrid::new(self.config.width, self.config.height, lights, limit)
     }
 
-    /// Records one frame into `encoder`: G-buffer, light binning (tiled shading with binned
-    /// culling), lighting, then present into `output`, a view of this renderer's size and
+    /// Records one frame into `encoder`: light binning (tiled shading with binned culling),
+    /// G-buffer, lighting, then present into `output`, a view of this renderer's size and
     /// output format. The frame uniforms are written through `queue` and take effect at the
     /// next submit. Grows the binning masks when the size or light count needs more.
     #[allow(clippy::too_many_arguments)]
@@ -205,18 +205,10 @@ impl Renderer {
                 t.end_pass(encoder, query);
             }
         };
-        let query = begin(&timer, timing::SCOPES[0], encoder);
-        self.gbuffer.encode(
-            encoder,
-            &self.targets,
-            &self.frame_bind_group,
-            scene,
-            options.show_lights,
-            query
-                .as_ref()
-                .and_then(|q| q.render_pass_timestamp_writes()),
-        );
-        end(&timer, query, encoder);
+        // Binning needs only the lights and the camera, not the G-buffer, so it goes first
+        // (where a GPU could overlap it with the raster work). Right before the lighting
+        // pass, two compute passes in a row, it made SwiftShader's lighting pass 10 to 20%
+        // slower.
         if binned {
             let query = begin(&timer, timing::BINNING_SCOPE, encoder);
             self.binning.encode(
@@ -231,6 +223,18 @@ impl Renderer {
             );
             end(&timer, query, encoder);
         }
+        let query = begin(&timer, timing::SCOPES[0], encoder);
+        self.gbuffer.encode(
+            encoder,
+            &self.targets,
+            &self.frame_bind_group,
+            scene,
+            options.show_lights,
+            query
+                .as_ref()
+                .and_then(|q| q.render_pass_timestamp_writes()),
+        );
+        end(&timer, query, encoder);
         let query = begin(&timer, timing::SCOPES[1], encoder);
         self.lighting.encode(
             encoder,
