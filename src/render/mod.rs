@@ -162,12 +162,17 @@ impl Renderer {
         let (view_proj, view, eye) = gpu_data::camera_matrices(camera, aspect);
         let projection = camera.projection(aspect);
         let binned = options.mode == ShadingMode::Tiled && options.culling.binned();
-        let grid = self.binning.prepare(
-            &self.device,
-            self.config.width,
-            self.config.height,
-            scene.light_count(),
-        )?;
+        // Only a binned frame needs the masks to hold its lights.
+        let grid = if binned {
+            self.binning.prepare(
+                &self.device,
+                self.config.width,
+                self.config.height,
+                scene.light_count(),
+            )?
+        } else {
+            self.binning_grid(scene.light_count())
+        };
         let uniforms = FrameUniforms {
             view_proj: view_proj.to_cols_array_2d(),
             view: view.to_cols_array_2d(),
