@@ -2,6 +2,7 @@
 //! in per-coarse-tile bitmasks, which the lighting pass's tiles read instead of every light.
 
 use crate::error::{Error, Result};
+use crate::render::gpu_scene::storage_limit;
 use crate::render::layout::{entries, storage_entry};
 use crate::render::readback;
 use crate::render::shaders::ShaderVariant;
@@ -194,20 +195,15 @@ impl BinningPass {
         (masks, write_group, read_group)
     }
 
-    /// The grid for this frame, with the mask buffer grown to hold it (by half as much
+    /// Grows the mask buffer to hold `grid`, the grid of `lights` lights (by half as much
     /// again, so that a slowly growing light count does not reallocate every frame).
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
-        width: u32,
-        height: u32,
+        grid: &BinningGrid,
         lights: u32,
-    ) -> Result<BinningGrid> {
-        let limits = device.limits();
-        let limit = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
-        let grid = BinningGrid::new(width, height, lights, limit);
+    ) -> Result<()> {
+        let limit = storage_limit(device);
         if grid.bytes() > limit {
             return Err(Error::ExceedsDevice {
                 what: format!("the light-binning masks of {lights} lights"),
@@ -221,7 +217,7 @@ impl BinningPass {
             (self.masks, self.write_group, self.read_group) =
                 Self::allocate(device, &self.masks_layout, &self.read_layout, bytes);
         }
-        Ok(grid)
+        Ok(())
     }
 
     /// Group 3 of the lighting pass.

@@ -298,7 +298,7 @@ fn check_device_limits(device: &wgpu::Device, scene: &Scene) -> Result<()> {
 }
 
 /// The most bytes one storage binding of this device can hold.
-fn storage_limit(device: &wgpu::Device) -> u64 {
+pub(crate) fn storage_limit(device: &wgpu::Device) -> u64 {
     let limits = device.limits();
     limits
         .max_storage_buffer_binding_size

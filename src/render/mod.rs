@@ -134,10 +134,7 @@ impl Renderer {
     /// The coarse grid light binning uses at this size for `lights` lights, and so the bytes
     /// of masks a binned frame clears and fills.
     pub fn binning_grid(&self, lights: u32) -> BinningGrid {
-        let limits = self.device.limits();
-        let limit = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
+        let limit = gpu_scene::storage_limit(&self.device);
         BinningGrid::new(self.config.width, self.config.height, lights, limit)
     }
 
@@ -162,17 +159,12 @@ impl Renderer {
         let (view_proj, view, eye) = gpu_data::camera_matrices(camera, aspect);
         let projection = camera.projection(aspect);
         let binned = options.mode == ShadingMode::Tiled && options.culling.binned();
+        let grid = self.binning_grid(scene.light_count());
         // Only a binned frame needs the masks to hold its lights.
-        let grid = if binned {
-            self.binning.prepare(
-                &self.device,
-                self.config.width,
-                self.config.height,
-                scene.light_count(),
-            )?
-        } else {
-            self.binning_grid(scene.light_count())
-        };
+        if binned {
+            self.binning
+                .prepare(&self.device, &grid, scene.light_count())?;
+        }
         let uniforms = FrameUniforms {
             view_proj: view_proj.to_cols_array_2d(),
             view: view.to_cols_array_2d(),
