@@ -6,17 +6,14 @@
 // projection of a sphere that holds all it can light (its range sphere; for a spot, a smaller
 // sphere round its cone), so its bits are set with atomicOr and the order in which lights
 // arrive changes nothing: the masks are the same every run. Besides its mask words, a coarse
-// tile has summary words, a bit per WINDOW lights set when any of them is binned here, so the
-// lighting pass skips runs of lights that reach nowhere near it.
+// tile has summary words, a bit per LIGHTS_PER_ROUND lights set when any of them is binned
+// here, so the lighting pass skips runs of lights that reach nowhere near it.
 //
 // Conservative by construction: a light may miss a coarse tile only if its sphere, cut by
 // the near plane, projects wholly outside it. The rectangle grows by a pixel and the sphere
 // by a rounding margin; a light too large or too far to project safely in f32 covers every
 // coarse tile.
 
-// Lights a summary bit stands for: the lighting pass's round (CHUNK in lighting.wgsl).
-const WINDOW: u32 = 1024u;
-const GROUP: u32 = 64u;
 // Beyond this (view-space coordinate plus radius) squares could overflow f32: bin everywhere.
 const SAFE_EXTENT: f32 = 1e18;
 
@@ -78,9 +75,8 @@ fn coarse_rect(i: u32) -> vec4<i32> {
     }
     let sphere = bounding_sphere(light);
     let view = (frame.view * vec4<f32>(sphere.xyz, 1.0)).xyz;
-    // The same relative margin as the lighting pass's culling, and then some.
-    let margin = (dot(abs(sphere.xyz), vec3<f32>(1.0)) + dot(abs(frame.camera_position), vec3<f32>(1.0)) + sphere.w) * 1e-5;
-    let r = sphere.w * 1.0001 + margin;
+    // The lighting pass's culling margin.
+    let r = cull_sphere(sphere.xyz, sphere.w, camera_l1()).radius;
     if max(max(abs(view.x), abs(view.y)), abs(view.z)) + r > SAFE_EXTENT {
         return everywhere;
     }
@@ -106,17 +102,17 @@ fn coarse_rect(i: u32) -> vec4<i32> {
     return vec4<i32>(max(first, vec2<i32>(0)), min(last, grid - 1));
 }
 
-@compute @workgroup_size(GROUP, 1, 1)
+@compute @workgroup_size(BINNING_GROUP_SIZE, 1, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     // Dispatched as rows of at most 65535 workgroups: more lights than one row holds.
-    let i = id.y * groups.x * GROUP + id.x;
+    let i = id.y * groups.x * BINNING_GROUP_SIZE + id.x;
     if i >= frame.light_count {
         return;
     }
     let rect = coarse_rect(i);
     let stride = frame.summary_words + frame.mask_words;
-    let summary_word = i / (32u * WINDOW);
-    let summary_bit = 1u << ((i / WINDOW) % 32u);
+    let summary_word = i / (32u * LIGHTS_PER_ROUND);
+    let summary_bit = 1u << ((i / LIGHTS_PER_ROUND) % 32u);
     let mask_word = frame.summary_words + i / 32u;
     let mask_bit = 1u << (i % 32u);
     for (var y = rect.y; y <= rect.w; y++) {

@@ -1,8 +1,8 @@
-// common.wgsl — what every pass shares: the per-frame uniforms at group 0, binding 0, and
-// the GPU light record. Mirrored by src/render/gpu_data.rs; tests/shaders.rs checks both
-// layouts through naga. The constants shared with Rust (LIGHT_*, TONEMAP_*, VIEW_*,
-// CELL_SIZE) are not written here: the loader (src/render/shaders.rs) emits them from the
-// Rust definitions ahead of this file.
+// common.wgsl — what every pass shares: the per-frame uniforms at group 0, binding 0, the GPU
+// light record, and the culling margin. The structs are mirrored by src/render/gpu_data.rs;
+// tests/shaders.rs checks both layouts through naga. The numbers shared with Rust (LIGHT_*,
+// TONEMAP_*, VIEW_*, CELL_SIZE, LIGHTS_PER_ROUND, ...) are not written here: the loader
+// (src/render/shaders.rs) emits them from src/render/constants.rs ahead of this file.
 
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
@@ -17,23 +17,22 @@ struct FrameUniforms {
     debug_view: u32,
     // Lights per pixel at the top of the heatmap's colour scale.
     heatmap_max: u32,
-    // Side of a lighting tile in pixels (for reading the per-tile statistics).
-    tile_size: u32,
     // Render size in pixels (the light markers are sized in pixels).
     viewport_width: u32,
     viewport_height: u32,
     // The camera's near plane and projection scale (x, y): what light binning projects with.
     near: f32,
-    projection_scale: vec2<f32>,
     // Light binning (binning.wgsl): the side of a coarse tile in pixels, the coarse grid, and
-    // per coarse tile its summary words (a bit per 1024 lights: any of them binned here) then
-    // its mask words (a bit per light).
+    // per coarse tile its summary words (a bit per LIGHTS_PER_ROUND lights: any of them
+    // binned here) then its mask words (a bit per light).
     coarse_size: u32,
+    projection_scale: vec2<f32>,
     coarse_tiles_x: u32,
     coarse_tiles_y: u32,
     summary_words: u32,
     mask_words: u32,
     _pad0: u32,
+    _pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -51,4 +50,25 @@ struct GpuLight {
     sin_outer: f32,
     _pad0: f32,
     _pad1: f32,
+}
+
+// A light's range sphere as culling tests see it: widened by a rounding margin that covers the
+// differences between culling and shading arithmetic (the view transform, division
+// precision), so that culling never changes the image. Light binning and the lighting pass
+// both cull with it.
+struct CullSphere {
+    radius: f32,
+    // The margin alone, for tests that widen other extents by it.
+    margin: f32,
+}
+
+// The margin is relative, scaled by L1 norms (which bound the L2 norms without a square
+// root); `eye_l1` is the L1 norm of the camera position.
+fn cull_sphere(center: vec3<f32>, range: f32, eye_l1: f32) -> CullSphere {
+    let margin = (dot(abs(center), vec3<f32>(1.0)) + eye_l1 + range) * 1e-5;
+    return CullSphere(range * 1.0001 + margin, margin);
+}
+
+fn camera_l1() -> f32 {
+    return dot(abs(frame.camera_position), vec3<f32>(1.0));
 }

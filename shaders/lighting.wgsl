@@ -6,7 +6,12 @@
 // GROUP_SIZE (invocations per workgroup side; TILE_SIZE / GROUP_SIZE pixels per invocation
 // per axis), CULL (false gives the brute-force reference: every pixel visits every light,
 // same code), BINNED (a tile's candidates are the lights binning.wgsl set in its coarse
-// tile's bitmask, not every light) and DEPTH_SLICES (cells also cull by 32 depth slices).
+// tile's bitmask, not every light) and DEPTH_SLICES (cells also cull by 32 depth slices);
+// and the numbers shared with Rust (TILE_SIZE, CELL_SIZE, LIGHTS_PER_ROUND, ...).
+//
+// `main` runs three phases: bound (the world and view bounds of each cell's G-buffer points),
+// cull (rounds of LIGHTS_PER_ROUND lights onto the tile's list, in ascending light index) and
+// shade (each pixel adds the listed lights that reach its cell).
 //
 // Written for GPUs that branch and for lavapipe, which does not: it runs both sides of every
 // `if` under a lane mask, and only loops end early. So work that most lights or pixels skip
@@ -14,35 +19,31 @@
 // culling are few and large.
 //
 // Every workgroup variable is written before it is read, so the pipeline is built without
-// the implicit zeroing of workgroup memory (with 256-invocation workgroups it cost
-// SwiftShader 0.9 s of an empty 640x360 frame's 1.5 s).
+// the implicit zeroing of workgroup memory, which some devices (SwiftShader) pay for in every
+// workgroup.
 
 const SPAN: u32 = TILE_SIZE / GROUP_SIZE;
 const PIXELS: u32 = SPAN * SPAN;
 const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
-// Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile).
-const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL_SIZE;
+// Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile;
+// CELLS_PER_SIDE and cell_of are in tile_stats.wgsl).
 const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
 const INVOCATIONS_PER_CELL: u32 = INVOCATIONS / CELLS;
 const BLOCKS_PER_CELL_SIDE: u32 = CELL_SIZE / SPAN;
-// Lights per round of culling (a window of light indices; WINDOW in binning.wgsl), 16 for
-// each invocation of an 8x8 workgroup.
-const CHUNK: u32 = 1024u;
-const CHUNK_WORDS: u32 = CHUNK / 32u;
-const LIGHTS_PER_INVOCATION: u32 = CHUNK / INVOCATIONS;
+// A round of culling tests LIGHTS_PER_ROUND consecutive light indices, the lights a summary
+// bit of the binning masks stands for.
+const ROUND_WORDS: u32 = LIGHTS_PER_ROUND / 32u;
+const LIGHTS_PER_INVOCATION: u32 = LIGHTS_PER_ROUND / INVOCATIONS;
 // Lights the tile list holds. Rounds run while it has room for a whole round; then the list
 // is shaded and emptied: no tile ever drops a light, however many touch it.
 const LIST_CAPACITY: u32 = 2048u;
 const LIST_WORDS: u32 = LIST_CAPACITY / 32u;
-// Words per tile in tile_stats: lights in the tile's list (bit 31: the tile has geometry),
-// then the lights each cell shades.
-const STATS_WORDS: u32 = 1u + CELLS;
 
 @group(1) @binding(0) var gbuffer_position: texture_2d<f32>;
 @group(1) @binding(1) var gbuffer_normal: texture_2d<f32>;
 @group(1) @binding(2) var gbuffer_albedo: texture_2d<f32>;
 @group(1) @binding(3) var hdr_output: texture_storage_2d<rgba16float, write>;
-// Per-tile culling statistics (STATS_WORDS a tile), for benchmarks and the heatmap.
+// Per-tile culling statistics (tile_stats.wgsl), for benchmarks and the heatmap.
 @group(1) @binding(4) var<storage, read_write> tile_stats: array<u32>;
 @group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
 // Written by binning.wgsl: per coarse tile, summary words then mask words (see FrameUniforms).
@@ -56,7 +57,7 @@ var<workgroup> bounds_hi: array<atomic<u32>, CELLS * 6u>;
 // The same bounds decoded once: [0] the whole tile, [1 + c] cell c.
 var<workgroup> boxes: array<TileBox, CELLS + 1u>;
 // One bit per light of the round that passed the first test, set by atomicOr only on a hit.
-var<workgroup> chunk_words: array<atomic<u32>, CHUNK_WORDS>;
+var<workgroup> round_words: array<atomic<u32>, ROUND_WORDS>;
 // The tile's lights in ascending light index, the brute-force order. Plain memory: every
 // invocation reads the list, and atomic loads are serialised per lane on some devices.
 var<workgroup> tile_list: array<u32, LIST_CAPACITY>;
@@ -114,21 +115,12 @@ fn sphere_hits_box(center: vec3<f32>, radius: f32, lo: vec3<f32>, hi: vec3<f32>)
     return dot(outside, outside) <= radius * radius;
 }
 
-// The range widened by a rounding margin. The margin is relative (scaled by L1 norms, which
-// bound the L2 norms without a square root): it covers rounding differences between these
-// tests and the shading code (the view transform, division precision), so culling can never
-// change the image.
-fn cull_radius(center: vec3<f32>, range: f32, eye_l1: f32) -> vec2<f32> {
-    let margin = (dot(abs(center), vec3<f32>(1.0)) + eye_l1 + range) * 1e-5;
-    return vec2<f32>(range * 1.0001 + margin, margin);
-}
-
 // First test, for every light: can light `i` reach the tile's world-space box? Cheap (16 of
 // the light's 64 bytes), and it removes most lights. Directional lights always pass.
 fn may_reach_tile(i: u32, tile: TileBox, eye_l1: f32) -> bool {
     let center = lights[i].position;
     let range = lights[i].range;
-    let radius = cull_radius(center, range, eye_l1).x;
+    let radius = cull_sphere(center, range, eye_l1).radius;
     return lights[i].kind == LIGHT_DIRECTIONAL || sphere_hits_box(center, radius, tile.world_lo, tile.world_hi);
 }
 
@@ -159,17 +151,17 @@ fn slice_mask(z: f32, radius: f32, box: TileBox) -> u32 {
 
 // Conservative: false only when the light adds exactly zero to every point of the box, whose
 // points occupy the depth slices `slices` (DEPTH_SLICES only).
-fn light_touches_box(light: GpuLight, view_center: vec3<f32>, radius: vec2<f32>, box: TileBox, slices: u32) -> bool {
+fn light_touches_box(light: GpuLight, view_center: vec3<f32>, sphere: CullSphere, box: TileBox, slices: u32) -> bool {
     if light.kind == LIGHT_DIRECTIONAL {
         return box.occupied;
     }
     let center = 0.5 * (box.world_lo + box.world_hi);
     let extent = 0.5 * length(box.world_hi - box.world_lo);
     return box.occupied
-        && sphere_hits_box(light.position, radius.x, box.world_lo, box.world_hi)
-        && sphere_hits_box(view_center, radius.x, box.view_lo, box.view_hi)
-        && (!DEPTH_SLICES || (slice_mask(view_center.z, radius.x, box) & slices) != 0u)
-        && !(light.kind == LIGHT_SPOT && sphere_outside_cone(center, extent * 1.0001 + radius.y, light));
+        && sphere_hits_box(light.position, sphere.radius, box.world_lo, box.world_hi)
+        && sphere_hits_box(view_center, sphere.radius, box.view_lo, box.view_hi)
+        && (!DEPTH_SLICES || (slice_mask(view_center.z, sphere.radius, box) & slices) != 0u)
+        && !(light.kind == LIGHT_SPOT && sphere_outside_cone(center, extent * 1.0001 + sphere.margin, light));
 }
 
 // Second test, only for survivors of the first: the cells light `i` can reach, by its world
@@ -177,10 +169,10 @@ fn light_touches_box(light: GpuLight, view_center: vec3<f32>, radius: vec2<f32>,
 fn cells_reached(i: u32, eye_l1: f32) -> u32 {
     let light = lights[i];
     let view_center = (frame.view * vec4<f32>(light.position, 1.0)).xyz;
-    let radius = cull_radius(light.position, light.range, eye_l1);
+    let sphere = cull_sphere(light.position, light.range, eye_l1);
     var cells = 0u;
     for (var c = 0u; c < CELLS; c++) {
-        cells |= u32(light_touches_box(light, view_center, radius, boxes[1u + c], atomicLoad(&cell_slices[c]))) << c;
+        cells |= u32(light_touches_box(light, view_center, sphere, boxes[1u + c], atomicLoad(&cell_slices[c]))) << c;
     }
     return cells;
 }
@@ -191,19 +183,38 @@ struct Texel {
     valid: bool,
 }
 
+// The G-buffer position at `coord`: w > 0 where there is geometry, 0 for background (which is
+// neither bounded nor shaded) and off screen.
+fn load_position(coord: vec2<u32>, size: vec2<u32>) -> vec4<f32> {
+    var position = vec4<f32>(0.0);
+    if all(coord < size) {
+        position = textureLoad(gbuffer_position, coord, 0);
+    }
+    return position;
+}
+
+// The G-buffer point at `coord` in world and view space, for the bounds.
+struct Point {
+    world: vec3<f32>,
+    view: vec3<f32>,
+    valid: bool,
+}
+
+fn load_point(coord: vec2<u32>, size: vec2<u32>) -> Point {
+    let position = load_position(coord, size);
+    let view = (frame.view * vec4<f32>(position.xyz, 1.0)).xyz;
+    return Point(position.xyz, view, position.w > 0.0);
+}
+
 fn load_surface(coord: vec2<u32>, size: vec2<u32>) -> Texel {
     var texel: Texel;
-    texel.valid = false;
-    if all(coord < size) {
-        let position = textureLoad(gbuffer_position, coord, 0);
-        // Background (w = 0) is neither bounded nor shaded.
-        if position.w > 0.0 {
-            let normal = textureLoad(gbuffer_normal, coord, 0);
-            let albedo = textureLoad(gbuffer_albedo, coord, 0);
-            let p = position.xyz;
-            texel.surface = Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb, albedo.a, normal.w);
-            texel.valid = true;
-        }
+    let position = load_position(coord, size);
+    texel.valid = position.w > 0.0;
+    if texel.valid {
+        let normal = textureLoad(gbuffer_normal, coord, 0);
+        let albedo = textureLoad(gbuffer_albedo, coord, 0);
+        let p = position.xyz;
+        texel.surface = Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb, albedo.a, normal.w);
     }
     return texel;
 }
@@ -218,11 +229,6 @@ fn pixel_coord(group: vec3<u32>, index: u32, k: u32) -> vec2<u32> {
     let cell_origin = vec2<u32>(cell % CELLS_PER_SIDE, cell / CELLS_PER_SIDE) * CELL_SIZE;
     let block_origin = vec2<u32>(block % BLOCKS_PER_CELL_SIDE, block / BLOCKS_PER_CELL_SIDE) * SPAN;
     return group.xy * TILE_SIZE + cell_origin + block_origin + vec2<u32>(k % SPAN, k / SPAN);
-}
-
-fn cell_of(coord: vec2<u32>) -> u32 {
-    let within = (coord % TILE_SIZE) / CELL_SIZE;
-    return within.y * CELLS_PER_SIDE + within.x;
 }
 
 fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>) {
@@ -264,30 +270,30 @@ fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, total
     }
 }
 
-// The first window of CHUNK lights at or after `window` that may hold candidates for the
-// tile: any window for flat culling, the next set summary bit of the coarse tile (at word
-// `coarse`) when binned; `windows` when none is left.
-fn next_window(window: u32, windows: u32, coarse: u32) -> u32 {
+// The first round at or after `round_index` that may hold candidates for the tile: any round
+// for flat culling, the next set summary bit of the coarse tile (at word `coarse`) when binned;
+// `rounds` when none is left.
+fn next_round(round_index: u32, rounds: u32, coarse: u32) -> u32 {
     if !BINNED {
-        return window;
+        return round_index;
     }
-    var w = window;
+    var r = round_index;
     loop {
-        if w >= windows {
+        if r >= rounds {
             break;
         }
-        let bits = coarse_masks[coarse + w / 32u] >> (w % 32u);
+        let bits = coarse_masks[coarse + r / 32u] >> (r % 32u);
         if bits != 0u {
-            return min(w + countTrailingZeros(bits), windows);
+            return min(r + countTrailingZeros(bits), rounds);
         }
-        w = (w / 32u + 1u) * 32u;
+        r = (r / 32u + 1u) * 32u;
     }
-    return windows;
+    return rounds;
 }
 
 // This invocation's candidates among lights first.. first + LIGHTS_PER_INVOCATION, as bits:
 // every light of the scene (flat), or those binned into the coarse tile.
-fn window_candidates(first: u32, light_count: u32, coarse: u32) -> u32 {
+fn round_candidates(first: u32, light_count: u32, coarse: u32) -> u32 {
     let n = select(0u, min(light_count - first, LIGHTS_PER_INVOCATION), first < light_count);
     let present = (1u << n) - 1u;
     if !BINNED {
@@ -297,13 +303,13 @@ fn window_candidates(first: u32, light_count: u32, coarse: u32) -> u32 {
     return (word >> (first % 32u)) & present;
 }
 
-// Culls the window of lights `window` * CHUNK.. onto the end of the tile list (`start`
-// entries long) in ascending light index, marks the cells each new entry reaches, and
-// returns the list's new length; ready after the last barrier.
-fn cull_round(window: u32, start: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f32, coarse: u32) -> u32 {
+// Culls round `round_index` (lights round_index * LIGHTS_PER_ROUND..) onto the end of the tile
+// list (`start` entries long) in ascending light index, marks the cells each new entry
+// reaches, and returns the list's new length; ready after the last barrier.
+fn cull_round(round_index: u32, start: u32, light_count: u32, index: u32, tile: TileBox, eye_l1: f32, coarse: u32) -> u32 {
     // First test, for this invocation's candidates; a loop over them, not an `if` per light.
-    let first = window * CHUNK + index * LIGHTS_PER_INVOCATION;
-    var candidates = window_candidates(first, light_count, coarse);
+    let first = round_index * LIGHTS_PER_ROUND + index * LIGHTS_PER_INVOCATION;
+    var candidates = round_candidates(first, light_count, coarse);
     var hits = 0u;
     while candidates != 0u {
         let k = countTrailingZeros(candidates);
@@ -311,30 +317,30 @@ fn cull_round(window: u32, start: u32, light_count: u32, index: u32, tile: TileB
         hits |= select(0u, 1u << k, may_reach_tile(first + k, tile, eye_l1));
     }
     let slot = index * LIGHTS_PER_INVOCATION;
-    atomicOr(&chunk_words[slot / 32u], hits << (slot % 32u));
+    atomicOr(&round_words[slot / 32u], hits << (slot % 32u));
     workgroupBarrier();
     // Invocation w appends the survivors of word w after those of words 0..w-1 (a prefix sum
     // of their counts), low bit to high: the list stays in ascending light index, and no
     // invocation walks the whole round.
-    if index < CHUNK_WORDS {
+    if index < ROUND_WORDS {
         var end = start;
         for (var w = 0u; w < index; w++) {
-            end += countOneBits(atomicLoad(&chunk_words[w]));
+            end += countOneBits(atomicLoad(&round_words[w]));
         }
-        var bits = atomicLoad(&chunk_words[index]);
+        var bits = atomicLoad(&round_words[index]);
         while bits != 0u {
-            tile_list[end] = window * CHUNK + index * 32u + countTrailingZeros(bits);
+            tile_list[end] = round_index * LIGHTS_PER_ROUND + index * 32u + countTrailingZeros(bits);
             end += 1u;
             bits &= bits - 1u;
         }
-        if index == CHUNK_WORDS - 1u {
+        if index == ROUND_WORDS - 1u {
             tile_list_length = end;
         }
     }
     let end = workgroupUniformLoad(&tile_list_length);
     // Every word has been read: clear them for the next round.
-    if index < CHUNK_WORDS {
-        atomicStore(&chunk_words[index], 0u);
+    if index < ROUND_WORDS {
+        atomicStore(&round_words[index], 0u);
     }
     // Second test, a new entry per invocation: the cells each one reaches.
     for (var e = start + index; e < end; e += INVOCATIONS) {
@@ -348,7 +354,13 @@ fn cull_round(window: u32, start: u32, light_count: u32, index: u32, tile: TileB
     return end;
 }
 
-// Adds each cell's share of the list to the statistics (invocation c counts cell c) and, when
+fn clear_cell_masks(index: u32) {
+    for (var w = index; w < CELLS * LIST_WORDS; w += INVOCATIONS) {
+        atomicStore(&cell_masks[w / LIST_WORDS][w % LIST_WORDS], 0u);
+    }
+}
+
+// Adds each cell's share of the list to `cell_lights` (invocation c counts cell c) and, when
 // `clear`, empties the cell masks for the next fill.
 fn count_and_clear_cells(index: u32, length: u32, cell_lights: ptr<function, u32>, clear: bool) {
     let words = (length + 31u) / 32u;
@@ -359,9 +371,7 @@ fn count_and_clear_cells(index: u32, length: u32, cell_lights: ptr<function, u32
     }
     workgroupBarrier();
     if clear {
-        for (var w = index; w < CELLS * LIST_WORDS; w += INVOCATIONS) {
-            atomicStore(&cell_masks[w / LIST_WORDS][w % LIST_WORDS], 0u);
-        }
+        clear_cell_masks(index);
     }
 }
 
@@ -380,63 +390,46 @@ fn brute_force(group: vec3<u32>, index: u32, size: vec2<u32>) {
     }
 }
 
-@compute @workgroup_size(GROUP_SIZE, GROUP_SIZE, 1)
-fn main(
-    @builtin(workgroup_id) group: vec3<u32>,
-    @builtin(num_workgroups) groups: vec3<u32>,
-    @builtin(local_invocation_index) index: u32,
-) {
-    let size = textureDimensions(hdr_output);
-    let stats = (group.y * groups.x + group.x) * STATS_WORDS;
-    // CULL is a constant: every invocation takes the same branch, and the brute-force variant
-    // has no barriers at all.
-    if !CULL {
-        brute_force(group, index, size);
-        if index < STATS_WORDS {
-            tile_stats[stats + index] = frame.light_count;
-        }
-        return;
-    }
-
+// Empties every workgroup variable that is filled by atomics.
+fn clear_workgroup(index: u32) {
     for (var w = index; w < CELLS * 6u; w += INVOCATIONS) {
         atomicStore(&bounds_lo[w], 0xffffffffu);
         atomicStore(&bounds_hi[w], 0u);
     }
-    if index < CHUNK_WORDS {
-        atomicStore(&chunk_words[index], 0u);
+    if index < ROUND_WORDS {
+        atomicStore(&round_words[index], 0u);
     }
-    for (var w = index; w < CELLS * LIST_WORDS; w += INVOCATIONS) {
-        atomicStore(&cell_masks[w / LIST_WORDS][w % LIST_WORDS], 0u);
-    }
+    clear_cell_masks(index);
     if index < CELLS {
         atomicStore(&cell_slices[index], 0u);
     }
     workgroupBarrier();
-    // Off-screen pixels of edge tiles stay in the workgroup with nothing to do: every
-    // invocation must reach every barrier. The bounds of this invocation's pixels first,
-    // then one atomic per axis and side for all of them.
+}
+
+// Phase 1, bound: the world and view bounds of each cell's points into `boxes` (the tile's in
+// boxes[0]) and, for DEPTH_SLICES, the depth slices they occupy. Off-screen pixels of edge
+// tiles stay in the workgroup with nothing to do: every invocation must reach every barrier.
+fn bound_cells(group: vec3<u32>, index: u32, size: vec2<u32>) {
+    // The bounds of this invocation's pixels first, then one atomic per axis and side for all
+    // of them (an invocation's pixels share a cell).
     var world_lo = vec3<f32>(3.0e38);
     var world_hi = vec3<f32>(-3.0e38);
     var view_lo = vec3<f32>(3.0e38);
     var view_hi = vec3<f32>(-3.0e38);
     var occupied = false;
     for (var k = 0u; k < PIXELS; k++) {
-        let coord = pixel_coord(group, index, k);
-        if all(coord < size) {
-            let position = textureLoad(gbuffer_position, coord, 0);
-            if position.w > 0.0 {
-                let p = position.xyz;
-                let v = (frame.view * vec4<f32>(p, 1.0)).xyz;
-                world_lo = min(world_lo, p);
-                world_hi = max(world_hi, p);
-                view_lo = min(view_lo, v);
-                view_hi = max(view_hi, v);
-                occupied = true;
-            }
+        let point = load_point(pixel_coord(group, index, k), size);
+        if point.valid {
+            world_lo = min(world_lo, point.world);
+            world_hi = max(world_hi, point.world);
+            view_lo = min(view_lo, point.view);
+            view_hi = max(view_hi, point.view);
+            occupied = true;
         }
     }
+    let cell = cell_of(pixel_coord(group, index, 0u));
     if occupied {
-        let o = cell_of(pixel_coord(group, index, 0u)) * 6u;
+        let o = cell * 6u;
         for (var axis = 0u; axis < 3u; axis++) {
             atomicMin(&bounds_lo[o + axis], order_key(world_lo[axis]));
             atomicMax(&bounds_hi[o + axis], order_key(world_hi[axis]));
@@ -458,49 +451,51 @@ fn main(
         boxes[0] = tile;
     }
     if DEPTH_SLICES {
-        let cell = cell_of(pixel_coord(group, index, 0u));
         let box = boxes[1u + cell];
         var slices = 0u;
         for (var k = 0u; k < PIXELS; k++) {
-            let coord = pixel_coord(group, index, k);
-            if all(coord < size) {
-                let position = textureLoad(gbuffer_position, coord, 0);
-                if position.w > 0.0 {
-                    let z = (frame.view * vec4<f32>(position.xyz, 1.0)).z;
-                    slices |= 1u << depth_slice(z, box);
-                }
+            let point = load_point(pixel_coord(group, index, k), size);
+            if point.valid {
+                slices |= 1u << depth_slice(point.view.z, box);
             }
         }
         atomicOr(&cell_slices[cell], slices);
     }
     workgroupBarrier();
+}
 
-    // The same values in every invocation: control flow below stays workgroup-uniform. Values
-    // read from workgroup memory that steer loops around barriers are read through
-    // workgroupUniformLoad, which WGSL's uniformity analysis (Tint's) requires.
-    let tile = workgroupUniformLoad(&boxes[0]);
+// Lights the tile listed and the cell of invocation `index` (< CELLS) shaded.
+struct Counts {
+    tile_lights: u32,
+    cell_lights: u32,
+}
+
+// Phases 2 and 3, cull and shade: rounds of culling onto the tile list while it has room for a
+// whole round; then the list is shaded and emptied, so no tile ever drops a light, however
+// many touch it. `tile`, and so everything that steers a loop round a barrier, is the same in
+// every invocation (read through workgroupUniformLoad, as WGSL's uniformity analysis
+// requires).
+fn cull_and_shade(group: vec3<u32>, index: u32, size: vec2<u32>, tile: TileBox) -> Counts {
     let light_count = select(0u, frame.light_count, tile.occupied);
-    let eye_l1 = dot(abs(frame.camera_position), vec3<f32>(1.0));
+    let eye_l1 = camera_l1();
     var totals: array<vec3<f32>, PIXELS>;
     var tile_lights = 0u;
     var cell_lights = 0u;
     // The coarse tile's first word in the binning masks.
     let coarse_tile = group.xy * TILE_SIZE / max(frame.coarse_size, 1u);
     let coarse = (coarse_tile.y * frame.coarse_tiles_x + coarse_tile.x) * (frame.summary_words + frame.mask_words);
-    let windows = (light_count + CHUNK - 1u) / CHUNK;
-    var window = next_window(0u, windows, coarse);
+    let rounds = (light_count + LIGHTS_PER_ROUND - 1u) / LIGHTS_PER_ROUND;
+    var round_index = next_round(0u, rounds, coarse);
     var length = 0u;
     loop {
-        // Rounds: cull a window of lights onto the list while it has room for a whole
-        // window; then the list is shaded and emptied.
         loop {
-            if window >= windows || length + CHUNK > LIST_CAPACITY {
+            if round_index >= rounds || length + LIGHTS_PER_ROUND > LIST_CAPACITY {
                 break;
             }
-            length = cull_round(window, length, light_count, index, tile, eye_l1, coarse);
-            window = next_window(window + 1u, windows, coarse);
+            length = cull_round(round_index, length, light_count, index, tile, eye_l1, coarse);
+            round_index = next_round(round_index + 1u, rounds, coarse);
         }
-        if window >= windows {
+        if round_index >= rounds {
             break;
         }
         // The list is nearly full and lights remain (a tile touched by very many lights):
@@ -512,13 +507,36 @@ fn main(
         workgroupBarrier();
     }
     shade_cells(group, index, size, length, &totals, true);
-
     tile_lights += length;
     count_and_clear_cells(index, length, &cell_lights, false);
+    return Counts(tile_lights, cell_lights);
+}
+
+@compute @workgroup_size(GROUP_SIZE, GROUP_SIZE, 1)
+fn main(
+    @builtin(workgroup_id) group: vec3<u32>,
+    @builtin(num_workgroups) groups: vec3<u32>,
+    @builtin(local_invocation_index) index: u32,
+) {
+    let size = textureDimensions(hdr_output);
+    let tile_index = group.y * groups.x + group.x;
+    // CULL is a constant: every invocation takes the same branch, and the brute-force variant
+    // has no barriers at all.
+    if !CULL {
+        brute_force(group, index, size);
+        if index < TILE_STATS_WORDS {
+            tile_stats[tile_stats_header(tile_index) + index] = frame.light_count;
+        }
+        return;
+    }
+    clear_workgroup(index);
+    bound_cells(group, index, size);
+    let tile = workgroupUniformLoad(&boxes[0]);
+    let counts = cull_and_shade(group, index, size, tile);
     if index < CELLS {
-        tile_stats[stats + 1u + index] = cell_lights;
+        tile_stats[tile_stats_cell(tile_index, index)] = counts.cell_lights;
     }
     if index == 0u {
-        tile_stats[stats] = tile_lights | select(0u, 0x80000000u, tile.occupied);
+        tile_stats[tile_stats_header(tile_index)] = counts.tile_lights | select(0u, 0x80000000u, tile.occupied);
     }
 }

@@ -3,8 +3,9 @@
 // lights-per-pixel heatmap with its legend, or a G-buffer channel.
 //
 // The loader prefixes ENCODE_SRGB: true when the target format stores its bytes as given
-// (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb); and
-// DEBUG_VIEWS: false builds the lit image alone, true the debug views (frame.debug_view).
+// (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb);
+// DEBUG_VIEWS: false builds the lit image alone, true the debug views (frame.debug_view); and
+// the tile size, for reading the lighting pass's statistics.
 
 // The largest finite half float: the HDR image cannot hold more.
 const MAX_HDR: f32 = 65504.0;
@@ -108,13 +109,10 @@ fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
     if position.w <= 0.0 {
         return vec3<f32>(0.1);
     }
-    // The lighting pass's statistics: per tile the list length, then a count per cell.
-    let tile = coord / frame.tile_size;
-    let cells_per_side = frame.tile_size / CELL_SIZE;
-    let cell = (coord % frame.tile_size) / CELL_SIZE;
-    let stats_words = 1u + cells_per_side * cells_per_side;
-    let tiles_x = (size.x + frame.tile_size - 1u) / frame.tile_size;
-    let lights = tile_stats[(tile.y * tiles_x + tile.x) * stats_words + 1u + cell.y * cells_per_side + cell.x];
+    // The lighting pass's statistics (tile_stats.wgsl).
+    let tile = coord / TILE_SIZE;
+    let tiles_x = (size.x + TILE_SIZE - 1u) / TILE_SIZE;
+    let lights = tile_stats[tile_stats_cell(tile.y * tiles_x + tile.x, cell_of(coord))];
     return heat(f32(lights) / f32(max(frame.heatmap_max, 1u)));
 }
 

@@ -4,11 +4,15 @@
 //! - [`gpu`]: headless device creation and capture of wgpu validation errors.
 //! - [`scene`]: meshes, materials, instances, lights (with validation), camera;
 //!   [`scene::generated`] scenes and seeded light fields, [`scene::animation`] deterministic
-//!   light motion, [`scene::gltf_import`] glTF 2.0 files with KHR_lights_punctual.
-//! - [`render`]: the [`Renderer`] and its passes, one file each: [`render::gbuffer`] (raster
-//!   G-buffer), [`render::lighting`] (per-tile culling and shading, compute),
-//!   [`render::present`] (exposure, tonemap, sRGB, debug views); plus shader loading, the
-//!   uploaded [`GpuScene`], render targets, GPU timing and readback.
+//!   light motion, [`scene::stage`] a scene with still and moving lights,
+//!   [`scene::gltf_import`] glTF 2.0 files with KHR_lights_punctual.
+//! - [`render`]: the [`Renderer`] and its passes, one file each: [`render::binning`] (lights
+//!   into coarse tiles, compute), [`render::gbuffer`] (raster G-buffer), [`render::lighting`]
+//!   (per-tile culling and shading, compute), [`render::markers`] (light markers),
+//!   [`render::present`] (exposure, tonemap, sRGB, debug views) and [`render::mipmaps`] (at
+//!   upload); the [`render::frame::FrameContext`] every pass encodes from; plus the shared
+//!   numbers, shader loading, the uploaded [`GpuScene`], render targets, GPU timing and
+//!   readback.
 //! - [`reference`](mod@reference): the CPU oracle (f64 shading of a read-back G-buffer, and the tonemap).
 //! - [`error`]: typed errors.
 //! - `cli` (feature `cli`, on by default): what the binaries and the benchmark share.

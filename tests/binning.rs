@@ -5,7 +5,8 @@
 mod common;
 
 use glam::{Mat4, Vec3, Vec4Swizzles};
-use tilelight::render::binning::{COARSE_SIZE, SUMMARY_LIGHTS};
+use tilelight::render::binning::COARSE_SIZE;
+use tilelight::render::constants::LIGHTS_PER_ROUND;
 use tilelight::render::{
     BinningMasks, Culling, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize,
     OFFSCREEN_FORMAT,
@@ -211,17 +212,17 @@ fn check(scene: &Scene, masks: &BinningMasks, slack: f32) -> usize {
             }
         }
     }
-    // The summary holds a bit for exactly the 1024-light windows with a light binned.
+    // The summary holds a bit for exactly the rounds of lights with a light binned.
     for y in 0..grid.tiles_y {
         for x in 0..grid.tiles_x {
-            let mut windows: Vec<u32> = binned[y as usize][x as usize]
+            let mut rounds: Vec<u32> = binned[y as usize][x as usize]
                 .iter()
-                .map(|l| l / SUMMARY_LIGHTS)
+                .map(|l| l / LIGHTS_PER_ROUND)
                 .collect();
-            windows.dedup();
+            rounds.dedup();
             assert_eq!(
-                masks.windows(x, y),
-                windows,
+                masks.rounds(x, y),
+                rounds,
                 "summary of coarse tile ({x}, {y})"
             );
         }

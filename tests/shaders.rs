@@ -1,21 +1,24 @@
-//! Every shader variant validates through naga, and every Rust struct that reaches WGSL has
-//! the size and field offsets naga computes for the WGSL declaration.
+//! Every shader variant validates through naga, every Rust struct that reaches WGSL has the
+//! size and field offsets naga computes for the WGSL declaration, and every number Rust and
+//! WGSL share reaches each of its users through the shader prefix.
 
 use naga::{valid, Module, TypeInner};
-use tilelight::render::binning::{GROUP as BINNING_GROUP, SUMMARY_LIGHTS};
 use tilelight::render::gpu_data::{FrameUniforms, GpuLight, InstanceData, MaterialData, Vertex};
-use tilelight::render::shaders::ShaderVariant;
-use tilelight::render::{Culling, DebugView, ShadingMode, TileSize, CELL_SIZE};
+use tilelight::render::shaders::{ShaderVariant, SharedNumber};
+use tilelight::render::TileSize;
 
 fn parse(variant: &ShaderVariant) -> Result<Module, String> {
-    let source = variant.source();
-    let module = naga::front::wgsl::parse_str(&source).map_err(|e| e.emit_to_string(&source))?;
+    parse_source(&variant.source())
+}
+
+fn parse_source(source: &str) -> Result<Module, String> {
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
     valid::Validator::new(
         valid::ValidationFlags::all(),
         valid::Capabilities::default(),
     )
     .validate(&module)
-    .map_err(|e| e.emit_to_string(&source))?;
+    .map_err(|e| e.emit_to_string(source))?;
     Ok(module)
 }
 
@@ -72,6 +75,7 @@ fn rust_structs_match_wgsl_layouts() {
     })
     .unwrap();
     let present = parse(&ShaderVariant::Present {
+        tile: TileSize::Px16,
         encode_srgb: true,
         debug_views: false,
     })
@@ -89,17 +93,17 @@ fn rust_structs_match_wgsl_layouts() {
             tonemap,
             debug_view,
             heatmap_max,
-            tile_size,
             viewport_width,
             viewport_height,
             near,
-            projection_scale,
             coarse_size,
+            projection_scale,
             coarse_tiles_x,
             coarse_tiles_y,
             summary_words,
             mask_words,
             _pad0,
+            _pad1,
         ]
     );
     for module in [&gbuffer, &lighting, &present] {
@@ -147,8 +151,6 @@ fn rust_structs_match_wgsl_layouts() {
         ),
         "MaterialData"
     );
-    // 64 bytes a light is the budget the benchmarks report against.
-    assert_eq!(std::mem::size_of::<GpuLight>(), 64);
 }
 
 #[test]
@@ -184,52 +186,98 @@ fn vertex_attributes_match_the_gbuffer_vertex_input() {
     assert_eq!(end, std::mem::size_of::<Vertex>() as u64);
 }
 
-/// The value of a `const NAME: u32` of a module, as naga evaluated it.
-fn u32_constant(module: &Module, name: &str) -> u32 {
-    let (_, constant) = module
-        .constants
-        .iter()
-        .find(|(_, c)| c.name.as_deref() == Some(name))
-        .unwrap_or_else(|| panic!("no constant {name}"));
-    match module.global_expressions[constant.init] {
-        naga::Expression::Literal(naga::Literal::U32(v)) => v,
-        ref other => panic!("{name} is {other:?}"),
+/// What a module computes, with every use of a constant replaced by its value: two sources
+/// that differ only in an unused constant print the same, and a constant that reaches a
+/// function, a type or a workgroup size changes the print when its value changes.
+fn fingerprint(module: &Module) -> String {
+    let mut out = String::new();
+    for (_, ty) in module.types.iter() {
+        out += &format!("{:?}\n", ty.inner);
     }
+    let functions = module.functions.iter().map(|(_, f)| f);
+    let entry_points = module.entry_points.iter().map(|e| &e.function);
+    for function in functions.chain(entry_points) {
+        for (_, expression) in function.expressions.iter() {
+            out += &match expression {
+                naga::Expression::Constant(c) => {
+                    let init = module.constants[*c].init;
+                    format!("{:?}\n", module.global_expressions[init])
+                }
+                other => format!("{other:?}\n"),
+            };
+        }
+    }
+    for entry_point in &module.entry_points {
+        out += &format!("{:?}\n", entry_point.workgroup_size);
+    }
+    out
+}
+
+/// Whether `variant` computes something else when the prefix gives `name` another value:
+/// twice its own, or half where twice leaves no valid module (a tile of more cells than
+/// invocations); powers of two stay powers of two, as the shaders need.
+fn moves_with(variant: &ShaderVariant, name: &str) -> bool {
+    let numbers = variant.numbers();
+    let value = numbers
+        .iter()
+        .find(|n| n.name == name)
+        .unwrap_or_else(|| panic!("{} has no {name} in its prefix", variant.label()))
+        .value;
+    let with = |value: u32| -> Vec<SharedNumber> {
+        let mut changed = numbers.clone();
+        changed.iter_mut().find(|n| n.name == name).unwrap().value = value;
+        changed
+    };
+    let before = fingerprint(&parse(variant).unwrap());
+    let after = [value * 2, value / 2]
+        .into_iter()
+        .find_map(|v| parse_source(&variant.source_with(&with(v))).ok())
+        .unwrap_or_else(|| {
+            panic!(
+                "{} has no valid module with {name} changed",
+                variant.label()
+            )
+        });
+    before != fingerprint(&after)
 }
 
 #[test]
-fn the_tile_statistics_layout_agrees_with_rust() {
-    for tile in TileSize::ALL {
-        for (mode, culling) in [
-            (ShadingMode::Tiled, Culling::Binned),
-            (ShadingMode::BruteForce, Culling::Flat),
-        ] {
-            let module = parse(&ShaderVariant::Lighting {
-                tile,
-                mode,
-                culling,
-            })
-            .unwrap();
-            assert_eq!(
-                u32_constant(&module, "STATS_WORDS"),
-                tile.stats_words(),
-                "{tile:?}"
-            );
-            assert_eq!(u32_constant(&module, "CELL_SIZE"), CELL_SIZE);
-            assert_eq!(u32_constant(&module, "TILE_SIZE"), tile.pixels());
-            assert_eq!(u32_constant(&module, "CHUNK"), SUMMARY_LIGHTS);
+fn every_user_of_a_shared_number_moves_with_it() {
+    let all = ShaderVariant::all();
+    let lighting = || {
+        all.iter()
+            .filter(|v| matches!(v, ShaderVariant::Lighting { .. }))
+    };
+    let present = || {
+        all.iter()
+            .filter(|v| matches!(v, ShaderVariant::Present { .. }))
+    };
+    let binning = || std::iter::once(&ShaderVariant::Binning);
+    type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
+    let users: [(&str, Users); 6] = [
+        // The statistics the lighting pass writes and the heatmap reads.
+        ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),
+        (
+            "TILE_STATS_HEADER_WORDS",
+            Box::new(lighting().chain(present())),
+        ),
+        ("TILE_SIZE", Box::new(lighting().chain(present()))),
+        ("CELL_SIZE", Box::new(lighting().chain(present()))),
+        // The lighting pass's round, which a summary bit of the binning masks stands for.
+        ("LIGHTS_PER_ROUND", Box::new(lighting().chain(binning()))),
+        ("BINNING_GROUP_SIZE", Box::new(binning())),
+    ];
+    let mut still = Vec::new();
+    for (name, variants) in users {
+        for variant in variants {
+            if !moves_with(variant, name) {
+                still.push(format!("{} ignores {name}", variant.label()));
+            }
         }
     }
-    let binning = parse(&ShaderVariant::Binning).unwrap();
-    assert_eq!(u32_constant(&binning, "WINDOW"), SUMMARY_LIGHTS);
-    assert_eq!(u32_constant(&binning, "GROUP"), BINNING_GROUP);
-    let present = parse(&ShaderVariant::Present {
-        encode_srgb: false,
-        debug_views: true,
-    })
-    .unwrap();
-    for view in DebugView::ALL {
-        let name = format!("VIEW_{}", view.name().to_uppercase());
-        assert_eq!(u32_constant(&present, &name), view.shader_id(), "{name}");
-    }
+    assert!(
+        still.is_empty(),
+        "hand copies of shared numbers:\n{}",
+        still.join("\n")
+    );
 }

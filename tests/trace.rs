@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use tilelight::render::timing::{BINNING_SCOPE, SCOPES};
+use tilelight::render::timing::scope;
 
 fn events(path: &Path) -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(path).unwrap();
@@ -20,7 +20,12 @@ fn events(path: &Path) -> Vec<serde_json::Value> {
 /// passes of each frame one after the other: with the default (binned) culling, the binning
 /// pass first.
 fn check_frames(events: &[serde_json::Value], frames: usize) {
-    let scopes = [BINNING_SCOPE, SCOPES[0], SCOPES[1], SCOPES[2]];
+    let scopes = [
+        scope::BINNING,
+        scope::GBUFFER,
+        scope::LIGHTING,
+        scope::PRESENT,
+    ];
     assert_eq!(events.len(), frames * scopes.len(), "{events:?}");
     let mut last_end = f64::MIN;
     for (i, event) in events.iter().enumerate() {

@@ -2,24 +2,24 @@
 //! in per-coarse-tile bitmasks, which the lighting pass's tiles read instead of every light.
 
 use crate::error::{Error, Result};
-use crate::render::gpu_scene::storage_limit;
-use crate::render::layout::{entries, storage_entry};
+use crate::render::constants::{BINNING_GROUP_SIZE, LIGHTS_PER_ROUND};
+use crate::render::frame::FrameContext;
+use crate::render::layout::{entries, storage_entry, SceneLayouts};
+use crate::render::limits::storage_limit;
 use crate::render::readback;
 use crate::render::shaders::ShaderVariant;
+use crate::render::timing::scope;
 
 /// Side of a coarse tile in pixels, unless the masks would not fit one storage binding; then
 /// it doubles until they do (see [`BinningGrid::new`]). Unreal's light grid and HDRP
 /// pre-cull on 64-pixel tiles too.
 pub const COARSE_SIZE: u32 = 64;
-/// Lights a summary bit stands for: a round of the lighting pass (`CHUNK`, `WINDOW`).
-pub const SUMMARY_LIGHTS: u32 = 1024;
-/// Invocations of a binning workgroup, one a light (`GROUP` in binning.wgsl).
-pub const GROUP: u32 = 64;
 /// Most workgroups along one dispatch dimension (the WebGPU limit).
 const MAX_GROUPS_X: u32 = 65535;
 
 /// The coarse grid and the layout of its masks for one size and light count: per coarse
-/// tile, `summary_words` (a bit per 1024 lights) then `mask_words` (a bit per light).
+/// tile, `summary_words` (a bit per round of `LIGHTS_PER_ROUND` lights) then `mask_words` (a
+/// bit per light).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BinningGrid {
     pub coarse_size: u32,
@@ -35,7 +35,7 @@ impl BinningGrid {
     /// needs only a bit a light, far less than the lights' own 64 bytes, so a grid always
     /// exists for lights that fit the device.
     pub fn new(width: u32, height: u32, lights: u32, limit: u64) -> Self {
-        let summary_words = lights.div_ceil(32 * SUMMARY_LIGHTS);
+        let summary_words = lights.div_ceil(32 * LIGHTS_PER_ROUND);
         let mask_words = lights.div_ceil(32);
         let mut coarse_size = COARSE_SIZE;
         loop {
@@ -63,18 +63,166 @@ impl BinningGrid {
     }
 }
 
-/// The binning pipeline and the mask buffer, grown as sizes and light counts need.
+/// The binning pipeline (long-lived; the masks it fills are the renderer's [`CoarseMasks`]).
 pub struct BinningPass {
     pipeline: wgpu::ComputePipeline,
-    /// Group 1 of the binning pass: the masks, written.
-    masks_layout: wgpu::BindGroupLayout,
-    /// Group 3 of the lighting pass: the masks, read.
-    read_layout: wgpu::BindGroupLayout,
-    masks: wgpu::Buffer,
+}
+
+impl BinningPass {
+    /// Group 0 is the frame, group 1 the masks (written), group 2 the scene's lights.
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        scene_layouts: &SceneLayouts,
+        masks: &CoarseMasks,
+    ) -> Self {
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("BinningPass::pipeline_layout"),
+            bind_group_layouts: &[
+                Some(frame_layout),
+                Some(&masks.write_layout),
+                Some(&scene_layouts.lights),
+            ],
+            immediate_size: 0,
+        });
+        let module = ShaderVariant::Binning.create_module(device);
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("BinningPass::pipeline"),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        Self { pipeline }
+    }
+
+    /// Clears the masks of the frame's grid and bins the scene's lights into them.
+    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+        let masks = frame.masks;
+        encoder.clear_buffer(&masks.buffer, 0, Some(frame.grid.bytes().max(4)));
+        let groups = frame.scene.light_count().div_ceil(BINNING_GROUP_SIZE);
+        frame.compute_pass(encoder, scope::BINNING, |pass| {
+            if groups > 0 {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, frame.frame, &[]);
+                pass.set_bind_group(1, &masks.write_group, &[]);
+                pass.set_bind_group(2, frame.scene.lights_bind_group(), &[]);
+                pass.dispatch_workgroups(
+                    groups.min(MAX_GROUPS_X),
+                    groups.div_ceil(MAX_GROUPS_X),
+                    1,
+                );
+            }
+        });
+    }
+}
+
+/// The light-binning masks: one buffer, which the binning pass writes (through
+/// `write_layout`) and the lighting pass reads (through `read_layout`). Grown as sizes and
+/// light counts need, never shrunk, and never reallocated per frame once grown.
+pub struct CoarseMasks {
+    buffer: wgpu::Buffer,
+    /// Group 1 of the binning pass.
+    pub(crate) write_layout: wgpu::BindGroupLayout,
+    /// Group 3 of the lighting pass.
+    pub(crate) read_layout: wgpu::BindGroupLayout,
     write_group: wgpu::BindGroup,
     read_group: wgpu::BindGroup,
-    /// The grid of the last frame binned.
+    /// The grid of the last frame prepared for binning.
     binned: Option<BinningGrid>,
+}
+
+impl CoarseMasks {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let compute = wgpu::ShaderStages::COMPUTE;
+        let layout = |label, read_only| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries: &[storage_entry(0, compute, read_only)],
+            })
+        };
+        let write_layout = layout("CoarseMasks::write_layout", false);
+        let read_layout = layout("CoarseMasks::read_layout", true);
+        let (buffer, write_group, read_group) =
+            Self::allocate(device, &write_layout, &read_layout, 4);
+        Self {
+            buffer,
+            write_layout,
+            read_layout,
+            write_group,
+            read_group,
+            binned: None,
+        }
+    }
+
+    fn allocate(
+        device: &wgpu::Device,
+        write_layout: &wgpu::BindGroupLayout,
+        read_layout: &wgpu::BindGroupLayout,
+        bytes: u64,
+    ) -> (wgpu::Buffer, wgpu::BindGroup, wgpu::BindGroup) {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("CoarseMasks::buffer"),
+            size: bytes.max(4),
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let group = |layout, label| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout,
+                entries: &entries([buffer.as_entire_binding()]),
+            })
+        };
+        let write_group = group(write_layout, "CoarseMasks::write_group");
+        let read_group = group(read_layout, "CoarseMasks::read_group");
+        (buffer, write_group, read_group)
+    }
+
+    /// Makes room for `grid`, the grid of `lights` lights, growing by half as much again so
+    /// that a slowly growing light count does not reallocate every frame.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        grid: &BinningGrid,
+        lights: u32,
+    ) -> Result<()> {
+        let limit = storage_limit(device);
+        if grid.bytes() > limit {
+            return Err(Error::ExceedsDevice {
+                what: format!("the light-binning masks of {lights} lights"),
+                size: grid.bytes(),
+                limit,
+                unit: "bytes",
+            });
+        }
+        if grid.bytes() > self.buffer.size() {
+            let bytes = grown_size(grid.bytes(), limit);
+            (self.buffer, self.write_group, self.read_group) =
+                Self::allocate(device, &self.write_layout, &self.read_layout, bytes);
+        }
+        self.binned = Some(*grid);
+        Ok(())
+    }
+
+    /// Group 3 of the lighting pass.
+    pub(crate) fn read_group(&self) -> &wgpu::BindGroup {
+        &self.read_group
+    }
+
+    /// The masks of the last frame binned (None before one), read back.
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Option<BinningMasks>> {
+        let Some(grid) = self.binned else {
+            return Ok(None);
+        };
+        let bytes = readback::read_buffer(device, queue, &self.buffer)?;
+        let mut words: Vec<u32> = bytemuck::pod_collect_to_vec(&bytes);
+        words.truncate((grid.bytes() / 4) as usize);
+        Ok(Some(BinningMasks { grid, words }))
+    }
 }
 
 /// The binning masks of a frame, read back: which lights each coarse tile holds.
@@ -98,8 +246,9 @@ impl BinningMasks {
         bits(masks).collect()
     }
 
-    /// The 1024-light windows whose summary bit coarse tile (x, y) has set, ascending.
-    pub fn windows(&self, x: u32, y: u32) -> Vec<u32> {
+    /// The rounds of `LIGHTS_PER_ROUND` lights whose summary bit coarse tile (x, y) has set,
+    /// ascending.
+    pub fn rounds(&self, x: u32, y: u32) -> Vec<u32> {
         bits(&self.tile(x, y)[..self.grid.summary_words as usize]).collect()
     }
 }
@@ -117,139 +266,6 @@ fn bits(words: &[u32]) -> impl Iterator<Item = u32> + '_ {
             .filter(move |b| word & (1 << b) != 0)
             .map(move |b| w as u32 * 32 + b)
     })
-}
-
-impl BinningPass {
-    pub fn new(
-        device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
-        lights_layout: &wgpu::BindGroupLayout,
-        read_layout: &wgpu::BindGroupLayout,
-    ) -> Self {
-        let masks_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("BinningPass::masks_layout"),
-            entries: &[storage_entry(0, wgpu::ShaderStages::COMPUTE, false)],
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("BinningPass::pipeline_layout"),
-            bind_group_layouts: &[Some(frame_layout), Some(&masks_layout), Some(lights_layout)],
-            immediate_size: 0,
-        });
-        let variant = ShaderVariant::Binning;
-        let module = variant.create_module(device);
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("BinningPass"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-        let (masks, write_group, read_group) =
-            Self::allocate(device, &masks_layout, read_layout, 4);
-        Self {
-            pipeline,
-            masks_layout,
-            read_layout: read_layout.clone(),
-            masks,
-            write_group,
-            read_group,
-            binned: None,
-        }
-    }
-
-    /// The masks of the last frame binned (None before one), read back.
-    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Option<BinningMasks>> {
-        let Some(grid) = self.binned else {
-            return Ok(None);
-        };
-        let bytes = readback::read_buffer(device, queue, &self.masks)?;
-        let mut words: Vec<u32> = bytemuck::pod_collect_to_vec(&bytes);
-        words.truncate((grid.bytes() / 4) as usize);
-        Ok(Some(BinningMasks { grid, words }))
-    }
-
-    fn allocate(
-        device: &wgpu::Device,
-        masks_layout: &wgpu::BindGroupLayout,
-        read_layout: &wgpu::BindGroupLayout,
-        bytes: u64,
-    ) -> (wgpu::Buffer, wgpu::BindGroup, wgpu::BindGroup) {
-        let masks = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("BinningPass::masks"),
-            size: bytes.max(4),
-            usage: wgpu::BufferUsages::STORAGE
-                | wgpu::BufferUsages::COPY_DST
-                | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let group = |layout, label| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout,
-                entries: &entries([masks.as_entire_binding()]),
-            })
-        };
-        let write_group = group(masks_layout, "BinningPass::masks");
-        let read_group = group(read_layout, "LightingPass::coarse_masks");
-        (masks, write_group, read_group)
-    }
-
-    /// Grows the mask buffer to hold `grid`, the grid of `lights` lights (by half as much
-    /// again, so that a slowly growing light count does not reallocate every frame).
-    pub fn prepare(
-        &mut self,
-        device: &wgpu::Device,
-        grid: &BinningGrid,
-        lights: u32,
-    ) -> Result<()> {
-        let limit = storage_limit(device);
-        if grid.bytes() > limit {
-            return Err(Error::ExceedsDevice {
-                what: format!("the light-binning masks of {lights} lights"),
-                size: grid.bytes(),
-                limit,
-                unit: "bytes",
-            });
-        }
-        if grid.bytes() > self.masks.size() {
-            let bytes = grown_size(grid.bytes(), limit);
-            (self.masks, self.write_group, self.read_group) =
-                Self::allocate(device, &self.masks_layout, &self.read_layout, bytes);
-        }
-        Ok(())
-    }
-
-    /// Group 3 of the lighting pass.
-    pub fn read_group(&self) -> &wgpu::BindGroup {
-        &self.read_group
-    }
-
-    /// Clears the masks of `grid` and bins `lights` lights into them.
-    pub fn encode(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        grid: &BinningGrid,
-        frame: &wgpu::BindGroup,
-        lights_group: &wgpu::BindGroup,
-        lights: u32,
-        timestamp_writes: Option<wgpu::ComputePassTimestampWrites<'_>>,
-    ) {
-        self.binned = Some(*grid);
-        encoder.clear_buffer(&self.masks, 0, Some(grid.bytes().max(4)));
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("BinningPass"),
-            timestamp_writes,
-        });
-        let groups = lights.div_ceil(GROUP);
-        if groups > 0 {
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, &self.write_group, &[]);
-            pass.set_bind_group(2, lights_group, &[]);
-            pass.dispatch_workgroups(groups.min(MAX_GROUPS_X), groups.div_ceil(MAX_GROUPS_X), 1);
-        }
-    }
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 use std::str::FromStr;
 
 use crate::error::OptionsError;
+use crate::render::constants::{CELL_SIZE, TILE_STATS_HEADER_WORDS};
 
 /// What a renderer is built for: its size, tile size and the format of the views it renders
 /// into (a surface format or an offscreen one).
@@ -14,10 +15,6 @@ pub struct RendererConfig {
     pub output_format: wgpu::TextureFormat,
     pub tile_size: TileSize,
 }
-
-/// Side of an 8x8-pixel cell: within a tile, pixels skip lights at this granularity. The
-/// shaders get it as `CELL_SIZE`.
-pub const CELL_SIZE: u32 = 8;
 
 /// Side of a screen tile in pixels. Every tile is one 8x8 workgroup: 1, 2x2 or 4x4 pixels an
 /// invocation for tiles of 8, 16 and 32. Small workgroups, because a workgroup barrier costs
@@ -52,10 +49,10 @@ impl TileSize {
         self.pixels() / CELL_SIZE
     }
 
-    /// Words a tile of the lighting pass's statistics takes (`STATS_WORDS` in the shaders):
-    /// the list length, then a count per cell.
+    /// Words a tile of the lighting pass's statistics takes (`TILE_STATS_WORDS` in the
+    /// shaders): the header (the list length), then a count per cell.
     pub fn stats_words(self) -> u32 {
-        1 + self.cells_per_side() * self.cells_per_side()
+        TILE_STATS_HEADER_WORDS + self.cells_per_side() * self.cells_per_side()
     }
 
     pub fn from_pixels(pixels: u32) -> Option<Self> {

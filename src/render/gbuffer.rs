@@ -1,10 +1,11 @@
 //! G-buffer pass: rasterises the scene into world position, normal and material targets.
 
+use crate::render::frame::FrameContext;
 use crate::render::gpu_data::Vertex;
-use crate::render::gpu_scene::GpuScene;
 use crate::render::layout::SceneLayouts;
 use crate::render::shaders::ShaderVariant;
-use crate::render::targets::{self, RenderTargets};
+use crate::render::targets;
+use crate::render::timing::scope;
 
 /// The pipeline and layouts of the G-buffer pass (long-lived; per-frame data lives elsewhere).
 pub struct GBufferPass {
@@ -76,15 +77,8 @@ impl GBufferPass {
         Self { pipeline }
     }
 
-    pub fn encode(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        targets: &RenderTargets,
-        frame: &wgpu::BindGroup,
-        scene: &GpuScene,
-        keep_depth: bool,
-        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
+    /// Draws every instance of the scene into the G-buffer.
+    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let clear = |view| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
@@ -96,8 +90,9 @@ impl GBufferPass {
                 },
             })
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("GBufferPass"),
+        let targets = frame.targets;
+        let desc = wgpu::RenderPassDescriptor {
+            label: Some(scope::GBUFFER),
             color_attachments: &[
                 clear(&targets.position.view),
                 clear(&targets.normal.view),
@@ -108,7 +103,7 @@ impl GBufferPass {
                 depth_ops: Some(wgpu::Operations {
                     load: wgpu::LoadOp::Clear(1.0),
                     // Kept only for the light markers' depth test.
-                    store: if keep_depth {
+                    store: if frame.options.show_lights {
                         wgpu::StoreOp::Store
                     } else {
                         wgpu::StoreOp::Discard
@@ -116,19 +111,22 @@ impl GBufferPass {
                 }),
                 stencil_ops: None,
             }),
-            timestamp_writes,
+            timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
+        };
+        let scene = frame.scene;
+        frame.render_pass(encoder, desc, |pass| {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, frame.frame, &[]);
+            pass.set_bind_group(1, &scene.scene_bind_group, &[]);
+            for draw in &scene.draws {
+                let mesh = &scene.meshes[draw.mesh];
+                pass.set_bind_group(2, &scene.material_bind_groups[draw.material], &[]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
+            }
         });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, &scene.scene_bind_group, &[]);
-        for draw in &scene.draws {
-            let mesh = &scene.meshes[draw.mesh];
-            pass.set_bind_group(2, &scene.material_bind_groups[draw.material], &[]);
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
-        }
     }
 }

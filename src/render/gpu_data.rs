@@ -4,9 +4,13 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
-use crate::scene::{AlphaMode, Instance, Light, LightKind, Material, UvTransform};
+use crate::render::binning::BinningGrid;
+use crate::render::config::RenderOptions;
+use crate::render::constants::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use crate::scene::{AlphaMode, Camera, Instance, Light, LightKind, Material, UvTransform};
 
-/// `FrameUniforms` of shaders/common.wgsl: camera, light count and present settings.
+/// `FrameUniforms` of shaders/common.wgsl: the camera and its projection, the light count and
+/// ambient, the present pass's settings, the viewport, and the frame's binning grid.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct FrameUniforms {
@@ -20,23 +24,62 @@ pub struct FrameUniforms {
     pub tonemap: u32,
     pub debug_view: u32,
     pub heatmap_max: u32,
-    pub tile_size: u32,
     pub viewport_width: u32,
     pub viewport_height: u32,
     pub near: f32,
-    pub projection_scale: [f32; 2],
     pub coarse_size: u32,
+    pub projection_scale: [f32; 2],
     pub coarse_tiles_x: u32,
     pub coarse_tiles_y: u32,
     pub summary_words: u32,
     pub mask_words: u32,
     pub _pad0: u32,
+    pub _pad1: u32,
 }
 
-/// Light kinds as the shaders number them (emitted into every shader as `LIGHT_*`).
-pub const LIGHT_DIRECTIONAL: u32 = 0;
-pub const LIGHT_POINT: u32 = 1;
-pub const LIGHT_SPOT: u32 = 2;
+impl FrameUniforms {
+    /// The uniforms of a frame of `width` x `height` pixels seen by `camera`, with `lights`
+    /// lights binned into `grid`.
+    pub fn new(
+        camera: &Camera,
+        (width, height): (u32, u32),
+        lights: u32,
+        ambient: Vec3,
+        options: &RenderOptions,
+        grid: &BinningGrid,
+    ) -> Self {
+        let aspect = width as f32 / height as f32;
+        let (view_proj, view, eye) = camera_matrices(camera, aspect);
+        let projection = camera.projection(aspect);
+        Self {
+            view_proj: view_proj.to_cols_array_2d(),
+            view: view.to_cols_array_2d(),
+            camera_position: eye.to_array(),
+            light_count: lights,
+            ambient: ambient.to_array(),
+            specular_tint: u32::from(options.specular_tint),
+            exposure: options.exposure,
+            tonemap: options.tonemap.shader_id(),
+            debug_view: options.debug_view.shader_id(),
+            heatmap_max: if options.heatmap_max == 0 {
+                lights.max(1)
+            } else {
+                options.heatmap_max
+            },
+            viewport_width: width,
+            viewport_height: height,
+            near: camera.near,
+            coarse_size: grid.coarse_size,
+            projection_scale: [projection.x_axis.x, projection.y_axis.y],
+            coarse_tiles_x: grid.tiles_x,
+            coarse_tiles_y: grid.tiles_y,
+            summary_words: grid.summary_words,
+            mask_words: grid.mask_words,
+            _pad0: 0,
+            _pad1: 0,
+        }
+    }
+}
 
 // The sizes the shaders and the memory budget expect; tests/shaders.rs checks every offset.
 const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 224);
@@ -44,6 +87,9 @@ const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
 const _: () = assert!(std::mem::size_of::<MaterialData>() == 112);
 const _: () = assert!(std::mem::size_of::<Vertex>() == 64);
+
+/// Bytes of light data per light on the GPU.
+pub const LIGHT_BYTES: u64 = std::mem::size_of::<GpuLight>() as u64;
 
 /// `GpuLight` of shaders/common.wgsl: 64 bytes a light.
 #[repr(C)]

@@ -1,14 +1,14 @@
-//! A scene uploaded to the GPU: mesh buffers, instance and material records, textures, lights.
+//! A scene uploaded to the GPU: mesh buffers, instance and material records (with the
+//! material bind groups over its textures) and the light buffer.
 
 use wgpu::util::DeviceExt;
 
-use crate::error::{Error, Result};
-use crate::render::gpu_data::{GpuLight, InstanceData, MaterialData, Vertex};
+use crate::error::Result;
+use crate::render::gpu_data::{GpuLight, InstanceData, MaterialData, Vertex, LIGHT_BYTES};
 use crate::render::layout::{entries, SceneLayouts};
-use crate::render::mipmaps::{self, MipmapPass};
-use crate::scene::{
-    validate_ambient, validate_lights, Light, MipFilter, SamplerDesc, Scene, TextureImage, Wrap,
-};
+use crate::render::limits::{check_light_count, check_scene, max_lights};
+use crate::render::textures::SceneTextures;
+use crate::scene::{validate_ambient, validate_lights, Light, Scene};
 
 /// Vertex and index buffers of one mesh.
 pub struct GpuMesh {
@@ -36,12 +36,8 @@ pub struct GpuScene {
     // Kept alive for the bind groups that read them.
     _instances: wgpu::Buffer,
     _materials: wgpu::Buffer,
-    /// The scene's textures, then the white and the flat-normal texel of materials without.
-    textures: Vec<wgpu::Texture>,
+    textures: SceneTextures,
 }
-
-/// Bytes of light data per light on the GPU.
-pub const LIGHT_BYTES: u64 = std::mem::size_of::<GpuLight>() as u64;
 
 impl GpuScene {
     /// Validates and uploads `scene` for a renderer's layouts (`Renderer::upload_scene`).
@@ -52,7 +48,7 @@ impl GpuScene {
         scene: &Scene,
     ) -> Result<Self> {
         scene.validate()?;
-        check_device_limits(device, scene)?;
+        check_scene(device, scene)?;
         let meshes = scene
             .meshes
             .iter()
@@ -71,12 +67,12 @@ impl GpuScene {
                     .collect();
                 GpuMesh {
                     vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("GBufferPass::vertices"),
+                        label: Some("GpuScene::vertices"),
                         contents: bytemuck::cast_slice(&vertices),
                         usage: wgpu::BufferUsages::VERTEX,
                     }),
                     indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("GBufferPass::indices"),
+                        label: Some("GpuScene::indices"),
                         contents: bytemuck::cast_slice(&mesh.indices),
                         usage: wgpu::BufferUsages::INDEX,
                     }),
@@ -99,74 +95,28 @@ impl GpuScene {
                 usage: wgpu::BufferUsages::STORAGE,
             })
         };
-        let instances = storage(
-            "GBufferPass::instances",
-            bytemuck::cast_slice(&instance_data),
-        );
-        let materials = storage(
-            "GBufferPass::materials",
-            bytemuck::cast_slice(&material_data),
-        );
+        let instances = storage("GpuScene::instances", bytemuck::cast_slice(&instance_data));
+        let materials = storage("GpuScene::materials", bytemuck::cast_slice(&material_data));
         let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GBufferPass::scene"),
+            label: Some("GpuScene::instances"),
             layout: &layouts.instances,
             entries: &entries([instances.as_entire_binding(), materials.as_entire_binding()]),
         });
 
-        // Materials without a texture sample a 1x1 white texel, and without a normal map a
-        // flat one (which the shader does not apply): one shader path for all.
-        let texel = |name: &str, rgba8: [u8; 4], srgb| TextureImage {
-            name: name.into(),
-            width: 1,
-            height: 1,
-            rgba8: rgba8.to_vec(),
-            srgb,
-        };
-        let white = texel("white", [255; 4], true);
-        let flat = texel("flat normal", [128, 128, 255, 255], false);
-        // Every texture gets its full mip chain, drawn level by level on the GPU.
-        let mipmaps = [true, false].map(|srgb| MipmapPass::new(device, texture_format(srgb)));
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("MipmapPass::encoder"),
-        });
-        let textures: Vec<wgpu::Texture> = scene
-            .textures
-            .iter()
-            .chain([&white, &flat])
-            .map(|image| {
-                let texture = upload_texture(device, queue, image);
-                mipmaps[usize::from(!image.srgb)].encode(device, &mut encoder, &texture);
-                texture
-            })
-            .collect();
-        queue.submit([encoder.finish()]);
-        let (white_index, flat_index) = (textures.len() - 2, textures.len() - 1);
-        let views: Vec<wgpu::TextureView> = textures
-            .iter()
-            .map(|t| t.create_view(&Default::default()))
-            .collect();
+        let textures = SceneTextures::upload(device, queue, scene);
         let material_bind_groups = scene
             .materials
             .iter()
             .map(|material| {
-                let (view, sampler) = match &material.base_color_texture {
-                    Some(t) => (&views[t.texture], t.sampler),
-                    None => (&views[white_index], TEXEL_SAMPLER),
-                };
-                let (normal_view, normal_sampler) = match &material.normal_texture {
-                    Some(t) => (&views[t.texture], t.sampler),
-                    None => (&views[flat_index], TEXEL_SAMPLER),
-                };
-                let sampler = create_sampler(device, &sampler);
-                let normal_sampler = create_sampler(device, &normal_sampler);
+                let bound = textures.for_material(device, material);
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("GBufferPass::material"),
+                    label: Some("GpuScene::material"),
                     layout: &layouts.material,
                     entries: &entries([
-                        wgpu::BindingResource::TextureView(view),
-                        wgpu::BindingResource::Sampler(&sampler),
-                        wgpu::BindingResource::TextureView(normal_view),
-                        wgpu::BindingResource::Sampler(&normal_sampler),
+                        wgpu::BindingResource::TextureView(bound.base_color.0),
+                        wgpu::BindingResource::Sampler(&bound.base_color.1),
+                        wgpu::BindingResource::TextureView(bound.normal.0),
+                        wgpu::BindingResource::Sampler(&bound.normal.1),
                     ]),
                 })
             })
@@ -226,102 +176,12 @@ impl GpuScene {
 
     /// The uploaded textures, in `Scene::textures` order, with their mip chains.
     pub fn textures(&self) -> &[wgpu::Texture] {
-        &self.textures[..self.textures.len() - 2]
+        self.textures.scene_textures()
     }
 
     pub fn lights_bind_group(&self) -> &wgpu::BindGroup {
         &self.lights.bind_group
     }
-}
-
-/// Every buffer and texture of `scene` against this device's limits, before anything is
-/// uploaded, so that a scene too big for the device is an error naming the part and the limit.
-fn check_device_limits(device: &wgpu::Device, scene: &Scene) -> Result<()> {
-    let limits = device.limits();
-    let exceeds = |what: String, size: u64, limit: u64, unit| {
-        if size > limit {
-            Err(Error::ExceedsDevice {
-                what,
-                size,
-                limit,
-                unit,
-            })
-        } else {
-            Ok(())
-        }
-    };
-    let max_side = u64::from(limits.max_texture_dimension_2d);
-    for texture in &scene.textures {
-        let side = u64::from(texture.width.max(texture.height));
-        exceeds(
-            format!(
-                "texture {} ({}x{})",
-                texture.name, texture.width, texture.height
-            ),
-            side,
-            max_side,
-            "pixels a side",
-        )?;
-    }
-    let storage = storage_limit(device);
-    let bytes = |count: usize, each: usize| (count as u64).saturating_mul(each as u64);
-    exceeds(
-        format!(
-            "the instance records of {} instances",
-            scene.instances.len()
-        ),
-        bytes(scene.instances.len(), std::mem::size_of::<InstanceData>()),
-        storage,
-        "bytes",
-    )?;
-    exceeds(
-        format!("the records of {} materials", scene.materials.len()),
-        bytes(scene.materials.len(), std::mem::size_of::<MaterialData>()),
-        storage,
-        "bytes",
-    )?;
-    for mesh in &scene.meshes {
-        exceeds(
-            format!("the vertex buffer of mesh '{}'", mesh.name),
-            bytes(mesh.positions.len(), std::mem::size_of::<Vertex>()),
-            limits.max_buffer_size,
-            "bytes",
-        )?;
-        exceeds(
-            format!("the index buffer of mesh '{}'", mesh.name),
-            bytes(mesh.indices.len(), 4),
-            limits.max_buffer_size,
-            "bytes",
-        )?;
-    }
-    Ok(())
-}
-
-/// The most bytes one storage binding of this device can hold.
-pub(crate) fn storage_limit(device: &wgpu::Device) -> u64 {
-    let limits = device.limits();
-    limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size)
-}
-
-/// The most lights one storage binding of this device can hold.
-pub fn max_lights(device: &wgpu::Device) -> u64 {
-    storage_limit(device) / LIGHT_BYTES
-}
-
-/// Whether `count` lights fit this device: checked before anything of that size is allocated.
-pub fn check_light_count(device: &wgpu::Device, count: usize) -> Result<()> {
-    let max = max_lights(device).min(u64::from(u32::MAX));
-    if count as u64 <= max {
-        return Ok(());
-    }
-    Err(Error::TooManyLights {
-        count,
-        bytes: (count as u64).saturating_mul(LIGHT_BYTES),
-        limit: storage_limit(device),
-        max_lights: max,
-    })
 }
 
 struct LightBuffer {
@@ -339,13 +199,13 @@ impl LightBuffer {
         // A storage binding may not be empty: keep room for at least one light.
         let capacity = capacity.max(1);
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("LightingPass::lights"),
+            label: Some("GpuScene::lights"),
             size: capacity as u64 * LIGHT_BYTES,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("LightingPass::lights"),
+            label: Some("GpuScene::lights"),
             layout,
             entries: &entries([buffer.as_entire_binding()]),
         });
@@ -377,97 +237,4 @@ impl LightBuffer {
         self.count = lights.len() as u32;
         Ok(())
     }
-}
-
-/// How the 1x1 stand-in textures are read: a single texel needs no filtering, and anisotropic
-/// sampling costs some devices (lavapipe) dearly even then.
-const TEXEL_SAMPLER: SamplerDesc = SamplerDesc {
-    mag_linear: false,
-    min_linear: false,
-    mip_filter: MipFilter::None,
-    wrap_u: Wrap::Repeat,
-    wrap_v: Wrap::Repeat,
-};
-
-/// Colour is stored sRGB-encoded (sampling decodes it to linear), data such as normals as is.
-fn texture_format(srgb: bool) -> wgpu::TextureFormat {
-    if srgb {
-        wgpu::TextureFormat::Rgba8UnormSrgb
-    } else {
-        wgpu::TextureFormat::Rgba8Unorm
-    }
-}
-
-/// A texture with room for its full mip chain and the image in level 0.
-fn upload_texture(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    image: &TextureImage,
-) -> wgpu::Texture {
-    let size = wgpu::Extent3d {
-        width: image.width,
-        height: image.height,
-        depth_or_array_layers: 1,
-    };
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("GBufferPass::base_color_texture"),
-        size,
-        mip_level_count: mipmaps::level_count(image.width, image.height),
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: texture_format(image.srgb),
-        usage: wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::COPY_DST
-            | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    queue.write_texture(
-        texture.as_image_copy(),
-        &image.rgba8,
-        wgpu::TexelCopyBufferLayout {
-            offset: 0,
-            bytes_per_row: Some(4 * image.width),
-            rows_per_image: Some(image.height),
-        },
-        size,
-    );
-    texture
-}
-
-fn create_sampler(device: &wgpu::Device, desc: &SamplerDesc) -> wgpu::Sampler {
-    let filter = |linear| {
-        if linear {
-            wgpu::FilterMode::Linear
-        } else {
-            wgpu::FilterMode::Nearest
-        }
-    };
-    let wrap = |w| match w {
-        Wrap::Repeat => wgpu::AddressMode::Repeat,
-        Wrap::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
-        Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
-    };
-    let all_linear = desc.mag_linear && desc.min_linear && desc.mip_filter == MipFilter::Linear;
-    device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("GBufferPass::base_color_sampler"),
-        address_mode_u: wrap(desc.wrap_u),
-        address_mode_v: wrap(desc.wrap_v),
-        mag_filter: filter(desc.mag_linear),
-        min_filter: filter(desc.min_linear),
-        mipmap_filter: match desc.mip_filter {
-            MipFilter::Linear => wgpu::MipmapFilterMode::Linear,
-            MipFilter::None | MipFilter::Nearest => wgpu::MipmapFilterMode::Nearest,
-        },
-        // Without a mip filter only level 0 is read (glTF's plain NEAREST and LINEAR).
-        lod_max_clamp: if desc.mip_filter == MipFilter::None {
-            0.0
-        } else {
-            32.0
-        },
-        // Anisotropic filtering needs every filter linear; 16 is the most WebGPU allows and
-        // devices clamp it to what they support.
-        anisotropy_clamp: if all_linear { 16 } else { 1 },
-        ..Default::default()
-    })
 }

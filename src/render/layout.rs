@@ -89,7 +89,7 @@ pub struct SceneLayouts {
     pub(crate) instances: wgpu::BindGroupLayout,
     /// G-buffer group 2: a material's base-colour texture and normal map, with their samplers.
     pub(crate) material: wgpu::BindGroupLayout,
-    /// Lighting group 2 and marker group 1: the light records.
+    /// The light records: binning group 2, lighting group 2 and marker group 1.
     pub(crate) lights: wgpu::BindGroupLayout,
 }
 
@@ -98,11 +98,11 @@ impl SceneLayouts {
         let storage = |binding| storage_entry(binding, wgpu::ShaderStages::VERTEX_FRAGMENT, true);
         Self {
             instances: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("GBufferPass::scene_layout"),
+                label: Some("SceneLayouts::instances"),
                 entries: &[storage(0), storage(1)],
             }),
             material: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("GBufferPass::material_layout"),
+                label: Some("SceneLayouts::material"),
                 entries: &[
                     texture_entry(0, wgpu::ShaderStages::FRAGMENT, true),
                     sampler_entry(1),
@@ -111,7 +111,7 @@ impl SceneLayouts {
                 ],
             }),
             lights: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("LightingPass::lights_layout"),
+                label: Some("SceneLayouts::lights"),
                 entries: &[storage_entry(
                     0,
                     wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::VERTEX,

@@ -1,9 +1,12 @@
 //! Lighting pass (compute): per-tile light culling and Lambert + Phong shading into HDR.
 
+use crate::render::binning::CoarseMasks;
 use crate::render::config::{Culling, ShadingMode, TileSize};
+use crate::render::frame::FrameContext;
 use crate::render::layout::{entries, storage_entry, texture_entry, SceneLayouts};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{self, RenderTargets};
+use crate::render::timing::scope;
 
 /// Pipelines and layouts of the lighting pass for one tile size.
 pub struct LightingPass {
@@ -11,10 +14,10 @@ pub struct LightingPass {
     tiled: Vec<wgpu::ComputePipeline>,
     brute_force: wgpu::ComputePipeline,
     /// Group 1: G-buffer inputs, HDR output, per-tile counts (group 0 is the frame, group 2
-    /// the scene's lights).
+    /// the scene's lights, group 3 the binning masks).
     targets_layout: wgpu::BindGroupLayout,
-    /// Group 3: the light-binning masks, read.
-    coarse_masks_layout: wgpu::BindGroupLayout,
+    /// Group 1 over the renderer's current targets (rebuilt on resize, never per frame).
+    targets_group: wgpu::BindGroup,
 }
 
 impl LightingPass {
@@ -22,6 +25,8 @@ impl LightingPass {
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
         scene_layouts: &SceneLayouts,
+        masks: &CoarseMasks,
+        targets: &RenderTargets,
         tile: TileSize,
     ) -> Self {
         let compute = wgpu::ShaderStages::COMPUTE;
@@ -45,18 +50,13 @@ impl LightingPass {
                 storage_entry(4, compute, false),
             ],
         });
-        let coarse_masks_layout =
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("LightingPass::coarse_masks_layout"),
-                entries: &[storage_entry(0, compute, true)],
-            });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("LightingPass::pipeline_layout"),
             bind_group_layouts: &[
                 Some(frame_layout),
                 Some(&targets_layout),
                 Some(&scene_layouts.lights),
-                Some(&coarse_masks_layout),
+                Some(&masks.read_layout),
             ],
             immediate_size: 0,
         });
@@ -81,61 +81,53 @@ impl LightingPass {
                 cache: None,
             })
         };
+        let targets_group = bind_targets(device, &targets_layout, targets);
         Self {
             tiled: Culling::ALL
                 .map(|culling| pipeline(ShadingMode::Tiled, culling))
                 .to_vec(),
             brute_force: pipeline(ShadingMode::BruteForce, Culling::Flat),
             targets_layout,
-            coarse_masks_layout,
+            targets_group,
         }
     }
 
-    /// The layout of group 3, which the binning pass's masks are bound with.
-    pub fn coarse_masks_layout(&self) -> &wgpu::BindGroupLayout {
-        &self.coarse_masks_layout
+    /// Binds a new set of targets (after a resize).
+    pub fn resize(&mut self, device: &wgpu::Device, targets: &RenderTargets) {
+        self.targets_group = bind_targets(device, &self.targets_layout, targets);
     }
 
-    /// The group-1 bind group for a set of targets (rebuilt on resize, never per frame).
-    pub fn bind_targets(&self, device: &wgpu::Device, targets: &RenderTargets) -> wgpu::BindGroup {
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("LightingPass::targets"),
-            layout: &self.targets_layout,
-            entries: &entries([
-                wgpu::BindingResource::TextureView(&targets.position.view),
-                wgpu::BindingResource::TextureView(&targets.normal.view),
-                wgpu::BindingResource::TextureView(&targets.albedo.view),
-                wgpu::BindingResource::TextureView(&targets.hdr.view),
-                targets.tile_stats.as_entire_binding(),
-            ]),
-        })
+    /// Culls and shades every tile of the frame, or shades every light (brute force).
+    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+        let options = frame.options;
+        frame.compute_pass(encoder, scope::LIGHTING, |pass| {
+            pass.set_pipeline(match options.mode {
+                ShadingMode::Tiled => &self.tiled[options.culling as usize],
+                ShadingMode::BruteForce => &self.brute_force,
+            });
+            pass.set_bind_group(0, frame.frame, &[]);
+            pass.set_bind_group(1, &self.targets_group, &[]);
+            pass.set_bind_group(2, frame.scene.lights_bind_group(), &[]);
+            pass.set_bind_group(3, frame.masks.read_group(), &[]);
+            pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1);
+        });
     }
+}
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn encode(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        targets: &RenderTargets,
-        frame: &wgpu::BindGroup,
-        targets_bind_group: &wgpu::BindGroup,
-        lights: &wgpu::BindGroup,
-        coarse_masks: &wgpu::BindGroup,
-        mode: ShadingMode,
-        culling: Culling,
-        timestamp_writes: Option<wgpu::ComputePassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("LightingPass"),
-            timestamp_writes,
-        });
-        pass.set_pipeline(match mode {
-            ShadingMode::Tiled => &self.tiled[culling as usize],
-            ShadingMode::BruteForce => &self.brute_force,
-        });
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, targets_bind_group, &[]);
-        pass.set_bind_group(2, lights, &[]);
-        pass.set_bind_group(3, coarse_masks, &[]);
-        pass.dispatch_workgroups(targets.tiles_x, targets.tiles_y, 1);
-    }
+fn bind_targets(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    targets: &RenderTargets,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("LightingPass::targets"),
+        layout,
+        entries: &entries([
+            wgpu::BindingResource::TextureView(&targets.position.view),
+            wgpu::BindingResource::TextureView(&targets.normal.view),
+            wgpu::BindingResource::TextureView(&targets.albedo.view),
+            wgpu::BindingResource::TextureView(&targets.hdr.view),
+            targets.tile_stats.as_entire_binding(),
+        ]),
+    })
 }

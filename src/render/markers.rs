@@ -2,9 +2,11 @@
 //! against the G-buffer's depth and added into the HDR image before the present pass, with one
 //! instanced draw however many lights there are. Off by default; off, the image is untouched.
 
+use crate::render::frame::FrameContext;
 use crate::render::layout::SceneLayouts;
 use crate::render::shaders::ShaderVariant;
-use crate::render::targets::{self, RenderTargets};
+use crate::render::targets;
+use crate::render::timing::scope;
 
 pub struct MarkerPass {
     pipeline: wgpu::RenderPipeline,
@@ -67,17 +69,11 @@ impl MarkerPass {
         Self { pipeline }
     }
 
-    pub fn encode(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        targets: &RenderTargets,
-        frame: &wgpu::BindGroup,
-        lights: &wgpu::BindGroup,
-        light_count: u32,
-        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("MarkerPass"),
+    /// Adds a marker for every light of the scene into the HDR image.
+    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+        let targets = frame.targets;
+        let desc = wgpu::RenderPassDescriptor {
+            label: Some(scope::MARKERS),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: &targets.hdr.view,
                 depth_slice: None,
@@ -95,13 +91,15 @@ impl MarkerPass {
                 }),
                 stencil_ops: None,
             }),
-            timestamp_writes,
+            timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
+        };
+        frame.render_pass(encoder, desc, |pass| {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, frame.frame, &[]);
+            pass.set_bind_group(1, frame.scene.lights_bind_group(), &[]);
+            pass.draw(0..6, 0..frame.scene.light_count());
         });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, lights, &[]);
-        pass.draw(0..6, 0..light_count);
     }
 }

@@ -1,13 +1,16 @@
-//! The renderer: G-buffer pass, light binning, tiled lighting pass and present pass, driven
-//! on the caller's device, queue and encoder into the caller's texture view.
+//! The renderer: light binning, G-buffer, tiled lighting, light markers and present passes,
+//! driven on the caller's device, queue and encoder into the caller's texture view.
 
 pub mod binning;
 pub mod config;
+pub mod constants;
+pub mod frame;
 pub mod gbuffer;
 pub mod gpu_data;
 pub mod gpu_scene;
 pub mod layout;
 pub mod lighting;
+pub mod limits;
 pub mod markers;
 pub mod mipmaps;
 pub mod offscreen;
@@ -15,19 +18,24 @@ pub mod present;
 pub mod readback;
 pub mod shaders;
 pub mod targets;
+pub mod textures;
 pub mod timing;
 
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 
-pub use binning::{BinningGrid, BinningMasks, BinningPass};
+pub use binning::{BinningGrid, BinningMasks, BinningPass, CoarseMasks};
 pub use config::{
-    Culling, DebugView, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap, CELL_SIZE,
+    Culling, DebugView, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap,
 };
+pub use constants::CELL_SIZE;
+pub use frame::FrameContext;
 pub use gbuffer::GBufferPass;
-pub use gpu_scene::{check_light_count, max_lights, GpuScene, LIGHT_BYTES};
+pub use gpu_data::LIGHT_BYTES;
+pub use gpu_scene::GpuScene;
 pub use layout::SceneLayouts;
 pub use lighting::LightingPass;
+pub use limits::{check_light_count, max_lights};
 pub use markers::MarkerPass;
 pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
 pub use present::PresentPass;
@@ -37,21 +45,20 @@ pub use timing::{GpuTimer, PassTimes, Spread};
 
 use gpu_data::FrameUniforms;
 
-/// The passes, their size-dependent targets and the per-frame uniform buffer.
+/// The passes, the frame's targets and uniforms, and the light-binning masks.
 pub struct Renderer {
     device: wgpu::Device,
     config: RendererConfig,
     scene_layouts: SceneLayouts,
-    gbuffer: GBufferPass,
     binning: BinningPass,
+    gbuffer: GBufferPass,
     lighting: LightingPass,
     markers: MarkerPass,
     present: PresentPass,
     targets: RenderTargets,
+    masks: CoarseMasks,
     frame_uniforms: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
-    lighting_targets: wgpu::BindGroup,
-    present_targets: wgpu::BindGroup,
 }
 
 impl Renderer {
@@ -59,6 +66,7 @@ impl Renderer {
         let targets = RenderTargets::new(device, config.width, config.height, config.tile_size)?;
         let frame_layout = layout::frame_layout(device);
         let scene_layouts = SceneLayouts::new(device);
+        let masks = CoarseMasks::new(device);
         let frame_uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::frame_uniforms"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -70,32 +78,27 @@ impl Renderer {
             layout: &frame_layout,
             entries: &layout::entries([frame_uniforms.as_entire_binding()]),
         });
-        let gbuffer = GBufferPass::new(device, &frame_layout, &scene_layouts);
-        let lighting = LightingPass::new(device, &frame_layout, &scene_layouts, config.tile_size);
-        let binning = BinningPass::new(
-            device,
-            &frame_layout,
-            &scene_layouts.lights,
-            lighting.coarse_masks_layout(),
-        );
-        let markers = MarkerPass::new(device, &frame_layout, &scene_layouts);
-        let present = PresentPass::new(device, &frame_layout, config.output_format);
-        let lighting_targets = lighting.bind_targets(device, &targets);
-        let present_targets = present.bind_targets(device, &targets);
+        let tile = config.tile_size;
         Ok(Self {
             device: device.clone(),
             config,
+            binning: BinningPass::new(device, &frame_layout, &scene_layouts, &masks),
+            gbuffer: GBufferPass::new(device, &frame_layout, &scene_layouts),
+            lighting: LightingPass::new(
+                device,
+                &frame_layout,
+                &scene_layouts,
+                &masks,
+                &targets,
+                tile,
+            ),
+            markers: MarkerPass::new(device, &frame_layout, &scene_layouts),
+            present: PresentPass::new(device, &frame_layout, &targets, config.output_format, tile),
             scene_layouts,
-            gbuffer,
-            binning,
-            lighting,
-            markers,
-            present,
             targets,
+            masks,
             frame_uniforms,
             frame_bind_group,
-            lighting_targets,
-            present_targets,
         })
     }
 
@@ -114,8 +117,8 @@ impl Renderer {
             return Ok(());
         }
         self.targets = RenderTargets::new(device, width, height, self.config.tile_size)?;
-        self.lighting_targets = self.lighting.bind_targets(device, &self.targets);
-        self.present_targets = self.present.bind_targets(device, &self.targets);
+        self.lighting.resize(device, &self.targets);
+        self.present.resize(device, &self.targets);
         self.config.width = width;
         self.config.height = height;
         Ok(())
@@ -134,14 +137,13 @@ impl Renderer {
     /// The coarse grid light binning uses at this size for `lights` lights, and so the bytes
     /// of masks a binned frame clears and fills.
     pub fn binning_grid(&self, lights: u32) -> BinningGrid {
-        let limit = gpu_scene::storage_limit(&self.device);
+        let limit = limits::storage_limit(&self.device);
         BinningGrid::new(self.config.width, self.config.height, lights, limit)
     }
 
-    /// Records one frame into `encoder`: light binning (tiled shading with binned culling),
-    /// G-buffer, lighting, then present into `output`, a view of this renderer's size and
+    /// Records one frame into `encoder`, into `output`, a view of this renderer's size and
     /// output format. The frame uniforms are written through `queue` and take effect at the
-    /// next submit. Grows the binning masks when the size or light count needs more.
+    /// next submit. A binned frame first grows the binning masks if it needs more.
     #[allow(clippy::too_many_arguments)]
     pub fn render(
         &mut self,
@@ -155,126 +157,38 @@ impl Renderer {
     ) -> Result<()> {
         options.validate().map_err(Error::InvalidOptions)?;
         camera.validate().map_err(Error::InvalidCamera)?;
-        let aspect = self.config.width as f32 / self.config.height as f32;
-        let (view_proj, view, eye) = gpu_data::camera_matrices(camera, aspect);
-        let projection = camera.projection(aspect);
+        let (lights, size) = (scene.light_count(), (self.config.width, self.config.height));
+        let grid = self.binning_grid(lights);
         let binned = options.mode == ShadingMode::Tiled && options.culling.binned();
-        let grid = self.binning_grid(scene.light_count());
-        // Only a binned frame needs the masks to hold its lights.
         if binned {
-            self.binning
-                .prepare(&self.device, &grid, scene.light_count())?;
+            self.masks.prepare(&self.device, &grid, lights)?;
         }
-        let uniforms = FrameUniforms {
-            view_proj: view_proj.to_cols_array_2d(),
-            view: view.to_cols_array_2d(),
-            camera_position: eye.to_array(),
-            light_count: scene.light_count(),
-            ambient: scene.ambient().to_array(),
-            specular_tint: u32::from(options.specular_tint),
-            exposure: options.exposure,
-            tonemap: options.tonemap.shader_id(),
-            debug_view: options.debug_view.shader_id(),
-            heatmap_max: if options.heatmap_max == 0 {
-                scene.light_count().max(1)
-            } else {
-                options.heatmap_max
-            },
-            tile_size: self.config.tile_size.pixels(),
-            viewport_width: self.config.width,
-            viewport_height: self.config.height,
-            near: camera.near,
-            projection_scale: [projection.x_axis.x, projection.y_axis.y],
-            coarse_size: grid.coarse_size,
-            coarse_tiles_x: grid.tiles_x,
-            coarse_tiles_y: grid.tiles_y,
-            summary_words: grid.summary_words,
-            mask_words: grid.mask_words,
-            _pad0: 0,
-        };
+        let uniforms = FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid);
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
-
-        let begin = |timer: &Option<&mut GpuTimer>, scope, encoder: &mut _| {
-            timer.as_ref().map(|t| t.begin_pass(scope, encoder))
-        };
-        let end = |timer: &Option<&mut GpuTimer>, query, encoder: &mut _| {
-            if let (Some(t), Some(query)) = (timer, query) {
-                t.end_pass(encoder, query);
-            }
-        };
-        // Binning needs only the lights and the camera, not the G-buffer, so it goes first
-        // (where a GPU could overlap it with the raster work). Right before the lighting
-        // pass, two compute passes in a row, it made SwiftShader's lighting pass 10 to 20%
-        // slower.
-        if binned {
-            let query = begin(&timer, timing::BINNING_SCOPE, encoder);
-            self.binning.encode(
-                encoder,
-                &grid,
-                &self.frame_bind_group,
-                scene.lights_bind_group(),
-                scene.light_count(),
-                query
-                    .as_ref()
-                    .and_then(|q| q.compute_pass_timestamp_writes()),
-            );
-            end(&timer, query, encoder);
-        }
-        let query = begin(&timer, timing::SCOPES[0], encoder);
-        self.gbuffer.encode(
-            encoder,
-            &self.targets,
-            &self.frame_bind_group,
+        let frame = FrameContext {
+            frame: &self.frame_bind_group,
             scene,
-            options.show_lights,
-            query
-                .as_ref()
-                .and_then(|q| q.render_pass_timestamp_writes()),
-        );
-        end(&timer, query, encoder);
-        let query = begin(&timer, timing::SCOPES[1], encoder);
-        self.lighting.encode(
-            encoder,
-            &self.targets,
-            &self.frame_bind_group,
-            &self.lighting_targets,
-            scene.lights_bind_group(),
-            self.binning.read_group(),
-            options.mode,
-            options.culling,
-            query
-                .as_ref()
-                .and_then(|q| q.compute_pass_timestamp_writes()),
-        );
-        end(&timer, query, encoder);
-        if options.show_lights && scene.light_count() > 0 {
-            let query = begin(&timer, timing::MARKER_SCOPE, encoder);
-            self.markers.encode(
-                encoder,
-                &self.targets,
-                &self.frame_bind_group,
-                scene.lights_bind_group(),
-                scene.light_count(),
-                query
-                    .as_ref()
-                    .and_then(|q| q.render_pass_timestamp_writes()),
-            );
-            end(&timer, query, encoder);
-        }
-        let query = begin(&timer, timing::SCOPES[2], encoder);
-        self.present.encode(
-            encoder,
-            &self.frame_bind_group,
-            &self.present_targets,
+            options,
+            targets: &self.targets,
+            masks: &self.masks,
+            grid,
             output,
-            options.debug_view,
-            query
-                .as_ref()
-                .and_then(|q| q.render_pass_timestamp_writes()),
-        );
-        end(&timer, query, encoder);
-        if let Some(t) = timer {
-            t.end_frame(encoder);
+            timer: timer.as_deref(),
+        };
+        // Binning needs only the lights and the camera, so it goes first, where a GPU can
+        // overlap it with the raster work (right before the lighting pass, two compute passes
+        // in a row, it also slowed SwiftShader's lighting pass).
+        if binned {
+            self.binning.encode(&frame, encoder);
+        }
+        self.gbuffer.encode(&frame, encoder);
+        self.lighting.encode(&frame, encoder);
+        if options.show_lights && lights > 0 {
+            self.markers.encode(&frame, encoder);
+        }
+        self.present.encode(&frame, encoder);
+        if let Some(timer) = timer {
+            timer.end_frame(encoder);
         }
         Ok(())
     }
@@ -316,7 +230,7 @@ impl Renderer {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
     ) -> Result<Option<BinningMasks>> {
-        self.binning.read(device, queue)
+        self.masks.read(device, queue)
     }
 
     /// Reads back how many lights passed culling in each tile of the last frame.

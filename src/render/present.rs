@@ -1,10 +1,12 @@
 //! Present pass: exposure, tonemap and sRGB encoding into a surface or offscreen texture, or
 //! one of the debug views.
 
-use crate::render::config::DebugView;
+use crate::render::config::{DebugView, TileSize};
+use crate::render::frame::FrameContext;
 use crate::render::layout::{entries, storage_entry, texture_entry};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::RenderTargets;
+use crate::render::timing::scope;
 
 /// Pipelines of the present pass for one output format: the lit image, and the debug views.
 /// Two pipelines, not a branch: devices that run both sides of a branch (SwiftShader) paid
@@ -14,13 +16,18 @@ pub struct PresentPass {
     debug: wgpu::RenderPipeline,
     /// Group 1: the HDR image, the G-buffer and the tile statistics (group 0 is the frame).
     targets_layout: wgpu::BindGroupLayout,
+    /// Group 1 over the renderer's current targets (rebuilt on resize, never per frame).
+    targets_group: wgpu::BindGroup,
 }
 
 impl PresentPass {
+    /// For views of `format`, reading the statistics of lighting tiles of `tile`.
     pub fn new(
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
+        targets: &RenderTargets,
         format: wgpu::TextureFormat,
+        tile: TileSize,
     ) -> Self {
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let texture = |binding| texture_entry(binding, fragment, false);
@@ -43,6 +50,7 @@ impl PresentPass {
         let pipeline = |debug_views| {
             // A format that is not sRGB stores what the shader writes: encode in the shader.
             let variant = ShaderVariant::Present {
+                tile,
                 encode_srgb: !format.is_srgb(),
                 debug_views,
             };
@@ -69,42 +77,26 @@ impl PresentPass {
                 cache: None,
             })
         };
+        let targets_group = bind_targets(device, &targets_layout, targets);
         Self {
             lit: pipeline(false),
             debug: pipeline(true),
             targets_layout,
+            targets_group,
         }
     }
 
-    /// The bind group reading a set of targets (rebuilt on resize, never per frame).
-    pub fn bind_targets(&self, device: &wgpu::Device, targets: &RenderTargets) -> wgpu::BindGroup {
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("PresentPass::targets"),
-            layout: &self.targets_layout,
-            entries: &entries([
-                wgpu::BindingResource::TextureView(&targets.hdr.view),
-                wgpu::BindingResource::TextureView(&targets.position.view),
-                wgpu::BindingResource::TextureView(&targets.normal.view),
-                wgpu::BindingResource::TextureView(&targets.albedo.view),
-                targets.tile_stats.as_entire_binding(),
-            ]),
-        })
+    /// Binds a new set of targets (after a resize).
+    pub fn resize(&mut self, device: &wgpu::Device, targets: &RenderTargets) {
+        self.targets_group = bind_targets(device, &self.targets_layout, targets);
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn encode(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        targets: &wgpu::BindGroup,
-        output: &wgpu::TextureView,
-        view: DebugView,
-        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("PresentPass"),
+    /// Draws the lit image, or the frame's debug view, into the frame's output.
+    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+        let desc = wgpu::RenderPassDescriptor {
+            label: Some(scope::PRESENT),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: output,
+                view: frame.output,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
@@ -113,17 +105,38 @@ impl PresentPass {
                 },
             })],
             depth_stencil_attachment: None,
-            timestamp_writes,
+            timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
+        };
+        frame.render_pass(encoder, desc, |pass| {
+            pass.set_pipeline(if frame.options.debug_view == DebugView::Lit {
+                &self.lit
+            } else {
+                &self.debug
+            });
+            pass.set_bind_group(0, frame.frame, &[]);
+            pass.set_bind_group(1, &self.targets_group, &[]);
+            pass.draw(0..3, 0..1);
         });
-        pass.set_pipeline(if view == DebugView::Lit {
-            &self.lit
-        } else {
-            &self.debug
-        });
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, targets, &[]);
-        pass.draw(0..3, 0..1);
     }
+}
+
+/// The HDR image, plus the G-buffer and the tile statistics for the debug views.
+fn bind_targets(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    targets: &RenderTargets,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("PresentPass::targets"),
+        layout,
+        entries: &entries([
+            wgpu::BindingResource::TextureView(&targets.hdr.view),
+            wgpu::BindingResource::TextureView(&targets.position.view),
+            wgpu::BindingResource::TextureView(&targets.normal.view),
+            wgpu::BindingResource::TextureView(&targets.albedo.view),
+            targets.tile_stats.as_entire_binding(),
+        ]),
+    })
 }

@@ -1,7 +1,8 @@
 //! Copies of GPU textures and buffers back to the CPU, for tests, references and PNG output.
 
 use crate::error::{Error, Result};
-use crate::render::config::{TileSize, CELL_SIZE};
+use crate::render::config::TileSize;
+use crate::render::constants::{CELL_SIZE, TILE_STATS_HEADER_WORDS};
 
 /// The bytes of mip 0 of a 2D texture, rows tightly packed (the copy's row padding removed).
 pub fn read_texture(
@@ -170,17 +171,18 @@ pub struct TileStats {
 }
 
 impl TileStats {
-    /// Decodes the shader's words: per tile the list length with bit 31 set when the tile has
-    /// geometry, then the count of each cell.
+    /// Decodes the shader's words (shaders/tile_stats.wgsl): per tile a header, the list length
+    /// with bit 31 set when the tile has geometry, then the count of each cell.
     pub fn from_raw(tiles_x: u32, tiles_y: u32, tile: TileSize, raw: &[u32]) -> Self {
         let words = raw.chunks_exact(tile.stats_words() as usize);
+        let header = TILE_STATS_HEADER_WORDS as usize;
         Self {
             tiles_x,
             tiles_y,
             tile_pixels: tile.pixels(),
             lights: words.clone().map(|w| w[0] & 0x7fff_ffff).collect(),
-            cell_lights: words.clone().flat_map(|w| w[1..].to_vec()).collect(),
-            cells: tile.stats_words() - 1,
+            cell_lights: words.clone().flat_map(|w| w[header..].to_vec()).collect(),
+            cells: tile.stats_words() - TILE_STATS_HEADER_WORDS,
             has_geometry: words.map(|w| w[0] & 0x8000_0000 != 0).collect(),
         }
     }

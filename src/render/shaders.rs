@@ -1,18 +1,36 @@
-//! Shader loading: each pass's WGSL file, prefixed by the constants Rust and WGSL share, its
-//! own compile-time constants and the shared files it needs. WGSL has no includes, so modules
-//! are assembled by concatenation.
+//! Shader loading: each pass's WGSL file, prefixed by the numbers Rust and WGSL share (from
+//! `constants.rs` and the enums' shader ids), its variant's switches and the shared files it
+//! needs. WGSL has no includes, so modules are assembled by concatenation.
 
-use crate::render::config::{Culling, DebugView, ShadingMode, TileSize, Tonemap, CELL_SIZE};
-use crate::render::gpu_data::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use crate::render::config::{Culling, DebugView, ShadingMode, TileSize, Tonemap};
+use crate::render::constants::{
+    BINNING_GROUP_SIZE, CELL_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
+    TILE_STATS_HEADER_WORDS,
+};
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
+const TILE_STATS: &str = include_str!("../../shaders/tile_stats.wgsl");
 const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
 const BINNING: &str = include_str!("../../shaders/binning.wgsl");
 const PRESENT: &str = include_str!("../../shaders/present.wgsl");
 const MIPMAP: &str = include_str!("../../shaders/mipmap.wgsl");
 const MARKERS: &str = include_str!("../../shaders/markers.wgsl");
+
+/// A number a shader gets from Rust, emitted as `const NAME: u32 = VALUE;`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SharedNumber {
+    pub name: String,
+    pub value: u32,
+}
+
+fn number(name: impl Into<String>, value: u32) -> SharedNumber {
+    SharedNumber {
+        name: name.into(),
+        value,
+    }
+}
 
 /// Every shader module the renderer can build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,8 +43,10 @@ pub enum ShaderVariant {
         culling: Culling,
     },
     Binning,
-    /// The present pass; `debug_views` builds the debug views instead of the lit image.
+    /// The present pass; `debug_views` builds the debug views instead of the lit image, and
+    /// `tile` is the lighting tile whose statistics the heatmap reads.
     Present {
+        tile: TileSize,
         encode_srgb: bool,
         debug_views: bool,
     },
@@ -37,7 +57,7 @@ pub enum ShaderVariant {
 impl ShaderVariant {
     /// All variants, for validation.
     pub fn all() -> Vec<Self> {
-        let mut all = vec![Self::GBuffer];
+        let mut all = vec![Self::GBuffer, Self::Binning, Self::Mipmap, Self::Markers];
         for tile in TileSize::ALL {
             for culling in Culling::ALL {
                 all.push(Self::Lighting {
@@ -51,18 +71,16 @@ impl ShaderVariant {
                 mode: ShadingMode::BruteForce,
                 culling: Culling::Flat,
             });
-        }
-        all.push(Self::Binning);
-        for encode_srgb in [true, false] {
-            for debug_views in [false, true] {
-                all.push(Self::Present {
-                    encode_srgb,
-                    debug_views,
-                });
+            for encode_srgb in [true, false] {
+                for debug_views in [false, true] {
+                    all.push(Self::Present {
+                        tile,
+                        encode_srgb,
+                        debug_views,
+                    });
+                }
             }
         }
-        all.push(Self::Mipmap);
-        all.push(Self::Markers);
         all
     }
 
@@ -83,47 +101,69 @@ impl ShaderVariant {
             }
             Self::Binning => "BinningPass::shader".into(),
             Self::Present {
+                tile,
                 encode_srgb,
                 debug_views,
-            } => format!("PresentPass::shader(srgb={encode_srgb}, debug={debug_views})"),
+            } => format!(
+                "PresentPass::shader(srgb={encode_srgb}, debug={debug_views}, {}px)",
+                tile.pixels()
+            ),
             Self::Mipmap => "MipmapPass::shader".into(),
             Self::Markers => "MarkerPass::shader".into(),
         }
     }
 
+    /// The numbers this variant's prefix declares: those every shader shares, then its own.
+    pub fn numbers(&self) -> Vec<SharedNumber> {
+        let mut numbers = shared_numbers();
+        match *self {
+            Self::Lighting { tile, .. } => {
+                numbers.extend(tile_numbers(tile));
+                numbers.push(number("GROUP_SIZE", tile.group_size()));
+            }
+            Self::Present { tile, .. } => numbers.extend(tile_numbers(tile)),
+            Self::GBuffer | Self::Binning | Self::Mipmap | Self::Markers => {}
+        }
+        numbers
+    }
+
     /// The complete WGSL source of this variant.
     pub fn source(&self) -> String {
-        let shared = shared_constants();
+        self.source_with(&self.numbers())
+    }
+
+    /// The source with `numbers` in its prefix instead of the Rust values, so that a test can
+    /// change one and see every user of it move.
+    pub fn source_with(&self, numbers: &[SharedNumber]) -> String {
+        let mut prefix =
+            String::from("// Emitted by src/render/shaders.rs from the Rust definitions.\n");
+        for n in numbers {
+            prefix.push_str(&format!("const {}: u32 = {}u;\n", n.name, n.value));
+        }
+        let switch = |prefix: &mut String, name: &str, on: bool| {
+            prefix.push_str(&format!("const {name}: bool = {on};\n"));
+        };
         match *self {
-            Self::GBuffer => [&shared, COMMON, GBUFFER].concat(),
-            Self::Lighting {
-                tile,
-                mode,
-                culling,
-            } => {
-                let constants = format!(
-                    "const TILE_SIZE: u32 = {}u;\nconst GROUP_SIZE: u32 = {}u;\nconst CULL: bool = {};\n\
-                     const BINNED: bool = {};\nconst DEPTH_SLICES: bool = {};\n",
-                    tile.pixels(),
-                    tile.group_size(),
-                    mode == ShadingMode::Tiled,
-                    culling.binned(),
-                    culling == Culling::BinnedDepth,
-                );
-                [&shared, &constants, COMMON, LIGHTING_EQUATIONS, LIGHTING].concat()
+            Self::GBuffer => [&prefix, COMMON, GBUFFER].concat(),
+            Self::Lighting { mode, culling, .. } => {
+                switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
+                switch(&mut prefix, "BINNED", culling.binned());
+                switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
+                [&prefix, COMMON, LIGHTING_EQUATIONS, TILE_STATS, LIGHTING].concat()
             }
-            Self::Binning => [&shared, COMMON, BINNING].concat(),
+            Self::Binning => [&prefix, COMMON, BINNING].concat(),
             Self::Present {
                 encode_srgb,
                 debug_views,
+                ..
             } => {
-                let constants = format!(
-                    "const ENCODE_SRGB: bool = {encode_srgb};\nconst DEBUG_VIEWS: bool = {debug_views};\n"
-                );
-                [&shared, &constants, COMMON, PRESENT].concat()
+                switch(&mut prefix, "ENCODE_SRGB", encode_srgb);
+                switch(&mut prefix, "DEBUG_VIEWS", debug_views);
+                [&prefix, COMMON, TILE_STATS, PRESENT].concat()
             }
+            // Mipmaps read and write texels only: no frame, no shared numbers.
             Self::Mipmap => MIPMAP.to_owned(),
-            Self::Markers => [&shared, COMMON, MARKERS].concat(),
+            Self::Markers => [&prefix, COMMON, MARKERS].concat(),
         }
     }
 
@@ -135,28 +175,35 @@ impl ShaderVariant {
     }
 }
 
-/// The constants both sides use, written from their Rust definitions so that the two cannot
-/// disagree: light kinds, tonemap and debug-view ids, and the cell size.
-pub fn shared_constants() -> String {
-    let mut out = String::from("// Emitted by src/render/shaders.rs from the Rust definitions.\n");
-    let mut constant = |name: &str, value: u32| {
-        out.push_str(&format!("const {name}: u32 = {value}u;\n"));
-    };
-    constant("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL);
-    constant("LIGHT_POINT", LIGHT_POINT);
-    constant("LIGHT_SPOT", LIGHT_SPOT);
+/// The numbers every shader gets: light kinds, tonemap and debug-view ids, the cell size, the
+/// lights of a culling round, the binning workgroup and the statistics' header.
+fn shared_numbers() -> Vec<SharedNumber> {
+    let mut numbers = vec![
+        number("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+        number("LIGHT_POINT", LIGHT_POINT),
+        number("LIGHT_SPOT", LIGHT_SPOT),
+    ];
     for tonemap in Tonemap::ALL {
-        constant(
-            &format!("TONEMAP_{}", tonemap.name().to_uppercase()),
-            tonemap.shader_id(),
-        );
+        let name = format!("TONEMAP_{}", tonemap.name().to_uppercase());
+        numbers.push(number(name, tonemap.shader_id()));
     }
     for view in DebugView::ALL {
-        constant(
-            &format!("VIEW_{}", view.name().to_uppercase()),
-            view.shader_id(),
-        );
+        let name = format!("VIEW_{}", view.name().to_uppercase());
+        numbers.push(number(name, view.shader_id()));
     }
-    constant("CELL_SIZE", CELL_SIZE);
-    out
+    numbers.extend([
+        number("CELL_SIZE", CELL_SIZE),
+        number("LIGHTS_PER_ROUND", LIGHTS_PER_ROUND),
+        number("BINNING_GROUP_SIZE", BINNING_GROUP_SIZE),
+        number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),
+    ]);
+    numbers
+}
+
+/// The numbers of a pass built for one tile size: its side and its statistics' stride.
+fn tile_numbers(tile: TileSize) -> [SharedNumber; 2] {
+    [
+        number("TILE_SIZE", tile.pixels()),
+        number("TILE_STATS_WORDS", tile.stats_words()),
+    ]
 }

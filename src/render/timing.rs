@@ -2,18 +2,25 @@
 //! frames late so that a frame never waits for the GPU, and optionally kept for a Chrome
 //! trace (`chrome://tracing`, Perfetto).
 
+use std::fmt;
 use std::path::Path;
 
 use wgpu_profiler::{GpuProfiler, GpuProfilerQuery, GpuProfilerSettings, GpuTimerQueryResult};
 
 use crate::error::{Error, Result};
 
-/// Timing scopes of every frame, named as the passes' labels.
-pub const SCOPES: [&str; 3] = ["GBufferPass", "LightingPass", "PresentPass"];
-/// The scope of the light markers, in frames that draw them.
-pub const MARKER_SCOPE: &str = "MarkerPass";
-/// The scope of the light-binning pre-pass, in frames that bin.
-pub const BINNING_SCOPE: &str = "BinningPass";
+/// The timing scopes, one a pass: each pass's label is its scope's name.
+pub mod scope {
+    /// The light-binning pre-pass, in frames that bin.
+    pub const BINNING: &str = "BinningPass";
+    pub const GBUFFER: &str = "GBufferPass";
+    pub const LIGHTING: &str = "LightingPass";
+    /// The light markers, in frames that draw them.
+    pub const MARKERS: &str = "MarkerPass";
+    pub const PRESENT: &str = "PresentPass";
+    /// Every scope, in the order a frame runs them.
+    pub const ALL: [&str; 5] = [BINNING, GBUFFER, LIGHTING, MARKERS, PRESENT];
+}
 
 /// GPU milliseconds of each pass of one frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -40,12 +47,28 @@ impl PassTimes {
             Some((time.end - time.start).max(0.0) * 1e3)
         };
         Some(Self {
-            gbuffer_ms: ms(SCOPES[0])?,
-            binning_ms: ms(BINNING_SCOPE).unwrap_or(0.0),
-            lighting_ms: ms(SCOPES[1])?,
-            present_ms: ms(SCOPES[2])?,
-            markers_ms: ms(MARKER_SCOPE).unwrap_or(0.0),
+            gbuffer_ms: ms(scope::GBUFFER)?,
+            binning_ms: ms(scope::BINNING).unwrap_or(0.0),
+            lighting_ms: ms(scope::LIGHTING)?,
+            present_ms: ms(scope::PRESENT)?,
+            markers_ms: ms(scope::MARKERS).unwrap_or(0.0),
         })
+    }
+}
+
+impl fmt::Display for PassTimes {
+    /// The passes' GPU milliseconds, leaving out binning and the markers in frames without
+    /// them: `G-buffer 1.20, binning 0.31, lighting 5.02, present 0.40 ms`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "G-buffer {:.2}", self.gbuffer_ms)?;
+        if self.binning_ms > 0.0 {
+            write!(f, ", binning {:.2}", self.binning_ms)?;
+        }
+        write!(f, ", lighting {:.2}", self.lighting_ms)?;
+        if self.markers_ms > 0.0 {
+            write!(f, ", markers {:.2}", self.markers_ms)?;
+        }
+        write!(f, ", present {:.2} ms", self.present_ms)
     }
 }
 
@@ -109,7 +132,8 @@ impl GpuTimer {
         self.trace.get_or_insert_with(Vec::new);
     }
 
-    /// Opens the scope of a pass; its timestamp writes go into the pass descriptor.
+    /// Opens the scope of a pass (`FrameContext`'s timed passes); its timestamp writes go into
+    /// the pass descriptor.
     pub(crate) fn begin_pass(
         &self,
         scope: &str,
@@ -168,6 +192,21 @@ impl GpuTimer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pass_times_name_the_passes_that_ran() {
+        let times = PassTimes {
+            gbuffer_ms: 1.2,
+            binning_ms: 0.0,
+            lighting_ms: 5.024,
+            present_ms: 0.4,
+            markers_ms: 0.25,
+        };
+        assert_eq!(
+            times.to_string(),
+            "G-buffer 1.20, lighting 5.02, markers 0.25, present 0.40 ms"
+        );
+    }
 
     #[test]
     fn spread_takes_the_nearest_rank() {
