@@ -14,6 +14,7 @@ use anyhow::{bail, Context};
 use crate::render::{Culling, DebugView, GpuTimer, RenderOptions, ShadingMode, TileSize};
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
+use crate::scene::stage::LightSpread;
 use crate::Scene;
 
 /// What a frame is: its size, shading mode, tile size, light seed and view.
@@ -102,10 +103,15 @@ pub fn load_scene(
 /// Adds `count` seeded random lights to the scene `spec` names: ranges of 2 to 6 units for a
 /// built-in scene (what the benchmarks measure), sized to the bounds for a file.
 pub fn add_lights(spec: &str, scene: &mut Scene, count: usize, seed: u64) {
+    spread_for(spec).add(scene, count, seed);
+}
+
+/// How random lights spread over the scene `spec` names.
+pub fn spread_for(spec: &str) -> LightSpread {
     if spec.starts_with("builtin:") {
-        generated::add_random_lights(scene, count, seed);
+        LightSpread::Benchmark
     } else {
-        generated::add_scaled_lights(scene, count, seed);
+        LightSpread::Scaled
     }
 }
 

@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")"
 cargo build --release --target wasm32-unknown-unknown
 wasm-bindgen --target web --no-typescript --out-dir pkg \
-    target/wasm32-unknown-unknown/release/tilelight_web.wasm
+    "${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown/release/tilelight_web.wasm"
 echo "built examples/web/pkg; serve it with: python3 -m http.server -d examples/web 8000"

@@ -2,7 +2,7 @@
 // animation frame, wires the controls, and takes dropped glTF files (.glb, or .gltf with
 // embedded data). Query parameters fix a run for tests: ?width=W&height=H&lights=N&seed=S&t=T
 // (a fixed time freezes the animation).
-import init, { App } from './pkg/tilelight_web.js';
+import init, { App, max_lights } from './pkg/tilelight_web.js';
 
 const params = new URLSearchParams(location.search);
 const canvas = document.getElementById('canvas');
@@ -36,6 +36,7 @@ async function main() {
   }
   [canvas.width, canvas.height] = canvasSize();
   await init();
+  document.getElementById('lights').max = max_lights();
   const lights = Number(params.get('lights') ?? document.getElementById('lights').value);
   document.getElementById('lights').value = lights;
   let app;
@@ -52,7 +53,7 @@ async function main() {
   const control = (id, apply) => document.getElementById(id).addEventListener('change', (event) => {
     try { apply(event.target); errorLine.textContent = ''; } catch (e) { errorLine.textContent = String(e); }
   });
-  control('lights', (el) => app.set_light_count(Math.max(0, Math.min(65536, Number(el.value) | 0))));
+  control('lights', (el) => app.set_light_count(Math.max(0, Math.min(max_lights(), Number(el.value) | 0))));
   control('shading', (el) => app.set_shading(el.value));
   control('view', (el) => app.set_view(el.value));
   control('markers', (el) => app.set_show_lights(el.checked));

@@ -7,6 +7,7 @@ pub mod gltf_import;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod stage;
 
 use glam::{Mat4, Vec3};
 

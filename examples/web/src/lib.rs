@@ -6,14 +6,16 @@ use tilelight::render::{
     Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig,
     ShadingMode, TileSize,
 };
-use tilelight::scene::animation::AnimatedLights;
 use tilelight::scene::generated;
 use tilelight::scene::gltf_import::{self, ImportOptions};
-use tilelight::Scene;
+use tilelight::scene::stage::{LightSpread, Stage};
 use wasm_bindgen::prelude::*;
 
-/// The most lights the page offers.
-const MAX_LIGHTS: u32 = 65_536;
+/// The most animated lights the page offers (its control's limit).
+#[wasm_bindgen]
+pub fn max_lights() -> u32 {
+    Stage::MAX_MOVING_LIGHTS as u32
+}
 
 fn js_error(e: impl std::fmt::Display) -> JsValue {
     JsValue::from_str(&e.to_string())
@@ -27,9 +29,8 @@ pub struct App {
     config: wgpu::SurfaceConfiguration,
     adapter_name: String,
     renderer: Renderer,
-    scene: Scene,
+    stage: Stage,
     gpu_scene: GpuScene,
-    lights: AnimatedLights,
     options: RenderOptions,
     seed: u64,
     light_count: u32,
@@ -108,8 +109,7 @@ impl App {
             config,
             renderer,
             gpu_scene,
-            lights: AnimatedLights::new(Vec::new(), Vec::new(), u64::from(seed)),
-            scene,
+            stage: Stage::new(scene, 0, LightSpread::Benchmark, u64::from(seed)),
             options: RenderOptions {
                 show_lights: true,
                 ..Default::default()
@@ -135,23 +135,14 @@ impl App {
 
     /// The latest frame's GPU time per pass, where the adapter has timestamp queries.
     pub fn gpu_times(&self) -> Option<String> {
-        let t = self.last_times?;
-        let markers = if self.options.show_lights {
-            format!(", markers {:.2}", t.markers_ms)
-        } else {
-            String::new()
-        };
-        Some(format!(
-            "GPU: G-buffer {:.2}, binning {:.2}, lighting {:.2}{markers}, present {:.2} ms",
-            t.gbuffer_ms, t.binning_ms, t.lighting_ms, t.present_ms
-        ))
+        Some(format!("GPU: {}", self.last_times?))
     }
 
     /// Draws the frame of time `t` (seconds) into the canvas; false when the canvas had no
     /// texture to draw into this time (it is set up again for the next).
     pub fn frame(&mut self, t: f32) -> Result<bool, JsValue> {
         self.gpu_scene
-            .set_lights(&self.device, &self.queue, self.lights.at(t))
+            .set_lights(&self.device, &self.queue, self.stage.lights_at(t))
             .map_err(js_error)?;
         let texture = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
@@ -168,7 +159,7 @@ impl App {
                 &self.queue,
                 &mut encoder,
                 &self.gpu_scene,
-                &self.scene.camera,
+                &self.stage.scene.camera,
                 &self.options,
                 &view,
                 self.timer.as_mut(),
@@ -199,14 +190,10 @@ impl App {
             .map_err(js_error)
     }
 
-    /// Replaces the animated lights with `count` new ones (at most 65,536).
+    /// Replaces the animated lights with `count` new ones (at most `max_lights()`).
     pub fn set_light_count(&mut self, count: u32) -> Result<(), JsValue> {
-        let count = count.min(MAX_LIGHTS);
-        let mut field = self.scene.clone();
-        field.lights.clear();
-        generated::add_random_lights(&mut field, count as usize, self.seed);
-        self.lights.set_moving(field.lights, self.seed);
-        self.light_count = count;
+        self.stage.set_moving_count(count as usize);
+        self.light_count = self.stage.lights.moving_len() as u32;
         Ok(())
     }
 
@@ -250,11 +237,8 @@ impl App {
             .renderer
             .upload_scene(&self.device, &self.queue, &scene)
             .map_err(js_error)?;
-        let fixed = std::mem::take(&mut scene.lights);
-        let mut field = scene.clone();
-        generated::add_scaled_lights(&mut field, self.light_count as usize, self.seed);
-        self.lights = AnimatedLights::new(fixed, field.lights, self.seed);
-        self.scene = scene;
+        let count = self.light_count as usize;
+        self.stage = Stage::new(scene, count, LightSpread::Scaled, self.seed);
         self.gpu_scene = gpu_scene;
         Ok(())
     }

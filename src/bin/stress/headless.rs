@@ -11,7 +11,7 @@ use tilelight::render::{
     RendererConfig, ShadingMode, Spread, OFFSCREEN_FORMAT,
 };
 
-use crate::{Args, FramePacer, Stage};
+use crate::{stage, update_lights, Args, FramePacer};
 
 #[derive(Serialize)]
 struct Report {
@@ -43,7 +43,7 @@ struct Report {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let gpu = GpuContext::new_headless()?;
     println!("adapter: {}", gpu.adapter_summary());
-    let mut stage = Stage::new(args, args.lights, &gpu.device)?;
+    let mut stage = stage(args, args.lights, &gpu.device)?;
     let config = RendererConfig {
         width: args.frame.width,
         height: args.frame.height,
@@ -90,7 +90,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::Ok(gpu.queue.submit([encoder.finish()]))
     };
     for frame in 0..frames {
-        update_ms.push(stage.update(frame as f32 / 60.0, &gpu, &mut gpu_scene)?);
+        update_ms.push(update_lights(
+            &mut stage,
+            frame as f32 / 60.0,
+            &gpu,
+            &mut gpu_scene,
+        )?);
         let submission = render_frame(&mut renderer, &gpu_scene, &options, timer.as_mut())?;
         if let Some(t) = timer.as_mut() {
             t.after_submit();

@@ -7,6 +7,7 @@
 
 mod fly_camera;
 mod headless;
+mod surface;
 mod window;
 
 use std::path::PathBuf;
@@ -18,9 +19,8 @@ use clap::Parser;
 use tilelight::cli::{self, load_scene, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{check_light_count, max_lights, GpuScene};
-use tilelight::scene::animation::AnimatedLights;
 use tilelight::scene::gltf_import::ImportOptions;
-use tilelight::Scene;
+use tilelight::scene::stage::Stage;
 
 #[derive(Parser, Clone)]
 #[command(
@@ -102,47 +102,31 @@ fn check_outputs(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The scene without its lights, and its lights: its own (still) and the animated ones.
-pub struct Stage {
-    pub scene: Scene,
-    pub lights: AnimatedLights,
+/// The stress scene: `--scene` with its own lights still, and `count` animated ones.
+pub fn stage(args: &Args, count: usize, device: &wgpu::Device) -> anyhow::Result<Stage> {
+    let scene = load_scene(
+        &args.scene,
+        0,
+        args.frame.seed,
+        &ImportOptions::default(),
+        max_lights(device),
+    )?;
+    check_light_count(device, scene.lights.len().saturating_add(count))?;
+    let spread = cli::spread_for(&args.scene);
+    Ok(Stage::new(scene, count, spread, args.frame.seed))
 }
 
-impl Stage {
-    pub fn new(args: &Args, count: usize, device: &wgpu::Device) -> anyhow::Result<Self> {
-        let mut scene = load_scene(
-            &args.scene,
-            0,
-            args.frame.seed,
-            &ImportOptions::default(),
-            max_lights(device),
-        )?;
-        let total = scene.lights.len().saturating_add(count);
-        check_light_count(device, total)?;
-        let fixed = std::mem::take(&mut scene.lights);
-        let mut random = scene.clone();
-        cli::add_lights(&args.scene, &mut random, count, args.frame.seed);
-        Ok(Self {
-            lights: AnimatedLights::new(fixed, random.lights, args.frame.seed),
-            scene,
-        })
-    }
-
-    pub fn light_count(&self) -> usize {
-        self.lights.len()
-    }
-
-    /// Moves the lights to time `t` and uploads them; returns the CPU milliseconds it took.
-    pub fn update(
-        &mut self,
-        t: f32,
-        gpu: &GpuContext,
-        gpu_scene: &mut GpuScene,
-    ) -> anyhow::Result<f64> {
-        let start = Instant::now();
-        gpu_scene.set_lights(&gpu.device, &gpu.queue, self.lights.at(t))?;
-        Ok(start.elapsed().as_secs_f64() * 1e3)
-    }
+/// Moves the stage's lights to time `t` and uploads them; returns the CPU milliseconds it
+/// took.
+pub fn update_lights(
+    stage: &mut Stage,
+    t: f32,
+    gpu: &GpuContext,
+    gpu_scene: &mut GpuScene,
+) -> anyhow::Result<f64> {
+    let start = Instant::now();
+    gpu_scene.set_lights(&gpu.device, &gpu.queue, stage.lights_at(t))?;
+    Ok(start.elapsed().as_secs_f64() * 1e3)
 }
 
 /// At most two frames in flight: before going on, wait for the frame before the one just

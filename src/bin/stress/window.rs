@@ -1,16 +1,18 @@
-//! The stress test in a window: winit's event loop, a surface that sets itself up again when
-//! it is lost or outdated, a fly camera, keys to switch mode, view and light count, and the
-//! frame rate and GPU times in the title.
+//! The stress test in a window: winit's event loop, a fly camera, keys to switch mode, view
+//! and light count, and the frame rate and GPU times in the title.
 
 use std::collections::HashSet;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::{bail, Context};
 use glam::Vec2;
 use tilelight::cli;
 use tilelight::gpu::GpuContext;
-use tilelight::render::{GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig};
+use tilelight::render::{
+    check_light_count, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig,
+};
+use tilelight::scene::stage::Stage;
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
@@ -18,7 +20,8 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
 use crate::fly_camera::FlyCamera;
-use crate::{Args, FramePacer, Stage};
+use crate::surface::{FrameCounter, Surface};
+use crate::{stage, update_lights, Args, FramePacer};
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let event_loop = EventLoop::new()
@@ -37,133 +40,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         app.state.as_ref().and_then(|s| s.timer.as_ref()),
         args.trace.as_deref(),
     )
-}
-
-/// The window's surface and its configuration, set up again whenever it is lost, outdated or
-/// suboptimal, and left alone while the window is minimised (0x0).
-struct Surface {
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
-    minimized: bool,
-}
-
-/// A surface texture to draw into, and whether the surface wants setting up again after it is
-/// presented.
-struct Frame {
-    texture: wgpu::SurfaceTexture,
-    reconfigure: bool,
-}
-
-impl Surface {
-    fn new(
-        surface: wgpu::Surface<'static>,
-        gpu: &GpuContext,
-        size: winit::dpi::PhysicalSize<u32>,
-    ) -> anyhow::Result<Self> {
-        let capabilities = surface.get_capabilities(&gpu.adapter);
-        // Prefer an sRGB format: the hardware then encodes and the shader writes linear.
-        let format = capabilities
-            .formats
-            .iter()
-            .copied()
-            .find(wgpu::TextureFormat::is_srgb)
-            .or_else(|| capabilities.formats.first().copied())
-            .context("the surface supports no format")?;
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: capabilities.alpha_modes[0],
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        surface.configure(&gpu.device, &config);
-        Ok(Self {
-            surface,
-            config,
-            minimized: false,
-        })
-    }
-
-    /// Follows a window resize; false while minimised.
-    fn resize(&mut self, device: &wgpu::Device, width: u32, height: u32) -> bool {
-        self.minimized = width == 0 || height == 0;
-        if !self.minimized {
-            self.config.width = width;
-            self.config.height = height;
-            self.surface.configure(device, &self.config);
-        }
-        !self.minimized
-    }
-
-    /// The next texture to draw into, or None when there is nothing to draw this time.
-    fn acquire(&mut self, device: &wgpu::Device) -> anyhow::Result<Option<Frame>> {
-        if self.minimized {
-            return Ok(None);
-        }
-        match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(texture) => Ok(Some(Frame {
-                texture,
-                reconfigure: false,
-            })),
-            // Draw this frame, then set the surface up again once its texture is presented:
-            // doing it while the texture is held crashes some drivers (lavapipe).
-            wgpu::CurrentSurfaceTexture::Suboptimal(texture) => Ok(Some(Frame {
-                texture,
-                reconfigure: true,
-            })),
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                Ok(None)
-            }
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                // The surface changed under us (resize, display change): set it up again.
-                self.surface.configure(device, &self.config);
-                Ok(None)
-            }
-            other => bail!("the window surface failed: {other:?}"),
-        }
-    }
-
-    fn present(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: Frame) {
-        queue.present(frame.texture);
-        if frame.reconfigure {
-            self.surface.configure(device, &self.config);
-        }
-    }
-}
-
-/// Frames presented, and the rate over the last half second for the title.
-struct FrameCounter {
-    presented: u64,
-    since: Instant,
-    since_count: u32,
-}
-
-impl FrameCounter {
-    fn new() -> Self {
-        Self {
-            presented: 0,
-            since: Instant::now(),
-            since_count: 0,
-        }
-    }
-
-    /// Counts a frame; every half second, the frames per second since the last report.
-    fn tick(&mut self) -> Option<f64> {
-        self.presented += 1;
-        self.since_count += 1;
-        let elapsed = self.since.elapsed();
-        if elapsed < Duration::from_millis(500) {
-            return None;
-        }
-        let fps = f64::from(self.since_count) / elapsed.as_secs_f64();
-        self.since = Instant::now();
-        self.since_count = 0;
-        Some(fps)
-    }
 }
 
 struct App {
@@ -207,7 +83,7 @@ impl WindowState {
         let gpu = pollster::block_on(GpuContext::from_instance(instance, Some(&surface)))?;
         println!("adapter: {}", gpu.adapter_summary());
         let surface = Surface::new(surface, &gpu, window.inner_size())?;
-        let stage = Stage::new(args, args.lights, &gpu.device)?;
+        let stage = stage(args, args.lights, &gpu.device)?;
         let renderer = Renderer::new(
             &gpu.device,
             RendererConfig {
@@ -255,13 +131,17 @@ impl WindowState {
         Ok(())
     }
 
-    fn set_light_count(&mut self, args: &Args, count: usize) {
-        match Stage::new(args, count, &self.gpu.device) {
-            Ok(stage) => {
-                self.stage.lights = stage.lights;
+    /// Replaces the moving lights with `count` new ones, within the stage's and the
+    /// device's limits.
+    fn set_light_count(&mut self, count: usize) {
+        let count = count.min(Stage::MAX_MOVING_LIGHTS);
+        let still = self.stage.light_count() - self.stage.lights.moving_len();
+        match check_light_count(&self.gpu.device, still + count) {
+            Ok(()) => {
+                self.stage.set_moving_count(count);
                 println!("{} lights", self.stage.light_count());
             }
-            Err(e) => eprintln!("{}", cli::report(&e)),
+            Err(e) => eprintln!("{e}"),
         }
     }
 
@@ -275,7 +155,8 @@ impl WindowState {
         self.last_frame = now;
         self.fly
             .update(&self.keys, std::mem::take(&mut self.look), dt);
-        self.stage.update(
+        update_lights(
+            &mut self.stage,
             self.started.elapsed().as_secs_f32(),
             &self.gpu,
             &mut self.gpu_scene,
@@ -322,12 +203,9 @@ impl WindowState {
     }
 
     fn update_title(&self, fps: f64) {
-        let times = self.last_times.map_or("GPU times n/a".to_string(), |t| {
-            format!(
-                "G {:.2} B {:.2} L {:.2} P {:.2} ms",
-                t.gbuffer_ms, t.binning_ms, t.lighting_ms, t.present_ms
-            )
-        });
+        let times = self
+            .last_times
+            .map_or("GPU times n/a".to_string(), |t| t.to_string());
         self.window.set_title(&format!(
             "tilelight stress - {} lights - {} {}px - {} - {fps:.1} fps - {times}",
             self.stage.light_count(),
@@ -389,11 +267,11 @@ impl ApplicationHandler for App {
                     KeyCode::KeyL => state.options.show_lights = !state.options.show_lights,
                     KeyCode::ArrowUp => {
                         let count = (state.stage.lights.moving_len() * 2).max(1);
-                        state.set_light_count(&self.args, count);
+                        state.set_light_count(count);
                     }
                     KeyCode::ArrowDown => {
                         let count = state.stage.lights.moving_len() / 2;
-                        state.set_light_count(&self.args, count);
+                        state.set_light_count(count);
                     }
                     _ => {}
                 }

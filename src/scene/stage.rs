@@ -1,0 +1,88 @@
+//! A stage for animated frames: a scene whose own lights stay still, with a field of random
+//! lights that move over it. The stress binary and the web page both draw one.
+
+use crate::scene::animation::AnimatedLights;
+use crate::scene::{generated, Light, Scene};
+
+/// Where a stage's random lights go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LightSpread {
+    /// The benchmarks' field: ranges of 2 to 6 units, for the built-in scenes.
+    Benchmark,
+    /// Ranges scaled to the scene's bounds, for scenes from files.
+    Scaled,
+}
+
+impl LightSpread {
+    /// Adds `count` seeded random lights to `scene`.
+    pub fn add(self, scene: &mut Scene, count: usize, seed: u64) {
+        match self {
+            Self::Benchmark => generated::add_random_lights(scene, count, seed),
+            Self::Scaled => generated::add_scaled_lights(scene, count, seed),
+        }
+    }
+}
+
+/// A scene without its lights, and its lights: its own (still) and the random ones (moving).
+#[derive(Debug, Clone)]
+pub struct Stage {
+    pub scene: Scene,
+    pub lights: AnimatedLights,
+    spread: LightSpread,
+    seed: u64,
+}
+
+impl Stage {
+    /// The most moving lights the interactive front ends offer (the web page's control, the
+    /// stress window's Up key).
+    pub const MAX_MOVING_LIGHTS: usize = 65_536;
+
+    /// `scene`'s own lights stay still; `count` random lights spread by `spread` move.
+    pub fn new(mut scene: Scene, count: usize, spread: LightSpread, seed: u64) -> Self {
+        let fixed = std::mem::take(&mut scene.lights);
+        let mut stage = Self {
+            lights: AnimatedLights::new(fixed, Vec::new(), seed),
+            scene,
+            spread,
+            seed,
+        };
+        stage.set_moving_count(count);
+        stage
+    }
+
+    /// Replaces the moving lights with `count` new ones (at most `MAX_MOVING_LIGHTS`).
+    pub fn set_moving_count(&mut self, count: usize) {
+        let mut field = self.scene.clone();
+        self.spread
+            .add(&mut field, count.min(Self::MAX_MOVING_LIGHTS), self.seed);
+        self.lights.set_moving(field.lights, self.seed);
+    }
+
+    /// Every light, still and moving.
+    pub fn light_count(&self) -> usize {
+        self.lights.len()
+    }
+
+    /// Every light at `t` seconds (a buffer reused from frame to frame).
+    pub fn lights_at(&mut self, t: f32) -> &[Light] {
+        self.lights.at(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_scene_lights_stay_and_the_field_is_capped() {
+        let mut scene = generated::boxes();
+        generated::add_random_lights(&mut scene, 3, 1);
+        let mut stage = Stage::new(scene, 10, LightSpread::Benchmark, 7);
+        assert!(stage.scene.lights.is_empty());
+        assert_eq!(stage.light_count(), 13);
+        let still: Vec<Light> = stage.lights_at(0.0)[10..].to_vec();
+        assert_eq!(&stage.lights_at(5.0)[10..], &still[..]);
+        stage.set_moving_count(usize::MAX);
+        assert_eq!(stage.lights.moving_len(), Stage::MAX_MOVING_LIGHTS);
+    }
+}
