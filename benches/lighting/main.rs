@@ -7,13 +7,14 @@
 //! `cargo bench --bench lighting -- --full` runs every configuration (for a real GPU).
 //! `--lights 1024,4096 --res 1280x720 --tile 16 --mode tiled --culling flat,binned` restrict
 //! the sweep (quick A/B runs); `--out DIR` writes elsewhere than target/bench (one folder per
-//! driver). Results: results.json, results.csv and PNG plots.
+//! driver); `--help` lists the options. Results: results.json (with the command and the
+//! adapter), results.csv and PNG plots (`plots.rs`).
 //!
 //! The scene: `generated::boxes()` (96-unit ground plane, 12x12 boxes) with a seeded light
 //! field over its footprint, 75% point / 25% spot lights, ranges 2 to 6 units, seed 2024.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use serde::Serialize;
@@ -26,7 +27,6 @@ use tilelight::render::{
 use tilelight::scene::generated::{self, LightField};
 
 const LIGHTS: [usize; 6] = [256, 1024, 4096, 16384, 65536, 262144];
-const RESOLUTIONS: [(u32, u32); 3] = [(640, 360), (1280, 720), (1920, 1080)];
 const SEED: u64 = 2024;
 /// The configurations the README sets targets for; never skipped.
 const TARGETS: [(usize, u32, u32); 2] = [(1024, 1280, 720), (4096, 1280, 720)];
@@ -102,66 +102,55 @@ struct Measurement {
     gpu_objects_created_per_frame: f64,
 }
 
-struct Options {
-    full: bool,
-    lights: Vec<usize>,
-    resolutions: Vec<(u32, u32)>,
-    tiles: Vec<TileSize>,
-    modes: Vec<ShadingMode>,
-    cullings: Vec<Culling>,
-    out: std::path::PathBuf,
+/// A resolution written WIDTHxHEIGHT.
+fn resolution(s: &str) -> Result<(u32, u32), String> {
+    let parse = |v: &str| v.parse::<u32>().ok().filter(|&v| v > 0);
+    s.split_once('x')
+        .and_then(|(w, h)| Some((parse(w)?, parse(h)?)))
+        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))
 }
 
-fn list<T>(value: Option<String>, parse: impl Fn(&str) -> Option<T>) -> Vec<T> {
-    let value = value.unwrap_or_default();
-    let items: Option<Vec<T>> = value.split(',').map(|v| parse(v.trim())).collect();
-    items.filter(|v| !v.is_empty()).unwrap_or_else(|| {
-        eprintln!("bad list '{value}'");
-        std::process::exit(1)
-    })
+#[derive(clap::Parser)]
+#[command(about = "GPU timing of brute force and each culling variant, side by side")]
+struct Options {
+    /// Run every configuration, however long (for a real GPU).
+    #[arg(long)]
+    full: bool,
+    /// Light counts.
+    #[arg(long, value_delimiter = ',', default_values_t = LIGHTS)]
+    lights: Vec<usize>,
+    /// Resolutions, WIDTHxHEIGHT.
+    #[arg(long = "res", value_delimiter = ',', value_parser = resolution,
+          default_values = ["640x360", "1280x720", "1920x1080"])]
+    resolutions: Vec<(u32, u32)>,
+    /// Tile sizes: 8, 16 or 32.
+    #[arg(long = "tile", value_delimiter = ',', default_values = ["16"])]
+    tiles: Vec<TileSize>,
+    /// Shading modes: brute, tiled.
+    #[arg(long = "mode", value_delimiter = ',', default_values = ["brute", "tiled"])]
+    modes: Vec<ShadingMode>,
+    /// Culling variants of tiled shading: flat, binned, binned-depth.
+    #[arg(long = "culling", value_delimiter = ',', default_values = ["flat", "binned", "binned-depth"])]
+    cullings: Vec<Culling>,
+    /// The folder for results.{json,csv} and the plots [default: target/bench].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Passed by `cargo bench`.
+    #[arg(long, hide = true)]
+    bench: bool,
 }
 
 fn main() {
-    // `cargo bench` passes --bench; anything else we do not know is a mistake.
-    let mut options = Options {
-        full: false,
-        lights: LIGHTS.to_vec(),
-        resolutions: RESOLUTIONS.to_vec(),
-        tiles: vec![TileSize::Px16],
-        modes: vec![ShadingMode::BruteForce, ShadingMode::Tiled],
-        cullings: Culling::ALL.to_vec(),
-        out: Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench"),
-    };
-    let mut args = std::env::args().skip(1);
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--bench" => {}
-            "--full" => options.full = true,
-            "--lights" => options.lights = list(args.next(), |v| v.parse().ok()),
-            "--res" => {
-                options.resolutions = list(args.next(), |v| {
-                    let (w, h) = v.split_once('x')?;
-                    Some((w.parse().ok()?, h.parse().ok()?))
-                })
-            }
-            "--tile" => options.tiles = list(args.next(), |v| v.parse().ok()),
-            "--mode" => options.modes = list(args.next(), |v| v.parse().ok()),
-            "--culling" => options.cullings = list(args.next(), |v| v.parse().ok()),
-            "--out" => match args.next() {
-                Some(dir) => options.out = dir.into(),
-                None => {
-                    eprintln!("--out needs a folder");
-                    std::process::exit(1);
-                }
-            },
-            other => {
-                eprintln!(
-                    "unknown argument '{other}' (known: --full, --lights, --res, --tile, --mode, --culling, --out)"
-                );
-                std::process::exit(1);
-            }
-        }
-    }
+    let options = <Options as clap::Parser>::parse();
+    let out = options
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench"));
+    // What wrote the results, as a person would type it.
+    let command = std::iter::once("cargo bench --bench lighting --".to_string())
+        .chain(std::env::args().skip(1).filter(|a| a != "--bench"))
+        .collect::<Vec<_>>()
+        .join(" ");
     let gpu = GpuContext::new_headless().unwrap_or_else(|e| {
         eprintln!("error: {e}");
         std::process::exit(1)
@@ -179,9 +168,8 @@ fn main() {
         update.lights, update.ms.median, update.ms.p95
     );
     let results = sweep(&gpu, &options);
-    let out = &options.out;
-    std::fs::create_dir_all(out).expect("create the output folder");
-    write_outputs(out, &adapter, &update, &results);
+    std::fs::create_dir_all(&out).expect("create the output folder");
+    write_outputs(&out, &adapter, &command, &update, &results);
     println!(
         "{} configurations in {:.0} s; wrote {}",
         results.len(),
@@ -512,16 +500,24 @@ fn light_update_cost(gpu: &GpuContext) -> UpdateCost {
     }
 }
 
-fn write_outputs(out: &Path, adapter: &str, update: &UpdateCost, results: &[Measurement]) {
+fn write_outputs(
+    out: &Path,
+    adapter: &str,
+    command: &str,
+    update: &UpdateCost,
+    results: &[Measurement],
+) {
     #[derive(Serialize)]
     struct Report<'a> {
         adapter: &'a str,
+        command: &'a str,
         scene: &'static str,
         light_update: &'a UpdateCost,
         results: &'a [Measurement],
     }
     let report = Report {
         adapter,
+        command,
         scene: "generated::boxes(), LightField::for_bounds (75% point / 25% spot, ranges 2-6), seed 2024",
         light_update: update,
         results,
@@ -574,245 +570,4 @@ fn write_outputs(out: &Path, adapter: &str, update: &UpdateCost, results: &[Meas
     }
 }
 
-mod plots {
-    //! PNG plots of the results, drawn with plotters into a buffer and encoded by `image`:
-    //! one panel per resolution, one line per variant (and tile size), the legend in a strip
-    //! of its own so that it never covers a line.
-
-    use std::path::Path;
-
-    use plotters::prelude::*;
-
-    use super::{Measurement, ShadingMode};
-
-    const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-    const PANEL: (u32, u32) = (420, 460);
-    const LEGEND_WIDTH: u32 = 190;
-    const VARIANTS: [&str; 4] = ["brute", "flat", "binned", "binned-depth"];
-    const COLORS: [RGBColor; 4] = [
-        RGBColor(40, 40, 40),
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-    ];
-
-    /// One line: its label, colour, dash (for tile sizes beyond the first) and points.
-    struct Line {
-        label: String,
-        color: RGBColor,
-        dashed: bool,
-        points: Vec<(f64, f64)>,
-    }
-
-    pub fn draw(out: &Path, results: &[Measurement]) -> Result<(), String> {
-        let font = std::fs::read(FONT)
-            .map_err(|e| format!("{FONT}: {e} (apt-get install fonts-dejavu-core)"))?;
-        plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            Box::leak(font.into_boxed_slice()),
-        )
-        .map_err(|_| format!("{FONT} is not a usable font"))?;
-        let all = |_: &Measurement| true;
-        let tiled = |m: &Measurement| m.config.mode == ShadingMode::Tiled;
-        chart(
-            &out.join("ms_vs_lights.png"),
-            "Lighting pass GPU ms vs lights",
-            "GPU ms (median)",
-            true,
-            results,
-            all,
-            |m| Some(m.lighting_ms.median),
-        )?;
-        chart(
-            &out.join("speedup_vs_lights.png"),
-            "Speedup of tiled shading over brute force",
-            "brute ms / tiled ms",
-            false,
-            results,
-            tiled,
-            |m| m.speedup_vs_brute,
-        )?;
-        chart(
-            &out.join("tightness_vs_lights.png"),
-            "Culling tightness (lights shaded / lights truly reaching)",
-            "shaded / reaching per pixel",
-            false,
-            results,
-            tiled,
-            |m| m.culling_tightness,
-        )
-    }
-
-    fn lines(
-        results: &[Measurement],
-        size: (u32, u32),
-        keep: impl Fn(&Measurement) -> bool,
-        y: impl Fn(&Measurement) -> Option<f64>,
-    ) -> Vec<Line> {
-        let mut tiles: Vec<u32> = results.iter().map(|m| m.config.tile).collect();
-        tiles.sort_unstable();
-        tiles.dedup();
-        let mut lines = Vec::new();
-        for (v, variant) in VARIANTS.iter().enumerate() {
-            for (t, &tile) in tiles.iter().enumerate() {
-                let points: Vec<(f64, f64)> = results
-                    .iter()
-                    .filter(|m| keep(m) && m.config.variant() == *variant)
-                    .filter(|m| (m.config.width, m.config.height) == size && m.config.tile == tile)
-                    // A log axis has no 0: runs without lights are in the tables only.
-                    .filter(|m| m.config.lights > 0)
-                    .filter_map(|m| y(m).map(|v| (m.config.lights as f64, v)))
-                    .collect();
-                if points.is_empty() {
-                    continue;
-                }
-                let label = if *variant == "brute" || tiles.len() == 1 {
-                    variant.to_string()
-                } else {
-                    format!("{variant}, {tile}px tiles")
-                };
-                lines.push(Line {
-                    label,
-                    color: COLORS[v],
-                    dashed: t > 0,
-                    points,
-                });
-            }
-        }
-        lines
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn chart(
-        path: &Path,
-        title: &str,
-        y_label: &str,
-        log_y: bool,
-        results: &[Measurement],
-        keep: impl Fn(&Measurement) -> bool + Copy,
-        y: impl Fn(&Measurement) -> Option<f64> + Copy,
-    ) -> Result<(), String> {
-        let err = |e: String| format!("{}: {e}", path.display());
-        let mut sizes: Vec<(u32, u32)> = results
-            .iter()
-            .filter(|m| keep(m) && y(m).is_some() && m.config.lights > 0)
-            .map(|m| (m.config.width, m.config.height))
-            .collect();
-        sizes.sort_unstable();
-        sizes.dedup();
-        if sizes.is_empty() {
-            return Ok(());
-        }
-        let panels: Vec<Vec<Line>> = sizes.iter().map(|&s| lines(results, s, keep, y)).collect();
-        let points = || panels.iter().flatten().flat_map(|l| l.points.iter());
-        let (y_lo, y_hi) =
-            points().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
-        let (x_lo, x_hi) =
-            points().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
-        let (y_lo, y_hi) = if log_y {
-            (y_lo.max(1e-3) / 1.5, y_hi * 1.5)
-        } else {
-            (0.0, y_hi * 1.1)
-        };
-        let x_range = (x_lo / 1.3)..(x_hi * 1.3);
-        let size = (PANEL.0 * sizes.len() as u32 + LEGEND_WIDTH, PANEL.1 + 40);
-        let mut buffer = vec![0u8; (size.0 * size.1 * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut buffer, size).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-            let root = root
-                .titled(title, ("sans-serif", 22))
-                .map_err(|e| err(e.to_string()))?;
-            let (charts, legend) = root.split_horizontally(size.0 - LEGEND_WIDTH);
-            let areas = charts.split_evenly((1, sizes.len()));
-            for ((area, &(w, h)), lines) in areas.iter().zip(&sizes).zip(&panels) {
-                let mut builder = ChartBuilder::on(area);
-                builder
-                    .caption(format!("{w}x{h}"), ("sans-serif", 18))
-                    .margin(12)
-                    .x_label_area_size(40)
-                    .y_label_area_size(60);
-                macro_rules! body {
-                    ($chart:expr) => {{
-                        let mut chart = $chart;
-                        chart
-                            .configure_mesh()
-                            .x_desc("lights")
-                            .y_desc(y_label)
-                            .draw()
-                            .map_err(|e| err(e.to_string()))?;
-                        for line in lines {
-                            let style = line.color.stroke_width(2);
-                            if line.dashed {
-                                chart
-                                    .draw_series(DashedLineSeries::new(
-                                        line.points.iter().copied(),
-                                        6,
-                                        4,
-                                        style,
-                                    ))
-                                    .map_err(|e| err(e.to_string()))?;
-                            } else {
-                                chart
-                                    .draw_series(LineSeries::new(
-                                        line.points.iter().copied(),
-                                        style,
-                                    ))
-                                    .map_err(|e| err(e.to_string()))?;
-                            }
-                            chart
-                                .draw_series(
-                                    line.points
-                                        .iter()
-                                        .map(|&p| Circle::new(p, 3, line.color.filled())),
-                                )
-                                .map_err(|e| err(e.to_string()))?;
-                        }
-                    }};
-                }
-                if log_y {
-                    body!(builder
-                        .build_cartesian_2d(x_range.clone().log_scale(), (y_lo..y_hi).log_scale())
-                        .map_err(|e| err(e.to_string()))?);
-                } else {
-                    body!(builder
-                        .build_cartesian_2d(x_range.clone().log_scale(), y_lo..y_hi)
-                        .map_err(|e| err(e.to_string()))?);
-                }
-            }
-            // The legend: every label of every panel, once.
-            let mut labels: Vec<(&str, RGBColor, bool)> = Vec::new();
-            for line in panels.iter().flatten() {
-                if !labels.iter().any(|(l, _, _)| *l == line.label) {
-                    labels.push((&line.label, line.color, line.dashed));
-                }
-            }
-            for (i, (label, color, dashed)) in labels.iter().enumerate() {
-                let y = 60 + 26 * i as i32;
-                let segments = if *dashed {
-                    vec![vec![(10, y), (17, y)], vec![(23, y), (30, y)]]
-                } else {
-                    vec![vec![(10, y), (30, y)]]
-                };
-                for segment in segments {
-                    legend
-                        .draw(&PathElement::new(segment, color.stroke_width(3)))
-                        .map_err(|e| err(e.to_string()))?;
-                }
-                legend
-                    .draw(&Text::new(
-                        label.to_string(),
-                        (38, y - 8),
-                        ("sans-serif", 15),
-                    ))
-                    .map_err(|e| err(e.to_string()))?;
-            }
-            root.present().map_err(|e| err(e.to_string()))?;
-        }
-        image::RgbImage::from_raw(size.0, size.1, buffer)
-            .ok_or_else(|| err("plot buffer has the wrong size".into()))?
-            .save(path)
-            .map_err(|e| err(e.to_string()))
-    }
-}
+mod plots;
