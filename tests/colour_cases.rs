@@ -1,5 +1,5 @@
-//! The colour cases of the lighting reading (shared/reference/lighting-and-shading.txt): lights
-//! add, surface colour multiplies, attenuation and cones end exactly, back lights add nothing.
+//! The colour cases of the lighting model (docs/ARCHITECTURE.md): lights add, surface colour
+//! multiplies, attenuation and cones end exactly, back lights add nothing.
 
 mod common;
 

@@ -642,35 +642,6 @@ fn outputs_are_written_safely() {
 }
 
 #[test]
-fn stress_measures_wall_time_for_a_few_frames() {
-    let dir = folder("stress");
-    let json = dir.join("report.json");
-    let out = stress(&[
-        "--headless",
-        "--lights",
-        "64",
-        "--width",
-        "64",
-        "--height",
-        "48",
-        "--frames",
-        "2",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    let median = report["frame_ms"]["median"].as_f64().unwrap();
-    assert!(median > 0.0, "frame time of two frames: {median}");
-    assert_eq!(report["frames"], 2);
-}
-
-#[test]
 fn extensions_used_but_unknown_are_warned_about_once() {
     let out = tilelight(&[
         "render",

@@ -91,6 +91,37 @@ fn headless_run_reports_sane_figures() {
 }
 
 #[test]
+fn stress_measures_wall_time_for_a_few_frames() {
+    let json = tmp("stress-wall-time.json");
+    let out = stress(
+        &[
+            "--headless",
+            "--lights",
+            "64",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--frames",
+            "2",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let median = report["frame_ms"]["median"].as_f64().unwrap();
+    assert!(median > 0.0, "frame time of two frames: {median}");
+    assert_eq!(report["frames"], 2);
+}
+
+#[test]
 fn sixty_five_thousand_lights_work_and_more_than_the_device_holds_is_an_error() {
     let out = stress(
         &[
