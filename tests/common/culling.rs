@@ -13,8 +13,9 @@ use super::{f16_ulps, render, save_for_review, Frame};
 pub const WIDTH: u32 = 333;
 pub const HEIGHT: u32 = 197;
 
-/// The largest ULP difference over all channels, and how many channels differ at all.
-pub fn compare(name: &str, tiled: &Frame, brute: &Frame) -> (u32, usize) {
+/// Tiled must be the brute-force image bit for bit: both drivers give 0 ULP in every
+/// comparison, so any difference fails, naming the worst pixel. Returns the channels compared.
+pub fn compare(name: &str, tiled: &Frame, brute: &Frame) -> usize {
     let mut worst = (0, 0usize);
     let mut differing = 0;
     for (i, (a, b)) in tiled.hdr.bits.iter().zip(&brute.hdr.bits).enumerate() {
@@ -28,7 +29,7 @@ pub fn compare(name: &str, tiled: &Frame, brute: &Frame) -> (u32, usize) {
             }
         }
     }
-    if worst.0 > 1 {
+    if worst.0 > 0 {
         let tiled_path = save_for_review(&format!("{name}-tiled"), &tiled.image);
         let brute_path = save_for_review(&format!("{name}-brute"), &brute.image);
         let (x, y) = (worst.1 as u32 % WIDTH, worst.1 as u32 / WIDTH);
@@ -42,7 +43,7 @@ pub fn compare(name: &str, tiled: &Frame, brute: &Frame) -> (u32, usize) {
             brute_path.display()
         );
     }
-    (worst.0, differing)
+    tiled.hdr.bits.len() * 4
 }
 
 pub fn brute(gpu: &GpuContext, scene: &Scene) -> Frame {
@@ -71,9 +72,9 @@ pub fn every_variant_equals(
 ) {
     for culling in Culling::ALL {
         let frame = tiled(gpu, scene, tile, culling);
-        let (ulps, differing) = compare(&format!("{name}-{}", culling.name()), &frame, brute);
+        let channels = compare(&format!("{name}-{}", culling.name()), &frame, brute);
         println!(
-            "{name}, {}, {}px: max {ulps} ULP, {differing} channels differ",
+            "{name}, {}, {}px: {channels} channels identical",
             culling.name(),
             tile.pixels()
         );
