@@ -537,6 +537,6 @@ fn main(
         tile_stats[tile_stats_cell(tile_index, index)] = counts.cell_lights;
     }
     if index == 0u {
-        tile_stats[tile_stats_header(tile_index)] = counts.tile_lights | select(0u, 0x80000000u, tile.occupied);
+        tile_stats[tile_stats_header(tile_index)] = counts.tile_lights | select(0u, TILE_STATS_GEOMETRY, tile.occupied);
     }
 }

@@ -1,8 +1,9 @@
 // tile_stats.wgsl — the layout of the per-tile culling statistics, which the lighting pass
 // writes and the heatmap reads (and src/render/readback.rs decodes): per tile, row-major,
 // TILE_STATS_WORDS words; first TILE_STATS_HEADER_WORDS of header (the length of the tile's
-// list, bit 31 set when the tile has geometry), then the lights each 8x8 cell shades, row-major
-// within the tile. The loader emits TILE_SIZE and both word counts from the Rust definitions.
+// list, with the bit TILE_STATS_GEOMETRY set when the tile has geometry), then the lights each
+// 8x8 cell shades, row-major within the tile. The loader emits these numbers and TILE_SIZE
+// from the Rust definitions.
 
 const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL_SIZE;
 

@@ -214,8 +214,8 @@ fn fingerprint(module: &Module) -> String {
 }
 
 /// Whether `variant` computes something else when the prefix gives `name` another value:
-/// twice its own, or half where twice leaves no valid module (a tile of more cells than
-/// invocations); powers of two stay powers of two, as the shaders need.
+/// twice its own, or half where twice overflows or leaves no valid module (a tile of more
+/// cells than invocations); powers of two stay powers of two, as the shaders need.
 fn moves_with(variant: &ShaderVariant, name: &str) -> bool {
     let numbers = variant.numbers();
     let value = numbers
@@ -229,8 +229,9 @@ fn moves_with(variant: &ShaderVariant, name: &str) -> bool {
         changed
     };
     let before = fingerprint(&parse(variant).unwrap());
-    let after = [value * 2, value / 2]
+    let after = [value.checked_mul(2), Some(value / 2)]
         .into_iter()
+        .flatten()
         .find_map(|v| parse_source(&variant.source_with(&with(v))).ok())
         .unwrap_or_else(|| {
             panic!(
@@ -254,13 +255,15 @@ fn every_user_of_a_shared_number_moves_with_it() {
     };
     let binning = || std::iter::once(&ShaderVariant::Binning);
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 6] = [
+    let users: [(&str, Users); 7] = [
         // The statistics the lighting pass writes and the heatmap reads.
         ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),
         (
             "TILE_STATS_HEADER_WORDS",
             Box::new(lighting().chain(present())),
         ),
+        // The header's geometry bit, which only the lighting pass writes.
+        ("TILE_STATS_GEOMETRY", Box::new(lighting())),
         ("TILE_SIZE", Box::new(lighting().chain(present()))),
         ("CELL_SIZE", Box::new(lighting().chain(present()))),
         // The lighting pass's round, which a summary bit of the binning masks stands for.

@@ -22,3 +22,7 @@ pub const BINNING_GROUP_SIZE: u32 = 64;
 /// (`TILE_STATS_HEADER_WORDS`): the length of the tile's list, bit 31 set when the tile has
 /// geometry. The stride, `TileSize::stats_words`, reaches the shaders as `TILE_STATS_WORDS`.
 pub const TILE_STATS_HEADER_WORDS: u32 = 1;
+
+/// The bit of a tile's header set when the tile has geometry (`TILE_STATS_GEOMETRY`); the
+/// bits below it hold the list length.
+pub const TILE_STATS_GEOMETRY: u32 = 1 << 31;

@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::render::config::TileSize;
-use crate::render::constants::{CELL_SIZE, TILE_STATS_HEADER_WORDS};
+use crate::render::constants::{CELL_SIZE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS};
 
 /// The bytes of mip 0 of a 2D texture, rows tightly packed (the copy's row padding removed).
 pub fn read_texture(
@@ -180,10 +180,10 @@ impl TileStats {
             tiles_x,
             tiles_y,
             tile_pixels: tile.pixels(),
-            lights: words.clone().map(|w| w[0] & 0x7fff_ffff).collect(),
+            lights: words.clone().map(|w| w[0] & !TILE_STATS_GEOMETRY).collect(),
             cell_lights: words.clone().flat_map(|w| w[header..].to_vec()).collect(),
             cells: tile.stats_words() - TILE_STATS_HEADER_WORDS,
-            has_geometry: words.map(|w| w[0] & 0x8000_0000 != 0).collect(),
+            has_geometry: words.map(|w| w[0] & TILE_STATS_GEOMETRY != 0).collect(),
         }
     }
 

@@ -5,7 +5,7 @@
 use crate::render::config::{Culling, DebugView, ShadingMode, TileSize, Tonemap};
 use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
-    TILE_STATS_HEADER_WORDS,
+    TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
@@ -196,6 +196,7 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("LIGHTS_PER_ROUND", LIGHTS_PER_ROUND),
         number("BINNING_GROUP_SIZE", BINNING_GROUP_SIZE),
         number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),
+        number("TILE_STATS_GEOMETRY", TILE_STATS_GEOMETRY),
     ]);
     numbers
 }
