@@ -157,6 +157,13 @@ impl GpuTimer {
         let _ = self.profiler.end_frame();
     }
 
+    /// Closes the frame just submitted and returns the newest frame's times that have arrived,
+    /// never waiting: what a live display (the stress window, the web page) shows.
+    pub fn latest_after_submit(&mut self, device: &wgpu::Device) -> Option<PassTimes> {
+        self.after_submit();
+        self.collect(device, false).pop()
+    }
+
     /// The frames whose timings have arrived, oldest first; `wait` blocks until every
     /// submitted frame has arrived.
     pub fn collect(&mut self, device: &wgpu::Device, wait: bool) -> Vec<PassTimes> {

@@ -167,11 +167,8 @@ impl App {
             .map_err(js_error)?;
         self.queue.submit([encoder.finish()]);
         if let Some(timer) = self.timer.as_mut() {
-            timer.after_submit();
             // Results arrive a few frames late, as their buffers map; never waited for.
-            if let Some(times) = timer.collect(&self.device, false).pop() {
-                self.last_times = Some(times);
-            }
+            self.last_times = timer.latest_after_submit(&self.device).or(self.last_times);
         }
         self.queue.present(texture);
         Ok(true)

@@ -184,10 +184,7 @@ impl WindowState {
         let submission = self.gpu.queue.submit([encoder.finish()]);
         self.pacer.submitted(&self.gpu.device, submission)?;
         if let Some(t) = self.timer.as_mut() {
-            t.after_submit();
-            if let Some(latest) = t.collect(&self.gpu.device, false).pop() {
-                self.last_times = Some(latest);
-            }
+            self.last_times = t.latest_after_submit(&self.gpu.device).or(self.last_times);
         }
         self.window.pre_present_notify();
         self.surface
