@@ -34,7 +34,7 @@ pub struct Stage {
 
 impl Stage {
     /// The most moving lights the interactive front ends offer (the web page's control, the
-    /// stress window's Up key).
+    /// stress window's Up key); a stage itself takes any count the device holds.
     pub const MAX_MOVING_LIGHTS: usize = 65_536;
 
     /// `scene`'s own lights stay still; `count` random lights spread by `spread` move.
@@ -50,11 +50,10 @@ impl Stage {
         stage
     }
 
-    /// Replaces the moving lights with `count` new ones (at most `MAX_MOVING_LIGHTS`).
+    /// Replaces the moving lights with `count` new ones.
     pub fn set_moving_count(&mut self, count: usize) {
         let mut field = self.scene.clone();
-        self.spread
-            .add(&mut field, count.min(Self::MAX_MOVING_LIGHTS), self.seed);
+        self.spread.add(&mut field, count, self.seed);
         self.lights.set_moving(field.lights, self.seed);
     }
 
@@ -74,15 +73,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_scene_lights_stay_and_the_field_is_capped() {
+    fn the_scene_lights_stay_still_and_the_field_moves() {
         let mut scene = generated::boxes();
         generated::add_random_lights(&mut scene, 3, 1);
         let mut stage = Stage::new(scene, 10, LightSpread::Benchmark, 7);
         assert!(stage.scene.lights.is_empty());
         assert_eq!(stage.light_count(), 13);
-        let still: Vec<Light> = stage.lights_at(0.0)[10..].to_vec();
-        assert_eq!(&stage.lights_at(5.0)[10..], &still[..]);
-        stage.set_moving_count(usize::MAX);
-        assert_eq!(stage.lights.moving_len(), Stage::MAX_MOVING_LIGHTS);
+        let at_start: Vec<Light> = stage.lights_at(0.0).to_vec();
+        let later = stage.lights_at(5.0);
+        assert_eq!(&later[10..], &at_start[10..], "the scene's own lights stay");
+        assert_ne!(&later[..10], &at_start[..10], "the field moves");
+        stage.set_moving_count(70_000);
+        assert_eq!(stage.light_count(), 70_003);
     }
 }

@@ -189,7 +189,8 @@ impl App {
 
     /// Replaces the animated lights with `count` new ones (at most `max_lights()`).
     pub fn set_light_count(&mut self, count: u32) -> Result<(), JsValue> {
-        self.stage.set_moving_count(count as usize);
+        self.stage
+            .set_moving_count((count as usize).min(Stage::MAX_MOVING_LIGHTS));
         self.light_count = self.stage.lights.moving_len() as u32;
         Ok(())
     }
