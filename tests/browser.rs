@@ -1,8 +1,8 @@
 //! The web build in a real browser: headless Chromium (Debian's) with WebGPU on SwiftShader
 //! loads examples/web, renders the stress scene at a fixed size, light count, seed and time,
 //! and its canvas matches the native renderer's frame of the same configuration on the same
-//! driver. The page must log no error, throw nothing, and show the importer's message for a
-//! broken glTF while it keeps rendering (tests/web/browser_test.mjs drives it).
+//! driver. The page must log no error, throw nothing, and show the importer's message for
+//! each broken glTF file while it keeps rendering (tests/web/browser_test.mjs drives it).
 
 mod common;
 
@@ -52,7 +52,12 @@ fn the_web_build_renders_in_chromium_as_natively() {
             .arg(web_tests.join("browser_test.mjs"))
             .arg(root.join("examples/web"))
             .arg(&web_png)
-            .arg(root.join("tests/fixtures/malformed.gltf")),
+            // Malformed JSON, and a file the gltf crate itself would panic on.
+            .arg(format!(
+                "{},{}",
+                root.join("tests/fixtures/malformed.gltf").display(),
+                root.join("tests/fixtures/image_without_source.gltf").display()
+            )),
         "the browser test",
     );
     println!("{log}");

@@ -67,6 +67,21 @@ const BROKEN: &[Broken] = &[
         "accessor 17 does not exist",
     ),
     (
+        "image_without_source.gltf",
+        |e| matches!(e, GltfError::BadImage { image: 0, reason } if reason.contains("neither")),
+        "image 0: it has neither a uri nor a bufferView",
+    ),
+    (
+        "image_view_without_mime.gltf",
+        |e| matches!(e, GltfError::BadImage { image: 0, reason } if reason.contains("mimeType")),
+        "image 0: it has a bufferView but no mimeType",
+    ),
+    (
+        "camera_type_mismatch.gltf",
+        |e| matches!(e, GltfError::UnusableCamera(0, _)),
+        "camera 0 is missing the properties of the projection its type names",
+    ),
+    (
         "accessor_overrun.gltf",
         |e| {
             matches!(e, GltfError::AccessorOutOfRange { mesh, what: "POSITION", accessor: 0 }

@@ -15,7 +15,10 @@ use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 use tilelight::reference::{self, ShadingInputs};
 use tilelight::render::{RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
-use tilelight::scene::{AlphaMode, LightKind, Material, Mesh};
+use tilelight::scene::{
+    AlphaMode, BaseColorTexture, LightKind, Material, Mesh, NormalTexture, SamplerDesc,
+    TextureImage,
+};
 use tilelight::{Camera, Light, Scene};
 
 const W: u32 = 160;
@@ -281,4 +284,154 @@ fn alpha_modes_import_as_masks() {
         1,
         "{stderr}"
     );
+}
+
+/// A one-colour RGBA8 image: every sample of it, at any level and filter, is this texel.
+fn flat_texture(name: &str, texel: [u8; 4], srgb: bool) -> TextureImage {
+    TextureImage {
+        name: name.into(),
+        width: 4,
+        height: 4,
+        rgba8: texel.repeat(16),
+        srgb,
+    }
+}
+
+/// A camera on +z looking at the origin, and the plane of `Mesh::plane` turned to face it.
+fn facing_panel_scene() -> (Scene, usize) {
+    let mut scene = Scene::new(Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO));
+    scene.ambient = Vec3::ONE;
+    let panel = scene.add_mesh(Mesh::plane(2.0).with_tangents());
+    (scene, panel)
+}
+
+#[test]
+fn the_normal_maps_scale_applies_to_both_axes() {
+    // Tangent-space (0.5, -0.5, 0.8): both in-plane components nonzero, so a scale lost on
+    // either axis tilts the normal another way.
+    let texel = [191, 64, 230, 255];
+    let m = Vec3::new(191.0, 64.0, 230.0) / 255.0 * 2.0 - 1.0;
+    let gpu = gpu();
+    for scale in [0.0, 0.4, 2.5] {
+        let (mut scene, panel) = facing_panel_scene();
+        scene.textures.push(flat_texture("normals", texel, false));
+        let material = scene.add_material(Material {
+            normal_texture: Some(NormalTexture {
+                texture: 0,
+                sampler: SamplerDesc::default(),
+                scale,
+                transform: Default::default(),
+            }),
+            ..Material::new(Vec3::ONE, 16.0, 0.5)
+        });
+        // The plane faces +y; turned to face the camera, its tangent (+u = +x) stays +x, its
+        // normal becomes +z and its bitangent cross(N, T) * w.
+        scene.add_instance(
+            panel,
+            material,
+            Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+        );
+        let mesh = &scene.meshes[panel];
+        let (t, w) = (mesh.tangents[0].truncate(), mesh.tangents[0].w);
+        let rotate = Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        let t = rotate.transform_vector3(t);
+        let n = Vec3::Z;
+        let b = n.cross(t) * w;
+        let want = (t * m.x * scale + b * m.y * scale + n * m.z).normalize();
+        let frame = render(
+            &gpu,
+            &scene,
+            64,
+            64,
+            TileSize::Px16,
+            &RenderOptions::default(),
+        );
+        let mut covered = 0;
+        for (i, normal) in frame.gbuffer.normal.iter().enumerate() {
+            if frame.gbuffer.position[i][3] <= 0.0 {
+                continue;
+            }
+            covered += 1;
+            let got = Vec3::from_slice(&normal[..3]);
+            assert!(
+                (got - want).length() < 2e-3,
+                "scale {scale}, pixel {i}: {got} where the map gives {want}"
+            );
+        }
+        assert!(covered > 1000, "scale {scale}: {covered} panel pixels");
+    }
+}
+
+#[test]
+fn the_alpha_cutoff_drops_fragments_just_below_it_and_keeps_those_just_above() {
+    // Four panels side by side per cutoff: alpha from the material's factor and from the
+    // texture, each one step below and one step above the cutoff.
+    let gpu = gpu();
+    for cutoff in [0.2f32, 0.5, 0.9] {
+        let mut scene = Scene::new(Camera::look_at(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO));
+        scene.ambient = Vec3::ONE;
+        let panel = scene.add_mesh(Mesh::plane(1.0));
+        // One 8-bit step of the texture's alpha either side; the factor alike.
+        let below = ((cutoff * 255.0).floor() - 1.0) / 255.0;
+        let above = ((cutoff * 255.0).ceil() + 1.0) / 255.0;
+        let mut cases = Vec::new();
+        for (k, (alpha, from_texture)) in
+            [(below, false), (above, false), (below, true), (above, true)]
+                .into_iter()
+                .enumerate()
+        {
+            let texture = from_texture.then(|| {
+                scene.textures.push(flat_texture(
+                    "alpha",
+                    [255, 255, 255, (alpha * 255.0).round() as u8],
+                    true,
+                ));
+                BaseColorTexture {
+                    texture: scene.textures.len() - 1,
+                    sampler: SamplerDesc::default(),
+                    texcoord: 0,
+                    transform: Default::default(),
+                }
+            });
+            let material = scene.add_material(Material {
+                base_alpha: if from_texture { 1.0 } else { alpha },
+                base_color_texture: texture,
+                alpha_mode: AlphaMode::Mask(cutoff),
+                ..Material::new(Vec3::ONE, 16.0, 0.0)
+            });
+            let x = k as f32 * 1.5 - 2.25;
+            scene.add_instance(
+                panel,
+                material,
+                Mat4::from_translation(Vec3::new(x, 0.0, 0.0))
+                    * Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+            );
+            cases.push((x, alpha >= cutoff, from_texture));
+        }
+        let (w, h) = (160, 64);
+        let frame = render(
+            &gpu,
+            &scene,
+            w,
+            h,
+            TileSize::Px16,
+            &RenderOptions::default(),
+        );
+        for (x, kept, from_texture) in cases {
+            // The panel's centre on screen.
+            let clip = scene.camera.projection(w as f32 / h as f32)
+                * scene.camera.view()
+                * Vec3::new(x, 0.0, 0.0).extend(1.0);
+            let px = ((clip.x / clip.w * 0.5 + 0.5) * w as f32) as u32;
+            let i = (h / 2 * w + px) as usize;
+            let drawn = frame.gbuffer.position[i][3] > 0.0;
+            let source = if from_texture { "texture" } else { "factor" };
+            assert_eq!(
+                drawn,
+                kept,
+                "cutoff {cutoff}, alpha from the {source} {}: drawn {drawn}",
+                if kept { "above" } else { "below" }
+            );
+        }
+    }
 }

@@ -216,3 +216,84 @@ fn a_checker_at_a_grazing_angle_matches_a_supersampled_reference() {
         "FLIP against the supersampled reference: {with:.4} mipmapped, {without:.4} without"
     );
 }
+
+#[test]
+fn the_gbuffer_samples_the_mip_level_its_footprint_calls_for() {
+    // A one-texel checker: level 0 alternates two colours and every level below it is their
+    // mean, so a pixel is that mean exactly when it samples level 1 or coarser. (Sampling level
+    // 0 alone, as with textureSampleLevel(.., 0.0), fails here.)
+    let gpu = gpu();
+    let (width, height) = (160u32, 90u32);
+    let image = checker(64, 1);
+    let size = f64::from(image.width);
+    let scene = textured_scene(image, SamplerDesc::default());
+    // What levels 1 and below hold on the GPU (each within a rounding step of the mean).
+    let renderer = Renderer::new(
+        &gpu.device,
+        RendererConfig {
+            width: 8,
+            height: 8,
+            output_format: OFFSCREEN_FORMAT,
+            tile_size: TileSize::Px16,
+        },
+    )
+    .unwrap();
+    let gpu_scene = renderer
+        .upload_scene(&gpu.device, &gpu.queue, &scene)
+        .unwrap();
+    let texture = &gpu_scene.textures()[0];
+    let (mut lowest, mut highest) = (f64::MAX, f64::MIN);
+    for level in 1..texture.mip_level_count() {
+        let bytes = read_texture_level(&gpu.device, &gpu.queue, texture, level).unwrap();
+        for &red in bytes.iter().step_by(4) {
+            lowest = lowest.min(srgb_to_linear(red));
+            highest = highest.max(srgb_to_linear(red));
+        }
+    }
+    let grey = (lowest + highest) / 2.0;
+    let within = (highest - lowest) / 2.0 + 2e-3;
+    // The scene's camera looks along the floor: most of it is seen at a grazing angle.
+    let frame = render(
+        &gpu,
+        &scene,
+        width,
+        height,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    // The floor's texel coordinates at a pixel, from its world position in the G-buffer
+    // (Mesh::plane(120): u along x, v along z, 40 repeats).
+    let texel = |x: u32, y: u32| {
+        let p = frame.gbuffer.position[(y * width + x) as usize];
+        let uv = |c: f32| (f64::from(c) + 60.0) / 120.0 * 40.0 * size;
+        (p[3] > 0.0).then(|| (uv(p[0]), uv(p[2])))
+    };
+    let mut minified = 0;
+    for y in 0..height - 1 {
+        for x in 0..width - 1 {
+            let (Some(here), Some(right), Some(below)) =
+                (texel(x, y), texel(x + 1, y), texel(x, y + 1))
+            else {
+                continue;
+            };
+            // The finest level the footprint calls for: its steps in texels to the next pixel
+            // right and below; with anisotropic filtering (the sampler asks for up to 16 taps)
+            // the shorter step, or a sixteenth of the longer, which is finer than without it.
+            let step = |a: (f64, f64)| ((a.0 - here.0).powi(2) + (a.1 - here.1).powi(2)).sqrt();
+            let (long, short) = (step(right).max(step(below)), step(right).min(step(below)));
+            let level = short.max(long / 16.0).log2();
+            // Half a level's margin for the GPU's 2x2-quad derivatives.
+            if level >= 1.5 {
+                minified += 1;
+                let albedo = f64::from(frame.gbuffer.albedo[(y * width + x) as usize][0]);
+                assert!(
+                    (albedo - grey).abs() <= within,
+                    "pixel ({x}, {y}) calls for level {level:.2} or coarser but samples \
+                     {albedo:.4}, outside what levels 1 and below hold ({lowest:.4} to \
+                     {highest:.4})"
+                );
+            }
+        }
+    }
+    assert!(minified > 400, "only {minified} minified pixels");
+}

@@ -1,8 +1,8 @@
 // Loads the web build (examples/web) in headless Chromium with WebGPU on SwiftShader, waits
 // for frames, saves the canvas, and checks the page's health: no console error, no page
-// exception, and a broken glTF dropped on it shows the importer's message while it keeps
+// exception, and each broken glTF dropped on it shows the importer's message while it keeps
 // rendering; and a browser without WebGPU gets a message instead of a blank canvas.
-// Usage: node browser_test.mjs WEB_FOLDER OUT.png BROKEN.gltf [PAGE_SCREENSHOT.png]
+// Usage: node browser_test.mjs WEB_FOLDER OUT.png BROKEN.gltf[,BROKEN.gltf...] [PAGE_SCREENSHOT.png]
 import { createServer } from 'node:http';
 import { readFile, writeFile } from 'node:fs/promises';
 import { extname, join } from 'node:path';
@@ -88,14 +88,17 @@ try {
     // One 8-bit step is what a one-ULP difference in HDR can become.
     if (worst > 1) problems.push(`shading ${shading} differs from binned by ${worst} steps`);
   }
-  // A broken file: the importer's message on the page, and frames go on.
-  const bytes = [...await readFile(broken)];
-  const before = await page.evaluate(() => window.tilelight.frames);
-  await page.evaluate((bytes) => window.tilelight.loadFile('broken.gltf', new Uint8Array(bytes)), bytes);
-  await waitFrames(before + 3);
-  const errorText = await page.evaluate(() => document.getElementById('error').textContent);
-  console.log(`after the broken file: ${errorText}`);
-  if (!errorText.startsWith('broken.gltf: ')) problems.push(`no importer message on the page: '${errorText}'`);
+  // Broken files: the importer's message on the page, and frames go on.
+  for (const path of broken.split(',')) {
+    const name = path.split('/').pop();
+    const bytes = [...await readFile(path)];
+    const before = await page.evaluate(() => window.tilelight.frames);
+    await page.evaluate((name, bytes) => window.tilelight.loadFile(name, new Uint8Array(bytes)), name, bytes);
+    await waitFrames(before + 3);
+    const errorText = await page.evaluate(() => document.getElementById('error').textContent);
+    console.log(`after the broken file ${name}: ${errorText}`);
+    if (!errorText.startsWith(`${name}: `)) problems.push(`no importer message on the page for ${name}: '${errorText}'`);
+  }
   if (pageShot) {
     // The page as a person sees it: 1024 animated lights with their markers.
     await page.setViewport({ width: 800, height: 450 });

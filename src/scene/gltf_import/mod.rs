@@ -19,15 +19,16 @@
 //! - every accessor is checked against its buffer view and the [`ImportBudget`] before a
 //!   byte is read, and images against the pixel budget before they are decoded.
 //!
-//! The parts: `importer` (the state of one import), `sources` (files, buffers, images), `nodes`
-//! (hierarchy and cameras), `meshes`
-//! (primitives), `materials` (materials and textures), `lights` (KHR_lights_punctual).
+//! The parts: `preflight` (what the gltf crate assumes without checking), `importer` (the
+//! state of one import), `sources` (files, buffers, images), `nodes` (hierarchy and cameras),
+//! `meshes` (primitives), `materials` (materials and textures), `lights` (KHR_lights_punctual).
 
 mod importer;
 mod lights;
 mod materials;
 mod meshes;
 mod nodes;
+mod preflight;
 mod sources;
 
 use std::path::Path;
@@ -108,7 +109,7 @@ pub fn load_slice(
     folder: Option<&Path>,
     options: &ImportOptions,
 ) -> Result<Scene, GltfError> {
-    check_attribute_accessors(bytes)?;
+    preflight::check(bytes)?;
     // Parsing validates the JSON and every index in it.
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| parse_error(bytes, e))?;
     check_extensions(&gltf.document)?;
@@ -119,53 +120,6 @@ pub fn load_slice(
         .validate()
         .map_err(|e| GltfError::Scene(Box::new(e)))?;
     Ok(scene)
-}
-
-/// What the gltf crate 1.4 would panic on, checked first: a GLB header declaring less than
-/// itself, and (its validator indexes a primitive's attribute accessors without a bounds
-/// check) attribute references to accessors that do not exist, on the unvalidated JSON.
-fn check_attribute_accessors(bytes: &[u8]) -> Result<(), GltfError> {
-    let parse =
-        |e: &dyn std::fmt::Display| GltfError::Parse(format!("not a glTF file or malformed: {e}"));
-    let glb;
-    let json: &[u8] = if bytes.starts_with(b"glTF") {
-        // gltf 1.4 subtracts the header size from the declared length unchecked (a panic in
-        // debug builds): a declared length shorter than the header is refused first.
-        let declared = bytes
-            .get(8..12)
-            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
-        if declared.is_none_or(|length| length < 12) {
-            return Err(GltfError::Parse(
-                "not a glTF file or malformed: the GLB header declares a length shorter than \
-                 the header"
-                    .into(),
-            ));
-        }
-        glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| parse(&e))?;
-        &glb.json
-    } else {
-        bytes
-    };
-    let root = gltf::json::Root::from_slice(json).map_err(|e| parse(&e))?;
-    for (m, mesh) in root.meshes.iter().enumerate() {
-        for (p, primitive) in mesh.primitives.iter().enumerate() {
-            for (semantic, accessor) in &primitive.attributes {
-                if accessor.value() >= root.accessors.len() {
-                    return Err(GltfError::Parse(format!(
-                        "meshes[{m}].primitives[{p}].attributes.{}: accessor {} does not exist \
-                         (the file has {})",
-                        match semantic {
-                            gltf::json::validation::Checked::Valid(s) => s.to_string(),
-                            gltf::json::validation::Checked::Invalid => "?".into(),
-                        },
-                        accessor.value(),
-                        root.accessors.len()
-                    )));
-                }
-            }
-        }
-    }
-    Ok(())
 }
 
 /// A readable cause for a file the gltf crate refused.
