@@ -56,7 +56,8 @@ fn the_web_build_renders_in_chromium_as_natively() {
             .arg(format!(
                 "{},{}",
                 root.join("tests/fixtures/malformed.gltf").display(),
-                root.join("tests/fixtures/image_without_source.gltf").display()
+                root.join("tests/fixtures/image_without_source.gltf")
+                    .display()
             )),
         "the browser test",
     );
