@@ -256,6 +256,10 @@ pub enum Error {
     Gltf { path: PathBuf, reason: GltfError },
     #[error("GPU validation error: {0}")]
     Gpu(String),
+    /// The device is gone (a driver reset, a GPU switch, `Device::destroy`): nothing made on it
+    /// works again. Recover with a new device, renderer and scene.
+    #[error("the GPU device was lost ({0}); a new device, renderer and scene are needed")]
+    DeviceLost(String),
     #[error("GPU trace: {0}")]
     Trace(String),
     #[error("reading back from the GPU failed: {0}")]

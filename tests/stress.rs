@@ -1,5 +1,6 @@
 //! The stress binary: a short headless run whose JSON figures must be sane, light counts up to
-//! 65,536 and a clear error beyond the device's limit, and a real window under X.
+//! 65,536 and a clear error beyond the device's limit, and a real window under X that survives
+//! a resize and a lost device, and ends when it is destroyed from outside.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
@@ -257,4 +258,84 @@ fn window_presents_frames_to_a_real_surface_and_survives_a_resize() {
         "the window did not resize: {stdout}"
     );
     assert!(!stderr.contains("alidation"), "{stderr}");
+}
+
+#[test]
+fn the_window_recovers_from_a_lost_device() {
+    let x = XServer::start();
+    let out = stress(
+        &[
+            "--lights",
+            "128",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--frames",
+            "30",
+            "--lose-device-at",
+            "5",
+        ],
+        Some(&x.display),
+    );
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains("recovered from a lost device (Destroyed)"),
+        "{stdout}"
+    );
+    // A second adapter line: a new device was made, and frames went on after it.
+    assert_eq!(stdout.matches("adapter: ").count(), 2, "{stdout}");
+    assert!(stdout.contains("presented 30 frames"), "{stdout}");
+}
+
+#[test]
+fn a_window_destroyed_from_outside_ends_the_process() {
+    let x = XServer::start();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stress"))
+        .args(["--lights", "64", "--width", "160", "--height", "120"])
+        .env("DISPLAY", &x.display)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let xdotool = |args: &[&str]| {
+        Command::new("xdotool")
+            .args(args)
+            .env("DISPLAY", &x.display)
+            .output()
+            .unwrap_or_else(|e| panic!("this test needs xdotool (apt-get install -y xdotool): {e}"))
+    };
+    // The window, once it is mapped.
+    let started = Instant::now();
+    let window = loop {
+        let found = xdotool(&["search", "--name", "tilelight stress"]);
+        let id = String::from_utf8_lossy(&found.stdout).trim().to_owned();
+        if !id.is_empty() {
+            break id.lines().next().unwrap().to_owned();
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the window never appeared"
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    std::thread::sleep(Duration::from_secs(1));
+    // XDestroyWindow, not a close request.
+    assert!(xdotool(&["windowclose", &window]).status.success());
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > Duration::from_secs(30) {
+            let _ = child.kill();
+            panic!("stress still runs 30 s after its window was destroyed");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert!(status.success(), "{status}");
 }

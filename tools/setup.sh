@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what the tests need on a Debian or Ubuntu machine: Mesa's software Vulkan device
-# (lavapipe) and the loader; Xvfb and the X libraries winit loads, for the window test;
+# (lavapipe) and the loader; Xvfb, xdotool and the X libraries winit loads, for the window tests;
 # Chromium (which brings SwiftShader) for the SwiftShader tests, the Tint check and the browser
 # test; Node.js and the test's npm packages; the wasm32 target and wasm-bindgen-cli for the web
 # build. Safe to run again: what is there already is kept.
@@ -12,7 +12,7 @@ sudo=""
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update
 $sudo apt-get install -y mesa-vulkan-drivers libvulkan1 \
-    xvfb libx11-6 libx11-xcb1 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0 \
+    xvfb xdotool libx11-6 libx11-xcb1 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0 \
     chromium chromium-common
 command -v npm >/dev/null || $sudo apt-get install -y nodejs npm
 

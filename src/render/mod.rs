@@ -21,6 +21,8 @@ pub mod targets;
 pub mod textures;
 pub mod timing;
 
+use std::sync::{Arc, Mutex};
+
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 
@@ -59,10 +61,26 @@ pub struct Renderer {
     masks: CoarseMasks,
     frame_uniforms: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
+    /// Why the device was lost, once wgpu's device-lost callback has said so.
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 impl Renderer {
+    /// Builds the passes and targets on `device`. The renderer installs the device's lost
+    /// callback (wgpu keeps one per device): after a loss, [`Renderer::render`] and
+    /// [`Renderer::upload_scene`] return [`Error::DeviceLost`], and
+    /// [`Renderer::device_lost`] says why.
     pub fn new(device: &wgpu::Device, config: RendererConfig) -> Result<Self> {
+        let lost = Arc::new(Mutex::new(None));
+        let slot = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            let why = if message.is_empty() {
+                format!("{reason:?}")
+            } else {
+                format!("{reason:?}: {message}")
+            };
+            *slot.lock().unwrap_or_else(|e| e.into_inner()) = Some(why);
+        });
         let targets = RenderTargets::new(device, config.width, config.height, config.tile_size)?;
         let frame_layout = layout::frame_layout(device);
         let scene_layouts = SceneLayouts::new(device);
@@ -99,7 +117,21 @@ impl Renderer {
             masks,
             frame_uniforms,
             frame_bind_group,
+            lost,
         })
+    }
+
+    /// Why the device was lost, if it was. A non-blocking poll first lets wgpu deliver a loss
+    /// it has noticed.
+    pub fn device_lost(&self) -> Option<String> {
+        let _ = self.device.poll(wgpu::PollType::Poll);
+        self.lost.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// Fails with [`Error::DeviceLost`] once the device is gone.
+    fn check_device(&self) -> Result<()> {
+        self.device_lost()
+            .map_or(Ok(()), |why| Err(Error::DeviceLost(why)))
     }
 
     pub fn config(&self) -> &RendererConfig {
@@ -131,6 +163,7 @@ impl Renderer {
         queue: &wgpu::Queue,
         scene: &Scene,
     ) -> Result<GpuScene> {
+        self.check_device()?;
         GpuScene::new(device, queue, &self.scene_layouts, scene)
     }
 
@@ -155,6 +188,7 @@ impl Renderer {
         output: &wgpu::TextureView,
         timer: Option<&mut GpuTimer>,
     ) -> Result<()> {
+        self.check_device()?;
         options.validate().map_err(Error::InvalidOptions)?;
         camera.validate().map_err(Error::InvalidCamera)?;
         let (lights, size) = (scene.light_count(), (self.config.width, self.config.height));

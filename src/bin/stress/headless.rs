@@ -90,6 +90,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::Ok(gpu.queue.submit([encoder.finish()]))
     };
     for frame in 0..frames {
+        if args.lose_device_at == Some(frame) {
+            gpu.device.destroy();
+        }
         update_ms.push(update_lights(
             &mut stage,
             frame as f32 / 60.0,

@@ -59,6 +59,10 @@ pub struct Args {
     /// Window: ask for a 3/4-size window at this frame (for smoke tests).
     #[arg(long, conflicts_with = "headless")]
     resize_at: Option<u64>,
+    /// Destroy the GPU device at this frame, as a driver reset would (for recovery tests): the
+    /// window recovers on a new device, a headless run stops with exit status 1.
+    #[arg(long)]
+    lose_device_at: Option<u64>,
 }
 
 fn main() -> ExitCode {

@@ -1,5 +1,6 @@
 //! The stress test in a window: winit's event loop, a fly camera, keys to switch mode, view
-//! and light count, and the frame rate and GPU times in the title.
+//! and light count, the frame rate and GPU times in the title, and a new device when the
+//! old one is lost.
 
 use std::collections::HashSet;
 use std::sync::Arc;
@@ -37,7 +38,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         return Err(e);
     }
     cli::write_trace(
-        app.state.as_ref().and_then(|s| s.timer.as_ref()),
+        app.state.as_ref().and_then(|s| s.graphics.timer.as_ref()),
         args.trace.as_deref(),
     )
 }
@@ -48,14 +49,56 @@ struct App {
     error: Option<anyhow::Error>,
 }
 
-struct WindowState {
-    window: Arc<Window>,
+/// What lives on the GPU device: made again, whole, when the device is lost.
+struct Graphics {
     surface: Surface,
     gpu: GpuContext,
     renderer: Renderer,
-    stage: Stage,
     gpu_scene: GpuScene,
     timer: Option<GpuTimer>,
+    pacer: FramePacer,
+}
+
+impl Graphics {
+    /// A device that can present to `window`, and its surface.
+    fn connect(window: &Arc<Window>) -> anyhow::Result<(GpuContext, Surface)> {
+        let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
+        let surface = instance.create_surface(window.clone())?;
+        let gpu = pollster::block_on(GpuContext::from_instance(instance, Some(&surface)))?;
+        println!("adapter: {}", gpu.adapter_summary());
+        let surface = Surface::new(surface, &gpu, window.inner_size())?;
+        Ok((gpu, surface))
+    }
+
+    /// The renderer and the uploaded stage on `gpu`.
+    fn new(gpu: GpuContext, surface: Surface, args: &Args, stage: &Stage) -> anyhow::Result<Self> {
+        check_light_count(&gpu.device, stage.light_count())?;
+        let renderer = Renderer::new(
+            &gpu.device,
+            RendererConfig {
+                width: surface.config.width,
+                height: surface.config.height,
+                output_format: surface.config.format,
+                tile_size: args.frame.tile,
+            },
+        )?;
+        let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
+        let timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
+        Ok(Self {
+            surface,
+            gpu,
+            renderer,
+            gpu_scene,
+            timer,
+            pacer: FramePacer::default(),
+        })
+    }
+}
+
+struct WindowState {
+    window: Arc<Window>,
+    graphics: Graphics,
+    stage: Stage,
     options: RenderOptions,
     fly: FlyCamera,
     keys: HashSet<KeyCode>,
@@ -66,7 +109,8 @@ struct WindowState {
     last_frame: Instant,
     counter: FrameCounter,
     last_times: Option<PassTimes>,
-    pacer: FramePacer,
+    /// How many lost devices the window has come back from.
+    recoveries: u32,
 }
 
 impl WindowState {
@@ -78,40 +122,22 @@ impl WindowState {
                 args.frame.height,
             ));
         let window = Arc::new(event_loop.create_window(attributes)?);
-        let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
-        let surface = instance.create_surface(window.clone())?;
-        let gpu = pollster::block_on(GpuContext::from_instance(instance, Some(&surface)))?;
-        println!("adapter: {}", gpu.adapter_summary());
-        let surface = Surface::new(surface, &gpu, window.inner_size())?;
+        let (gpu, surface) = Graphics::connect(&window)?;
         let stage = stage(args, args.lights, &gpu.device)?;
-        let renderer = Renderer::new(
-            &gpu.device,
-            RendererConfig {
-                width: surface.config.width,
-                height: surface.config.height,
-                output_format: surface.config.format,
-                tile_size: args.frame.tile,
-            },
-        )?;
-        let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
+        let graphics = Graphics::new(gpu, surface, args, &stage)?;
         let size_of_scene = stage
             .scene
             .bounds()
             .map_or(10.0, |(lo, hi)| lo.distance(hi));
-        let timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
         Ok(Self {
             fly: FlyCamera::new(stage.scene.camera, size_of_scene),
-            timer,
             options: RenderOptions {
                 show_lights: args.show_lights(),
                 ..args.frame.render_options()
             },
             window,
-            surface,
-            gpu,
-            renderer,
+            graphics,
             stage,
-            gpu_scene,
             keys: HashSet::new(),
             dragging: false,
             cursor: None,
@@ -120,13 +146,33 @@ impl WindowState {
             last_frame: Instant::now(),
             counter: FrameCounter::new(),
             last_times: None,
-            pacer: FramePacer::default(),
+            recoveries: 0,
         })
     }
 
+    /// Why the device was lost, if `error` (or the renderer) says it was.
+    fn device_lost(&self, error: &anyhow::Error) -> Option<String> {
+        match error.downcast_ref::<tilelight::Error>() {
+            Some(tilelight::Error::DeviceLost(why)) => Some(why.clone()),
+            _ => self.graphics.renderer.device_lost(),
+        }
+    }
+
+    /// A new adapter, device, surface, renderer and scene upload; the stage, the camera and
+    /// the options carry on.
+    fn recover(&mut self, args: &Args, why: &str) -> anyhow::Result<()> {
+        let (gpu, surface) = Graphics::connect(&self.window)?;
+        self.graphics = Graphics::new(gpu, surface, args, &self.stage)?;
+        self.recoveries += 1;
+        self.last_times = None;
+        println!("recovered from a lost device ({why})");
+        Ok(())
+    }
+
     fn resize(&mut self, width: u32, height: u32) -> anyhow::Result<()> {
-        if self.surface.resize(&self.gpu.device, width, height) {
-            self.renderer.resize(&self.gpu.device, width, height)?;
+        let g = &mut self.graphics;
+        if g.surface.resize(&g.gpu.device, width, height) {
+            g.renderer.resize(&g.gpu.device, width, height)?;
         }
         Ok(())
     }
@@ -136,7 +182,7 @@ impl WindowState {
     fn set_light_count(&mut self, count: usize) {
         let count = count.min(Stage::MAX_MOVING_LIGHTS);
         let still = self.stage.light_count() - self.stage.lights.moving_len();
-        match check_light_count(&self.gpu.device, still + count) {
+        match check_light_count(&self.graphics.gpu.device, still + count) {
             Ok(()) => {
                 self.stage.set_moving_count(count);
                 println!("{} lights", self.stage.light_count());
@@ -146,8 +192,12 @@ impl WindowState {
     }
 
     /// Draws and presents one frame; false when nothing was presented.
-    fn frame(&mut self) -> anyhow::Result<bool> {
-        let Some(frame) = self.surface.acquire(&self.gpu.device)? else {
+    fn frame(&mut self, args: &Args) -> anyhow::Result<bool> {
+        if args.lose_device_at == Some(self.counter.presented) && self.recoveries == 0 {
+            self.graphics.gpu.device.destroy();
+        }
+        let g = &mut self.graphics;
+        let Some(frame) = g.surface.acquire(&g.gpu.device)? else {
             return Ok(false);
         };
         let now = Instant::now();
@@ -158,38 +208,37 @@ impl WindowState {
         update_lights(
             &mut self.stage,
             self.started.elapsed().as_secs_f32(),
-            &self.gpu,
-            &mut self.gpu_scene,
+            &g.gpu,
+            &mut g.gpu_scene,
         )?;
         let texture = &frame.texture.texture;
         if (texture.width(), texture.height())
-            != (self.renderer.config().width, self.renderer.config().height)
+            != (g.renderer.config().width, g.renderer.config().height)
         {
-            self.renderer
-                .resize(&self.gpu.device, texture.width(), texture.height())?;
+            g.renderer
+                .resize(&g.gpu.device, texture.width(), texture.height())?;
         }
         let view = texture.create_view(&Default::default());
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        let mut encoder = g.gpu.device.create_command_encoder(&Default::default());
         let mut camera = self.fly.camera;
         camera.far = camera.far.max(self.stage.scene.camera.far);
-        self.renderer.render(
-            &self.gpu.queue,
+        g.renderer.render(
+            &g.gpu.queue,
             &mut encoder,
-            &self.gpu_scene,
+            &g.gpu_scene,
             &camera,
             &self.options,
             &view,
-            self.timer.as_mut(),
+            g.timer.as_mut(),
         )?;
-        let submission = self.gpu.queue.submit([encoder.finish()]);
-        self.pacer.submitted(&self.gpu.device, submission)?;
-        if let Some(t) = self.timer.as_mut() {
-            self.last_times = t.latest_after_submit(&self.gpu.device).or(self.last_times);
+        let submission = g.gpu.queue.submit([encoder.finish()]);
+        g.pacer.submitted(&g.gpu.device, submission)?;
+        if let Some(t) = g.timer.as_mut() {
+            self.last_times = t.latest_after_submit(&g.gpu.device).or(self.last_times);
         }
         self.window.pre_present_notify();
-        self.surface
-            .present(&self.gpu.device, &self.gpu.queue, frame);
-        let errors = self.gpu.errors.take();
+        g.surface.present(&g.gpu.device, &g.gpu.queue, frame);
+        let errors = g.gpu.errors.take();
         if !errors.is_empty() {
             bail!("GPU validation error: {}", errors.join("\n"));
         }
@@ -203,11 +252,15 @@ impl WindowState {
         let times = self
             .last_times
             .map_or("GPU times n/a".to_string(), |t| t.to_string());
+        let recovered = match self.recoveries {
+            0 => String::new(),
+            n => format!(" - recovered from {n} lost device(s)"),
+        };
         self.window.set_title(&format!(
-            "tilelight stress - {} lights - {} {}px - {} - {fps:.1} fps - {times}",
+            "tilelight stress - {} lights - {} {}px - {} - {fps:.1} fps - {times}{recovered}",
             self.stage.light_count(),
             cli::shading_name(&self.options),
-            self.renderer.config().tile_size.pixels(),
+            self.graphics.renderer.config().tile_size.pixels(),
             self.options.debug_view.name(),
         ));
     }
@@ -235,7 +288,9 @@ impl ApplicationHandler for App {
             return;
         };
         match event {
-            WindowEvent::CloseRequested => event_loop.exit(),
+            // A close request, or the window destroyed from outside (XDestroyWindow): either
+            // ends the process, which has nothing left to draw into.
+            WindowEvent::CloseRequested | WindowEvent::Destroyed => event_loop.exit(),
             WindowEvent::Resized(size) => {
                 if let Err(e) = state.resize(size.width, size.height) {
                     return self.fail(event_loop, e);
@@ -288,14 +343,23 @@ impl ApplicationHandler for App {
                 state.cursor = Some(at);
             }
             WindowEvent::RedrawRequested => {
-                match state.frame() {
+                match state.frame(&self.args) {
                     Ok(true) => {}
                     Ok(false) => return,
-                    Err(e) => return self.fail(event_loop, e),
+                    Err(e) => {
+                        let Some(why) = state.device_lost(&e) else {
+                            return self.fail(event_loop, e);
+                        };
+                        if let Err(e) = state.recover(&self.args, &why) {
+                            return self
+                                .fail(event_loop, e.context("recovering from a lost device"));
+                        }
+                        return;
+                    }
                 }
                 let presented = state.counter.presented;
                 if self.args.resize_at == Some(presented) {
-                    let config = &state.surface.config;
+                    let config = &state.graphics.surface.config;
                     let (w, h) = (config.width * 3 / 4, config.height * 3 / 4);
                     let _ = state
                         .window

@@ -1,0 +1,100 @@
+//! A lost device, simulated with `Device::destroy()` mid-run: the library answers every call
+//! after it with `Error::DeviceLost` (never a panic), and a new device, renderer and scene
+//! render again; the stress binary recovers in its window and exits 1 headless.
+
+mod common;
+
+use std::process::Command;
+
+use tilelight::error::Error;
+use tilelight::render::OFFSCREEN_FORMAT;
+use tilelight::render::{OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
+use tilelight::scene::generated;
+
+fn config() -> RendererConfig {
+    RendererConfig {
+        width: 64,
+        height: 48,
+        output_format: OFFSCREEN_FORMAT,
+        tile_size: TileSize::Px16,
+    }
+}
+
+#[test]
+fn after_a_lost_device_the_renderer_says_so_and_a_new_device_renders() {
+    let scene = generated::builtin("cubes", 64, 1).unwrap();
+    let gpu = common::gpu();
+    let mut renderer = Renderer::new(&gpu.device, config()).unwrap();
+    let gpu_scene = renderer
+        .upload_scene(&gpu.device, &gpu.queue, &scene)
+        .unwrap();
+    let output = OffscreenTarget::new(&gpu.device, 64, 48).unwrap();
+    let frame = |renderer: &mut Renderer| {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        let result = renderer.render(
+            &gpu.queue,
+            &mut encoder,
+            &gpu_scene,
+            &scene.camera,
+            &RenderOptions::default(),
+            &output.view,
+            None,
+        );
+        gpu.queue.submit([encoder.finish()]);
+        result
+    };
+    frame(&mut renderer).unwrap();
+    gpu.finish().unwrap();
+    assert_eq!(renderer.device_lost(), None);
+
+    // Lost mid-run, with a frame in flight.
+    frame(&mut renderer).unwrap();
+    gpu.device.destroy();
+    // wgpu reports the loss once the queue has drained.
+    let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    let answer = frame(&mut renderer);
+    assert!(
+        matches!(answer, Err(Error::DeviceLost(ref why)) if why.contains("Destroyed")),
+        "render after the loss: {answer:?}"
+    );
+    assert!(renderer.device_lost().is_some());
+    assert!(matches!(
+        renderer.upload_scene(&gpu.device, &gpu.queue, &scene),
+        Err(Error::DeviceLost(_))
+    ));
+    // Readback fails with an error too, not a panic.
+    assert!(renderer.read_hdr(&gpu.device, &gpu.queue).is_err());
+
+    // Recovery: a new device, renderer and scene draw what the first one did.
+    let again = common::gpu();
+    let fresh = common::render(
+        &again,
+        &scene,
+        64,
+        48,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
+    assert!(fresh.image.pixels().any(|p| p.0[..3] != [0, 0, 0]));
+}
+
+#[test]
+fn stress_headless_exits_1_when_the_device_is_lost() {
+    let out = Command::new(env!("CARGO_BIN_EXE_stress"))
+        .args([
+            "--headless",
+            "--lights",
+            "64",
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ])
+        .args(["--frames", "20", "--lose-device-at", "5"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("the GPU device was lost"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
