@@ -1,7 +1,8 @@
-// The page around tilelight's wasm build: sizes the canvas to the window, runs one frame per
-// animation frame, wires the controls, and takes dropped glTF files (.glb, or .gltf with
-// embedded data). Query parameters fix a run for tests: ?width=W&height=H&lights=N&seed=S&t=T
-// (a fixed time freezes the animation).
+// The page around tilelight's wasm build: sizes the canvas to the window, draws a frame per
+// animation frame while fewer than two are in flight on the GPU, shows the frame time the GPU
+// keeps, wires the controls, takes dropped glTF files (.glb, or .gltf with embedded data), and
+// starts again on a new device when the old one is lost. Query parameters fix a run for tests:
+// ?width=W&height=H&lights=N&seed=S&t=T (a fixed time freezes the animation).
 import init, { App, max_lights } from './pkg/tilelight_web.js';
 
 const params = new URLSearchParams(location.search);
@@ -9,7 +10,7 @@ const canvas = document.getElementById('canvas');
 const status = document.getElementById('status');
 const errorLine = document.getElementById('error');
 const fixedTime = params.has('t') ? Number(params.get('t')) : null;
-window.tilelight = { frames: 0, ready: false, error: null };
+window.tilelight = { frames: 0, ready: false, error: null, recoveries: 0, frameMs: 0, gpuMs: null };
 
 function showMessage(text) {
   const message = document.getElementById('message');
@@ -39,9 +40,10 @@ async function main() {
   document.getElementById('lights').max = max_lights();
   const lights = Number(params.get('lights') ?? document.getElementById('lights').value);
   document.getElementById('lights').value = lights;
+  const seed = Number(params.get('seed') ?? 1);
   let app;
   try {
-    app = await App.create(canvas, lights, Number(params.get('seed') ?? 1));
+    app = await App.create(canvas, lights, seed);
   } catch (e) {
     showMessage(`WebGPU is not usable here: ${e}`);
     return;
@@ -79,28 +81,54 @@ async function main() {
     }
   };
 
+  // A lost device (a driver reset, a GPU switch, a tab long in the background): a new app on
+  // a new device, with the page's controls applied again. Frames wait meanwhile.
+  let recovering = false;
+  const recover = async (why) => {
+    recovering = true;
+    errorLine.textContent = `${why}: starting again on a new device`;
+    try {
+      const fresh = await App.create(canvas, Number(document.getElementById('lights').value) | 0, seed);
+      fresh.set_shading(document.getElementById('shading').value);
+      fresh.set_view(document.getElementById('view').value);
+      fresh.set_show_lights(document.getElementById('markers').checked);
+      app = fresh;
+      window.tilelight.recoveries += 1;
+      errorLine.textContent = `recovered from a lost device (${why})`;
+      recovering = false;
+    } catch (e) {
+      showMessage(`The GPU device was lost and no new one is available: ${e}`);
+    }
+  };
+  window.tilelight.loseDevice = () => app.lose_device();
+
   let started = null;
-  let last = null;
-  let frameMs = 0;
   const frame = (now) => {
     started ??= now;
     let drawn = false;
-    try {
-      drawn = app.frame(fixedTime ?? (now - started) / 1000);
-    } catch (e) {
-      window.tilelight.error = String(e);
-      errorLine.textContent = String(e);
-    }
-    // Frames count, and are timed, only when drawn.
-    if (drawn) {
-      if (last !== null) frameMs = frameMs === 0 ? now - last : 0.9 * frameMs + 0.1 * (now - last);
-      last = now;
-      window.tilelight.frames += 1;
-      if (window.tilelight.frames % 10 === 1) {
-        const gpu = app.gpu_times();
-        status.textContent = `${app.adapter()} · ${canvas.width}x${canvas.height} · frame ${frameMs.toFixed(1)} ms (wall)` +
-          (gpu ? ` · ${gpu}` : app.has_gpu_timer() ? ' · GPU times pending' : ' · no GPU timestamps on this adapter');
+    if (!recovering) {
+      try {
+        drawn = app.frame(fixedTime ?? (now - started) / 1000);
+      } catch (e) {
+        if (String(e).includes('device was lost')) {
+          recover(String(e));
+        } else {
+          window.tilelight.error = String(e);
+          errorLine.textContent = String(e);
+        }
       }
+    }
+    if (drawn) {
+      window.tilelight.frames += 1;
+      // The frame time is the interval between frames the GPU finished.
+      const frameMs = app.frame_ms();
+      const gpuMs = app.gpu_total_ms();
+      window.tilelight.frameMs = frameMs;
+      window.tilelight.gpuMs = gpuMs ?? null;
+      const pace = frameMs > 0 ? `frame ${frameMs.toFixed(1)} ms (${(1000 / frameMs).toFixed(1)} fps)` : 'frame time pending';
+      const gpu = app.gpu_times();
+      status.textContent = `${app.adapter()} · ${canvas.width}x${canvas.height} · ${pace}` +
+        (gpu ? ` · ${gpu}` : app.has_gpu_timer() ? ' · GPU times pending' : ' · no GPU timestamps on this adapter');
     }
     requestAnimationFrame(frame);
   };

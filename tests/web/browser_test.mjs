@@ -1,7 +1,8 @@
 // Loads the web build (examples/web) in headless Chromium with WebGPU on SwiftShader, waits
 // for frames, saves the canvas, and checks the page's health: no console error, no page
 // exception, and each broken glTF dropped on it shows the importer's message while it keeps
-// rendering; and a browser without WebGPU gets a message instead of a blank canvas.
+// rendering; its frame time is never shorter than the GPU's; a lost device is followed by a new
+// one; and a browser without WebGPU gets a message instead of a blank canvas.
 // Usage: node browser_test.mjs WEB_FOLDER OUT.png BROKEN.gltf[,BROKEN.gltf...] [PAGE_SCREENSHOT.png]
 import { createServer } from 'node:http';
 import { readFile, writeFile } from 'node:fs/promises';
@@ -48,6 +49,13 @@ try {
   const dataUrl = await page.evaluate(() => document.getElementById('canvas').toDataURL('image/png'));
   await waitFrames(13);
   console.log(`after 13 frames: ${await page.evaluate(() => document.getElementById('status').textContent)}`);
+  // The frame time is the GPU's pace: never shorter than the GPU's own time for a frame.
+  const pace = await page.evaluate(() => ({ frameMs: window.tilelight.frameMs, gpuMs: window.tilelight.gpuMs }));
+  console.log(`frame time ${pace.frameMs.toFixed(1)} ms, GPU time ${pace.gpuMs?.toFixed(1)} ms`);
+  if (!(pace.frameMs > 0)) problems.push(`no frame time after 13 frames: ${JSON.stringify(pace)}`);
+  if (pace.gpuMs !== null && pace.frameMs < 0.9 * pace.gpuMs) {
+    problems.push(`the frame time ${pace.frameMs} ms is shorter than the GPU time ${pace.gpuMs} ms`);
+  }
   await writeFile(out, Buffer.from(dataUrl.split(',')[1], 'base64'));
   // The shading control: every culling variant and brute force draw the same frame (the
   // time is fixed). The canvas's pixels, through a 2D canvas, against the first frame's.
@@ -98,6 +106,18 @@ try {
     const errorText = await page.evaluate(() => document.getElementById('error').textContent);
     console.log(`after the broken file ${name}: ${errorText}`);
     if (!errorText.startsWith(`${name}: `)) problems.push(`no importer message on the page for ${name}: '${errorText}'`);
+  }
+  // A lost device: a message, then frames again on a new one.
+  {
+    const before = await page.evaluate(() => window.tilelight.frames);
+    await page.evaluate(() => window.tilelight.loseDevice());
+    await page.waitForFunction(() => window.tilelight.recoveries >= 1 || window.tilelight.error !== null,
+      { timeout: 120000, polling: 200 });
+    await waitFrames(before + 3);
+    const after = await page.evaluate(() => ({ ...window.tilelight, line: document.getElementById('error').textContent }));
+    console.log(`after a lost device: ${after.line}; ${after.frames - before} frames since`);
+    if (after.error) problems.push(`the page failed after a lost device: ${after.error}`);
+    if (!after.line.startsWith('recovered from a lost device')) problems.push(`no recovery message: '${after.line}'`);
   }
   if (pageShot) {
     // The page as a person sees it: 1024 animated lights with their markers.

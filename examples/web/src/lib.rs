@@ -1,6 +1,10 @@
 //! tilelight in a browser: the stress scene (or a dropped glTF file) with animated lights in a
 //! canvas, on the browser's WebGPU. The page (index.html, main.js) drives it: one `frame` call
-//! per animation frame, and setters for its controls.
+//! per animation frame, and setters for its controls. A frame counts as done when the GPU has
+//! finished it, and at most two are in flight, so the frame time is the GPU's pace, not the
+//! page's.
+
+use std::sync::{Arc, Mutex};
 
 use tilelight::render::{
     Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig,
@@ -21,6 +25,18 @@ fn js_error(e: impl std::fmt::Display) -> JsValue {
     JsValue::from_str(&e.to_string())
 }
 
+/// Frames submitted but not yet finished by the GPU, at most: more would only queue up behind
+/// it, and the page would count frames the GPU has not drawn.
+const MAX_FRAMES_IN_FLIGHT: u32 = 2;
+
+/// What the GPU has finished: frames, when the latest finished, and the smoothed interval.
+#[derive(Default)]
+struct Completions {
+    frames: u32,
+    last_ms: Option<f64>,
+    frame_ms: f64,
+}
+
 #[wasm_bindgen]
 pub struct App {
     device: wgpu::Device,
@@ -37,6 +53,9 @@ pub struct App {
     /// Timestamp scopes where the adapter offers `timestamp-query`.
     timer: Option<GpuTimer>,
     last_times: Option<PassTimes>,
+    submitted: u32,
+    /// Filled in by the queue's work-done callbacks.
+    completions: Arc<Mutex<Completions>>,
 }
 
 #[wasm_bindgen]
@@ -118,6 +137,8 @@ impl App {
             light_count: 0,
             timer: None,
             last_times: None,
+            submitted: 0,
+            completions: Arc::default(),
         };
         app.timer = GpuTimer::new(&app.device, &app.queue);
         app.set_light_count(lights)?;
@@ -138,9 +159,38 @@ impl App {
         Some(format!("GPU: {}", self.last_times?))
     }
 
-    /// Draws the frame of time `t` (seconds) into the canvas; false when the canvas had no
-    /// texture to draw into this time (it is set up again for the next).
+    /// The latest timed frame's GPU milliseconds over all passes.
+    pub fn gpu_total_ms(&self) -> Option<f64> {
+        Some(self.last_times?.total_ms())
+    }
+
+    /// The interval between frames the GPU finished, in milliseconds, smoothed; 0 until two
+    /// have finished.
+    pub fn frame_ms(&self) -> f64 {
+        self.completions.lock().map_or(0.0, |c| c.frame_ms)
+    }
+
+    /// Frames the GPU has finished.
+    pub fn frames_done(&self) -> u32 {
+        self.completions.lock().map_or(0, |c| c.frames)
+    }
+
+    /// Destroys the device, as a driver reset or a lost GPU would: the next frame fails with
+    /// the renderer's device-lost error (for the page's recovery test).
+    pub fn lose_device(&self) {
+        self.device.destroy();
+    }
+
+    /// Draws the frame of time `t` (seconds) into the canvas; false when nothing was drawn this
+    /// time: two frames are still in flight, or the canvas had no texture (it is set up again
+    /// for the next).
     pub fn frame(&mut self, t: f32) -> Result<bool, JsValue> {
+        if let Some(why) = self.renderer.device_lost() {
+            return Err(js_error(tilelight::Error::DeviceLost(why)));
+        }
+        if self.submitted - self.frames_done() >= MAX_FRAMES_IN_FLIGHT {
+            return Ok(false);
+        }
         self.gpu_scene
             .set_lights(&self.device, &self.queue, self.stage.lights_at(t))
             .map_err(js_error)?;
@@ -166,6 +216,23 @@ impl App {
             )
             .map_err(js_error)?;
         self.queue.submit([encoder.finish()]);
+        self.submitted += 1;
+        let completions = self.completions.clone();
+        self.queue.on_submitted_work_done(move || {
+            let now = js_sys::Date::now();
+            if let Ok(mut c) = completions.lock() {
+                if let Some(last) = c.last_ms {
+                    let interval = now - last;
+                    c.frame_ms = if c.frame_ms == 0.0 {
+                        interval
+                    } else {
+                        0.9 * c.frame_ms + 0.1 * interval
+                    };
+                }
+                c.last_ms = Some(now);
+                c.frames += 1;
+            }
+        });
         if let Some(timer) = self.timer.as_mut() {
             // Results arrive a few frames late, as their buffers map; never waited for.
             self.last_times = timer.latest_after_submit(&self.device).or(self.last_times);
