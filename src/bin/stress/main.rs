@@ -7,6 +7,7 @@
 
 mod fly_camera;
 mod headless;
+mod soak;
 mod surface;
 mod window;
 
@@ -59,6 +60,14 @@ pub struct Args {
     /// Window: ask for a 3/4-size window at this frame (for smoke tests).
     #[arg(long, conflicts_with = "headless")]
     resize_at: Option<u64>,
+    /// Headless: run N cycles of a schedule that changes the light count, the frame size, the
+    /// shading, the view and the scene every `--frames` frames (default 30), and fail if
+    /// memory grows after the first cycle or wgpu reports an error.
+    #[arg(long, requires = "headless", value_parser = clap::value_parser!(u64).range(1..))]
+    soak: Option<u64>,
+    /// The second scene of the soak's schedule, after `--scene`.
+    #[arg(long, default_value = "assets/colonnade.gltf")]
+    soak_scene: String,
     /// Destroy the GPU device at this frame, as a driver reset would (for recovery tests): the
     /// window recovers on a new device, a headless run stops with exit status 1.
     #[arg(long)]
@@ -72,7 +81,9 @@ fn main() -> ExitCode {
         Err(code) => return code,
     };
     let result = check_outputs(&args).and_then(|()| {
-        if args.headless {
+        if let Some(cycles) = args.soak {
+            soak::run(&args, cycles)
+        } else if args.headless {
             headless::run(&args)
         } else {
             window::run(&args)
