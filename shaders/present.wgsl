@@ -4,8 +4,8 @@
 //
 // The loader prefixes ENCODE_SRGB: true when the target format stores its bytes as given
 // (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb);
-// DEBUG_VIEWS: false builds the lit image alone, true the debug views (frame.debug_view); and
-// the tile size, for reading the lighting pass's statistics.
+// DEBUG_VIEWS: false builds the lit image alone, true the debug views (frame.debug_view); the
+// tile size, for reading the lighting pass's statistics; and HEAT_STOPS, the heatmap's colours.
 
 // The largest finite half float: the HDR image cannot hold more.
 const MAX_HDR: f32 = 65504.0;
@@ -51,13 +51,7 @@ fn heat(t: f32) -> vec3<f32> {
     if t > 1.0 {
         return vec3<f32>(1.0);
     }
-    let stops = array<vec3<f32>, 5>(
-        vec3<f32>(0.02, 0.02, 0.25),
-        vec3<f32>(0.0, 0.35, 1.0),
-        vec3<f32>(0.0, 0.85, 0.2),
-        vec3<f32>(1.0, 0.85, 0.0),
-        vec3<f32>(1.0, 0.05, 0.0),
-    );
+    let stops = HEAT_STOPS;
     let x = saturate(t) * 4.0;
     let i = min(u32(x), 3u);
     return mix(stops[i], stops[i + 1u], x - f32(i));

@@ -1,6 +1,7 @@
 //! The stress binary: a short headless run whose JSON figures must be sane, light counts up to
 //! 65,536 and a clear error beyond the device's limit, and a real window under X that survives
-//! a resize and a lost device, and ends when it is destroyed from outside.
+//! a resize and a lost device, takes its control panel's changes, and ends when it is
+//! destroyed from outside.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
@@ -357,4 +358,48 @@ fn a_short_soak_changes_everything_and_memory_holds() {
         );
     }
     assert!(stdout.contains("soak passed: 3 cycles"), "{stdout}");
+}
+
+#[test]
+fn the_panel_changes_the_light_count_and_the_culling_and_the_frame_follows() {
+    let x = XServer::start();
+    // The panel's changes go through the window's one path for them, whoever asks: the panel's
+    // widgets, the keys, or --panel-action.
+    let out = stress(
+        &[
+            "--lights",
+            "256",
+            "--width",
+            "480",
+            "--height",
+            "300",
+            "--frames",
+            "30",
+            "--panel-action",
+            "10:lights=1024",
+            "--panel-action",
+            "20:culling=flat",
+        ],
+        Some(&x.display),
+    );
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    // What each frame drew, printed when it changes.
+    let drawn: Vec<&str> = stdout.lines().filter(|l| l.starts_with("frame ")).collect();
+    assert_eq!(
+        drawn,
+        [
+            "frame 0: 256 lights, tiled/binned",
+            "frame 10: 1024 lights, tiled/binned",
+            "frame 20: 1024 lights, tiled/flat",
+        ],
+        "{stdout}"
+    );
+    assert!(
+        !stderr.contains("alidation") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
 }

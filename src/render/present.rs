@@ -8,6 +8,28 @@ use crate::render::shaders::ShaderVariant;
 use crate::render::targets::RenderTargets;
 use crate::render::timing::scope;
 
+/// The heatmap's colour scale in linear RGB, from no lights to its top, at five even stops;
+/// above the top it is white. The shader gets these as `HEAT_STOPS`, and [`heat_colour`] is the
+/// same scale for a legend drawn elsewhere (the stress window's panel).
+pub const HEAT_STOPS: [[f32; 3]; 5] = [
+    [0.02, 0.02, 0.25],
+    [0.0, 0.35, 1.0],
+    [0.0, 0.85, 0.2],
+    [1.0, 0.85, 0.0],
+    [1.0, 0.05, 0.0],
+];
+
+/// The heatmap's colour at `t` (0 no lights, 1 the scale's top), as the shader's `heat`.
+pub fn heat_colour(t: f32) -> [f32; 3] {
+    if t > 1.0 {
+        return [1.0; 3];
+    }
+    let x = t.clamp(0.0, 1.0) * 4.0;
+    let i = (x as usize).min(3);
+    let f = x - i as f32;
+    std::array::from_fn(|c| HEAT_STOPS[i][c] + (HEAT_STOPS[i + 1][c] - HEAT_STOPS[i][c]) * f)
+}
+
 /// Pipelines of the present pass for one output format: the lit image, and the debug views.
 /// Two pipelines, not a branch: devices that run both sides of a branch (SwiftShader) paid
 /// for the debug views in every lit frame, three times the cost of the pass.

@@ -7,6 +7,7 @@ use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
     TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
+use crate::render::present::HEAT_STOPS;
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
@@ -159,6 +160,15 @@ impl ShaderVariant {
             } => {
                 switch(&mut prefix, "ENCODE_SRGB", encode_srgb);
                 switch(&mut prefix, "DEBUG_VIEWS", debug_views);
+                let stops: Vec<String> = HEAT_STOPS
+                    .iter()
+                    .map(|[r, g, b]| format!("vec3<f32>({r:?}, {g:?}, {b:?})"))
+                    .collect();
+                prefix.push_str(&format!(
+                    "const HEAT_STOPS = array<vec3<f32>, {}>({});\n",
+                    HEAT_STOPS.len(),
+                    stops.join(", ")
+                ));
                 [&prefix, COMMON, TILE_STATS, PRESENT].concat()
             }
             // Mipmaps read and write texels only: no frame, no shared numbers.

@@ -3,10 +3,12 @@
 //!
 //! Window keys: WASD move, Q/E down/up, drag with the left mouse button to look, M switch tiled
 //! and brute force, C cycle the culling (binned, binned-depth, flat), V cycle the debug views,
-//! L show or hide the light markers, Up/Down double/halve the light count, Esc quit.
+//! L show or hide the light markers, Up/Down double/halve the light count, P show or hide the
+//! control panel, Esc quit.
 
 mod fly_camera;
 mod headless;
+mod panel;
 mod soak;
 mod surface;
 mod window;
@@ -68,6 +70,14 @@ pub struct Args {
     /// The second scene of the soak's schedule, after `--scene`.
     #[arg(long, default_value = "assets/colonnade.gltf")]
     soak_scene: String,
+    /// Window: start without the control panel (P shows it).
+    #[arg(long, conflicts_with = "headless")]
+    no_panel: bool,
+    /// Window: apply a panel control at a frame, as FRAME:NAME=VALUE (lights=1024,
+    /// culling=flat, mode=brute, tonemap=reinhard, exposure=2, view=heatmap, markers=false);
+    /// repeatable (for tests and demos).
+    #[arg(long, conflicts_with = "headless", value_parser = parse_panel_action)]
+    panel_action: Vec<(u64, panel::Action)>,
     /// Destroy the GPU device at this frame, as a driver reset would (for recovery tests): the
     /// window recovers on a new device, a headless run stops with exit status 1.
     #[arg(long)]
@@ -96,6 +106,13 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn parse_panel_action(text: &str) -> anyhow::Result<(u64, panel::Action)> {
+    let (frame, action) = text
+        .split_once(':')
+        .context("a panel action is FRAME:NAME=VALUE")?;
+    Ok((frame.parse()?, action.parse()?))
 }
 
 impl Args {

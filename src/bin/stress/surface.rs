@@ -44,7 +44,9 @@ impl Surface {
             present_mode: wgpu::PresentMode::AutoVsync,
             desired_maximum_frame_latency: 2,
             alpha_mode: capabilities.alpha_modes[0],
-            view_formats: vec![],
+            // The control panel draws through a view without sRGB encoding (egui blends in
+            // gamma space).
+            view_formats: vec![format.remove_srgb_suffix()],
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);

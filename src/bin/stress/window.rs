@@ -1,6 +1,6 @@
-//! The stress test in a window: winit's event loop, a fly camera, keys to switch mode, view
-//! and light count, the frame rate and GPU times in the title, and a new device when the
-//! old one is lost.
+//! The stress test in a window: winit's event loop, a fly camera, a control panel and keys to
+//! change the shading, view and light count, the frame rate and GPU times in the title and the
+//! panel, and a new device when the old one is lost.
 
 use std::collections::HashSet;
 use std::sync::Arc;
@@ -21,6 +21,7 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
 use crate::fly_camera::FlyCamera;
+use crate::panel::{Action, Panel, Readout};
 use crate::surface::{FrameCounter, Surface};
 use crate::{stage, update_lights, Args, FramePacer};
 
@@ -57,6 +58,8 @@ struct Graphics {
     gpu_scene: GpuScene,
     timer: Option<GpuTimer>,
     pacer: FramePacer,
+    /// Draws the control panel.
+    panel: egui_wgpu::Renderer,
 }
 
 impl Graphics {
@@ -84,7 +87,13 @@ impl Graphics {
         )?;
         let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
         let timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
+        let panel = egui_wgpu::Renderer::new(
+            &gpu.device,
+            surface.config.format.remove_srgb_suffix(),
+            egui_wgpu::RendererOptions::default(),
+        );
         Ok(Self {
+            panel,
             surface,
             gpu,
             renderer,
@@ -111,6 +120,10 @@ struct WindowState {
     last_times: Option<PassTimes>,
     /// How many lost devices the window has come back from.
     recoveries: u32,
+    panel: Panel,
+    lights_per_tile: Option<(f64, u32)>,
+    /// What the last frame drew, as printed when it changes ("1024 lights, tiled binned").
+    drawn: String,
 }
 
 impl WindowState {
@@ -125,6 +138,8 @@ impl WindowState {
         let (gpu, surface) = Graphics::connect(&window)?;
         let stage = stage(args, args.lights, &gpu.device)?;
         let graphics = Graphics::new(gpu, surface, args, &stage)?;
+        let max_texture_side = graphics.gpu.device.limits().max_texture_dimension_2d as usize;
+        let panel = Panel::new(&window, max_texture_side, !args.no_panel);
         let size_of_scene = stage
             .scene
             .bounds()
@@ -147,7 +162,29 @@ impl WindowState {
             counter: FrameCounter::new(),
             last_times: None,
             recoveries: 0,
+            panel,
+            lights_per_tile: None,
+            drawn: String::new(),
         })
+    }
+
+    /// Carries out a change asked for by the panel, a key or `--panel-action`.
+    fn apply(&mut self, action: Action) {
+        let options = &mut self.options;
+        match action {
+            Action::Lights(count) => self.set_light_count(count),
+            Action::Mode(mode) => options.mode = mode,
+            Action::Culling(culling) => options.culling = culling,
+            Action::Tonemap(tonemap) => options.tonemap = tonemap,
+            Action::Exposure(exposure) => {
+                options.exposure = exposure.clamp(
+                    *RenderOptions::EXPOSURE.start(),
+                    *RenderOptions::EXPOSURE.end(),
+                );
+            }
+            Action::View(view) => options.debug_view = view,
+            Action::Markers(show) => options.show_lights = show,
+        }
     }
 
     /// Why the device was lost, if `error` (or the renderer) says it was.
@@ -193,15 +230,20 @@ impl WindowState {
 
     /// Draws and presents one frame; false when nothing was presented.
     fn frame(&mut self, args: &Args) -> anyhow::Result<bool> {
-        if args.lose_device_at == Some(self.counter.presented) && self.recoveries == 0 {
+        let presented = self.counter.presented;
+        if args.lose_device_at == Some(presented) && self.recoveries == 0 {
             self.graphics.gpu.device.destroy();
+        }
+        for &(_, action) in args.panel_action.iter().filter(|(at, _)| *at == presented) {
+            self.apply(action);
         }
         let g = &mut self.graphics;
         let Some(frame) = g.surface.acquire(&g.gpu.device)? else {
             return Ok(false);
         };
         let now = Instant::now();
-        let dt = (now - self.last_frame).as_secs_f32().min(0.1);
+        let interval = now - self.last_frame;
+        let dt = interval.as_secs_f32().min(0.1);
         self.last_frame = now;
         self.fly
             .update(&self.keys, std::mem::take(&mut self.look), dt);
@@ -212,11 +254,9 @@ impl WindowState {
             &mut g.gpu_scene,
         )?;
         let texture = &frame.texture.texture;
-        if (texture.width(), texture.height())
-            != (g.renderer.config().width, g.renderer.config().height)
-        {
-            g.renderer
-                .resize(&g.gpu.device, texture.width(), texture.height())?;
+        let size = [texture.width(), texture.height()];
+        if (size[0], size[1]) != (g.renderer.config().width, g.renderer.config().height) {
+            g.renderer.resize(&g.gpu.device, size[0], size[1])?;
         }
         let view = texture.create_view(&Default::default());
         let mut encoder = g.gpu.device.create_command_encoder(&Default::default());
@@ -231,6 +271,36 @@ impl WindowState {
             &view,
             g.timer.as_mut(),
         )?;
+        let drawn = format!(
+            "{} lights, {}",
+            self.stage.light_count(),
+            cli::shading_name(&self.options)
+        );
+        let actions = if self.panel.visible {
+            let panel_view = texture.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(texture.format().remove_srgb_suffix()),
+                ..Default::default()
+            });
+            let readout = Readout {
+                moving_lights: self.stage.lights.moving_len(),
+                total_lights: self.stage.light_count(),
+                lights_per_tile: self.lights_per_tile,
+                recoveries: self.recoveries,
+            };
+            self.panel.draw(
+                &self.window,
+                &mut g.panel,
+                &g.gpu.device,
+                &g.gpu.queue,
+                &mut encoder,
+                &panel_view,
+                size,
+                &self.options,
+                &readout,
+            )
+        } else {
+            Vec::new()
+        };
         let submission = g.gpu.queue.submit([encoder.finish()]);
         g.pacer.submitted(&g.gpu.device, submission)?;
         if let Some(t) = g.timer.as_mut() {
@@ -241,6 +311,28 @@ impl WindowState {
         let errors = g.gpu.errors.take();
         if !errors.is_empty() {
             bail!("GPU validation error: {}", errors.join("\n"));
+        }
+        // The panel's statistics, once a second or so: reading them back waits for the GPU.
+        let tiled = self.options.mode == tilelight::render::ShadingMode::Tiled;
+        if self.panel.visible && presented % 60 == 0 {
+            self.lights_per_tile = if tiled {
+                Some(
+                    g.renderer
+                        .read_tile_stats(&g.gpu.device, &g.gpu.queue)?
+                        .mean_max(),
+                )
+            } else {
+                None
+            };
+        }
+        if drawn != self.drawn {
+            println!("frame {presented}: {drawn}");
+            self.drawn = drawn;
+        }
+        self.panel
+            .record(interval.as_secs_f64() * 1e3, self.last_times);
+        for action in actions {
+            self.apply(action);
         }
         if let Some(fps) = self.counter.tick() {
             self.update_title(fps);
@@ -287,6 +379,9 @@ impl ApplicationHandler for App {
         let Some(state) = self.state.as_mut() else {
             return;
         };
+        if state.panel.on_window_event(&state.window, &event) {
+            return;
+        }
         match event {
             // A close request, or the window destroyed from outside (XDestroyWindow): either
             // ends the process, which has nothing left to draw into.
@@ -311,22 +406,24 @@ impl ApplicationHandler for App {
                 if event.repeat {
                     return;
                 }
-                match key {
-                    KeyCode::Escape => event_loop.exit(),
-                    KeyCode::KeyM => state.options.mode = state.options.mode.toggled(),
-                    KeyCode::KeyC => state.options.culling = state.options.culling.next(),
-                    KeyCode::KeyV => state.options.debug_view = state.options.debug_view.next(),
-                    KeyCode::KeyL => state.options.show_lights = !state.options.show_lights,
+                let options = state.options;
+                let action = match key {
+                    KeyCode::Escape => return event_loop.exit(),
+                    KeyCode::KeyP => {
+                        state.panel.visible = !state.panel.visible;
+                        return;
+                    }
+                    KeyCode::KeyM => Action::Mode(options.mode.toggled()),
+                    KeyCode::KeyC => Action::Culling(options.culling.next()),
+                    KeyCode::KeyV => Action::View(options.debug_view.next()),
+                    KeyCode::KeyL => Action::Markers(!options.show_lights),
                     KeyCode::ArrowUp => {
-                        let count = (state.stage.lights.moving_len() * 2).max(1);
-                        state.set_light_count(count);
+                        Action::Lights((state.stage.lights.moving_len() * 2).max(1))
                     }
-                    KeyCode::ArrowDown => {
-                        let count = state.stage.lights.moving_len() / 2;
-                        state.set_light_count(count);
-                    }
-                    _ => {}
-                }
+                    KeyCode::ArrowDown => Action::Lights(state.stage.lights.moving_len() / 2),
+                    _ => return,
+                };
+                state.apply(action);
             }
             WindowEvent::MouseInput {
                 state: pressed,

@@ -1,0 +1,367 @@
+//! The stress window's control panel (egui, drawn onto the surface after the present pass):
+//! light count, shading and culling, tonemap and exposure, debug view and markers, a rolling
+//! plot of each pass's GPU time and the frame time, the lights-per-tile statistics, and the
+//! heatmap's colour scale.
+
+use std::collections::VecDeque;
+use std::str::FromStr;
+
+use anyhow::{anyhow, bail};
+use egui::{Color32, Pos2, Rect, Rgba, Sense, Stroke, Vec2};
+use tilelight::render::present::heat_colour;
+use tilelight::render::{Culling, DebugView, PassTimes, RenderOptions, ShadingMode, Tonemap};
+use tilelight::scene::stage::Stage;
+use winit::window::Window;
+
+/// A change the panel (or a key, or a test) asks of the window. The window applies every one
+/// the same way, whatever asked for it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    Lights(usize),
+    Mode(ShadingMode),
+    Culling(Culling),
+    Tonemap(Tonemap),
+    Exposure(f32),
+    View(DebugView),
+    Markers(bool),
+}
+
+impl FromStr for Action {
+    type Err = anyhow::Error;
+
+    /// `lights=1024`, `mode=brute`, `culling=flat`, `tonemap=reinhard`, `exposure=2`,
+    /// `view=heatmap`, `markers=false`.
+    fn from_str(text: &str) -> anyhow::Result<Self> {
+        let (name, value) = text
+            .split_once('=')
+            .ok_or_else(|| anyhow!("'{text}' is not NAME=VALUE"))?;
+        let by_name = |names: &[&'static str]| {
+            names
+                .iter()
+                .position(|n| *n == value)
+                .ok_or_else(|| anyhow!("{name} is one of {}, not '{value}'", names.join(", ")))
+        };
+        Ok(match name {
+            "lights" => Self::Lights(value.parse()?),
+            "mode" => Self::Mode(ShadingMode::ALL[by_name(&ShadingMode::ALL.map(|m| m.name()))?]),
+            "culling" => Self::Culling(value.parse().map_err(|e: String| anyhow!(e))?),
+            "tonemap" => Self::Tonemap(Tonemap::ALL[by_name(&Tonemap::ALL.map(|t| t.name()))?]),
+            "exposure" => Self::Exposure(value.parse()?),
+            "view" => Self::View(value.parse().map_err(|e: String| anyhow!(e))?),
+            "markers" => Self::Markers(value.parse()?),
+            _ => bail!("no panel control is called '{name}'"),
+        })
+    }
+}
+
+/// One frame of the plot: its wall-clock interval and, where timed, its passes.
+struct Sample {
+    frame_ms: f64,
+    times: Option<PassTimes>,
+}
+
+/// Frames the plot holds.
+const HISTORY: usize = 240;
+
+/// What the panel shows about the renderer, refreshed by the window.
+pub struct Readout {
+    /// The animated lights, which the slider sets, and every light of the scene.
+    pub moving_lights: usize,
+    pub total_lights: usize,
+    /// Mean and most lights a tile shades, from the latest statistics read back.
+    pub lights_per_tile: Option<(f64, u32)>,
+    pub recoveries: u32,
+}
+
+/// The panel: egui's context and window input, shown or hidden, and the plot's history. What
+/// draws it lives with the device (`egui_wgpu::Renderer`), made again when the device is.
+pub struct Panel {
+    state: egui_winit::State,
+    pub visible: bool,
+    history: VecDeque<Sample>,
+}
+
+impl Panel {
+    pub fn new(window: &Window, max_texture_side: usize, visible: bool) -> Self {
+        let context = egui::Context::default();
+        // egui's own default fonts (its `default_fonts` feature needs a newer font crate than
+        // the registry has): Ubuntu Light for text, Hack for numbers in monospace.
+        for (name, data, family) in [
+            (
+                "Ubuntu-Light",
+                epaint_default_fonts::UBUNTU_LIGHT,
+                egui::FontFamily::Proportional,
+            ),
+            (
+                "Hack",
+                epaint_default_fonts::HACK_REGULAR,
+                egui::FontFamily::Monospace,
+            ),
+        ] {
+            context.add_font(egui::epaint::text::FontInsert {
+                name: name.into(),
+                data: egui::FontData::from_static(data),
+                families: vec![egui::epaint::text::InsertFontFamily {
+                    family,
+                    priority: egui::epaint::text::FontPriority::Highest,
+                }],
+            });
+        }
+        let state = egui_winit::State::new(
+            context,
+            egui::ViewportId::ROOT,
+            window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(max_texture_side),
+        );
+        Self {
+            state,
+            visible,
+            history: VecDeque::with_capacity(HISTORY),
+        }
+    }
+
+    /// Hands a window event to egui; true when egui used it (a drag on a slider, say), so the
+    /// fly camera and the keys leave it alone.
+    pub fn on_window_event(&mut self, window: &Window, event: &winit::event::WindowEvent) -> bool {
+        self.visible && self.state.on_window_event(window, event).consumed
+    }
+
+    pub fn record(&mut self, frame_ms: f64, times: Option<PassTimes>) {
+        if self.history.len() == HISTORY {
+            self.history.pop_front();
+        }
+        self.history.push_back(Sample { frame_ms, times });
+    }
+
+    /// Runs the panel's UI for this frame and records its drawing into `encoder`, over `view`
+    /// (`size` pixels; a view without sRGB encoding, as egui blends in gamma space). Returns
+    /// the changes asked for.
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw(
+        &mut self,
+        window: &Window,
+        renderer: &mut egui_wgpu::Renderer,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &wgpu::TextureView,
+        size: [u32; 2],
+        options: &RenderOptions,
+        readout: &Readout,
+    ) -> Vec<Action> {
+        let input = self.state.take_egui_input(window);
+        let mut actions = Vec::new();
+        let history = &self.history;
+        let mut output = self.state.egui_ctx().run_pass(input, |ctx| {
+            egui::Window::new("tilelight")
+                .default_pos([12.0, 12.0])
+                .default_width(300.0)
+                .show(ctx, |ui| {
+                    controls(ui, options, readout, history, &mut actions)
+                });
+        });
+        self.state
+            .handle_platform_output(window, output.platform_output);
+        let jobs = self
+            .state
+            .egui_ctx()
+            .tessellate(output.shapes, output.pixels_per_point);
+        for (id, deltas) in output.textures_delta.set.drain() {
+            for delta in &deltas {
+                renderer.update_texture(device, queue, id, delta);
+            }
+        }
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: size,
+            pixels_per_point: output.pixels_per_point,
+        };
+        // egui-wgpu records only into `encoder` here (no callbacks, so no extra buffers).
+        let _ = renderer.update_buffers(device, queue, encoder, &jobs, &screen);
+        let mut pass = encoder
+            .begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("stress panel"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    resolve_target: None,
+                    depth_slice: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            })
+            .forget_lifetime();
+        renderer.render(&mut pass, &jobs, &screen);
+        drop(pass);
+        for id in output.textures_delta.free.drain() {
+            renderer.free_texture(&id);
+        }
+        actions
+    }
+}
+
+/// The panel's widgets; each change becomes an [`Action`].
+fn controls(
+    ui: &mut egui::Ui,
+    options: &RenderOptions,
+    readout: &Readout,
+    history: &VecDeque<Sample>,
+    actions: &mut Vec<Action>,
+) {
+    let mut lights = readout.moving_lights;
+    let slider = egui::Slider::new(&mut lights, 0..=Stage::MAX_MOVING_LIGHTS)
+        .logarithmic(true)
+        .text("animated lights");
+    if ui.add(slider).changed() {
+        actions.push(Action::Lights(lights));
+    }
+    let mut mode = options.mode;
+    let mut culling = options.culling;
+    ui.horizontal(|ui| {
+        for m in ShadingMode::ALL {
+            ui.selectable_value(&mut mode, m, m.name());
+        }
+    });
+    egui::ComboBox::from_label("culling")
+        .selected_text(culling.name())
+        .show_ui(ui, |ui| {
+            for c in Culling::ALL {
+                ui.selectable_value(&mut culling, c, c.name());
+            }
+        });
+    let mut tonemap = options.tonemap;
+    egui::ComboBox::from_label("tonemap")
+        .selected_text(tonemap.name())
+        .show_ui(ui, |ui| {
+            for t in Tonemap::ALL {
+                ui.selectable_value(&mut tonemap, t, t.name());
+            }
+        });
+    let mut exposure = options.exposure;
+    let slider = egui::Slider::new(&mut exposure, 1.0 / 64.0..=64.0)
+        .logarithmic(true)
+        .text("exposure");
+    if ui.add(slider).changed() {
+        actions.push(Action::Exposure(exposure));
+    }
+    let mut view = options.debug_view;
+    egui::ComboBox::from_label("view")
+        .selected_text(view.name())
+        .show_ui(ui, |ui| {
+            for v in DebugView::ALL {
+                ui.selectable_value(&mut view, v, v.name());
+            }
+        });
+    let mut markers = options.show_lights;
+    ui.checkbox(&mut markers, "light markers");
+    for (changed, action) in [
+        (mode != options.mode, Action::Mode(mode)),
+        (culling != options.culling, Action::Culling(culling)),
+        (tonemap != options.tonemap, Action::Tonemap(tonemap)),
+        (view != options.debug_view, Action::View(view)),
+        (markers != options.show_lights, Action::Markers(markers)),
+    ] {
+        if changed {
+            actions.push(action);
+        }
+    }
+    ui.separator();
+    plot(ui, history);
+    ui.separator();
+    match readout.lights_per_tile {
+        Some((mean, max)) => ui.label(format!("lights per tile: mean {mean:.1}, most {max}")),
+        None => ui.label("lights per tile: (brute force shades every light)"),
+    };
+    if options.debug_view == DebugView::Heatmap {
+        // The scale's top: the options' own, or (0) the scene's light count, as the shader.
+        let top = match options.heatmap_max {
+            0 => readout.total_lights.max(1) as u32,
+            top => top,
+        };
+        heat_legend(ui, top);
+    }
+    if readout.recoveries > 0 {
+        ui.label(format!(
+            "recovered from {} lost device(s)",
+            readout.recoveries
+        ));
+    }
+    ui.label("P hides this panel");
+}
+
+/// Each pass's GPU milliseconds and the frame time over the last frames, on one scale.
+fn plot(ui: &mut egui::Ui, history: &VecDeque<Sample>) {
+    type Series = (&'static str, Color32, fn(&Sample) -> Option<f64>);
+    let series: [Series; 6] = [
+        ("frame", Color32::WHITE, |s| Some(s.frame_ms)),
+        ("G-buffer", Color32::from_rgb(90, 160, 255), |s| {
+            s.times.map(|t| t.gbuffer_ms)
+        }),
+        ("binning", Color32::from_rgb(200, 120, 255), |s| {
+            s.times.map(|t| t.binning_ms)
+        }),
+        ("lighting", Color32::from_rgb(255, 170, 40), |s| {
+            s.times.map(|t| t.lighting_ms)
+        }),
+        ("markers", Color32::from_rgb(120, 220, 120), |s| {
+            s.times.map(|t| t.markers_ms)
+        }),
+        ("present", Color32::from_rgb(255, 90, 90), |s| {
+            s.times.map(|t| t.present_ms)
+        }),
+    ];
+    let top = history
+        .iter()
+        .flat_map(|s| series.iter().filter_map(|(_, _, value)| value(s)))
+        .fold(1.0f64, f64::max);
+    let (response, painter) = ui.allocate_painter(Vec2::new(300.0, 100.0), Sense::hover());
+    let rect = response.rect;
+    painter.rect_filled(rect, 2.0, Color32::from_gray(20));
+    let point = |i: usize, ms: f64| {
+        Pos2::new(
+            rect.left() + rect.width() * i as f32 / (HISTORY - 1) as f32,
+            rect.bottom() - rect.height() * (ms / top) as f32,
+        )
+    };
+    for (_, colour, value) in &series {
+        let points: Vec<Pos2> = history
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| Some(point(i, value(s)?)))
+            .collect();
+        if points.len() > 1 {
+            painter.line(points, Stroke::new(1.5, *colour));
+        }
+    }
+    ui.horizontal_wrapped(|ui| {
+        ui.label(format!("0 to {top:.1} ms:"));
+        let latest = history.back();
+        for (name, colour, value) in &series {
+            let text = match latest.and_then(value) {
+                Some(ms) => format!("{name} {ms:.2}"),
+                None => format!("{name} n/a"),
+            };
+            ui.colored_label(*colour, text);
+        }
+    });
+}
+
+/// The heatmap's colours from no lights to `top` lights a cell (white above).
+fn heat_legend(ui: &mut egui::Ui, top: u32) {
+    let (response, painter) = ui.allocate_painter(Vec2::new(300.0, 14.0), Sense::hover());
+    let rect = response.rect;
+    let steps = 64;
+    for i in 0..steps {
+        let [r, g, b] = heat_colour((i as f32 + 0.5) / steps as f32);
+        let x0 = rect.left() + rect.width() * i as f32 / steps as f32;
+        let x1 = rect.left() + rect.width() * (i + 1) as f32 / steps as f32;
+        let segment = Rect::from_min_max(Pos2::new(x0, rect.top()), Pos2::new(x1, rect.bottom()));
+        painter.rect_filled(segment, 0.0, Color32::from(Rgba::from_rgb(r, g, b)));
+    }
+    ui.label(format!(
+        "heatmap: lights an 8x8 cell shades, 0 to {top} (white above)"
+    ));
+}
