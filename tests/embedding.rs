@@ -1,6 +1,8 @@
 //! The library used as another program would: its own instance, device, queue, encoder and
 //! output texture (here a non-sRGB Bgra8Unorm view, as many window surfaces are).
 
+mod common;
+
 use glam::Vec3;
 use tilelight::gpu::{select_adapter, ErrorLog};
 use tilelight::render::readback::read_texture;
@@ -157,4 +159,59 @@ fn resize_and_light_updates_keep_working() {
         assert_eq!(counts.lights.len() as u32, w.div_ceil(32) * h.div_ceil(32));
         gpu.finish().unwrap();
     }
+}
+
+#[test]
+fn the_embed_example_shows_a_gltf_file_in_a_window() {
+    // The example beside this test's binary (cargo test builds the examples first).
+    let exe = std::env::current_exe().unwrap();
+    let example = exe
+        .parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("examples/embed");
+    let x = common::xserver::XServer::start();
+    let run = |file: &str| {
+        std::process::Command::new(&example)
+            .args([file, "5"])
+            .env("DISPLAY", &x.display)
+            .output()
+            .unwrap_or_else(|e| panic!("{}: {e}", example.display()))
+    };
+    let shown = run("assets/colonnade.gltf");
+    let stderr = String::from_utf8_lossy(&shown.stderr);
+    assert!(shown.status.success(), "{stderr}");
+    // A broken file: exit 1 and the importer's message.
+    let broken = run("tests/fixtures/malformed.gltf");
+    let stderr = String::from_utf8_lossy(&broken.stderr);
+    assert_eq!(broken.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("malformed.gltf: not a glTF file"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_embed_example_builds_without_the_cli_feature() {
+    // Its own target folder, so the outer build's features stay as they are.
+    let target = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("no-cli");
+    let out = std::process::Command::new(env!("CARGO"))
+        .args([
+            "check",
+            "--quiet",
+            "--example",
+            "embed",
+            "--no-default-features",
+        ])
+        .arg("--target-dir")
+        .arg(&target)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -4,6 +4,7 @@
 
 pub mod culling;
 pub mod golden;
+pub mod xserver;
 
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
