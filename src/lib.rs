@@ -14,16 +14,17 @@
 //!   numbers, shader loading, the uploaded [`GpuScene`], render targets, GPU timing and
 //!   readback.
 //! - [`reference`](mod@reference): the CPU oracle (f64 shading of a read-back G-buffer, and the tonemap).
-//! - [`error`]: typed errors.
+//! - [`error`]: typed errors; after a lost device, [`Error::DeviceLost`].
 //! - `cli` (feature `cli`, on by default): what the binaries and the benchmark share.
 //!
 //! The lighting model is written once in `shaders/lighting_equations.wgsl` and mirrored once
 //! in [`reference`](mod@reference); `docs/ARCHITECTURE.md` states it.
 //!
 //! The renderer borrows the caller's device, queue and encoder, and renders into the
-//! caller's texture view:
+//! caller's texture view (this example runs as a test; `examples/embed.rs` does the same into
+//! a window of its own):
 //!
-//! ```no_run
+//! ```
 //! use tilelight::{gpu::GpuContext, render::*, scene::generated};
 //! # fn main() -> tilelight::Result<()> {
 //! let gpu = GpuContext::new_headless()?;
@@ -42,6 +43,7 @@
 //!                 &RenderOptions::default(), &output.view, None)?;
 //! gpu.queue.submit([encoder.finish()]);
 //! let image = output.read(&gpu.device, &gpu.queue)?;
+//! assert!(image.pixels().any(|p| p.0[..3] != [0, 0, 0]), "256 lights light something");
 //! # Ok(()) }
 //! ```
 
