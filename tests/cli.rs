@@ -1,5 +1,5 @@
 //! The `tilelight` CLI's render command: a PNG of the asked size, and the adapter and pass
-//! times on stdout.
+//! times on stdout; and the README's test command is the one CI runs.
 
 fn cli(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_tilelight"))
@@ -41,4 +41,33 @@ fn cli_renders_a_png() {
     );
     let image = image::open(&out_path).unwrap();
     assert_eq!((image.width(), image.height()), (100, 60));
+}
+
+#[test]
+fn ci_runs_the_readme_test_command() {
+    // CI runs .ci/run from a clean clone on a fresh machine: that is the test that the README's
+    // command alone takes a clone to green tests. This holds the two to the same command.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let section = readme
+        .split("## Run the tests")
+        .nth(1)
+        .expect("the README has a 'Run the tests' section");
+    let command = section
+        .split("```sh\n")
+        .nth(1)
+        .and_then(|block| block.lines().next())
+        .expect("the section opens with a sh block")
+        .trim();
+    let ci = std::fs::read_to_string(root.join(".ci/run")).unwrap();
+    let last = ci
+        .lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .unwrap()
+        .trim();
+    assert_eq!(
+        last, command,
+        ".ci/run ends with '{last}', the README says '{command}'"
+    );
 }
