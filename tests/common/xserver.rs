@@ -1,9 +1,8 @@
 //! An X server for the window tests: $DISPLAY if there is one, else a private Xvfb that stops
 //! with the test.
 
-use std::path::Path;
-use std::process::{Child, Command};
-use std::time::{Duration, Instant};
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
 
 /// $DISPLAY if there is one, else a private Xvfb.
 pub struct XServer {
@@ -19,38 +18,40 @@ impl XServer {
                 child: None,
             };
         }
-        for n in 90..110 {
-            if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
-                continue;
-            }
-            let mut child = Command::new("Xvfb")
-                .args([format!(":{n}"), "-screen".into(), "0".into(), "1024x768x24".into(), "-nolisten".into(), "tcp".into()])
-                .stdout(std::process::Stdio::null())
-                .stderr(std::process::Stdio::null())
-                .spawn()
-                .unwrap_or_else(|e| panic!("the window test needs an X server: set DISPLAY, or install Xvfb (apt-get install -y xvfb): {e}"));
-            let started = Instant::now();
-            while started.elapsed() < Duration::from_secs(10) {
-                if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
-                    return Self {
-                        display: format!(":{n}"),
-                        child: Some(child),
-                    };
-                }
-                std::thread::sleep(Duration::from_millis(50));
-            }
-            // This one never came up: stop it and try the next display.
-            let _ = child.kill();
-            let _ = child.wait();
+        // -displayfd: Xvfb picks a free display itself (tests start several at once, and a
+        // killed server's files are its own to clear) and writes its number once it listens.
+        let mut child = Command::new("Xvfb")
+            .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap_or_else(|e| {
+                panic!(
+                    "the window tests need an X server: set DISPLAY, or install Xvfb \
+                     (apt-get install -y xvfb): {e}"
+                )
+            });
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let number = line.trim();
+        assert!(
+            !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit()),
+            "Xvfb did not say which display it took: '{line}'"
+        );
+        Self {
+            display: format!(":{number}"),
+            child: Some(child),
         }
-        panic!("could not start Xvfb on any of displays :90 to :109");
     }
 }
 
 impl Drop for XServer {
     fn drop(&mut self) {
         if let Some(child) = self.child.as_mut() {
-            let _ = child.kill();
+            // SIGTERM, so that Xvfb removes its socket and lock file.
+            unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) };
             let _ = child.wait();
         }
     }

@@ -83,6 +83,20 @@ pub struct Panel {
 
 impl Panel {
     pub fn new(window: &Window, max_texture_side: usize, visible: bool) -> Self {
+        Self {
+            state: Self::egui_state(window, max_texture_side),
+            visible,
+            history: VecDeque::with_capacity(HISTORY),
+        }
+    }
+
+    /// After a new device: a new egui context, so that its textures (the font atlas) are sent
+    /// whole to the new device's renderer. What is shown and the plot's history carry on.
+    pub fn on_new_device(&mut self, window: &Window, max_texture_side: usize) {
+        self.state = Self::egui_state(window, max_texture_side);
+    }
+
+    fn egui_state(window: &Window, max_texture_side: usize) -> egui_winit::State {
         let context = egui::Context::default();
         // egui's own default fonts (its `default_fonts` feature needs a newer font crate than
         // the registry has): Ubuntu Light for text, Hack for numbers in monospace.
@@ -107,19 +121,14 @@ impl Panel {
                 }],
             });
         }
-        let state = egui_winit::State::new(
+        egui_winit::State::new(
             context,
             egui::ViewportId::ROOT,
             window,
             Some(window.scale_factor() as f32),
             None,
             Some(max_texture_side),
-        );
-        Self {
-            state,
-            visible,
-            history: VecDeque::with_capacity(HISTORY),
-        }
+        )
     }
 
     /// Hands a window event to egui; true when egui used it (a drag on a slider, say), so the

@@ -200,6 +200,9 @@ impl WindowState {
     fn recover(&mut self, args: &Args, why: &str) -> anyhow::Result<()> {
         let (gpu, surface) = Graphics::connect(&self.window)?;
         self.graphics = Graphics::new(gpu, surface, args, &self.stage)?;
+        let max_texture_side = self.graphics.gpu.device.limits().max_texture_dimension_2d;
+        self.panel
+            .on_new_device(&self.window, max_texture_side as usize);
         self.recoveries += 1;
         self.last_times = None;
         println!("recovered from a lost device ({why})");
