@@ -7,11 +7,12 @@ mod common;
 use common::golden::compare;
 use common::{gpu, render};
 use glam::{Mat4, Vec3};
+use tilelight::gpu::GpuContext;
 use tilelight::render::mipmaps::level_count;
 use tilelight::render::readback::read_texture_level;
 use tilelight::render::{RenderOptions, RendererConfig, TileSize, OFFSCREEN_FORMAT};
 use tilelight::scene::{BaseColorTexture, Material, Mesh, MipFilter, SamplerDesc, TextureImage};
-use tilelight::{Camera, Renderer, Scene};
+use tilelight::{Camera, GpuScene, Renderer, Scene};
 
 fn srgb_to_linear(c: u8) -> f64 {
     let c = f64::from(c) / 255.0;
@@ -88,6 +89,20 @@ fn textured_scene(image: TextureImage, sampler: SamplerDesc) -> Scene {
     scene
 }
 
+/// The scene on the GPU, its textures with their mip chains made.
+fn upload(gpu: &GpuContext, scene: &Scene) -> GpuScene {
+    let config = RendererConfig {
+        width: 8,
+        height: 8,
+        output_format: OFFSCREEN_FORMAT,
+        tile_size: TileSize::Px16,
+    };
+    let renderer = Renderer::new(&gpu.device, config).unwrap();
+    renderer
+        .upload_scene(&gpu.device, &gpu.queue, scene)
+        .unwrap()
+}
+
 fn checker(size: u32, square: u32) -> TextureImage {
     let mut rgba8 = Vec::new();
     for y in 0..size {
@@ -125,19 +140,7 @@ fn the_mip_chain_is_the_linear_mean_of_the_level_above() {
         srgb: true,
     };
     let scene = textured_scene(image, SamplerDesc::default());
-    let renderer = Renderer::new(
-        &gpu.device,
-        RendererConfig {
-            width: 8,
-            height: 8,
-            output_format: OFFSCREEN_FORMAT,
-            tile_size: TileSize::Px16,
-        },
-    )
-    .unwrap();
-    let gpu_scene = renderer
-        .upload_scene(&gpu.device, &gpu.queue, &scene)
-        .unwrap();
+    let gpu_scene = upload(&gpu, &scene);
     let texture = &gpu_scene.textures()[0];
     assert_eq!(texture.mip_level_count(), level_count(width, height));
     assert_eq!(texture.mip_level_count(), 4);
@@ -228,19 +231,7 @@ fn the_gbuffer_samples_the_mip_level_its_footprint_calls_for() {
     let size = f64::from(image.width);
     let scene = textured_scene(image, SamplerDesc::default());
     // What levels 1 and below hold on the GPU (each within a rounding step of the mean).
-    let renderer = Renderer::new(
-        &gpu.device,
-        RendererConfig {
-            width: 8,
-            height: 8,
-            output_format: OFFSCREEN_FORMAT,
-            tile_size: TileSize::Px16,
-        },
-    )
-    .unwrap();
-    let gpu_scene = renderer
-        .upload_scene(&gpu.device, &gpu.queue, &scene)
-        .unwrap();
+    let gpu_scene = upload(&gpu, &scene);
     let texture = &gpu_scene.textures()[0];
     let (mut lowest, mut highest) = (f64::MAX, f64::MIN);
     for level in 1..texture.mip_level_count() {

@@ -21,7 +21,15 @@ impl XServer {
         // -displayfd: Xvfb picks a free display itself (tests start several at once, and a
         // killed server's files are its own to clear) and writes its number once it listens.
         let mut child = Command::new("Xvfb")
-            .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "1024x768x24",
+                "-nolisten",
+                "tcp",
+            ])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()

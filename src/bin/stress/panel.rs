@@ -234,21 +234,9 @@ fn controls(
             ui.selectable_value(&mut mode, m, m.name());
         }
     });
-    egui::ComboBox::from_label("culling")
-        .selected_text(culling.name())
-        .show_ui(ui, |ui| {
-            for c in Culling::ALL {
-                ui.selectable_value(&mut culling, c, c.name());
-            }
-        });
+    choice(ui, "culling", &mut culling, &Culling::ALL, Culling::name);
     let mut tonemap = options.tonemap;
-    egui::ComboBox::from_label("tonemap")
-        .selected_text(tonemap.name())
-        .show_ui(ui, |ui| {
-            for t in Tonemap::ALL {
-                ui.selectable_value(&mut tonemap, t, t.name());
-            }
-        });
+    choice(ui, "tonemap", &mut tonemap, &Tonemap::ALL, Tonemap::name);
     let mut exposure = options.exposure;
     let slider = egui::Slider::new(&mut exposure, 1.0 / 64.0..=64.0)
         .logarithmic(true)
@@ -257,13 +245,7 @@ fn controls(
         actions.push(Action::Exposure(exposure));
     }
     let mut view = options.debug_view;
-    egui::ComboBox::from_label("view")
-        .selected_text(view.name())
-        .show_ui(ui, |ui| {
-            for v in DebugView::ALL {
-                ui.selectable_value(&mut view, v, v.name());
-            }
-        });
+    choice(ui, "view", &mut view, &DebugView::ALL, DebugView::name);
     let mut markers = options.show_lights;
     ui.checkbox(&mut markers, "light markers");
     for (changed, action) in [
@@ -299,6 +281,23 @@ fn controls(
         ));
     }
     ui.label("P hides this panel");
+}
+
+/// A drop-down of `all`, each by its name, setting `value`.
+fn choice<T: Copy + PartialEq>(
+    ui: &mut egui::Ui,
+    label: &str,
+    value: &mut T,
+    all: &[T],
+    name: fn(T) -> &'static str,
+) {
+    egui::ComboBox::from_label(label)
+        .selected_text(name(*value))
+        .show_ui(ui, |ui| {
+            for &option in all {
+                ui.selectable_value(value, option, name(option));
+            }
+        });
 }
 
 /// Each pass's GPU milliseconds and the frame time over the last frames, on one scale.
