@@ -67,9 +67,11 @@ pub struct Renderer {
 
 impl Renderer {
     /// Builds the passes and targets on `device`. The renderer installs the device's lost
-    /// callback (wgpu keeps one per device): after a loss, [`Renderer::render`] and
-    /// [`Renderer::upload_scene`] return [`Error::DeviceLost`], and
-    /// [`Renderer::device_lost`] says why.
+    /// callback: after a loss, [`Renderer::render`] and [`Renderer::upload_scene`] return
+    /// [`Error::DeviceLost`], and [`Renderer::device_lost`] says why. wgpu keeps one callback
+    /// a device, so of several renderers on one device the one made last hears of a loss, and
+    /// a callback the caller sets later takes its place. (wgpu's device identity cannot tell
+    /// devices of different instances apart, so the renderers cannot share one record.)
     pub fn new(device: &wgpu::Device, config: RendererConfig) -> Result<Self> {
         let lost = Arc::new(Mutex::new(None));
         let slot = lost.clone();

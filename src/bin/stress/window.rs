@@ -122,8 +122,10 @@ struct WindowState {
     recoveries: u32,
     panel: Panel,
     lights_per_tile: Option<(f64, u32)>,
-    /// What the last frame drew, as printed when it changes ("1024 lights, tiled binned").
+    /// What the last frame drew, as printed when it changes ("1024 lights, tiled/binned").
     drawn: String,
+    /// The frame whose `--panel-action`s were applied last.
+    actions_applied_at: Option<u64>,
 }
 
 impl WindowState {
@@ -165,6 +167,7 @@ impl WindowState {
             panel,
             lights_per_tile: None,
             drawn: String::new(),
+            actions_applied_at: None,
         })
     }
 
@@ -237,8 +240,12 @@ impl WindowState {
         if args.lose_device_at == Some(presented) && self.recoveries == 0 {
             self.graphics.gpu.device.destroy();
         }
-        for &(_, action) in args.panel_action.iter().filter(|(at, _)| *at == presented) {
-            self.apply(action);
+        // Once a frame number: a frame that draws nothing comes round with the same number.
+        if self.actions_applied_at != Some(presented) {
+            self.actions_applied_at = Some(presented);
+            for &(_, action) in args.panel_action.iter().filter(|(at, _)| *at == presented) {
+                self.apply(action);
+            }
         }
         let g = &mut self.graphics;
         let Some(frame) = g.surface.acquire(&g.gpu.device)? else {
