@@ -128,8 +128,10 @@ impl Document {
         if !self.images.is_empty() {
             root["images"] = json!(self.images);
             root["textures"] = json!(self.textures);
+            // LINEAR_MIPMAP_LINEAR: trilinear. A plain LINEAR min filter means one level by
+            // glTF's rules, and the distant floor would alias.
             root["samplers"] =
-                json!([{"magFilter": 9729, "minFilter": 9729, "wrapS": 10497, "wrapT": 10497}]);
+                json!([{"magFilter": 9729, "minFilter": 9987, "wrapS": 10497, "wrapT": 10497}]);
         }
         root
     }
