@@ -19,8 +19,7 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use tilelight::error::{Error, LightError};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    Culling, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize,
-    OFFSCREEN_FORMAT,
+    Culling, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated;
 use tilelight::{Camera, Light, Scene};
@@ -284,19 +283,7 @@ impl Bench {
             )?),
         };
         renderer.resize(&gpu.device, width, height)?;
-        let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, scene)?;
-        let output = OffscreenTarget::new(&gpu.device, width, height)?;
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        renderer.render(
-            &gpu.queue,
-            &mut encoder,
-            &gpu_scene,
-            &scene.camera,
-            options,
-            &output.view,
-            None,
-        )?;
-        gpu.queue.submit([encoder.finish()]);
+        common::draw(gpu, renderer, scene, options)?;
         let hdr = renderer.read_hdr(&gpu.device, &gpu.queue)?;
         gpu.finish()?;
         Ok(hdr.bits)

@@ -127,12 +127,17 @@ impl Renderer {
     /// it has noticed.
     pub fn device_lost(&self) -> Option<String> {
         let _ = self.device.poll(wgpu::PollType::Poll);
+        self.recorded_loss()
+    }
+
+    fn recorded_loss(&self) -> Option<String> {
         self.lost.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }
 
-    /// Fails with [`Error::DeviceLost`] once the device is gone.
+    /// Fails with [`Error::DeviceLost`] once the device is gone. No poll of its own: wgpu
+    /// delivers a loss at every submit and poll, and a frame should not pay for another.
     fn check_device(&self) -> Result<()> {
-        self.device_lost()
+        self.recorded_loss()
             .map_or(Ok(()), |why| Err(Error::DeviceLost(why)))
     }
 

@@ -58,6 +58,27 @@ pub fn try_render(
         tile_size,
     };
     let mut renderer = Renderer::new(&gpu.device, config)?;
+    let output = draw(gpu, &mut renderer, scene, options)?;
+    let frame = Frame {
+        hdr: renderer.read_hdr(&gpu.device, &gpu.queue)?,
+        gbuffer: renderer.read_gbuffer(&gpu.device, &gpu.queue)?,
+        image: output.read(&gpu.device, &gpu.queue)?,
+        tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue)?,
+        tiles_x: renderer.targets().tiles_x,
+    };
+    gpu.finish()?;
+    Ok(frame)
+}
+
+/// Uploads `scene` to `renderer`, renders one frame of the renderer's size into a new offscreen
+/// target and submits it; the target is returned for reading back.
+pub fn draw(
+    gpu: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    options: &RenderOptions,
+) -> tilelight::Result<OffscreenTarget> {
+    let (width, height) = (renderer.config().width, renderer.config().height);
     let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, scene)?;
     let output = OffscreenTarget::new(&gpu.device, width, height)?;
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
@@ -71,15 +92,7 @@ pub fn try_render(
         None,
     )?;
     gpu.queue.submit([encoder.finish()]);
-    let frame = Frame {
-        hdr: renderer.read_hdr(&gpu.device, &gpu.queue)?,
-        gbuffer: renderer.read_gbuffer(&gpu.device, &gpu.queue)?,
-        image: output.read(&gpu.device, &gpu.queue)?,
-        tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue)?,
-        tiles_x: renderer.targets().tiles_x,
-    };
-    gpu.finish()?;
-    Ok(frame)
+    Ok(output)
 }
 
 pub fn mode(mode: ShadingMode) -> RenderOptions {
