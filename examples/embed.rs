@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use tilelight::gpu::GpuContext;
-use tilelight::render::{GpuScene, RenderOptions, Renderer, RendererConfig, TileSize};
+use tilelight::render::{GpuScene, Msaa, RenderOptions, Renderer, RendererConfig, TileSize};
 use tilelight::scene::{generated, gltf_import};
 use tilelight::Scene;
 use winit::application::ApplicationHandler;
@@ -47,6 +47,7 @@ impl Viewer {
                 height: config.height,
                 output_format: config.format,
                 tile_size: TileSize::Px16,
+                msaa: Msaa::X1,
             },
         )?;
         let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, scene)?;

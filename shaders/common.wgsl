@@ -7,6 +7,8 @@
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
+    // Clip space to world: how the G-buffer's depth becomes world positions.
+    inverse_view_proj: mat4x4<f32>,
     camera_position: vec3<f32>,
     light_count: u32,
     ambient: vec3<f32>,

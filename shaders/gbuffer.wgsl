@@ -1,6 +1,8 @@
-// gbuffer.wgsl — rasterises every instance into world position, normal + specular intensity,
-// and colour + shininess (the inputs of the lighting pass). The normal is the perturbed one
-// where a material has a normal map; alpha-masked materials drop their cut-out fragments.
+// gbuffer.wgsl — rasterises every instance into depth, normal + specular intensity, colour +
+// shininess and the surface's view depth at the pixel centre (the inputs of the lighting
+// pass, which rebuilds world positions from the depth). The normal is the perturbed one where
+// a material has a normal map; alpha-masked materials drop their cut-out fragments. With
+// multisampling the shader runs once a pixel and its outputs go to every sample it covers.
 
 struct InstanceData {
     model: mat4x4<f32>,
@@ -89,10 +91,12 @@ fn vs_main(v: VertexInput, @builtin(instance_index) instance: u32) -> VertexOutp
 }
 
 struct GBufferOutput {
-    // w = 1 marks geometry; the clear value w = 0 marks background.
-    @location(0) position: vec4<f32>,
-    @location(1) normal_specular: vec4<f32>,
-    @location(2) albedo_shininess: vec4<f32>,
+    @location(0) normal_specular: vec4<f32>,
+    @location(1) albedo_shininess: vec4<f32>,
+    // The view depth of this triangle's plane at the pixel centre (interpolation without
+    // `centroid` is at the centre, inside the triangle or not): one value for all the samples
+    // it covers, which is how the lighting pass tells edges (gbuffer_samples.wgsl).
+    @location(2) surface: f32,
 }
 
 @fragment
@@ -128,7 +132,7 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> GBuff
         }
     }
     var out: GBufferOutput;
-    out.position = vec4<f32>(in.world, 1.0);
+    out.surface = -(frame.view * vec4<f32>(in.world, 1.0)).z;
     out.normal_specular = vec4<f32>(normalize(normal), material.specular);
     out.albedo_shininess = vec4<f32>(material.base_color * texel.rgb * in.color.rgb, material.shininess);
     return out;

@@ -13,6 +13,17 @@
 // cull (rounds of LIGHTS_PER_ROUND lights onto the tile's list, in ascending light index) and
 // shade (each pixel adds the listed lights that reach its cell).
 //
+// Multisampled (SAMPLES = 4, the G-buffer in gbuffer_samples.wgsl), a pixel whose samples hold
+// one surface is shaded once, at its first sample; an edge pixel (samples of different
+// surfaces) is shaded at every sample. Bounding reads every sample, so each cell's bounds and
+// depth slices hold all of them. The edge pixels' extra samples form one list per tile, which
+// the whole workgroup shades, an even share each: no invocation loops over another's samples
+// while the rest wait. The list is not stored: each invocation's edge pixels as bits, and a
+// prefix sum of their counts, name an entry's pixel. An edge pixel resolves as the
+// tonemap-aware mean of its samples, each weighted 1 / (1 + luminance), so a bright sample
+// cannot outweigh the rest and alias again after the tonemap; its alpha holds the samples
+// shaded (1 or SAMPLES).
+//
 // Written for GPUs that branch and for lavapipe, which does not: it runs both sides of every
 // `if` under a lane mask, and only loops end early. So work that most lights or pixels skip
 // is not put behind an `if` but into loops over just the items that need it, and rounds of
@@ -38,13 +49,20 @@ const LIGHTS_PER_INVOCATION: u32 = LIGHTS_PER_ROUND / INVOCATIONS;
 // is shaded and emptied: no tile ever drops a light, however many touch it.
 const LIST_CAPACITY: u32 = 2048u;
 const LIST_WORDS: u32 = LIST_CAPACITY / 32u;
+// The samples of an edge pixel after its first: the entries it adds to the tile's sample list.
+const EXTRA_SAMPLES: u32 = SAMPLES - 1u;
+// The same, at least 1 (a divisor and an array size at one sample, where the list is empty).
+const ENTRIES_PER_EDGE: u32 = max(EXTRA_SAMPLES, 1u);
+// The most sample-list entries an invocation is handed (every pixel of the tile an edge).
+const ENTRY_SLOTS: u32 = PIXELS * ENTRIES_PER_EDGE;
+// The resolve passes the shaded entries through the tile list's memory, 3 words (rgb) each, a
+// whole number of pixels a batch.
+const RESOLVE_BATCH: u32 = LIST_CAPACITY / (3u * ENTRIES_PER_EDGE) * ENTRIES_PER_EDGE;
 
-@group(1) @binding(0) var gbuffer_position: texture_2d<f32>;
-@group(1) @binding(1) var gbuffer_normal: texture_2d<f32>;
-@group(1) @binding(2) var gbuffer_albedo: texture_2d<f32>;
-@group(1) @binding(3) var hdr_output: texture_storage_2d<rgba16float, write>;
+// The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl).
+@group(1) @binding(4) var hdr_output: texture_storage_2d<rgba16float, write>;
 // Per-tile culling statistics (tile_stats.wgsl), for benchmarks and the heatmap.
-@group(1) @binding(4) var<storage, read_write> tile_stats: array<u32>;
+@group(1) @binding(5) var<storage, read_write> tile_stats: array<u32>;
 @group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
 // Written by binning.wgsl: per coarse tile, summary words then mask words (see FrameUniforms).
 @group(3) @binding(0) var<storage, read> coarse_masks: array<u32>;
@@ -66,6 +84,10 @@ var<workgroup> tile_list_length: u32;
 var<workgroup> cell_masks: array<array<atomic<u32>, LIST_WORDS>, CELLS>;
 // DEPTH_SLICES: per cell, a bit per slice of its view-depth range that holds one of its points.
 var<workgroup> cell_slices: array<atomic<u32>, CELLS>;
+// The tile's sample list: per invocation a bit per pixel k of its block that is an edge, and
+// the edge pixels of the invocations before it; edges_before[INVOCATIONS] is the tile's.
+var<workgroup> edge_bits: array<u32, INVOCATIONS>;
+var<workgroup> edges_before: array<u32, INVOCATIONS + 1u>;
 
 struct TileBox {
     world_lo: vec3<f32>,
@@ -177,46 +199,62 @@ fn cells_reached(i: u32, eye_l1: f32) -> u32 {
     return cells;
 }
 
-// The G-buffer texel at `coord` as a surface; `valid` is false off screen and for background.
+// Sample s of the G-buffer at `coord` as a surface; `valid` is false off screen and for
+// background (which is neither bounded nor shaded).
 struct Texel {
     surface: Surface,
     valid: bool,
 }
 
-// The G-buffer position at `coord`: w > 0 where there is geometry, 0 for background (which is
-// neither bounded nor shaded) and off screen.
-fn load_position(coord: vec2<u32>, size: vec2<u32>) -> vec4<f32> {
-    var position = vec4<f32>(0.0);
-    if all(coord < size) {
-        position = textureLoad(gbuffer_position, coord, 0);
-    }
-    return position;
-}
-
-// The G-buffer point at `coord` in world and view space, for the bounds.
+// The G-buffer point of sample s at `coord` in world and view space, for the bounds.
 struct Point {
     world: vec3<f32>,
     view: vec3<f32>,
     valid: bool,
 }
 
-fn load_point(coord: vec2<u32>, size: vec2<u32>) -> Point {
-    let position = load_position(coord, size);
-    let view = (frame.view * vec4<f32>(position.xyz, 1.0)).xyz;
-    return Point(position.xyz, view, position.w > 0.0);
+fn load_point(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Point {
+    var point = Point(vec3<f32>(0.0), vec3<f32>(0.0), false);
+    if all(coord < size) {
+        let p = load_gbuffer_point(coord, s);
+        point = Point(p.world, (frame.view * vec4<f32>(p.world, 1.0)).xyz, p.valid);
+    }
+    return point;
 }
 
-fn load_surface(coord: vec2<u32>, size: vec2<u32>) -> Texel {
+fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Texel {
     var texel: Texel;
-    let position = load_position(coord, size);
-    texel.valid = position.w > 0.0;
-    if texel.valid {
-        let normal = textureLoad(gbuffer_normal, coord, 0);
-        let albedo = textureLoad(gbuffer_albedo, coord, 0);
-        let p = position.xyz;
-        texel.surface = Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb, albedo.a, normal.w);
+    texel.valid = false;
+    if all(coord < size) {
+        let point = load_gbuffer_point(coord, s);
+        texel.valid = point.valid;
+        if texel.valid {
+            let normal = textureLoad(gbuffer_normal, coord, s);
+            let albedo = textureLoad(gbuffer_albedo, coord, s);
+            let p = point.world;
+            texel.surface = Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb, albedo.a, normal.w);
+        }
     }
     return texel;
+}
+
+// Whether pixel `coord` is an edge pixel of the frame (false off screen).
+fn is_edge(coord: vec2<u32>, size: vec2<u32>) -> bool {
+    return SAMPLES > 1u && all(coord < size) && is_edge_pixel(coord);
+}
+
+// The radiance of a shaded sample: ambient plus the lights' sum; none for background.
+fn sample_color(texel: Texel, total: vec3<f32>) -> vec3<f32> {
+    return select(vec3<f32>(0.0), ambient_term(frame.ambient, texel.surface) + total, texel.valid);
+}
+
+// Adds a sample's colour to an edge pixel's resolve: rgb the weighted sum, w the weights.
+// The weight 1 / (1 + luminance) is the tonemap-aware one (Karis): the mean of c / (1 + l(c))
+// is what a Reinhard-like tonemap sees, so an edge against a bright light does not alias
+// again after the tonemap.
+fn resolve_add(sum: vec4<f32>, color: vec3<f32>) -> vec4<f32> {
+    let weight = 1.0 / (1.0 + dot(color, vec3<f32>(0.2126, 0.7152, 0.0722)));
+    return sum + vec4<f32>(color * weight, weight);
 }
 
 // Pixel k of invocation `index`. An invocation has a SPAN x SPAN block of neighbours in one
@@ -231,42 +269,133 @@ fn pixel_coord(group: vec3<u32>, index: u32, k: u32) -> vec2<u32> {
     return group.xy * TILE_SIZE + cell_origin + block_origin + vec2<u32>(k % SPAN, k / SPAN);
 }
 
-fn write_pixel(coord: vec2<u32>, size: vec2<u32>, texel: Texel, total: vec3<f32>) {
+// Writes a pixel's radiance and the samples it shaded.
+fn write_pixel(coord: vec2<u32>, size: vec2<u32>, color: vec3<f32>, samples: u32) {
     if all(coord < size) {
-        var color = vec3<f32>(0.0);
-        if texel.valid {
-            color = ambient_term(frame.ambient, texel.surface) + total;
-        }
-        textureStore(hdr_output, coord, vec4<f32>(color, 1.0));
+        textureStore(hdr_output, coord, vec4<f32>(color, f32(samples)));
     }
 }
 
-// Adds the listed lights of each pixel's cell, in list order, and writes the pixels when
-// `last`. The surfaces are read again here rather than kept from before the barriers: values
+// The pixel and sample of entry `entry` of the tile's sample list: entries 0..EXTRA_SAMPLES-1
+// are samples 1.. of the first edge pixel of the first invocation that has one, and so on.
+struct ListedSample {
+    coord: vec2<u32>,
+    sample: u32,
+}
+
+fn listed_sample(group: vec3<u32>, entry: u32) -> ListedSample {
+    let ordinal = entry / ENTRIES_PER_EDGE;
+    // The invocation whose edge pixels hold `ordinal`: the last whose count before it is at
+    // most `ordinal` (a binary search of the prefix sum).
+    var lo = 0u;
+    var hi = INVOCATIONS - 1u;
+    while lo < hi {
+        let mid = (lo + hi + 1u) / 2u;
+        if edges_before[mid] <= ordinal {
+            lo = mid;
+        } else {
+            hi = mid - 1u;
+        }
+    }
+    var bits = edge_bits[lo];
+    for (var k = edges_before[lo]; k < ordinal; k++) {
+        bits &= bits - 1u;
+    }
+    return ListedSample(pixel_coord(group, lo, countTrailingZeros(bits)), 1u + entry % ENTRIES_PER_EDGE);
+}
+
+// Adds the listed lights of `cell` (entries of the tile list below `length`) to `total`.
+fn add_cell_lights(texel: Texel, cell: u32, length: u32, total: vec3<f32>, specular_tint: bool) -> vec3<f32> {
+    // Off-screen and background samples shade nothing: their loop is empty.
+    let words = select(0u, (length + 31u) / 32u, texel.valid);
+    var sum = total;
+    for (var word = 0u; word < words; word++) {
+        var bits = atomicLoad(&cell_masks[cell][word]);
+        while bits != 0u {
+            let entry = word * 32u + countTrailingZeros(bits);
+            bits &= bits - 1u;
+            sum += light_contribution(lights[tile_list[entry]], texel.surface, specular_tint);
+        }
+    }
+    return sum;
+}
+
+// Adds the listed lights of each pixel's cell, in list order, to its first sample, and of
+// this invocation's share of the sample list (entries index, index + INVOCATIONS, ...) to
+// theirs. When `last`, simple pixels are written and the totals become colours, for the
+// resolve. The surfaces are read again here rather than kept from before the barriers: values
 // held across a barrier are spilled on some devices (lavapipe), which made shading twice as
 // slow.
-fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, totals: ptr<function, array<vec3<f32>, PIXELS>>, last: bool) {
+fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, entries: u32, totals: ptr<function, array<vec3<f32>, PIXELS>>, sample_totals: ptr<function, array<vec3<f32>, ENTRY_SLOTS>>, last: bool) {
     let specular_tint = frame.specular_tint != 0u;
+    let edges = edge_bits[index];
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
-        let texel = load_surface(coord, size);
-        let cell = cell_of(coord);
-        // Off-screen and background pixels shade nothing: their loop is empty.
-        let words = select(0u, (length + 31u) / 32u, texel.valid);
-        var total = (*totals)[k];
-        for (var word = 0u; word < words; word++) {
-            var bits = atomicLoad(&cell_masks[cell][word]);
-            while bits != 0u {
-                let entry = word * 32u + countTrailingZeros(bits);
-                bits &= bits - 1u;
-                total += light_contribution(lights[tile_list[entry]], texel.surface, specular_tint);
-            }
-        }
+        let texel = load_surface(coord, size, 0u);
+        let total = add_cell_lights(texel, cell_of(coord), length, (*totals)[k], specular_tint);
         if last {
-            write_pixel(coord, size, texel, total);
+            let color = sample_color(texel, total);
+            (*totals)[k] = color;
+            if (edges & (1u << k)) == 0u {
+                write_pixel(coord, size, color, 1u);
+            }
         } else {
             (*totals)[k] = total;
         }
+    }
+    for (var t = 0u; index + t * INVOCATIONS < entries; t++) {
+        let listed = listed_sample(group, index + t * INVOCATIONS);
+        let texel = load_surface(listed.coord, size, listed.sample);
+        let total = add_cell_lights(texel, cell_of(listed.coord), length, (*sample_totals)[t], specular_tint);
+        (*sample_totals)[t] = select(total, sample_color(texel, total), last);
+    }
+}
+
+// Writes the edge pixels: each owner adds its pixels' listed samples, in sample order, to its
+// first sample's colour. The listed colours reach their owners through the tile list's
+// memory (no longer needed), RESOLVE_BATCH entries at a time.
+fn resolve_edges(group: vec3<u32>, index: u32, size: vec2<u32>, entries: u32, colors: ptr<function, array<vec3<f32>, PIXELS>>, sample_colors: ptr<function, array<vec3<f32>, ENTRY_SLOTS>>) {
+    let edges = edge_bits[index];
+    var sums: array<vec4<f32>, PIXELS>;
+    for (var k = 0u; k < PIXELS; k++) {
+        sums[k] = resolve_add(vec4<f32>(0.0), (*colors)[k]);
+    }
+    let batches = (entries + RESOLVE_BATCH - 1u) / RESOLVE_BATCH;
+    for (var b = 0u; b < batches; b++) {
+        let first = b * RESOLVE_BATCH;
+        // Everyone is done with the tile list (or the previous batch).
+        workgroupBarrier();
+        for (var t = 0u; index + t * INVOCATIONS < entries; t++) {
+            let entry = index + t * INVOCATIONS;
+            if entry >= first && entry < first + RESOLVE_BATCH {
+                let color = (*sample_colors)[t];
+                for (var c = 0u; c < 3u; c++) {
+                    tile_list[(entry - first) * 3u + c] = bitcast<u32>(color[c]);
+                }
+            }
+        }
+        workgroupBarrier();
+        var bits = edges;
+        var ordinal = edges_before[index];
+        while bits != 0u {
+            let k = countTrailingZeros(bits);
+            bits &= bits - 1u;
+            let entry = ordinal * EXTRA_SAMPLES;
+            if entry >= first && entry < first + RESOLVE_BATCH {
+                for (var e = 0u; e < EXTRA_SAMPLES; e++) {
+                    let word = (entry + e - first) * 3u;
+                    let color = vec3<f32>(bitcast<f32>(tile_list[word]), bitcast<f32>(tile_list[word + 1u]), bitcast<f32>(tile_list[word + 2u]));
+                    sums[k] = resolve_add(sums[k], color);
+                }
+            }
+            ordinal += 1u;
+        }
+    }
+    var bits = edges;
+    while bits != 0u {
+        let k = countTrailingZeros(bits);
+        bits &= bits - 1u;
+        write_pixel(pixel_coord(group, index, k), size, sums[k].rgb / sums[k].w, SAMPLES);
     }
 }
 
@@ -375,19 +504,33 @@ fn count_and_clear_cells(index: u32, length: u32, cell_lights: ptr<function, u32
     }
 }
 
-// The reference: every pixel visits every light, in index order, with the same shading code.
+// The reference: every sample shaded visits every light, in index order, with the same
+// shading code, the same edge test and the same resolve.
 fn brute_force(group: vec3<u32>, index: u32, size: vec2<u32>) {
-    let specular_tint = frame.specular_tint != 0u;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
-        let texel = load_surface(coord, size);
-        var total = vec3<f32>(0.0);
-        let count = select(0u, frame.light_count, texel.valid);
-        for (var i = 0u; i < count; i++) {
-            total += light_contribution(lights[i], texel.surface, specular_tint);
+        let color = shade_every_light(coord, size, 0u);
+        if is_edge(coord, size) {
+            var sum = resolve_add(vec4<f32>(0.0), color);
+            for (var s = 1u; s < SAMPLES; s++) {
+                sum = resolve_add(sum, shade_every_light(coord, size, s));
+            }
+            write_pixel(coord, size, sum.rgb / sum.w, SAMPLES);
+        } else {
+            write_pixel(coord, size, color, 1u);
         }
-        write_pixel(coord, size, texel, total);
     }
+}
+
+fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32) -> vec3<f32> {
+    let specular_tint = frame.specular_tint != 0u;
+    let texel = load_surface(coord, size, s);
+    var total = vec3<f32>(0.0);
+    let count = select(0u, frame.light_count, texel.valid);
+    for (var i = 0u; i < count; i++) {
+        total += light_contribution(lights[i], texel.surface, specular_tint);
+    }
+    return sample_color(texel, total);
 }
 
 // Empties every workgroup variable that is filled by atomics.
@@ -417,16 +560,22 @@ fn bound_cells(group: vec3<u32>, index: u32, size: vec2<u32>) {
     var view_lo = vec3<f32>(3.0e38);
     var view_hi = vec3<f32>(-3.0e38);
     var occupied = false;
+    var edges = 0u;
     for (var k = 0u; k < PIXELS; k++) {
-        let point = load_point(pixel_coord(group, index, k), size);
-        if point.valid {
-            world_lo = min(world_lo, point.world);
-            world_hi = max(world_hi, point.world);
-            view_lo = min(view_lo, point.view);
-            view_hi = max(view_hi, point.view);
-            occupied = true;
+        let coord = pixel_coord(group, index, k);
+        for (var s = 0u; s < SAMPLES; s++) {
+            let point = load_point(coord, size, s);
+            if point.valid {
+                world_lo = min(world_lo, point.world);
+                world_hi = max(world_hi, point.world);
+                view_lo = min(view_lo, point.view);
+                view_hi = max(view_hi, point.view);
+                occupied = true;
+            }
         }
+        edges |= u32(is_edge(coord, size)) << k;
     }
+    edge_bits[index] = edges;
     let cell = cell_of(pixel_coord(group, index, 0u));
     if occupied {
         let o = cell * 6u;
@@ -441,6 +590,15 @@ fn bound_cells(group: vec3<u32>, index: u32, size: vec2<u32>) {
     if index < CELLS {
         boxes[1u + index] = decode_cell(index);
     }
+    // The sample list's prefix sum, by an invocation that decodes no cell where there is one.
+    if index == INVOCATIONS - 1u {
+        var count = 0u;
+        for (var i = 0u; i < INVOCATIONS; i++) {
+            edges_before[i] = count;
+            count += countOneBits(edge_bits[i]);
+        }
+        edges_before[INVOCATIONS] = count;
+    }
     workgroupBarrier();
     if index == 0u {
         var tile: TileBox;
@@ -454,9 +612,11 @@ fn bound_cells(group: vec3<u32>, index: u32, size: vec2<u32>) {
         let box = boxes[1u + cell];
         var slices = 0u;
         for (var k = 0u; k < PIXELS; k++) {
-            let point = load_point(pixel_coord(group, index, k), size);
-            if point.valid {
-                slices |= 1u << depth_slice(point.view.z, box);
+            for (var s = 0u; s < SAMPLES; s++) {
+                let point = load_point(pixel_coord(group, index, k), size, s);
+                if point.valid {
+                    slices |= 1u << depth_slice(point.view.z, box);
+                }
             }
         }
         atomicOr(&cell_slices[cell], slices);
@@ -479,6 +639,8 @@ fn cull_and_shade(group: vec3<u32>, index: u32, size: vec2<u32>, tile: TileBox) 
     let light_count = select(0u, frame.light_count, tile.occupied);
     let eye_l1 = camera_l1();
     var totals: array<vec3<f32>, PIXELS>;
+    var sample_totals: array<vec3<f32>, ENTRY_SLOTS>;
+    let entries = workgroupUniformLoad(&edges_before[INVOCATIONS]) * EXTRA_SAMPLES;
     var tile_lights = 0u;
     var cell_lights = 0u;
     // The coarse tile's first word in the binning masks.
@@ -500,15 +662,16 @@ fn cull_and_shade(group: vec3<u32>, index: u32, size: vec2<u32>, tile: TileBox) 
         }
         // The list is nearly full and lights remain (a tile touched by very many lights):
         // shade what it holds, then empty it.
-        shade_cells(group, index, size, length, &totals, false);
+        shade_cells(group, index, size, length, entries, &totals, &sample_totals, false);
         tile_lights += length;
         count_and_clear_cells(index, length, &cell_lights, true);
         length = 0u;
         workgroupBarrier();
     }
-    shade_cells(group, index, size, length, &totals, true);
+    shade_cells(group, index, size, length, entries, &totals, &sample_totals, true);
     tile_lights += length;
     count_and_clear_cells(index, length, &cell_lights, false);
+    resolve_edges(group, index, size, entries, &totals, &sample_totals);
     return Counts(tile_lights, cell_lights);
 }
 

@@ -1,9 +1,12 @@
 // markers.wgsl — a small glowing disc at every point and spot light, so the lights themselves
-// can be seen: one instanced draw of camera-facing quads, depth-tested against the G-buffer's
-// depth and added into the HDR image after lighting and before the tonemap. Directional lights
-// have no position and draw nothing.
+// can be seen: one instanced draw of camera-facing quads, added into the HDR image after
+// lighting and before the tonemap. Directional lights have no position and draw nothing.
+//
+// The shader tests depth itself, against every sample of the G-buffer's depth (group 1,
+// gbuffer_samples.wgsl): a disc shows in proportion to the samples it is in front of, so its
+// occluded edge is as smooth as the geometry's.
 
-@group(1) @binding(0) var<storage, read> lights: array<GpuLight>;
+@group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
 
 // Radius of a marker in pixels at 720 lines; it scales with the render height.
 const MARKER_RADIUS: f32 = 3.0;
@@ -45,7 +48,12 @@ fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
     if r2 > 1.0 {
         discard;
     }
+    let coord = vec2<u32>(in.clip.xy);
+    var visible = 0u;
+    for (var s = 0u; s < SAMPLES; s++) {
+        visible += u32(in.clip.z < textureLoad(gbuffer_depth, coord, s));
+    }
     // A bright core fading to nothing at the edge.
-    let glow = (1.0 - r2) * (1.0 - r2);
+    let glow = (1.0 - r2) * (1.0 - r2) * f32(visible) / f32(SAMPLES);
     return vec4<f32>(in.color * glow, 0.0);
 }

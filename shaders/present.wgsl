@@ -10,11 +10,10 @@
 // The largest finite half float: the HDR image cannot hold more.
 const MAX_HDR: f32 = 65504.0;
 
-@group(1) @binding(0) var hdr_image: texture_2d<f32>;
-@group(1) @binding(1) var gbuffer_position: texture_2d<f32>;
-@group(1) @binding(2) var gbuffer_normal: texture_2d<f32>;
-@group(1) @binding(3) var gbuffer_albedo: texture_2d<f32>;
-@group(1) @binding(4) var<storage, read> tile_stats: array<u32>;
+// The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl); the debug views show its
+// first sample.
+@group(1) @binding(4) var hdr_image: texture_2d<f32>;
+@group(1) @binding(5) var<storage, read> tile_stats: array<u32>;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
@@ -87,7 +86,7 @@ fn number_pixel(value: u32, origin: vec2<f32>, p: vec2<f32>) -> bool {
 
 // The heatmap: each pixel coloured by the lights its 8x8 cell of its tile shades, and a legend
 // in the bottom-left corner (the colour scale from 0 to heatmap_max, with both numbers).
-fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
+fn heatmap(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
     let size = textureDimensions(hdr_image);
     let p = vec2<f32>(coord) + 0.5;
     let bar = vec4<f32>(16.0, f32(size.y) - 28.0, 272.0, f32(size.y) - 16.0);
@@ -100,7 +99,7 @@ fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
     if number_pixel(0u, vec2<f32>(bar.x, label_y), p) || number_pixel(frame.heatmap_max, vec2<f32>(bar.z - 24.0, label_y), p) {
         return vec3<f32>(1.0);
     }
-    if position.w <= 0.0 {
+    if !point.valid {
         return vec3<f32>(0.1);
     }
     // The lighting pass's statistics (tile_stats.wgsl).
@@ -111,26 +110,26 @@ fn heatmap(coord: vec2<u32>, position: vec4<f32>) -> vec3<f32> {
 }
 
 fn debug_color(coord: vec2<u32>) -> vec3<f32> {
-    let position = textureLoad(gbuffer_position, coord, 0);
+    let point = load_gbuffer_point(coord, 0u);
     if frame.debug_view == VIEW_HEATMAP {
-        return heatmap(coord, position);
+        return heatmap(coord, point);
     }
-    if position.w <= 0.0 {
+    if !point.valid {
         return vec3<f32>(0.0);
     }
     switch frame.debug_view {
         case VIEW_POSITION: {
-            return fract(position.xyz * 0.25);
+            return fract(point.world * 0.25);
         }
         case VIEW_NORMAL: {
-            return textureLoad(gbuffer_normal, coord, 0).xyz * 0.5 + 0.5;
+            return textureLoad(gbuffer_normal, coord, 0u).xyz * 0.5 + 0.5;
         }
         case VIEW_ALBEDO: {
-            return textureLoad(gbuffer_albedo, coord, 0).rgb;
+            return textureLoad(gbuffer_albedo, coord, 0u).rgb;
         }
         case VIEW_SHININESS: {
             // Log2 scaled: 1 is black, 4096 white.
-            return vec3<f32>(log2(max(textureLoad(gbuffer_albedo, coord, 0).a, 1.0)) / 12.0);
+            return vec3<f32>(log2(max(textureLoad(gbuffer_albedo, coord, 0u).a, 1.0)) / 12.0);
         }
         default: {
             return vec3<f32>(0.0);

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 
-use crate::render::{Culling, DebugView, GpuTimer, RenderOptions, ShadingMode, TileSize};
+use crate::render::{Culling, DebugView, GpuTimer, Msaa, RenderOptions, ShadingMode, TileSize};
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
 use crate::scene::stage::LightSpread;
@@ -35,6 +35,10 @@ pub struct FrameArgs {
     /// Tile side in pixels: 8, 16 or 32.
     #[arg(long, default_value = "16", allow_hyphen_values = true)]
     pub tile: TileSize,
+    /// G-buffer samples a pixel: 1, or 4 (anti-aliased edges: the lighting pass shades edge
+    /// pixels at every sample).
+    #[arg(long, default_value = "1")]
+    pub msaa: Msaa,
     /// Seed of the random lights (and of their motion).
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,

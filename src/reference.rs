@@ -120,7 +120,8 @@ pub fn shade(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
 }
 
 impl GBufferImage {
-    /// The surface at pixel `index` (row-major), `None` for background.
+    /// The surface at record `index` (sample-major, then row-major: `index < width * height`
+    /// is a pixel's first sample), `None` for background.
     pub fn surface(&self, index: usize) -> Option<Surface> {
         let p = self.position[index];
         if p[3] <= 0.0 {
@@ -146,6 +147,41 @@ pub fn shade_gbuffer(gbuffer: &GBufferImage, inputs: &ShadingInputs) -> Vec<DVec
             gbuffer
                 .surface(i)
                 .map_or(DVec3::ZERO, |s| shade(&s, inputs))
+        })
+        .collect()
+}
+
+/// The weight of a sample's colour in an edge pixel's resolve, the lighting pass's
+/// `resolve_add`: 1 / (1 + luminance), the tonemap-aware weight.
+pub fn resolve_weight(c: DVec3) -> f64 {
+    1.0 / (1.0 + c.dot(DVec3::new(0.2126, 0.7152, 0.0722)))
+}
+
+/// The expected HDR colour of every pixel of a multisampled G-buffer: its first sample's
+/// colour, or where `edge(pixel)` the weighted mean ([`resolve_weight`]) of all its samples'.
+pub fn shade_resolved(
+    gbuffer: &GBufferImage,
+    inputs: &ShadingInputs,
+    edge: impl Fn(usize) -> bool,
+) -> Vec<DVec3> {
+    let pixels = (gbuffer.width * gbuffer.height) as usize;
+    let colour = |i: usize| {
+        gbuffer
+            .surface(i)
+            .map_or(DVec3::ZERO, |s| shade(&s, inputs))
+    };
+    (0..pixels)
+        .map(|p| {
+            if !edge(p) {
+                return colour(p);
+            }
+            let (sum, weights) = (0..gbuffer.samples as usize)
+                .map(|s| colour(s * pixels + p))
+                .fold((DVec3::ZERO, 0.0), |(sum, weights), c| {
+                    let w = resolve_weight(c);
+                    (sum + c * w, weights + w)
+                });
+            sum / weights
         })
         .collect()
 }

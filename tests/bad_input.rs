@@ -9,7 +9,7 @@ use std::process::Command;
 use common::gpu;
 use glam::Vec3;
 use tilelight::error::{CameraError, MaterialError, MeshError, SceneError};
-use tilelight::render::{RendererConfig, TileSize, OFFSCREEN_FORMAT};
+use tilelight::render::{Msaa, RendererConfig, TileSize, OFFSCREEN_FORMAT};
 use tilelight::scene::{generated, LightKind};
 use tilelight::{Error, Light, LightError, Renderer};
 
@@ -174,6 +174,7 @@ fn invalid_lights_are_rejected_with_their_index_and_cause() {
         height: 64,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
     };
     let renderer = Renderer::new(&gpu.device, config).unwrap();
     let mut gpu_scene = renderer
@@ -274,6 +275,7 @@ fn impossible_sizes_are_errors() {
             height,
             output_format: OFFSCREEN_FORMAT,
             tile_size: TileSize::Px16,
+            msaa: Msaa::X1,
         };
         match Renderer::new(&gpu.device, config) {
             Err(Error::InvalidSize {
@@ -290,6 +292,7 @@ fn impossible_sizes_are_errors() {
         height: 64,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
     };
     let mut renderer = Renderer::new(&gpu.device, config).unwrap();
     assert!(matches!(
@@ -318,6 +321,7 @@ fn more_lights_than_the_device_holds_is_an_error_naming_the_limit() {
         height: 32,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
     };
     let renderer = Renderer::new(&device, config).unwrap();
     let mut scene = generated::builtin("grid", 1000, 3).unwrap();

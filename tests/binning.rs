@@ -8,8 +8,8 @@ use glam::{Mat4, Vec3, Vec4Swizzles};
 use tilelight::render::binning::COARSE_SIZE;
 use tilelight::render::constants::LIGHTS_PER_ROUND;
 use tilelight::render::{
-    BinningMasks, Culling, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize,
-    OFFSCREEN_FORMAT,
+    BinningMasks, Culling, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
+    TileSize, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::{generated, LightKind};
 use tilelight::{Light, Scene};
@@ -24,6 +24,7 @@ fn renderer(gpu: &tilelight::gpu::GpuContext) -> Renderer {
         height: HEIGHT,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
     };
     Renderer::new(&gpu.device, config).expect("renderer")
 }

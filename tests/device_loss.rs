@@ -8,7 +8,7 @@ use std::process::Command;
 
 use tilelight::error::Error;
 use tilelight::render::OFFSCREEN_FORMAT;
-use tilelight::render::{OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
+use tilelight::render::{Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
 use tilelight::scene::generated;
 
 fn config() -> RendererConfig {
@@ -17,6 +17,7 @@ fn config() -> RendererConfig {
         height: 48,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
     }
 }
 

@@ -6,7 +6,7 @@ mod common;
 use glam::Vec3;
 use tilelight::gpu::{select_adapter, ErrorLog};
 use tilelight::render::readback::read_texture;
-use tilelight::render::{OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
+use tilelight::render::{Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
 use tilelight::scene::generated;
 use tilelight::Light;
 
@@ -48,6 +48,7 @@ fn renders_into_the_callers_texture_with_the_callers_encoder() {
             height,
             output_format: target.format(),
             tile_size: TileSize::Px16,
+            msaa: Msaa::X1,
         },
     )
     .unwrap();
@@ -119,6 +120,7 @@ fn resize_and_light_updates_keep_working() {
         height: 48,
         output_format: tilelight::render::OFFSCREEN_FORMAT,
         tile_size: TileSize::Px32,
+        msaa: Msaa::X1,
     };
     let mut renderer = Renderer::new(&gpu.device, config).unwrap();
     let mut gpu_scene = renderer

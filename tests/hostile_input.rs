@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 use base64::Engine;
 use glam::{Mat4, Vec3};
 use tilelight::error::{GltfError, MeshError};
-use tilelight::render::{RendererConfig, TileSize, OFFSCREEN_FORMAT};
+use tilelight::render::{Msaa, RendererConfig, TileSize, OFFSCREEN_FORMAT};
 use tilelight::scene::gltf_import::{self, load_slice, ImportBudget, ImportOptions};
 use tilelight::scene::{Material, Mesh};
 use tilelight::{Camera, Error, Renderer, Scene};
@@ -411,6 +411,7 @@ fn what_the_device_cannot_hold_is_named_before_upload() {
             height: 32,
             output_format: OFFSCREEN_FORMAT,
             tile_size: TileSize::Px16,
+            msaa: Msaa::X1,
         },
     )
     .unwrap();

@@ -19,7 +19,7 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use tilelight::error::{Error, LightError};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    Culling, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize, OFFSCREEN_FORMAT,
+    Culling, Msaa, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated;
 use tilelight::{Camera, Light, Scene};
@@ -279,6 +279,7 @@ impl Bench {
                     height,
                     output_format: OFFSCREEN_FORMAT,
                     tile_size: tile,
+                    msaa: Msaa::X1,
                 },
             )?),
         };

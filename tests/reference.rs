@@ -3,10 +3,10 @@
 
 mod common;
 
-use common::{gpu, render, save_for_review};
+use common::{config, gpu, render, render_at, save_for_review};
 use glam::{DVec3, Vec3};
 use tilelight::reference::{self, ShadingInputs};
-use tilelight::render::{RenderOptions, ShadingMode, TileSize, Tonemap};
+use tilelight::render::{Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
 use tilelight::scene::generated;
 use tilelight::{Light, Scene};
 
@@ -110,6 +110,63 @@ fn lighting_pass_matches_cpu_reference() {
                 );
             }
         }
+    }
+}
+
+/// At four samples: every sample the GPU shaded (the first of a simple pixel, all four of an
+/// edge pixel, as its alpha says), shaded on the CPU from the read-back samples and resolved
+/// with the same weight.
+#[test]
+fn lighting_pass_at_four_samples_matches_cpu_reference() {
+    let gpu = gpu();
+    let scene = every_light_type();
+    let (width, height) = (257, 161);
+    for mode in [ShadingMode::Tiled, ShadingMode::BruteForce] {
+        let options = RenderOptions {
+            mode,
+            ..Default::default()
+        };
+        let frame = render_at(
+            &gpu,
+            &scene,
+            config(width, height, TileSize::Px16, Msaa::X4),
+            &options,
+        );
+        assert_eq!(frame.gbuffer.samples, 4);
+        let inputs = ShadingInputs {
+            lights: &scene.lights,
+            ambient: scene.ambient.as_dvec3(),
+            eye: scene.camera.eye.as_dvec3(),
+            specular_tint: false,
+        };
+        let edges: Vec<bool> = frame.hdr.pixels().map(|p| p[3] == 4.0).collect();
+        let expected = reference::shade_resolved(&frame.gbuffer, &inputs, |p| edges[p]);
+        let edge_count = edges.iter().filter(|&&e| e).count();
+        assert!(
+            edge_count > 200,
+            "{mode:?}: only {edge_count} edge pixels in a scene of boxes"
+        );
+        let mut worst = (0.0f64, 0usize);
+        for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
+            let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+            let error = ((got - *want).abs() / want.abs().max(DVec3::splat(FLOOR))).max_element();
+            if error > worst.0 {
+                worst = (error, i);
+            }
+        }
+        let (x, y) = (worst.1 % width as usize, worst.1 / width as usize);
+        println!(
+            "{mode:?}, 4 samples: {edge_count} edge pixels; worst relative error {:.2e} at ({x}, {y})",
+            worst.0
+        );
+        assert!(
+            worst.0 <= LIMIT,
+            "{mode:?} at 4 samples: relative error {:.3e} at ({x}, {y}): GPU {:?}, CPU {:?}; image {}",
+            worst.0,
+            frame.hdr.pixel(x as u32, y as u32),
+            expected[worst.1],
+            save_for_review("reference-msaa-gpu", &frame.image).display()
+        );
     }
 }
 

@@ -70,12 +70,14 @@ fn rust_structs_match_wgsl_layouts() {
     let gbuffer = parse(&ShaderVariant::GBuffer).unwrap();
     let lighting = parse(&ShaderVariant::Lighting {
         tile: Default::default(),
+        msaa: Default::default(),
         mode: Default::default(),
         culling: Default::default(),
     })
     .unwrap();
     let present = parse(&ShaderVariant::Present {
         tile: TileSize::Px16,
+        msaa: Default::default(),
         encode_srgb: true,
         debug_views: false,
     })
@@ -85,6 +87,7 @@ fn rust_structs_match_wgsl_layouts() {
         [
             view_proj,
             view,
+            inverse_view_proj,
             camera_position,
             light_count,
             ambient,

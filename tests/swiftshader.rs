@@ -8,7 +8,7 @@ mod common;
 use std::process::Command;
 
 use common::culling::{brute, edge_case_scene, every_variant_equals, seeded_scene, tiled};
-use tilelight::render::{Culling, TileSize};
+use tilelight::render::{Culling, Msaa, TileSize};
 
 /// SwiftShader's Vulkan driver manifest, from Debian's `chromium-common`.
 const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
@@ -46,13 +46,15 @@ fn on_swiftshader() {
         ("seeded", seeded_scene(3, 1500)),
         ("edges", edge_case_scene()),
     ] {
-        let reference = brute(&gpu, &scene);
-        for tile in [TileSize::Px8, TileSize::Px16, TileSize::Px32] {
-            every_variant_equals(&gpu, name, &scene, tile, &reference);
+        for msaa in Msaa::ALL {
+            let reference = brute(&gpu, &scene, msaa);
+            for tile in [TileSize::Px8, TileSize::Px16, TileSize::Px32] {
+                every_variant_equals(&gpu, name, &scene, tile, msaa, &reference);
+            }
         }
         for culling in Culling::ALL {
-            let first = tiled(&gpu, &scene, TileSize::Px16, culling);
-            let second = tiled(&gpu, &scene, TileSize::Px16, culling);
+            let first = tiled(&gpu, &scene, TileSize::Px16, culling, Msaa::X4);
+            let second = tiled(&gpu, &scene, TileSize::Px16, culling, Msaa::X4);
             assert!(
                 first.hdr.bits == second.hdr.bits && first.tile_stats == second.tile_stats,
                 "{name}: two {} frames differ",

@@ -10,7 +10,7 @@ use glam::{Mat4, Vec3};
 use tilelight::gpu::GpuContext;
 use tilelight::render::mipmaps::level_count;
 use tilelight::render::readback::read_texture_level;
-use tilelight::render::{RenderOptions, RendererConfig, TileSize, OFFSCREEN_FORMAT};
+use tilelight::render::{Msaa, RenderOptions, RendererConfig, TileSize, OFFSCREEN_FORMAT};
 use tilelight::scene::{BaseColorTexture, Material, Mesh, MipFilter, SamplerDesc, TextureImage};
 use tilelight::{Camera, GpuScene, Renderer, Scene};
 
@@ -96,6 +96,7 @@ fn upload(gpu: &GpuContext, scene: &Scene) -> GpuScene {
         height: 8,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
     };
     let renderer = Renderer::new(&gpu.device, config).unwrap();
     renderer

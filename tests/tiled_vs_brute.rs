@@ -1,14 +1,14 @@
 //! Tiled shading must equal the brute-force reference with every culling variant (flat,
-//! binned, binned-depth): culling is conservative, no tile list overflows, and the light order
-//! is the same, so the HDR output is expected bit-identical (one unit in the last place of
-//! Rgba16Float is allowed).
+//! binned, binned-depth), at one sample a pixel and at four: culling is conservative, no tile
+//! list overflows, the light order is the same, and at four samples both shade the same edge
+//! pixels' samples and resolve them alike, so the HDR output is bit-identical.
 
 mod common;
 
 use common::culling::{brute, edge_case_scene, every_variant_equals, seeded_scene, tiled, WIDTH};
 use common::gpu;
 use glam::Vec3;
-use tilelight::render::{Culling, TileSize};
+use tilelight::render::{Culling, Msaa, TileSize};
 use tilelight::scene::generated;
 
 #[test]
@@ -16,16 +16,13 @@ fn tiled_equals_brute_force_on_seeded_random_scenes() {
     let gpu = gpu();
     for seed in 1..=5 {
         let scene = seeded_scene(seed, 2000 + seed as usize * 37);
-        let reference = brute(&gpu, &scene);
-        every_variant_equals(
-            &gpu,
-            &format!("seed-{seed}"),
-            &scene,
-            TileSize::Px16,
-            &reference,
-        );
+        for msaa in Msaa::ALL {
+            let reference = brute(&gpu, &scene, msaa);
+            let name = format!("seed-{seed}");
+            every_variant_equals(&gpu, &name, &scene, TileSize::Px16, msaa, &reference);
+        }
         // Culling did real work: the mean tile shades far fewer lights than exist.
-        let (mean, _) = tiled(&gpu, &scene, TileSize::Px16, Culling::Binned)
+        let (mean, _) = tiled(&gpu, &scene, TileSize::Px16, Culling::Binned, Msaa::X1)
             .tile_stats
             .mean_max();
         assert!(
@@ -46,8 +43,17 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
     // More lights than the 2048-entry tile list holds: the list fills, is shaded and emptied,
     // and the last round of culling is partial.
     scene.lights = field.generate(2100, 99);
-    let reference = brute(&gpu, &scene);
-    every_variant_equals(&gpu, "adversarial", &scene, TileSize::Px16, &reference);
+    for msaa in Msaa::ALL {
+        let reference = brute(&gpu, &scene, msaa);
+        every_variant_equals(
+            &gpu,
+            "adversarial",
+            &scene,
+            TileSize::Px16,
+            msaa,
+            &reference,
+        );
+    }
 
     // Every tile with geometry shaded all 2100 lights: nothing was capped or dropped. Spots
     // may be culled by their cone, so count the point lights only as a lower bound.
@@ -56,7 +62,7 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
         .iter()
         .filter(|l| matches!(l.kind, tilelight::scene::LightKind::Point { .. }))
         .count() as u32;
-    let counts = &tiled(&gpu, &scene, TileSize::Px16, Culling::Binned).tile_stats;
+    let counts = &tiled(&gpu, &scene, TileSize::Px16, Culling::Binned, Msaa::X1).tile_stats;
     assert!(counts.has_geometry.iter().filter(|&&g| g).count() > 100);
     let tiles_with_geometry = counts
         .lights
@@ -76,11 +82,13 @@ fn tiled_equals_brute_force_when_every_light_covers_every_tile() {
 fn tiled_equals_brute_force_for_every_tile_size() {
     let gpu = gpu();
     let scene = seeded_scene(11, 600);
-    let reference = brute(&gpu, &scene);
-    for tile in TileSize::ALL {
-        every_variant_equals(&gpu, "tile", &scene, tile, &reference);
-        let frame = tiled(&gpu, &scene, tile, Culling::Binned);
-        assert_eq!(frame.tiles_x, WIDTH.div_ceil(tile.pixels()));
+    for msaa in Msaa::ALL {
+        let reference = brute(&gpu, &scene, msaa);
+        for tile in TileSize::ALL {
+            every_variant_equals(&gpu, "tile", &scene, tile, msaa, &reference);
+            let frame = tiled(&gpu, &scene, tile, Culling::Binned, msaa);
+            assert_eq!(frame.tiles_x, WIDTH.div_ceil(tile.pixels()));
+        }
     }
 }
 
@@ -88,13 +96,14 @@ fn tiled_equals_brute_force_for_every_tile_size() {
 fn tiled_output_is_identical_run_to_run() {
     let gpu = gpu();
     let scene = seeded_scene(7, 1500);
-    for culling in Culling::ALL {
-        let first = tiled(&gpu, &scene, TileSize::Px16, culling);
-        let second = tiled(&gpu, &scene, TileSize::Px16, culling);
+    for (culling, msaa) in Culling::ALL.into_iter().zip([Msaa::X1, Msaa::X4, Msaa::X4]) {
+        let first = tiled(&gpu, &scene, TileSize::Px16, culling, msaa);
+        let second = tiled(&gpu, &scene, TileSize::Px16, culling, msaa);
         assert!(
             first.hdr.bits == second.hdr.bits,
-            "two {} renders of one scene differ",
-            culling.name()
+            "two {} renders of one scene at {} samples differ",
+            culling.name(),
+            msaa.name()
         );
         assert_eq!(first.tile_stats, second.tile_stats, "{}", culling.name());
     }
@@ -107,8 +116,10 @@ fn tiled_equals_brute_force_for_lights_at_the_edges_of_binning() {
     for light in &scene.lights {
         light.validate().expect("a valid light");
     }
-    let reference = brute(&gpu, &scene);
-    for tile in TileSize::ALL {
-        every_variant_equals(&gpu, "edges", &scene, tile, &reference);
+    for msaa in Msaa::ALL {
+        let reference = brute(&gpu, &scene, msaa);
+        for tile in TileSize::ALL {
+            every_variant_equals(&gpu, "edges", &scene, tile, msaa, &reference);
+        }
     }
 }

@@ -21,7 +21,7 @@ use serde::Serialize;
 use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
-    Culling, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, RenderTargets, Renderer,
+    Culling, GpuTimer, Msaa, OffscreenTarget, PassTimes, RenderOptions, RenderTargets, Renderer,
     RendererConfig, ShadingMode, Spread, TileSize, CELL_SIZE, LIGHT_BYTES, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, LightField};
@@ -200,6 +200,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                 height,
                 output_format: OFFSCREEN_FORMAT,
                 tile_size: tile,
+                msaa: Msaa::X1,
             };
             let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
             let mut scene = base.clone();
@@ -476,6 +477,7 @@ fn light_update_cost(gpu: &GpuContext) -> UpdateCost {
         height: 64,
         output_format: OFFSCREEN_FORMAT,
         tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
     };
     let renderer = Renderer::new(&gpu.device, config).expect("renderer");
     let mut gpu_scene = renderer

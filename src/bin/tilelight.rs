@@ -241,6 +241,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         height: args.frame.height,
         output_format: OFFSCREEN_FORMAT,
         tile_size: args.frame.tile,
+        msaa: args.frame.msaa,
     };
     let mut renderer = Renderer::new(&gpu.device, config)?;
     // What the device cannot hold is named by the library; the file is named here.

@@ -6,14 +6,64 @@ use std::str::FromStr;
 use crate::error::OptionsError;
 use crate::render::constants::{CELL_SIZE, TILE_STATS_HEADER_WORDS};
 
-/// What a renderer is built for: its size, tile size and the format of the views it renders
-/// into (a surface format or an offscreen one).
+/// What a renderer is built for: its size, tile size, samples a pixel and the format of the
+/// views it renders into (a surface format or an offscreen one).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RendererConfig {
     pub width: u32,
     pub height: u32,
     pub output_format: wgpu::TextureFormat,
     pub tile_size: TileSize,
+    pub msaa: Msaa,
+}
+
+/// Samples a pixel of the G-buffer. At 4 the lighting pass shades a pixel once where its
+/// samples hold one surface and every sample where they do not (an edge), and resolves the
+/// samples with a tonemap-aware weight.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Msaa {
+    #[default]
+    X1,
+    X4,
+}
+
+impl Msaa {
+    pub const ALL: [Self; 2] = [Self::X1, Self::X4];
+
+    pub fn samples(self) -> u32 {
+        match self {
+            Self::X1 => 1,
+            Self::X4 => 4,
+        }
+    }
+
+    /// The name the command lines and reports use: the sample count.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::X1 => "1",
+            Self::X4 => "4",
+        }
+    }
+
+    /// Where each sample lies in its pixel (0..1 from the top-left corner): the centre at one
+    /// sample, WebGPU's standard pattern at four (the same as Vulkan's and Direct3D's). The
+    /// shaders get these as `SAMPLE_OFFSETS` and rebuild each sample's position there.
+    pub fn sample_offsets(self) -> &'static [[f32; 2]] {
+        match self {
+            Self::X1 => &[[0.5, 0.5]],
+            Self::X4 => &[
+                [0.375, 0.125],
+                [0.875, 0.375],
+                [0.125, 0.625],
+                [0.625, 0.875],
+            ],
+        }
+    }
+
+    /// The other sample count.
+    pub fn next(self) -> Self {
+        Self::ALL[(self as usize + 1) % Self::ALL.len()]
+    }
 }
 
 /// Side of a screen tile in pixels. Every tile is one 8x8 workgroup: 1, 2x2 or 4x4 pixels an
@@ -233,7 +283,7 @@ macro_rules! from_name {
         }
     )*};
 }
-from_name!(ShadingMode: "mode", Culling: "culling", Tonemap: "tonemap", DebugView: "view");
+from_name!(ShadingMode: "mode", Culling: "culling", Tonemap: "tonemap", DebugView: "view", Msaa: "msaa");
 
 /// Per-frame choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -298,6 +348,9 @@ mod tests {
         }
         for view in DebugView::ALL {
             assert_eq!(view.name().parse(), Ok(view));
+        }
+        for msaa in Msaa::ALL {
+            assert_eq!(msaa.name().parse(), Ok(msaa));
         }
         assert_eq!("32".parse(), Ok(TileSize::Px32));
         assert_eq!(

@@ -1,5 +1,7 @@
-//! G-buffer pass: rasterises the scene into world position, normal and material targets.
+//! G-buffer pass: rasterises the scene into depth, normal, material and surface targets, at
+//! one or four samples a pixel.
 
+use crate::render::config::Msaa;
 use crate::render::frame::FrameContext;
 use crate::render::gpu_data::Vertex;
 use crate::render::layout::SceneLayouts;
@@ -18,6 +20,7 @@ impl GBufferPass {
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
         scene_layouts: &SceneLayouts,
+        msaa: Msaa,
     ) -> Self {
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("GBufferPass::pipeline_layout"),
@@ -60,15 +63,18 @@ impl GBufferPass {
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: Default::default(),
+            multisample: wgpu::MultisampleState {
+                count: msaa.samples(),
+                ..Default::default()
+            },
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
                 targets: &[
-                    color(targets::POSITION_FORMAT),
                     color(targets::NORMAL_FORMAT),
                     color(targets::ALBEDO_FORMAT),
+                    color(targets::SURFACE_FORMAT),
                 ],
             }),
             multiview_mask: None,
@@ -94,20 +100,16 @@ impl GBufferPass {
         let desc = wgpu::RenderPassDescriptor {
             label: Some(scope::GBUFFER),
             color_attachments: &[
-                clear(&targets.position.view),
                 clear(&targets.normal.view),
                 clear(&targets.albedo.view),
+                clear(&targets.surface.view),
             ],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &targets.depth.view,
                 depth_ops: Some(wgpu::Operations {
+                    // 1.0 marks background for every reader.
                     load: wgpu::LoadOp::Clear(1.0),
-                    // Kept only for the light markers' depth test.
-                    store: if frame.options.show_lights {
-                        wgpu::StoreOp::Store
-                    } else {
-                        wgpu::StoreOp::Discard
-                    },
+                    store: wgpu::StoreOp::Store,
                 }),
                 stencil_ops: None,
             }),

@@ -16,6 +16,7 @@ use crate::scene::{AlphaMode, Camera, Instance, Light, LightKind, Material, UvTr
 pub struct FrameUniforms {
     pub view_proj: [[f32; 4]; 4],
     pub view: [[f32; 4]; 4],
+    pub inverse_view_proj: [[f32; 4]; 4],
     pub camera_position: [f32; 3],
     pub light_count: u32,
     pub ambient: [f32; 3],
@@ -54,6 +55,7 @@ impl FrameUniforms {
         Self {
             view_proj: view_proj.to_cols_array_2d(),
             view: view.to_cols_array_2d(),
+            inverse_view_proj: view_proj.inverse().to_cols_array_2d(),
             camera_position: eye.to_array(),
             light_count: lights,
             ambient: ambient.to_array(),
@@ -82,7 +84,7 @@ impl FrameUniforms {
 }
 
 // The sizes the shaders and the memory budget expect; tests/shaders.rs checks every offset.
-const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 224);
+const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 288);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
 const _: () = assert!(std::mem::size_of::<MaterialData>() == 112);

@@ -3,17 +3,17 @@
 use crate::render::binning::CoarseMasks;
 use crate::render::config::{Culling, ShadingMode, TileSize};
 use crate::render::frame::FrameContext;
-use crate::render::layout::{entries, storage_entry, texture_entry, SceneLayouts};
+use crate::render::layout::{entries, gbuffer_entries, storage_entry, SceneLayouts};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{self, RenderTargets};
 use crate::render::timing::scope;
 
-/// Pipelines and layouts of the lighting pass for one tile size.
+/// Pipelines and layouts of the lighting pass for one tile size and sample count.
 pub struct LightingPass {
     /// Tiled shading, one pipeline per culling variant, in `Culling::ALL` order.
     tiled: Vec<wgpu::ComputePipeline>,
     brute_force: wgpu::ComputePipeline,
-    /// Group 1: G-buffer inputs, HDR output, per-tile counts (group 0 is the frame, group 2
+    /// Group 1: the G-buffer, HDR output, per-tile counts (group 0 is the frame, group 2
     /// the scene's lights, group 3 the binning masks).
     targets_layout: wgpu::BindGroupLayout,
     /// Group 1 over the renderer's current targets (rebuilt on resize, never per frame).
@@ -30,15 +30,17 @@ impl LightingPass {
         tile: TileSize,
     ) -> Self {
         let compute = wgpu::ShaderStages::COMPUTE;
-        let gbuffer_texture = |binding| texture_entry(binding, compute, false);
+        let msaa = targets.msaa;
+        let [depth, normal, albedo, surface] = gbuffer_entries(0, compute, msaa);
         let targets_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("LightingPass::targets_layout"),
             entries: &[
-                gbuffer_texture(0),
-                gbuffer_texture(1),
-                gbuffer_texture(2),
+                depth,
+                normal,
+                albedo,
+                surface,
                 wgpu::BindGroupLayoutEntry {
-                    binding: 3,
+                    binding: 4,
                     visibility: wgpu::ShaderStages::COMPUTE,
                     ty: wgpu::BindingType::StorageTexture {
                         access: wgpu::StorageTextureAccess::WriteOnly,
@@ -47,7 +49,7 @@ impl LightingPass {
                     },
                     count: None,
                 },
-                storage_entry(4, compute, false),
+                storage_entry(5, compute, false),
             ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -63,6 +65,7 @@ impl LightingPass {
         let pipeline = |mode, culling| {
             let variant = ShaderVariant::Lighting {
                 tile,
+                msaa,
                 mode,
                 culling,
             };
@@ -119,13 +122,15 @@ fn bind_targets(
     layout: &wgpu::BindGroupLayout,
     targets: &RenderTargets,
 ) -> wgpu::BindGroup {
+    let [depth, normal, albedo, surface] = targets.gbuffer_views();
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("LightingPass::targets"),
         layout,
         entries: &entries([
-            wgpu::BindingResource::TextureView(&targets.position.view),
-            wgpu::BindingResource::TextureView(&targets.normal.view),
-            wgpu::BindingResource::TextureView(&targets.albedo.view),
+            depth,
+            normal,
+            albedo,
+            surface,
             wgpu::BindingResource::TextureView(&targets.hdr.view),
             targets.tile_stats.as_entire_binding(),
         ]),

@@ -6,6 +6,7 @@ pub mod config;
 pub mod constants;
 pub mod frame;
 pub mod gbuffer;
+pub mod gbuffer_readback;
 pub mod gpu_data;
 pub mod gpu_scene;
 pub mod layout;
@@ -28,11 +29,12 @@ use crate::scene::{Camera, Scene};
 
 pub use binning::{BinningGrid, BinningMasks, BinningPass, CoarseMasks};
 pub use config::{
-    Culling, DebugView, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap,
+    Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap,
 };
 pub use constants::CELL_SIZE;
 pub use frame::FrameContext;
 pub use gbuffer::GBufferPass;
+pub use gbuffer_readback::GBufferReadback;
 pub use gpu_data::LIGHT_BYTES;
 pub use gpu_scene::GpuScene;
 pub use layout::SceneLayouts;
@@ -57,6 +59,7 @@ pub struct Renderer {
     lighting: LightingPass,
     markers: MarkerPass,
     present: PresentPass,
+    gbuffer_readback: GBufferReadback,
     targets: RenderTargets,
     masks: CoarseMasks,
     frame_uniforms: wgpu::Buffer,
@@ -83,7 +86,12 @@ impl Renderer {
             };
             *slot.lock().unwrap_or_else(|e| e.into_inner()) = Some(why);
         });
-        let targets = RenderTargets::new(device, config.width, config.height, config.tile_size)?;
+        let targets = RenderTargets::new(
+            device,
+            (config.width, config.height),
+            config.tile_size,
+            config.msaa,
+        )?;
         let frame_layout = layout::frame_layout(device);
         let scene_layouts = SceneLayouts::new(device);
         let masks = CoarseMasks::new(device);
@@ -103,7 +111,7 @@ impl Renderer {
             device: device.clone(),
             config,
             binning: BinningPass::new(device, &frame_layout, &scene_layouts, &masks),
-            gbuffer: GBufferPass::new(device, &frame_layout, &scene_layouts),
+            gbuffer: GBufferPass::new(device, &frame_layout, &scene_layouts, config.msaa),
             lighting: LightingPass::new(
                 device,
                 &frame_layout,
@@ -112,8 +120,9 @@ impl Renderer {
                 &targets,
                 tile,
             ),
-            markers: MarkerPass::new(device, &frame_layout, &scene_layouts),
+            markers: MarkerPass::new(device, &frame_layout, &scene_layouts, &targets),
             present: PresentPass::new(device, &frame_layout, &targets, config.output_format, tile),
+            gbuffer_readback: GBufferReadback::new(device, &frame_layout, &targets),
             scene_layouts,
             targets,
             masks,
@@ -155,8 +164,14 @@ impl Renderer {
         if (width, height) == (self.config.width, self.config.height) {
             return Ok(());
         }
-        self.targets = RenderTargets::new(device, width, height, self.config.tile_size)?;
+        self.targets = RenderTargets::new(
+            device,
+            (width, height),
+            self.config.tile_size,
+            self.config.msaa,
+        )?;
         self.lighting.resize(device, &self.targets);
+        self.markers.resize(device, &self.targets);
         self.present.resize(device, &self.targets);
         self.config.width = width;
         self.config.height = height;
@@ -234,28 +249,11 @@ impl Renderer {
         Ok(())
     }
 
-    /// Reads back the G-buffer of the last frame rendered.
+    /// Reads back every sample of the G-buffer of the last frame rendered, with world
+    /// positions rebuilt from depth as the lighting pass rebuilt them.
     pub fn read_gbuffer(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<GBufferImage> {
-        let t = &self.targets;
-        Ok(GBufferImage {
-            width: t.width,
-            height: t.height,
-            position: readback::f32_texels(&readback::read_texture(
-                device,
-                queue,
-                &t.position.texture,
-            )?),
-            normal: readback::f16_texels(&readback::read_texture(
-                device,
-                queue,
-                &t.normal.texture,
-            )?),
-            albedo: readback::f16_texels(&readback::read_texture(
-                device,
-                queue,
-                &t.albedo.texture,
-            )?),
-        })
+        self.gbuffer_readback
+            .read(device, queue, &self.frame_bind_group, &self.targets)
     }
 
     /// Reads back the HDR output of the last frame's lighting pass.

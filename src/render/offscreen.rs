@@ -19,8 +19,8 @@ impl OffscreenTarget {
         let Target { texture, view } = Target::new(
             device,
             "PresentPass::offscreen",
-            width,
-            height,
+            (width, height),
+            1,
             OFFSCREEN_FORMAT,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );

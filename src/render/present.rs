@@ -3,7 +3,7 @@
 
 use crate::render::config::{DebugView, TileSize};
 use crate::render::frame::FrameContext;
-use crate::render::layout::{entries, storage_entry, texture_entry};
+use crate::render::layout::{entries, gbuffer_entries, storage_entry, texture_entry};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::RenderTargets;
 use crate::render::timing::scope;
@@ -36,7 +36,7 @@ pub fn heat_colour(t: f32) -> [f32; 3] {
 pub struct PresentPass {
     lit: wgpu::RenderPipeline,
     debug: wgpu::RenderPipeline,
-    /// Group 1: the HDR image, the G-buffer and the tile statistics (group 0 is the frame).
+    /// Group 1: the G-buffer, the HDR image and the tile statistics (group 0 is the frame).
     targets_layout: wgpu::BindGroupLayout,
     /// Group 1 over the renderer's current targets (rebuilt on resize, never per frame).
     targets_group: wgpu::BindGroup,
@@ -52,16 +52,18 @@ impl PresentPass {
         tile: TileSize,
     ) -> Self {
         let fragment = wgpu::ShaderStages::FRAGMENT;
-        let texture = |binding| texture_entry(binding, fragment, false);
-        // The HDR image, plus the G-buffer and the tile statistics for the debug views.
+        let msaa = targets.msaa;
+        let [depth, normal, albedo, surface] = gbuffer_entries(0, fragment, msaa);
+        // The G-buffer and the tile statistics for the debug views, and the HDR image.
         let targets_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("PresentPass::targets_layout"),
             entries: &[
-                texture(0),
-                texture(1),
-                texture(2),
-                texture(3),
-                storage_entry(4, fragment, true),
+                depth,
+                normal,
+                albedo,
+                surface,
+                texture_entry(4, fragment, false),
+                storage_entry(5, fragment, true),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -73,6 +75,7 @@ impl PresentPass {
             // A format that is not sRGB stores what the shader writes: encode in the shader.
             let variant = ShaderVariant::Present {
                 tile,
+                msaa,
                 encode_srgb: !format.is_srgb(),
                 debug_views,
             };
@@ -144,20 +147,22 @@ impl PresentPass {
     }
 }
 
-/// The HDR image, plus the G-buffer and the tile statistics for the debug views.
+/// The G-buffer and the tile statistics for the debug views, and the HDR image.
 fn bind_targets(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     targets: &RenderTargets,
 ) -> wgpu::BindGroup {
+    let [depth, normal, albedo, surface] = targets.gbuffer_views();
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("PresentPass::targets"),
         layout,
         entries: &entries([
+            depth,
+            normal,
+            albedo,
+            surface,
             wgpu::BindingResource::TextureView(&targets.hdr.view),
-            wgpu::BindingResource::TextureView(&targets.position.view),
-            wgpu::BindingResource::TextureView(&targets.normal.view),
-            wgpu::BindingResource::TextureView(&targets.albedo.view),
             targets.tile_stats.as_entire_binding(),
         ]),
     })

@@ -113,17 +113,22 @@ pub fn f32_texels(bytes: &[u8]) -> Vec<[f32; 4]> {
     bytemuck::pod_collect_to_vec(bytes)
 }
 
-/// The G-buffer as the lighting pass reads it.
+/// The G-buffer as the lighting pass reads it: every sample, sample-major (the first
+/// `width * height` entries are every pixel's first sample, row-major, then the second...).
 #[derive(Debug, Clone)]
 pub struct GBufferImage {
     pub width: u32,
     pub height: u32,
-    /// World position and geometry flag (w > 0 where there is geometry).
+    /// Samples a pixel.
+    pub samples: u32,
+    /// World position rebuilt from depth, and a geometry flag (w > 0 where there is geometry).
     pub position: Vec<[f32; 4]>,
     /// Normal and specular intensity.
     pub normal: Vec<[f32; 4]>,
     /// Linear albedo and shininess.
     pub albedo: Vec<[f32; 4]>,
+    /// The view depth of the surface's plane at the pixel centre, for the edge test.
+    pub surface_depth: Vec<f32>,
 }
 
 /// The HDR output of the lighting pass, with its raw half-float bits for ULP comparisons.

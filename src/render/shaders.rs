@@ -2,7 +2,7 @@
 //! `constants.rs` and the enums' shader ids), its variant's switches and the shared files it
 //! needs. WGSL has no includes, so modules are assembled by concatenation.
 
-use crate::render::config::{Culling, DebugView, ShadingMode, TileSize, Tonemap};
+use crate::render::config::{Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
 use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
     TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
@@ -13,6 +13,8 @@ const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
 const TILE_STATS: &str = include_str!("../../shaders/tile_stats.wgsl");
 const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
+const GBUFFER_SAMPLES: &str = include_str!("../../shaders/gbuffer_samples.wgsl");
+const GBUFFER_READBACK: &str = include_str!("../../shaders/gbuffer_readback.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
 const BINNING: &str = include_str!("../../shaders/binning.wgsl");
 const PRESENT: &str = include_str!("../../shaders/present.wgsl");
@@ -40,6 +42,7 @@ pub enum ShaderVariant {
     /// The lighting pass; `culling` only matters for tiled shading.
     Lighting {
         tile: TileSize,
+        msaa: Msaa,
         mode: ShadingMode,
         culling: Culling,
     },
@@ -48,37 +51,49 @@ pub enum ShaderVariant {
     /// `tile` is the lighting tile whose statistics the heatmap reads.
     Present {
         tile: TileSize,
+        msaa: Msaa,
         encode_srgb: bool,
         debug_views: bool,
     },
     Mipmap,
-    Markers,
+    Markers {
+        msaa: Msaa,
+    },
+    GBufferReadback {
+        msaa: Msaa,
+    },
 }
 
 impl ShaderVariant {
     /// All variants, for validation.
     pub fn all() -> Vec<Self> {
-        let mut all = vec![Self::GBuffer, Self::Binning, Self::Mipmap, Self::Markers];
-        for tile in TileSize::ALL {
-            for culling in Culling::ALL {
+        let mut all = vec![Self::GBuffer, Self::Binning, Self::Mipmap];
+        for msaa in Msaa::ALL {
+            all.extend([Self::Markers { msaa }, Self::GBufferReadback { msaa }]);
+            for tile in TileSize::ALL {
+                for culling in Culling::ALL {
+                    all.push(Self::Lighting {
+                        tile,
+                        msaa,
+                        mode: ShadingMode::Tiled,
+                        culling,
+                    });
+                }
                 all.push(Self::Lighting {
                     tile,
-                    mode: ShadingMode::Tiled,
-                    culling,
+                    msaa,
+                    mode: ShadingMode::BruteForce,
+                    culling: Culling::Flat,
                 });
-            }
-            all.push(Self::Lighting {
-                tile,
-                mode: ShadingMode::BruteForce,
-                culling: Culling::Flat,
-            });
-            for encode_srgb in [true, false] {
-                for debug_views in [false, true] {
-                    all.push(Self::Present {
-                        tile,
-                        encode_srgb,
-                        debug_views,
-                    });
+                for encode_srgb in [true, false] {
+                    for debug_views in [false, true] {
+                        all.push(Self::Present {
+                            tile,
+                            msaa,
+                            encode_srgb,
+                            debug_views,
+                        });
+                    }
                 }
             }
         }
@@ -90,27 +105,36 @@ impl ShaderVariant {
             Self::GBuffer => "GBufferPass::shader".into(),
             Self::Lighting {
                 tile,
+                msaa,
                 mode: ShadingMode::Tiled,
                 culling,
             } => format!(
-                "LightingPass::shader(tiled, {}, {}px)",
+                "LightingPass::shader(tiled, {}, {}px, msaa {})",
                 culling.name(),
-                tile.pixels()
+                tile.pixels(),
+                msaa.name()
             ),
-            Self::Lighting { tile, .. } => {
-                format!("LightingPass::shader(brute, {}px)", tile.pixels())
-            }
+            Self::Lighting { tile, msaa, .. } => format!(
+                "LightingPass::shader(brute, {}px, msaa {})",
+                tile.pixels(),
+                msaa.name()
+            ),
             Self::Binning => "BinningPass::shader".into(),
             Self::Present {
                 tile,
+                msaa,
                 encode_srgb,
                 debug_views,
             } => format!(
-                "PresentPass::shader(srgb={encode_srgb}, debug={debug_views}, {}px)",
-                tile.pixels()
+                "PresentPass::shader(srgb={encode_srgb}, debug={debug_views}, {}px, msaa {})",
+                tile.pixels(),
+                msaa.name()
             ),
             Self::Mipmap => "MipmapPass::shader".into(),
-            Self::Markers => "MarkerPass::shader".into(),
+            Self::Markers { msaa } => format!("MarkerPass::shader(msaa {})", msaa.name()),
+            Self::GBufferReadback { msaa } => {
+                format!("GBufferReadback::shader(msaa {})", msaa.name())
+            }
         }
     }
 
@@ -123,9 +147,27 @@ impl ShaderVariant {
                 numbers.push(number("GROUP_SIZE", tile.group_size()));
             }
             Self::Present { tile, .. } => numbers.extend(tile_numbers(tile)),
-            Self::GBuffer | Self::Binning | Self::Mipmap | Self::Markers => {}
+            Self::GBuffer
+            | Self::Binning
+            | Self::Mipmap
+            | Self::Markers { .. }
+            | Self::GBufferReadback { .. } => {}
+        }
+        if let Some(msaa) = self.msaa() {
+            numbers.push(number("SAMPLES", msaa.samples()));
         }
         numbers
+    }
+
+    /// The sample count of a variant that reads the G-buffer.
+    fn msaa(&self) -> Option<Msaa> {
+        match *self {
+            Self::Lighting { msaa, .. }
+            | Self::Present { msaa, .. }
+            | Self::Markers { msaa }
+            | Self::GBufferReadback { msaa } => Some(msaa),
+            Self::GBuffer | Self::Binning | Self::Mipmap => None,
+        }
     }
 
     /// The complete WGSL source of this variant.
@@ -144,13 +186,43 @@ impl ShaderVariant {
         let switch = |prefix: &mut String, name: &str, on: bool| {
             prefix.push_str(&format!("const {name}: bool = {on};\n"));
         };
+        if let Some(msaa) = self.msaa() {
+            let (colour, depth) = match msaa {
+                Msaa::X1 => ("texture_2d<f32>", "texture_depth_2d"),
+                Msaa::X4 => (
+                    "texture_multisampled_2d<f32>",
+                    "texture_depth_multisampled_2d",
+                ),
+            };
+            prefix.push_str(&format!(
+                "alias GBufferColour = {colour};\nalias GBufferDepth = {depth};\n"
+            ));
+            let offsets: Vec<String> = msaa
+                .sample_offsets()
+                .iter()
+                .map(|[x, y]| format!("vec2<f32>({x:?}, {y:?})"))
+                .collect();
+            prefix.push_str(&format!(
+                "const SAMPLE_OFFSETS = array<vec2<f32>, {}>({});\n",
+                offsets.len(),
+                offsets.join(", ")
+            ));
+        }
         match *self {
             Self::GBuffer => [&prefix, COMMON, GBUFFER].concat(),
             Self::Lighting { mode, culling, .. } => {
                 switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
                 switch(&mut prefix, "BINNED", culling.binned());
                 switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
-                [&prefix, COMMON, LIGHTING_EQUATIONS, TILE_STATS, LIGHTING].concat()
+                [
+                    &prefix,
+                    COMMON,
+                    GBUFFER_SAMPLES,
+                    LIGHTING_EQUATIONS,
+                    TILE_STATS,
+                    LIGHTING,
+                ]
+                .concat()
             }
             Self::Binning => [&prefix, COMMON, BINNING].concat(),
             Self::Present {
@@ -169,11 +241,14 @@ impl ShaderVariant {
                     HEAT_STOPS.len(),
                     stops.join(", ")
                 ));
-                [&prefix, COMMON, TILE_STATS, PRESENT].concat()
+                [&prefix, COMMON, GBUFFER_SAMPLES, TILE_STATS, PRESENT].concat()
             }
             // Mipmaps read and write texels only: no frame, no shared numbers.
             Self::Mipmap => MIPMAP.to_owned(),
-            Self::Markers => [&prefix, COMMON, MARKERS].concat(),
+            Self::Markers { .. } => [&prefix, COMMON, GBUFFER_SAMPLES, MARKERS].concat(),
+            Self::GBufferReadback { .. } => {
+                [&prefix, COMMON, GBUFFER_SAMPLES, GBUFFER_READBACK].concat()
+            }
         }
     }
 

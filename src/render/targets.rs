@@ -1,16 +1,19 @@
 //! The frame's render targets: the G-buffer, the HDR lighting output and per-tile statistics.
 
 use crate::error::{Error, Result};
-use crate::render::config::TileSize;
+use crate::render::config::{Msaa, TileSize};
 
-/// World position (xyz) and a geometry flag (w). 32-bit: 16-bit floats lose whole units
-/// at a few hundred units from the origin, and the lighting needs exact positions.
-pub const POSITION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Depth, from which the shaders reconstruct each sample's world position (the inverse
+/// view-projection of the sample's point in the pixel at that depth); 1.0, the clear value,
+/// marks background. 32-bit float: positions need more than 16 or 24 bits give.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Unit normal (xyz) and specular intensity (w).
 pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Linear albedo (rgb) and Phong shininess (a); 16-bit floats hold shininess up to 65504.
 pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The view depth of the drawn surface's plane at the pixel centre: the same in every sample
+/// a surface covers, so a pixel whose samples disagree here holds an edge.
+pub const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 /// Linear HDR radiance written by the lighting pass.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
@@ -21,12 +24,12 @@ pub struct Target {
 }
 
 impl Target {
-    /// A single-level 2D texture of `format`.
+    /// A single-level 2D texture of `format` with `samples` samples a texel.
     pub fn new(
         device: &wgpu::Device,
         label: &str,
-        width: u32,
-        height: u32,
+        (width, height): (u32, u32),
+        samples: u32,
         format: wgpu::TextureFormat,
         usage: wgpu::TextureUsages,
     ) -> Self {
@@ -38,7 +41,7 @@ impl Target {
                 depth_or_array_layers: 1,
             },
             mip_level_count: 1,
-            sample_count: 1,
+            sample_count: samples,
             dimension: wgpu::TextureDimension::D2,
             format,
             usage,
@@ -55,23 +58,32 @@ pub struct RenderTargets {
     pub height: u32,
     pub tiles_x: u32,
     pub tiles_y: u32,
-    pub position: Target,
+    pub msaa: Msaa,
+    /// The G-buffer, `msaa.samples()` samples a pixel.
+    pub depth: Target,
     pub normal: Target,
     pub albedo: Target,
-    pub depth: Target,
+    pub surface: Target,
+    /// The resolved lighting, one value a pixel: radiance in rgb, the samples shaded in alpha.
     pub hdr: Target,
     /// Culling statistics, `TileSize::stats_words` u32 a tile (see `TileStats`).
     pub tile_stats: wgpu::Buffer,
 }
 
 impl RenderTargets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32, tile: TileSize) -> Result<Self> {
+    pub fn new(
+        device: &wgpu::Device,
+        (width, height): (u32, u32),
+        tile: TileSize,
+        msaa: Msaa,
+    ) -> Result<Self> {
         check_size(device, width, height)?;
-        let gbuffer = wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC;
-        let target =
-            |label, format, usage| Target::new(device, label, width, height, format, usage);
+        // Read by textureLoad only: multisampled textures cannot be copied, so readback goes
+        // through a compute pass (`GBufferReadback`).
+        let gbuffer = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let samples = msaa.samples();
+        let sampled =
+            |label, format| Target::new(device, label, (width, height), samples, format, gbuffer);
         let tiles_x = width.div_ceil(tile.pixels());
         let tiles_y = height.div_ceil(tile.pixels());
         Ok(Self {
@@ -79,16 +91,16 @@ impl RenderTargets {
             height,
             tiles_x,
             tiles_y,
-            position: target("GBufferPass::position", POSITION_FORMAT, gbuffer),
-            normal: target("GBufferPass::normal", NORMAL_FORMAT, gbuffer),
-            albedo: target("GBufferPass::albedo", ALBEDO_FORMAT, gbuffer),
-            depth: target(
-                "GBufferPass::depth",
-                DEPTH_FORMAT,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            ),
-            hdr: target(
+            msaa,
+            depth: sampled("GBufferPass::depth", DEPTH_FORMAT),
+            normal: sampled("GBufferPass::normal", NORMAL_FORMAT),
+            albedo: sampled("GBufferPass::albedo", ALBEDO_FORMAT),
+            surface: sampled("GBufferPass::surface", SURFACE_FORMAT),
+            hdr: Target::new(
+                device,
                 "LightingPass::hdr",
+                (width, height),
+                1,
                 HDR_FORMAT,
                 wgpu::TextureUsages::STORAGE_BINDING
                     | wgpu::TextureUsages::TEXTURE_BINDING
@@ -104,18 +116,21 @@ impl RenderTargets {
         })
     }
 
-    /// Bytes of render targets per pixel, without the caller's output texture.
-    pub fn bytes_per_pixel() -> u64 {
-        [
-            POSITION_FORMAT,
-            NORMAL_FORMAT,
-            ALBEDO_FORMAT,
-            DEPTH_FORMAT,
-            HDR_FORMAT,
-        ]
-        .iter()
-        .map(|f| u64::from(f.block_copy_size(None).unwrap_or(4)))
-        .sum()
+    /// Bytes of render targets per pixel at `msaa`, without the caller's output texture and
+    /// the tile statistics: the G-buffer's bytes a sample times the samples, and the HDR image.
+    pub fn bytes_per_pixel(msaa: Msaa) -> u64 {
+        let bytes = |f: wgpu::TextureFormat| u64::from(f.block_copy_size(None).unwrap_or(4));
+        let gbuffer: u64 = [DEPTH_FORMAT, NORMAL_FORMAT, ALBEDO_FORMAT, SURFACE_FORMAT]
+            .into_iter()
+            .map(bytes)
+            .sum();
+        gbuffer * u64::from(msaa.samples()) + bytes(HDR_FORMAT)
+    }
+
+    /// The G-buffer views in the order every pass binds them: depth, normal, albedo, surface.
+    pub fn gbuffer_views(&self) -> [wgpu::BindingResource<'_>; 4] {
+        [&self.depth, &self.normal, &self.albedo, &self.surface]
+            .map(|t| wgpu::BindingResource::TextureView(&t.view))
     }
 }
 

@@ -3,11 +3,11 @@
 
 use glam::{Quat, Vec3};
 use tilelight::gpu::GpuContext;
-use tilelight::render::{Culling, RenderOptions, ShadingMode, TileSize};
+use tilelight::render::{Culling, Msaa, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::generated;
 use tilelight::{Light, Scene};
 
-use super::{f16_ulps, render, save_for_review, Frame};
+use super::{config, f16_ulps, render_at, save_for_review, Frame};
 
 // Not a multiple of any tile size: edge tiles are partial in both directions.
 pub const WIDTH: u32 = 333;
@@ -46,38 +46,48 @@ pub fn compare(name: &str, tiled: &Frame, brute: &Frame) -> usize {
     tiled.hdr.bits.len() * 4
 }
 
-pub fn brute(gpu: &GpuContext, scene: &Scene) -> Frame {
+pub fn brute(gpu: &GpuContext, scene: &Scene, msaa: Msaa) -> Frame {
     let options = RenderOptions {
         mode: ShadingMode::BruteForce,
         ..Default::default()
     };
-    render(gpu, scene, WIDTH, HEIGHT, TileSize::Px16, &options)
+    render_at(
+        gpu,
+        scene,
+        config(WIDTH, HEIGHT, TileSize::Px16, msaa),
+        &options,
+    )
 }
 
-pub fn tiled(gpu: &GpuContext, scene: &Scene, tile: TileSize, culling: Culling) -> Frame {
+pub fn tiled(
+    gpu: &GpuContext,
+    scene: &Scene,
+    tile: TileSize,
+    culling: Culling,
+    msaa: Msaa,
+) -> Frame {
     let options = RenderOptions {
         culling,
         ..Default::default()
     };
-    render(gpu, scene, WIDTH, HEIGHT, tile, &options)
+    render_at(gpu, scene, config(WIDTH, HEIGHT, tile, msaa), &options)
 }
 
-/// Every culling variant of `scene` at `tile` against one brute-force frame.
+/// Every culling variant of `scene` at `tile` against one brute-force frame of `brute`'s
+/// sample count.
 pub fn every_variant_equals(
     gpu: &GpuContext,
     name: &str,
     scene: &Scene,
     tile: TileSize,
+    msaa: Msaa,
     brute: &Frame,
 ) {
     for culling in Culling::ALL {
-        let frame = tiled(gpu, scene, tile, culling);
-        let channels = compare(&format!("{name}-{}", culling.name()), &frame, brute);
-        println!(
-            "{name}, {}, {}px: {channels} channels identical",
-            culling.name(),
-            tile.pixels()
-        );
+        let frame = tiled(gpu, scene, tile, culling, msaa);
+        let name = format!("{name}-{}-msaa{}", culling.name(), msaa.name());
+        let channels = compare(&name, &frame, brute);
+        println!("{name}, {}px: {channels} channels identical", tile.pixels());
     }
 }
 

@@ -8,8 +8,8 @@ pub mod xserver;
 
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    GBufferImage, HdrImage, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
-    TileSize, TileStats, OFFSCREEN_FORMAT,
+    GBufferImage, HdrImage, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
+    ShadingMode, TileSize, TileStats, OFFSCREEN_FORMAT,
 };
 use tilelight::Scene;
 
@@ -51,12 +51,41 @@ pub fn try_render(
     tile_size: TileSize,
     options: &RenderOptions,
 ) -> tilelight::Result<Frame> {
-    let config = RendererConfig {
+    try_render_at(
+        gpu,
+        scene,
+        config(width, height, tile_size, Msaa::X1),
+        options,
+    )
+}
+
+/// A renderer configuration for an offscreen frame.
+pub fn config(width: u32, height: u32, tile_size: TileSize, msaa: Msaa) -> RendererConfig {
+    RendererConfig {
         width,
         height,
         output_format: OFFSCREEN_FORMAT,
         tile_size,
-    };
+        msaa,
+    }
+}
+
+/// One frame of `scene` under `config`, everything read back.
+pub fn render_at(
+    gpu: &GpuContext,
+    scene: &Scene,
+    config: RendererConfig,
+    options: &RenderOptions,
+) -> Frame {
+    try_render_at(gpu, scene, config, options).expect("render")
+}
+
+pub fn try_render_at(
+    gpu: &GpuContext,
+    scene: &Scene,
+    config: RendererConfig,
+    options: &RenderOptions,
+) -> tilelight::Result<Frame> {
     let mut renderer = Renderer::new(&gpu.device, config)?;
     let output = draw(gpu, &mut renderer, scene, options)?;
     let frame = Frame {

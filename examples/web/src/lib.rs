@@ -7,7 +7,7 @@
 use std::sync::{Arc, Mutex};
 
 use tilelight::render::{
-    Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig,
+    Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, Msaa, RendererConfig,
     ShadingMode, TileSize,
 };
 use tilelight::scene::generated;
@@ -110,6 +110,7 @@ impl App {
                 height,
                 output_format: format,
                 tile_size: TileSize::Px16,
+                msaa: Msaa::X1,
             },
         )
         .map_err(js_error)?;

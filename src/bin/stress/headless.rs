@@ -49,6 +49,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         height: args.frame.height,
         output_format: OFFSCREEN_FORMAT,
         tile_size: args.frame.tile,
+        msaa: args.frame.msaa,
     };
     let mut renderer = Renderer::new(&gpu.device, config)?;
     let mut gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;

@@ -59,6 +59,7 @@ pub fn run(args: &Args, cycles: u64) -> anyhow::Result<()> {
             height: 1,
             output_format: OFFSCREEN_FORMAT,
             tile_size: args.frame.tile,
+            msaa: args.frame.msaa,
         },
     )?;
     let started = Instant::now();

@@ -83,6 +83,7 @@ impl Graphics {
                 height: surface.config.height,
                 output_format: surface.config.format,
                 tile_size: args.frame.tile,
+                msaa: args.frame.msaa,
             },
         )?;
         let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;

@@ -1,0 +1,73 @@
+// gbuffer_samples.wgsl — the G-buffer as its readers see it (lighting, present, markers,
+// readback): bound at group 1, bindings 0-3, read one sample at a time, with each sample's
+// world position rebuilt from its depth and the test of whether a pixel's samples hold one
+// surface or an edge.
+//
+// The loader prefixes SAMPLES (1 or 4), SAMPLE_OFFSETS and the aliases GBufferColour and
+// GBufferDepth: texture_2d<f32> and texture_depth_2d at one sample, their multisampled forms
+// at four. textureLoad's last argument is the mip level of the first and the sample of the second, so
+// `textureLoad(t, coord, s)` reads sample s of either (s = 0, level 0, at one sample).
+
+@group(1) @binding(0) var gbuffer_depth: GBufferDepth;
+@group(1) @binding(1) var gbuffer_normal: GBufferColour;
+@group(1) @binding(2) var gbuffer_albedo: GBufferColour;
+@group(1) @binding(3) var gbuffer_surface: GBufferColour;
+
+// Two samples hold one surface when their normals are within this angle (8 degrees, the
+// threshold of Lauritzen's tiled deferred MSAA)...
+const EDGE_COS_NORMAL: f32 = 0.990268;
+// ...and their surfaces' planes meet the pixel centre's ray at view depths within this
+// fraction of each other. Samples of one triangle hold the same value bit for bit, triangles
+// of one plane agree to rounding, and a silhouette over a parallel surface behind it (a box top
+// over the floor) differs by the gap between them. 1e-4 also split the facets of smooth
+// meshes (the planes of two facets 10 degrees apart part by about 2.5e-4 of the depth at the
+// centre of a pixel on their shared edge), a third more edge pixels on the grid scene, where
+// the interpolated normals agree; 1e-3 keeps them one surface up to about 40 degrees.
+const EDGE_DEPTH_FRACTION: f32 = 1e-3;
+
+// Where sample s lies in its pixel: the centre at one sample, WebGPU's standard pattern at
+// four (SAMPLE_OFFSETS, from Msaa::sample_offsets).
+fn sample_offset(s: u32) -> vec2<f32> {
+    let offsets = SAMPLE_OFFSETS;
+    return offsets[min(s, SAMPLES - 1u)];
+}
+
+// The world position of the point at `depth` under sample s of pixel `coord`.
+fn world_from_depth(coord: vec2<u32>, s: u32, depth: f32) -> vec3<f32> {
+    let size = vec2<f32>(f32(frame.viewport_width), f32(frame.viewport_height));
+    let uv = (vec2<f32>(coord) + sample_offset(s)) / size;
+    let clip = frame.inverse_view_proj * vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
+    return clip.xyz / clip.w;
+}
+
+// Sample s of pixel `coord` (on screen): `valid` is false for background, whose depth is the
+// clear value 1.0 (the depth test is `less`, so no geometry is drawn at 1.0).
+struct GBufferPoint {
+    world: vec3<f32>,
+    valid: bool,
+}
+
+fn load_gbuffer_point(coord: vec2<u32>, s: u32) -> GBufferPoint {
+    let depth = textureLoad(gbuffer_depth, coord, s);
+    return GBufferPoint(world_from_depth(coord, s, depth), depth < 1.0);
+}
+
+// Whether the samples of pixel `coord` (on screen) hold different surfaces: one is background
+// and another not, or two normals or surface depths disagree. Always false at one sample.
+fn is_edge_pixel(coord: vec2<u32>) -> bool {
+    var edge = false;
+    if SAMPLES > 1u {
+        let background = textureLoad(gbuffer_depth, coord, 0u) >= 1.0;
+        let normal = textureLoad(gbuffer_normal, coord, 0u).xyz;
+        let surface = textureLoad(gbuffer_surface, coord, 0u).r;
+        for (var s = 1u; s < SAMPLES; s++) {
+            let other_background = textureLoad(gbuffer_depth, coord, s) >= 1.0;
+            let other_normal = textureLoad(gbuffer_normal, coord, s).xyz;
+            let other_surface = textureLoad(gbuffer_surface, coord, s).r;
+            let bent = dot(normal, other_normal) < EDGE_COS_NORMAL;
+            let apart = abs(surface - other_surface) > EDGE_DEPTH_FRACTION * max(abs(surface), abs(other_surface));
+            edge = edge || background != other_background || (!background && (bent || apart));
+        }
+    }
+    return edge;
+}

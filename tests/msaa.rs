@@ -1,0 +1,193 @@
+//! Four samples a pixel: the lighting pass's edge pixels are exactly those whose samples see
+//! different surfaces, on a hand-built scene whose surfaces a CPU ray caster knows.
+
+mod common;
+
+use std::f32::consts::FRAC_PI_2;
+
+use common::{config, gpu, render_at, save_for_review};
+use glam::{DVec3, Mat4, Quat, Vec3};
+use tilelight::render::{Msaa, RenderOptions, TileSize};
+use tilelight::scene::{Material, Mesh};
+use tilelight::{Camera, Light, Scene};
+
+const WIDTH: u32 = 320;
+const HEIGHT: u32 = 180;
+
+/// A box in front of a far wall, a crease (two panels meeting at 80 degrees) and a floor seen
+/// at a grazing angle towards the horizon.
+fn edge_scene() -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 1.2, 12.0),
+        Vec3::new(0.0, 1.0, 0.0),
+    ));
+    let plane = scene.add_mesh(Mesh::plane(1.0));
+    let cube = scene.add_mesh(Mesh::cuboid(Vec3::ONE));
+    let mut grey = Material::new(Vec3::splat(0.7), 32.0, 0.5);
+    grey.double_sided = true;
+    let grey = scene.add_material(grey);
+    // Facing +z: the plane turned up from the floor.
+    let upright = Quat::from_rotation_x(FRAC_PI_2);
+    let wall = Mat4::from_scale_rotation_translation(
+        Vec3::splat(60.0),
+        upright,
+        Vec3::new(0.0, 0.0, -30.0),
+    );
+    let floor = Mat4::from_scale(Vec3::splat(120.0));
+    let block = Mat4::from_scale_rotation_translation(
+        Vec3::new(2.0, 2.0, 2.0),
+        Quat::from_rotation_y(0.5),
+        Vec3::new(-3.0, 1.5, 0.0),
+    );
+    scene.add_instance(plane, grey, floor);
+    scene.add_instance(plane, grey, wall);
+    scene.add_instance(cube, grey, block);
+    // The crease: two 2x2 panels on a vertical ridge at (3.5, 1.5, -1), each turned 40
+    // degrees from facing the camera, so the ridge is a valley seen from the front.
+    let ridge = Vec3::new(3.5, 1.5, -1.0);
+    for side in [1.0f32, -1.0] {
+        let yaw = Quat::from_rotation_y(side * 40f32.to_radians());
+        let half_width = yaw * Vec3::new(side, 0.0, 0.0);
+        scene.add_instance(
+            plane,
+            grey,
+            Mat4::from_scale_rotation_translation(
+                Vec3::splat(2.0),
+                yaw * upright,
+                ridge - half_width,
+            ),
+        );
+    }
+    scene.lights = vec![Light::directional(
+        Vec3::new(-0.3, -1.0, -0.5),
+        Vec3::ONE,
+        1.0,
+    )];
+    scene
+}
+
+/// Every triangle of the scene in world space, with the surface it belongs to: the instance
+/// and its face's normal (the two triangles of a face are one surface).
+fn triangles(scene: &Scene) -> Vec<([DVec3; 3], (usize, [i64; 3]))> {
+    let mut out = Vec::new();
+    for (n, instance) in scene.instances.iter().enumerate() {
+        let mesh = &scene.meshes[instance.mesh];
+        let m = instance.transform.as_dmat4();
+        for t in mesh.indices.chunks_exact(3) {
+            let v = [t[0], t[1], t[2]]
+                .map(|i| m.transform_point3(mesh.positions[i as usize].as_dvec3()));
+            let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
+            let key = (normal * 1000.0).round().to_array().map(|c| c.abs() as i64);
+            out.push((v, (n, key)));
+        }
+    }
+    out
+}
+
+/// The surface the ray from `origin` along `dir` meets first (Möller–Trumbore), if any.
+fn cast(
+    tris: &[([DVec3; 3], (usize, [i64; 3]))],
+    origin: DVec3,
+    dir: DVec3,
+) -> Option<(usize, [i64; 3])> {
+    let mut best: Option<(f64, (usize, [i64; 3]))> = None;
+    for (v, id) in tris {
+        let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
+        let p = dir.cross(e2);
+        let det = e1.dot(p);
+        if det.abs() < 1e-12 {
+            continue;
+        }
+        let s = origin - v[0];
+        let u = s.dot(p) / det;
+        let q = s.cross(e1);
+        let w = dir.dot(q) / det;
+        let t = e2.dot(q) / det;
+        if u < 0.0 || w < 0.0 || u + w > 1.0 || t <= 0.0 {
+            continue;
+        }
+        if best.is_none_or(|(bt, _)| t < bt) {
+            best = Some((t, *id));
+        }
+    }
+    best.map(|(_, id)| id)
+}
+
+#[test]
+fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
+    let gpu = gpu();
+    let scene = edge_scene();
+    let frame = render_at(
+        &gpu,
+        &scene,
+        config(WIDTH, HEIGHT, TileSize::Px16, Msaa::X4),
+        &RenderOptions::default(),
+    );
+    let camera = scene.camera;
+    let inverse = (camera.projection(WIDTH as f32 / HEIGHT as f32) * camera.view())
+        .as_dmat4()
+        .inverse();
+    let tris = triangles(&scene);
+    let eye = camera.eye.as_dvec3();
+    // The surfaces under a pixel's samples, each shifted by (dx, dy) pixels.
+    let seen = |x: u32, y: u32, shift: (f64, f64)| -> Vec<Option<(usize, [i64; 3])>> {
+        Msaa::X4
+            .sample_offsets()
+            .iter()
+            .map(|&[ox, oy]| {
+                let px = f64::from(x) + f64::from(ox) + shift.0;
+                let py = f64::from(y) + f64::from(oy) + shift.1;
+                let ndc = DVec3::new(
+                    2.0 * px / f64::from(WIDTH) - 1.0,
+                    1.0 - 2.0 * py / f64::from(HEIGHT),
+                    0.5,
+                );
+                cast(&tris, eye, (inverse.project_point3(ndc) - eye).normalize())
+            })
+            .collect()
+    };
+    let differ = |s: &[Option<(usize, [i64; 3])>]| s.iter().any(|id| *id != s[0]);
+    let (mut expected, mut ambiguous, mut mismatched) = (0, 0, Vec::new());
+    let mut found = 0;
+    let mut picture = image::RgbaImage::new(WIDTH, HEIGHT);
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let gpu_edge = frame.hdr.pixel(x, y)[3] == 4.0;
+            found += usize::from(gpu_edge);
+            let want = differ(&seen(x, y, (0.0, 0.0)));
+            // A sample within 1/64 pixel of a silhouette may fall either way under the
+            // rasteriser's fixed-point snapping: such pixels are not held to either answer.
+            let unsure = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)]
+                .iter()
+                .any(|&(dx, dy)| differ(&seen(x, y, (dx / 64.0, dy / 64.0))) != want);
+            expected += usize::from(want);
+            ambiguous += usize::from(unsure);
+            if !unsure && gpu_edge != want {
+                mismatched.push((x, y, gpu_edge));
+            }
+            let shade = [
+                if gpu_edge { 255 } else { 40 },
+                if want { 255 } else { 40 },
+                40,
+                255,
+            ];
+            picture.put_pixel(x, y, image::Rgba(shade));
+        }
+    }
+    let share = found as f64 / f64::from(WIDTH * HEIGHT);
+    println!(
+        "{found} edge pixels ({:.2}% of the frame), {expected} expected, {ambiguous} within \
+         1/64 pixel of a silhouette, {} mismatched",
+        share * 100.0,
+        mismatched.len()
+    );
+    assert!(expected > 400, "the scene shows too few edges: {expected}");
+    assert!(
+        mismatched.is_empty(),
+        "{} pixels classified wrongly (x, y, GPU says edge), first {:?}; map (red GPU, green \
+         CPU): {}",
+        mismatched.len(),
+        &mismatched[..mismatched.len().min(8)],
+        save_for_review("msaa-edges", &picture).display()
+    );
+}
