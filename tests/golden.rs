@@ -4,9 +4,9 @@
 mod common;
 
 use common::golden::{self, check};
-use common::{gpu, render, Frame};
+use common::{config, gpu, render, render_at, Frame};
 use glam::{Mat4, Vec3};
-use tilelight::render::{RenderOptions, ShadingMode, TileSize, Tonemap};
+use tilelight::render::{DebugView, Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
 use tilelight::scene::{generated, Camera, Material, Mesh};
 use tilelight::{Light, Scene};
 
@@ -371,7 +371,15 @@ fn double_sided_back_face() {
 /// is hidden by it.
 #[test]
 fn light_markers() {
-    let scene = with_lights(
+    let options = RenderOptions {
+        show_lights: true,
+        ..Default::default()
+    };
+    check("light_markers", &shoot(&marker_scene(), &options).image);
+}
+
+fn marker_scene() -> Scene {
+    with_lights(
         stage(),
         vec![
             Light::point(
@@ -393,10 +401,67 @@ fn light_markers() {
             // Behind the smooth sphere, seen from the camera.
             Light::point(Vec3::new(-1.4, 1.0, -1.5), 3.0, Vec3::ONE, 1.0),
         ],
-    );
-    let options = RenderOptions {
+    )
+}
+
+fn shoot_msaa(scene: &Scene, options: &RenderOptions) -> image::RgbaImage {
+    render_at(
+        &gpu(),
+        scene,
+        config(W, H, TileSize::Px16, Msaa::X4),
+        options,
+    )
+    .image
+}
+
+/// At four samples: the lit image, the heatmap (each sample's cell) and the markers (each
+/// occluded in proportion to the samples in front of it).
+#[test]
+fn four_samples_lit_heatmap_and_markers() {
+    let scene = marker_scene();
+    check("msaa_lit", &shoot_msaa(&scene, &RenderOptions::default()));
+    let heatmap = RenderOptions {
+        debug_view: DebugView::Heatmap,
+        heatmap_max: 4,
+        ..Default::default()
+    };
+    check("msaa_heatmap", &shoot_msaa(&scene, &heatmap));
+    let markers = RenderOptions {
         show_lights: true,
         ..Default::default()
     };
-    check("light_markers", &shoot(&scene, &options).image);
+    check("msaa_markers", &shoot_msaa(&scene, &markers));
+}
+
+/// The four-sample golden catches a change of one sample's worth: the view moved a quarter
+/// of a pixel (each edge pixel gains or loses a sample of each side), and the same frame at
+/// one sample.
+#[test]
+fn four_sample_comparison_catches_a_quarter_pixel_shift_and_one_sample() {
+    let expected = image::open(golden::golden_path("msaa_lit"))
+        .expect("golden")
+        .to_rgba8();
+    let scene = marker_scene();
+    let options = RenderOptions::default();
+    let mut shifted = scene.clone();
+    let camera = &mut shifted.camera;
+    // A quarter pixel of the 160-pixel width, at the target's distance, sideways.
+    let distance = camera.eye.distance(camera.target);
+    let pixel = 2.0 * distance * (camera.fov_y * 0.5).tan() / H as f32;
+    let side = (camera.target - camera.eye).cross(camera.up).normalize();
+    camera.eye += side * pixel * 0.25;
+    camera.target += side * pixel * 0.25;
+    let (moved, _) = golden::compare(&expected, &shoot_msaa(&shifted, &options));
+    assert!(
+        !moved.passes(),
+        "a quarter-pixel shift went unnoticed: {moved:?}"
+    );
+    let (single, _) = golden::compare(&expected, &shoot(&scene, &options).image);
+    assert!(
+        !single.passes(),
+        "one sample a pixel went unnoticed: {single:?}"
+    );
+    assert!(golden::compare(&expected, &shoot_msaa(&scene, &options))
+        .0
+        .passes());
 }

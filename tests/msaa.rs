@@ -191,3 +191,124 @@ fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
         save_for_review("msaa-edges", &picture).display()
     );
 }
+
+/// Thin geometry: bars and fins at several angles in front of a lit wall, the edges that
+/// alias worst.
+fn thin_bars() -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 2.0, 9.0),
+        Vec3::new(0.0, 2.0, 0.0),
+    ));
+    let plane = scene.add_mesh(Mesh::plane(1.0));
+    let cube = scene.add_mesh(Mesh::cuboid(Vec3::ONE));
+    let wall = scene.add_material(Material::new(Vec3::new(0.8, 0.75, 0.7), 16.0, 0.2));
+    let bar = scene.add_material(Material::new(Vec3::new(0.1, 0.2, 0.5), 64.0, 0.9));
+    scene.add_instance(
+        plane,
+        wall,
+        Mat4::from_scale_rotation_translation(
+            Vec3::splat(30.0),
+            Quat::from_rotation_x(FRAC_PI_2),
+            Vec3::new(0.0, 0.0, -2.0),
+        ),
+    );
+    for i in 0..14 {
+        let angle = i as f32 * 0.23 - 1.4;
+        scene.add_instance(
+            cube,
+            bar,
+            Mat4::from_scale_rotation_translation(
+                Vec3::new(0.04 + 0.01 * (i % 3) as f32, 5.0, 0.3),
+                Quat::from_rotation_z(angle) * Quat::from_rotation_y(0.3 * i as f32),
+                Vec3::new(i as f32 * 0.55 - 3.6, 2.0, (i % 4) as f32 * 0.4),
+            ),
+        );
+    }
+    scene.ambient = Vec3::splat(0.05);
+    scene.lights = vec![
+        Light::directional(Vec3::new(-0.2, -0.5, -1.0), Vec3::ONE, 0.8),
+        Light::point(Vec3::new(1.0, 3.0, 2.0), 8.0, Vec3::new(1.0, 0.8, 0.5), 3.0),
+    ];
+    scene
+}
+
+fn srgb_to_linear(v: u8) -> f64 {
+    let c = f64::from(v) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn linear_to_srgb(c: f64) -> f64 {
+    255.0 * tilelight::reference::linear_to_srgb(c.clamp(0.0, 1.0))
+}
+
+/// The mean error, in 8-bit steps, of `image` against a render of the same view at `scale`
+/// times its width and height boxed down in linear light, over the geometric edges only:
+/// pixels whose block of the big render holds more than one surface (normals apart by more
+/// than about 2.5 degrees, or geometry beside background). Texture detail inside a face is the
+/// mip chain's job, not anti-aliasing's.
+fn edge_error(image: &image::RgbaImage, big: &common::Frame, scale: u32) -> (f64, usize) {
+    let (w, h) = image.dimensions();
+    let big_w = w * scale;
+    let (mut sum, mut count) = (0.0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let texels: Vec<usize> = (0..scale * scale)
+                .map(|k| ((y * scale + k / scale) * big_w + x * scale + k % scale) as usize)
+                .collect();
+            let first = texels[0];
+            let g = &big.gbuffer;
+            let surface = |i: usize| (g.position[i][3] > 0.0, g.normal[i]);
+            let (valid, n) = surface(first);
+            let edge = texels.iter().any(|&i| {
+                let (v, m) = surface(i);
+                v != valid || (v && n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < 0.999)
+            });
+            if !edge {
+                continue;
+            }
+            for c in 0..3 {
+                let mean = texels
+                    .iter()
+                    .map(|&i| srgb_to_linear(big.image.as_raw()[i * 4 + c]))
+                    .sum::<f64>()
+                    / texels.len() as f64;
+                let got = f64::from(image.get_pixel(x, y).0[c]);
+                sum += (got - linear_to_srgb(mean)).abs();
+            }
+            count += 1;
+        }
+    }
+    (sum / (3 * count.max(1)) as f64, count)
+}
+
+#[test]
+fn four_samples_halve_the_edge_error_against_a_supersampled_reference() {
+    let gpu = gpu();
+    let colonnade = tilelight::scene::gltf_import::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/colonnade.gltf"),
+        &Default::default(),
+    )
+    .expect("the bundled colonnade");
+    let (w, h, scale) = (200, 112, 4);
+    for (name, scene) in [("colonnade", colonnade), ("thin bars", thin_bars())] {
+        let options = RenderOptions::default();
+        let at = |w, h, msaa| render_at(&gpu, &scene, config(w, h, TileSize::Px16, msaa), &options);
+        let big = at(w * scale, h * scale, Msaa::X1);
+        let (one, edges) = edge_error(&at(w, h, Msaa::X1).image, &big, scale);
+        let (four, _) = edge_error(&at(w, h, Msaa::X4).image, &big, scale);
+        println!(
+            "{name}: edge error against 16x supersampled, {edges} edge pixels: {one:.2} steps at \
+             1 sample, {four:.2} at 4, ratio {:.2}",
+            four / one
+        );
+        assert!(edges > 300, "{name}: too few edge pixels ({edges})");
+        assert!(
+            four <= 0.5 * one,
+            "{name}: 4 samples leave {four:.2} steps of edge error, 1 sample {one:.2}"
+        );
+    }
+}

@@ -1,12 +1,13 @@
 //! GPU timing benchmarks: brute force and the three culling variants of tiled shading (flat,
-//! binned, binned-depth) across light counts, resolutions and tile sizes on the fixed
-//! benchmark scene, side by side in one run, with culling tightness, memory figures and plots.
+//! binned, binned-depth) across light counts, resolutions, tile sizes and sample counts on the
+//! fixed benchmark scene, side by side in one run, with culling tightness, memory figures and
+//! plots.
 //!
 //! `cargo bench --bench lighting` runs the default sweep, sized for a 2-core machine with
 //! software Vulkan (configurations predicted to take too long are skipped and listed);
 //! `cargo bench --bench lighting -- --full` runs every configuration (for a real GPU).
 //! `--lights 1024,4096 --res 1280x720 --tile 16 --mode tiled --culling flat,binned` restrict
-//! the sweep (quick A/B runs); `--out DIR` writes elsewhere than target/bench (one folder per
+//! the sweep (quick A/B runs), `--msaa 1,4` adds four samples a pixel (the default is 1); `--out DIR` writes elsewhere than target/bench (one folder per
 //! driver); `--help` lists the options. Results: results.json (with the command and the
 //! adapter), results.csv and PNG plots (`plots.rs`).
 //!
@@ -44,6 +45,8 @@ struct Config {
     #[serde(serialize_with = "culling_name")]
     culling: Option<Culling>,
     tile: u32,
+    /// G-buffer samples a pixel.
+    msaa: u32,
 }
 
 impl Config {
@@ -87,9 +90,11 @@ struct Measurement {
     cell_limit_tightness: Option<f64>,
     /// Brute-force lighting ms / this lighting ms, brute force measured in the same run.
     speedup_vs_brute: Option<f64>,
-    /// Bytes of render targets per pixel: the G-buffer, depth and HDR textures plus the RGBA8
-    /// output the present pass writes.
+    /// Bytes of render targets per pixel: the G-buffer (every sample), the HDR texture and the
+    /// RGBA8 output the present pass writes.
     render_target_bytes_per_pixel: u64,
+    /// The share of the frame's pixels the lighting pass shaded at every sample (edges).
+    edge_pixel_share: f64,
     /// Bytes of per-tile culling statistics per pixel (a buffer, not a render target).
     tile_stats_bytes_per_pixel: f64,
     light_bytes_per_light: u64,
@@ -132,6 +137,9 @@ struct Options {
     /// Culling variants of tiled shading: flat, binned, binned-depth.
     #[arg(long = "culling", value_delimiter = ',', default_values = ["flat", "binned", "binned-depth"])]
     cullings: Vec<Culling>,
+    /// Samples a pixel: 1, 4.
+    #[arg(long = "msaa", value_delimiter = ',', default_values = ["1"])]
+    msaa: Vec<Msaa>,
     /// The folder for results.{json,csv} and the plots [default: target/bench].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -189,18 +197,24 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     let mut results: Vec<Measurement> = Vec::new();
     // Lighting ms per (resolution, tile, mode) at the last light count measured, to predict
     // the next: lighting cost grows about linearly with the light count.
-    let mut last: HashMap<(u32, u32, u32, &str), (usize, f64)> = HashMap::new();
+    let mut last: HashMap<(u32, u32, u32, u32, &str), (usize, f64)> = HashMap::new();
     // Per pixel: lights truly reaching it, and lights truly reaching its cell.
     let mut reaching: HashMap<(usize, u32), (Vec<u32>, Vec<u32>)> = HashMap::new();
     let mut skipped = Vec::new();
-    for &(width, height) in &options.resolutions {
-        for &tile in &options.tiles {
+    let axes = options.resolutions.iter().flat_map(|&res| {
+        options
+            .tiles
+            .iter()
+            .flat_map(move |&tile| options.msaa.iter().map(move |&msaa| (res, tile, msaa)))
+    });
+    for ((width, height), tile, msaa) in axes {
+        {
             let config = RendererConfig {
                 width,
                 height,
                 output_format: OFFSCREEN_FORMAT,
                 tile_size: tile,
-                msaa: Msaa::X1,
+                msaa,
             };
             let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
             let mut scene = base.clone();
@@ -227,6 +241,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         mode,
                         culling,
                         tile: tile.pixels(),
+                        msaa: msaa.samples(),
                     };
                     // Brute force does the same work at every tile size: once is enough; and at
                     // 1920x1080 it takes minutes a frame here, with no target to check.
@@ -236,7 +251,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                     {
                         continue;
                     }
-                    let key = (width, height, tile.pixels(), c.variant());
+                    let key = (width, height, tile.pixels(), c.msaa, c.variant());
                     let predicted = last.get(&key).map(|&(n, ms)| ms * lights as f64 / n as f64);
                     let cap = match mode {
                         ShadingMode::Tiled => TILED_CAP_MS,
@@ -259,8 +274,9 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                     let mut m = measure(gpu, &mut renderer, &gpu_scene, &scene, &output, c, frames);
                     last.insert(key, (lights, m.lighting_ms.median));
                     // Culling tightness: shaded lights per pixel over the lights that truly
-                    // reach it (from the CPU reference on the read-back G-buffer).
-                    if mode == ShadingMode::Tiled {
+                    // reach it (from the CPU reference on the read-back G-buffer); culling
+                    // is the same at every sample count.
+                    if mode == ShadingMode::Tiled && msaa == Msaa::X1 {
                         let gbuffer = renderer
                             .read_gbuffer(&gpu.device, &gpu.queue)
                             .expect("gbuffer");
@@ -296,29 +312,35 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         }
     }
     // Speedups against the brute-force run of the same resolution and light count.
-    let brute: HashMap<(usize, u32), f64> = results
+    let brute: HashMap<(usize, u32, u32), f64> = results
         .iter()
         .filter(|m| m.config.mode == ShadingMode::BruteForce)
-        .map(|m| ((m.config.lights, m.config.width), m.lighting_ms.median))
+        .map(|m| {
+            (
+                (m.config.lights, m.config.width, m.config.msaa),
+                m.lighting_ms.median,
+            )
+        })
         .collect();
     for m in results
         .iter_mut()
         .filter(|m| m.config.mode == ShadingMode::Tiled)
     {
         m.speedup_vs_brute = brute
-            .get(&(m.config.lights, m.config.width))
+            .get(&(m.config.lights, m.config.width, m.config.msaa))
             .map(|b| b / m.lighting_ms.median);
     }
     if !skipped.is_empty() {
         println!("skipped (predicted over {TILED_CAP_MS} ms tiled / {BRUTE_CAP_MS} ms brute per frame; run with --full):");
         for c in skipped {
             println!(
-                "  {} {} lights {}x{} tile {}",
+                "  {} {} lights {}x{} tile {} msaa {}",
                 c.variant(),
                 c.lights,
                 c.width,
                 c.height,
-                c.tile
+                c.tile,
+                c.msaa
             );
         }
     }
@@ -404,6 +426,8 @@ fn measure(
             }
         }
     }
+    let hdr = renderer.read_hdr(&gpu.device, &gpu.queue).expect("hdr");
+    let edges = hdr.pixels().filter(|p| p[3] > 1.0).count();
     let pick = |f: fn(&PassTimes) -> f64| Spread::of(samples.iter().map(|(t, _)| f(t)).collect());
     Measurement {
         config,
@@ -421,7 +445,8 @@ fn measure(
         cell_limit_tightness: None,
         speedup_vs_brute: None,
         // The caller's output texture (RGBA8) counts as a target too.
-        render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel() + 4,
+        render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel(renderer.config().msaa) + 4,
+        edge_pixel_share: edges as f64 / f64::from(config.width * config.height),
         tile_stats_bytes_per_pixel: f64::from(renderer.config().tile_size.stats_words() * 4)
             / f64::from(config.tile * config.tile),
         light_bytes_per_light: LIGHT_BYTES,
@@ -440,12 +465,13 @@ fn measure(
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
+        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
         c.variant(),
         c.lights,
         c.width,
         c.height,
         c.tile,
+        c.msaa,
         m.lighting_ms.median,
         m.lighting_ms.p95,
         m.binning_ms.median,
@@ -531,19 +557,21 @@ fn write_outputs(
     .expect("write results.json");
 
     let mut csv = String::from(
-        "variant,lights,width,height,tile,frames,gbuffer_ms,binning_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,gpu_objects_per_frame\n",
+        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,gbuffer_ms,binning_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,gpu_objects_per_frame\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
         let c = &m.config;
         csv +=
             &format!(
-            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{}\n",
+            "{},{},{},{},{},{},{:.4},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{}\n",
             c.variant(),
             c.lights,
             c.width,
             c.height,
             c.tile,
+            c.msaa,
+            m.edge_pixel_share,
             m.frames,
             m.gbuffer_ms.median,
             m.binning_ms.median,
@@ -567,7 +595,13 @@ fn write_outputs(
         );
     }
     std::fs::write(out.join("results.csv"), csv).expect("write results.csv");
-    if let Err(e) = plots::draw(out, results) {
+    // The plots compare culling at one sample a pixel.
+    let single: Vec<Measurement> = results
+        .iter()
+        .filter(|m| m.config.msaa == 1)
+        .cloned()
+        .collect();
+    if let Err(e) = plots::draw(out, &single) {
         eprintln!("plots not drawn: {e}");
     }
 }

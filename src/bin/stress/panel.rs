@@ -9,7 +9,7 @@ use std::str::FromStr;
 use anyhow::{anyhow, bail};
 use egui::{Color32, Pos2, Rect, Rgba, Sense, Stroke, Vec2};
 use tilelight::render::present::heat_colour;
-use tilelight::render::{Culling, DebugView, PassTimes, RenderOptions, ShadingMode, Tonemap};
+use tilelight::render::{Culling, DebugView, Msaa, PassTimes, RenderOptions, ShadingMode, Tonemap};
 use tilelight::scene::stage::Stage;
 use winit::window::Window;
 
@@ -20,6 +20,7 @@ pub enum Action {
     Lights(usize),
     Mode(ShadingMode),
     Culling(Culling),
+    Msaa(Msaa),
     Tonemap(Tonemap),
     Exposure(f32),
     View(DebugView),
@@ -29,8 +30,8 @@ pub enum Action {
 impl FromStr for Action {
     type Err = anyhow::Error;
 
-    /// `lights=1024`, `mode=brute`, `culling=flat`, `tonemap=reinhard`, `exposure=2`,
-    /// `view=heatmap`, `markers=false`.
+    /// `lights=1024`, `mode=brute`, `culling=flat`, `msaa=4`, `tonemap=reinhard`,
+    /// `exposure=2`, `view=heatmap`, `markers=false`.
     fn from_str(text: &str) -> anyhow::Result<Self> {
         let (name, value) = text
             .split_once('=')
@@ -45,6 +46,7 @@ impl FromStr for Action {
             "lights" => Self::Lights(value.parse()?),
             "mode" => Self::Mode(ShadingMode::ALL[by_name(&ShadingMode::ALL.map(|m| m.name()))?]),
             "culling" => Self::Culling(value.parse().map_err(|e: String| anyhow!(e))?),
+            "msaa" => Self::Msaa(value.parse().map_err(|e: String| anyhow!(e))?),
             "tonemap" => Self::Tonemap(Tonemap::ALL[by_name(&Tonemap::ALL.map(|t| t.name()))?]),
             "exposure" => Self::Exposure(value.parse()?),
             "view" => Self::View(value.parse().map_err(|e: String| anyhow!(e))?),
@@ -71,6 +73,8 @@ pub struct Readout {
     /// Mean and most lights a tile shades, from the latest statistics read back.
     pub lights_per_tile: Option<(f64, u32)>,
     pub recoveries: u32,
+    /// The renderer's samples a pixel.
+    pub msaa: Msaa,
 }
 
 /// The panel: egui's context and window input, shown or hidden, and the plot's history. What
@@ -235,6 +239,8 @@ fn controls(
         }
     });
     choice(ui, "culling", &mut culling, &Culling::ALL, Culling::name);
+    let mut msaa = readout.msaa;
+    choice(ui, "msaa", &mut msaa, &Msaa::ALL, Msaa::name);
     let mut tonemap = options.tonemap;
     choice(ui, "tonemap", &mut tonemap, &Tonemap::ALL, Tonemap::name);
     let mut exposure = options.exposure;
@@ -251,6 +257,7 @@ fn controls(
     for (changed, action) in [
         (mode != options.mode, Action::Mode(mode)),
         (culling != options.culling, Action::Culling(culling)),
+        (msaa != readout.msaa, Action::Msaa(msaa)),
         (tonemap != options.tonemap, Action::Tonemap(tonemap)),
         (view != options.debug_view, Action::View(view)),
         (markers != options.show_lights, Action::Markers(markers)),

@@ -11,7 +11,7 @@ use glam::Vec2;
 use tilelight::cli;
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    check_light_count, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, RendererConfig,
+    check_light_count, GpuScene, GpuTimer, Msaa, PassTimes, RenderOptions, Renderer, RendererConfig,
 };
 use tilelight::scene::stage::Stage;
 use winit::application::ApplicationHandler;
@@ -73,8 +73,14 @@ impl Graphics {
         Ok((gpu, surface))
     }
 
-    /// The renderer and the uploaded stage on `gpu`.
-    fn new(gpu: GpuContext, surface: Surface, args: &Args, stage: &Stage) -> anyhow::Result<Self> {
+    /// The renderer (at `msaa` samples a pixel) and the uploaded stage on `gpu`.
+    fn new(
+        gpu: GpuContext,
+        surface: Surface,
+        args: &Args,
+        stage: &Stage,
+        msaa: Msaa,
+    ) -> anyhow::Result<Self> {
         check_light_count(&gpu.device, stage.light_count())?;
         let renderer = Renderer::new(
             &gpu.device,
@@ -83,7 +89,7 @@ impl Graphics {
                 height: surface.config.height,
                 output_format: surface.config.format,
                 tile_size: args.frame.tile,
-                msaa: args.frame.msaa,
+                msaa,
             },
         )?;
         let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
@@ -102,6 +108,22 @@ impl Graphics {
             timer,
             pacer: FramePacer::default(),
         })
+    }
+}
+
+impl Graphics {
+    /// A renderer of `msaa` samples a pixel in place of the current one, and the stage
+    /// uploaded to it (an upload belongs to the renderer that made it).
+    fn set_msaa(&mut self, msaa: Msaa, stage: &Stage) -> anyhow::Result<()> {
+        let mut config = *self.renderer.config();
+        if config.msaa == msaa {
+            return Ok(());
+        }
+        config.msaa = msaa;
+        let renderer = Renderer::new(&self.gpu.device, config)?;
+        self.gpu_scene = renderer.upload_scene(&self.gpu.device, &self.gpu.queue, &stage.scene)?;
+        self.renderer = renderer;
+        Ok(())
     }
 }
 
@@ -140,7 +162,7 @@ impl WindowState {
         let window = Arc::new(event_loop.create_window(attributes)?);
         let (gpu, surface) = Graphics::connect(&window)?;
         let stage = stage(args, args.lights, &gpu.device)?;
-        let graphics = Graphics::new(gpu, surface, args, &stage)?;
+        let graphics = Graphics::new(gpu, surface, args, &stage, args.frame.msaa)?;
         let max_texture_side = graphics.gpu.device.limits().max_texture_dimension_2d as usize;
         let panel = Panel::new(&window, max_texture_side, !args.no_panel);
         let size_of_scene = stage
@@ -179,6 +201,11 @@ impl WindowState {
             Action::Lights(count) => self.set_light_count(count),
             Action::Mode(mode) => options.mode = mode,
             Action::Culling(culling) => options.culling = culling,
+            Action::Msaa(msaa) => {
+                if let Err(e) = self.graphics.set_msaa(msaa, &self.stage) {
+                    eprintln!("error: switching to {} samples: {e:#}", msaa.name());
+                }
+            }
             Action::Tonemap(tonemap) => options.tonemap = tonemap,
             Action::Exposure(exposure) => {
                 options.exposure = exposure.clamp(
@@ -203,7 +230,8 @@ impl WindowState {
     /// the options carry on.
     fn recover(&mut self, args: &Args, why: &str) -> anyhow::Result<()> {
         let (gpu, surface) = Graphics::connect(&self.window)?;
-        self.graphics = Graphics::new(gpu, surface, args, &self.stage)?;
+        let msaa = self.graphics.renderer.config().msaa;
+        self.graphics = Graphics::new(gpu, surface, args, &self.stage, msaa)?;
         let max_texture_side = self.graphics.gpu.device.limits().max_texture_dimension_2d;
         self.panel
             .on_new_device(&self.window, max_texture_side as usize);
@@ -297,6 +325,7 @@ impl WindowState {
                 total_lights: self.stage.light_count(),
                 lights_per_tile: self.lights_per_tile,
                 recoveries: self.recoveries,
+                msaa: g.renderer.config().msaa,
             };
             self.panel.draw(
                 &self.window,
@@ -360,10 +389,11 @@ impl WindowState {
             n => format!(" - recovered from {n} lost device(s)"),
         };
         self.window.set_title(&format!(
-            "tilelight stress - {} lights - {} {}px - {} - {fps:.1} fps - {times}{recovered}",
+            "tilelight stress - {} lights - {} {}px - msaa {} - {} - {fps:.1} fps - {times}{recovered}",
             self.stage.light_count(),
             cli::shading_name(&self.options),
             self.graphics.renderer.config().tile_size.pixels(),
+            self.graphics.renderer.config().msaa.name(),
             self.options.debug_view.name(),
         ));
     }
@@ -426,6 +456,7 @@ impl ApplicationHandler for App {
                     }
                     KeyCode::KeyM => Action::Mode(options.mode.toggled()),
                     KeyCode::KeyC => Action::Culling(options.culling.next()),
+                    KeyCode::KeyA => Action::Msaa(state.graphics.renderer.config().msaa.next()),
                     KeyCode::KeyV => Action::View(options.debug_view.next()),
                     KeyCode::KeyL => Action::Markers(!options.show_lights),
                     KeyCode::ArrowUp => {
