@@ -1,7 +1,7 @@
 //! The web build in a real browser: headless Chromium (Debian's) with WebGPU on SwiftShader
 //! loads examples/web, renders the stress scene at a fixed size, light count, seed and time,
 //! and its canvas matches the native renderer's frame of the same configuration on the same
-//! driver. The page must log no error, throw nothing, and show the importer's message for
+//! driver, at one sample a pixel and at four. The page must log no error, throw nothing, and show the importer's message for
 //! each broken glTF file while it keeps rendering (tests/web/browser_test.mjs drives it).
 
 mod common;
@@ -62,9 +62,20 @@ fn the_web_build_renders_in_chromium_as_natively() {
         "the browser test",
     );
     println!("{log}");
+    for msaa in ["1", "4"] {
+        compare_with_native(&web_png, &dir, msaa);
+    }
+}
+
+/// The page's frame at `msaa` samples against the native one of the same configuration.
+fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str) {
+    let web_png = match msaa {
+        "1" => web_png.to_path_buf(),
+        _ => web_png.with_file_name(format!("web-msaa{msaa}.png")),
+    };
     // The same frame natively, on the same driver: the stress scene, 256 lights of seed 3,
     // the animation at t = 0.
-    let native_png = dir.join("native.png");
+    let native_png = dir.join(format!("native-msaa{msaa}.png"));
     run(
         Command::new(env!("CARGO_BIN_EXE_stress"))
             .args([
@@ -76,7 +87,15 @@ fn the_web_build_renders_in_chromium_as_natively() {
                 "--width",
                 "320",
             ])
-            .args(["--height", "180", "--frames", "1", "--screenshot"])
+            .args([
+                "--height",
+                "180",
+                "--frames",
+                "1",
+                "--msaa",
+                msaa,
+                "--screenshot",
+            ])
             .arg(&native_png)
             .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD),
         "the native frame",
@@ -98,14 +117,14 @@ fn the_web_build_renders_in_chromium_as_natively() {
     // neighbouring 8-bit step. Nothing else differs, so the images agree far inside the
     // golden suite's limits (FLIP mean 0.005, 0.2% of pixels more than 4 steps apart).
     println!(
-        "web against native: FLIP mean {:.5}, {:.3}% of pixels more than 4 steps apart",
+        "web against native at {msaa} sample(s): FLIP mean {:.5}, {:.3}% of pixels more than 4 steps apart",
         comparison.flip_mean,
         comparison.differing_fraction * 100.0
     );
     assert!(
         comparison.passes(),
-        "the browser's frame differs from the native one: FLIP mean {:.4}, {:.2}% of pixels \
-         more than 4 steps apart; see {} and {}",
+        "the browser's frame at {msaa} sample(s) differs from the native one: FLIP mean {:.4}, \
+         {:.2}% of pixels more than 4 steps apart; see {} and {}",
         comparison.flip_mean,
         comparison.differing_fraction * 100.0,
         web_png.display(),

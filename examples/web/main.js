@@ -48,6 +48,10 @@ async function main() {
     showMessage(`WebGPU is not usable here: ${e}`);
     return;
   }
+  if (params.has('msaa')) {
+    document.getElementById('msaa').value = params.get('msaa');
+    app.set_msaa(Number(params.get('msaa')));
+  }
   if (params.has('markers')) {
     document.getElementById('markers').checked = params.get('markers') !== '0';
     app.set_show_lights(params.get('markers') !== '0');
@@ -59,6 +63,7 @@ async function main() {
   control('shading', (el) => app.set_shading(el.value));
   control('view', (el) => app.set_view(el.value));
   control('markers', (el) => app.set_show_lights(el.checked));
+  control('msaa', (el) => app.set_msaa(Number(el.value)));
 
   window.addEventListener('resize', () => {
     if (params.has('width')) return;
@@ -92,6 +97,7 @@ async function main() {
       fresh.set_shading(document.getElementById('shading').value);
       fresh.set_view(document.getElementById('view').value);
       fresh.set_show_lights(document.getElementById('markers').checked);
+      fresh.set_msaa(Number(document.getElementById('msaa').value));
       app = fresh;
       window.tilelight.recoveries += 1;
       errorLine.textContent = `recovered from a lost device (${why})`;

@@ -96,6 +96,18 @@ try {
     // One 8-bit step is what a one-ULP difference in HDR can become.
     if (worst > 1) problems.push(`shading ${shading} differs from binned by ${worst} steps`);
   }
+  // Four samples a pixel: the same frame, for the native comparison beside the first.
+  {
+    const msaa = await browser.newPage();
+    await msaa.setViewport({ width: 400, height: 260 });
+    await msaa.goto(`http://127.0.0.1:${port}/index.html?width=320&height=180&lights=256&seed=3&t=0&markers=0&msaa=4`);
+    await msaa.waitForFunction(() => window.tilelight.error !== null || window.tilelight.frames >= 3, { timeout: 120000, polling: 200 });
+    const error = await msaa.evaluate(() => window.tilelight.error);
+    if (error) problems.push(`the page failed at 4 samples: ${error}`);
+    const url = await msaa.evaluate(() => document.getElementById('canvas').toDataURL('image/png'));
+    await writeFile(out.replace(/\.png$/, '-msaa4.png'), Buffer.from(url.split(',')[1], 'base64'));
+    await msaa.close();
+  }
   // Broken files: the importer's message on the page, and frames go on.
   for (const path of broken.split(',')) {
     const name = path.split('/').pop();

@@ -283,6 +283,23 @@ impl App {
         Ok(())
     }
 
+    /// G-buffer samples a pixel: 1, or 4 (edge pixels shaded at every sample). A new
+    /// renderer, and the current scene uploaded to it.
+    pub fn set_msaa(&mut self, samples: u32) -> Result<(), JsValue> {
+        let msaa = samples.to_string().parse::<Msaa>().map_err(js_error)?;
+        let mut config = *self.renderer.config();
+        if config.msaa == msaa {
+            return Ok(());
+        }
+        config.msaa = msaa;
+        let renderer = Renderer::new(&self.device, config).map_err(js_error)?;
+        self.gpu_scene = renderer
+            .upload_scene(&self.device, &self.queue, &self.stage.scene)
+            .map_err(js_error)?;
+        self.renderer = renderer;
+        Ok(())
+    }
+
     pub fn set_show_lights(&mut self, show: bool) {
         self.options.show_lights = show;
     }
