@@ -2,7 +2,8 @@
 //! and debug views.
 //!
 //! Window keys: WASD move, Q/E down/up, drag with the left mouse button to look, M switch tiled
-//! and brute force, C cycle the culling (binned, binned-depth, flat), V cycle the debug views,
+//! and brute force, C cycle the culling (binned, binned-depth, flat), A switch between one and
+//! four samples a pixel, V cycle the debug views,
 //! L show or hide the light markers, Up/Down double/halve the light count, P show or hide the
 //! control panel, Esc quit.
 
