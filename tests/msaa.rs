@@ -66,9 +66,11 @@ fn edge_scene() -> Scene {
     scene
 }
 
-/// Every triangle of the scene in world space, with the surface it belongs to: the instance
-/// and its face's normal (the two triangles of a face are one surface).
-fn triangles(scene: &Scene) -> Vec<([DVec3; 3], (usize, [i64; 3]))> {
+/// A surface: the instance and its face's normal (the two triangles of a face are one).
+type SurfaceId = (usize, [i64; 3]);
+
+/// Every triangle of the scene in world space, with the surface it belongs to.
+fn triangles(scene: &Scene) -> Vec<([DVec3; 3], SurfaceId)> {
     let mut out = Vec::new();
     for (n, instance) in scene.instances.iter().enumerate() {
         let mesh = &scene.meshes[instance.mesh];
@@ -85,12 +87,8 @@ fn triangles(scene: &Scene) -> Vec<([DVec3; 3], (usize, [i64; 3]))> {
 }
 
 /// The surface the ray from `origin` along `dir` meets first (Möller–Trumbore), if any.
-fn cast(
-    tris: &[([DVec3; 3], (usize, [i64; 3]))],
-    origin: DVec3,
-    dir: DVec3,
-) -> Option<(usize, [i64; 3])> {
-    let mut best: Option<(f64, (usize, [i64; 3]))> = None;
+fn cast(tris: &[([DVec3; 3], SurfaceId)], origin: DVec3, dir: DVec3) -> Option<SurfaceId> {
+    let mut best: Option<(f64, SurfaceId)> = None;
     for (v, id) in tris {
         let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
         let p = dir.cross(e2);
@@ -130,7 +128,7 @@ fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
     let tris = triangles(&scene);
     let eye = camera.eye.as_dvec3();
     // The surfaces under a pixel's samples, each shifted by (dx, dy) pixels.
-    let seen = |x: u32, y: u32, shift: (f64, f64)| -> Vec<Option<(usize, [i64; 3])>> {
+    let seen = |x: u32, y: u32, shift: (f64, f64)| -> Vec<Option<SurfaceId>> {
         Msaa::X4
             .sample_offsets()
             .iter()
@@ -146,7 +144,7 @@ fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
             })
             .collect()
     };
-    let differ = |s: &[Option<(usize, [i64; 3])>]| s.iter().any(|id| *id != s[0]);
+    let differ = |s: &[Option<SurfaceId>]| s.iter().any(|id| *id != s[0]);
     let (mut expected, mut ambiguous, mut mismatched) = (0, 0, Vec::new());
     let mut found = 0;
     let mut picture = image::RgbaImage::new(WIDTH, HEIGHT);

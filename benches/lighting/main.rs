@@ -197,7 +197,8 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     let mut results: Vec<Measurement> = Vec::new();
     // Lighting ms per (resolution, tile, mode) at the last light count measured, to predict
     // the next: lighting cost grows about linearly with the light count.
-    let mut last: HashMap<(u32, u32, u32, u32, &str), (usize, f64)> = HashMap::new();
+    type Key<'a> = (u32, u32, u32, u32, &'a str);
+    let mut last: HashMap<Key, (usize, f64)> = HashMap::new();
     // Per pixel: lights truly reaching it, and lights truly reaching its cell.
     let mut reaching: HashMap<(usize, u32), (Vec<u32>, Vec<u32>)> = HashMap::new();
     let mut skipped = Vec::new();
