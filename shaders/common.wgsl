@@ -7,8 +7,15 @@
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
-    // Clip space to world: how the G-buffer's depth becomes world positions.
-    inverse_view_proj: mat4x4<f32>,
+    // How the G-buffer's depth becomes world positions (gbuffer_samples.wgsl): a sample at
+    // normalised device x, y lies on the ray camera_position + (ray_x x + ray_y y + ray_z) t,
+    // at view distance t = depth_scale / (depth + depth_offset).
+    ray_x: vec3<f32>,
+    depth_scale: f32,
+    ray_y: vec3<f32>,
+    depth_offset: f32,
+    ray_z: vec3<f32>,
+    _pad2: u32,
     camera_position: vec3<f32>,
     light_count: u32,
     ambient: vec3<f32>,

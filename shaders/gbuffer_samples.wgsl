@@ -32,38 +32,43 @@ fn sample_offset(s: u32) -> vec2<f32> {
     return offsets[min(s, SAMPLES - 1u)];
 }
 
-// The world position of the point at `depth` under sample s of pixel `coord`.
-fn world_from_depth(coord: vec2<u32>, s: u32, depth: f32) -> vec3<f32> {
-    let size = vec2<f32>(f32(frame.viewport_width), f32(frame.viewport_height));
-    let uv = (vec2<f32>(coord) + sample_offset(s)) / size;
-    let clip = frame.inverse_view_proj * vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
-    return clip.xyz / clip.w;
-}
-
-// Sample s of pixel `coord` (on screen): `valid` is false for background, whose depth is the
-// clear value 1.0 (the depth test is `less`, so no geometry is drawn at 1.0).
+// Sample s of pixel `coord` (on screen) in world and view space: `valid` is false for
+// background, whose depth is the clear value 1.0 (the depth test is `less`, so no geometry is
+// drawn at 1.0).
 struct GBufferPoint {
     world: vec3<f32>,
+    view: vec3<f32>,
     valid: bool,
 }
 
+// The point lies on the sample's ray from the eye at the view distance its depth encodes: a
+// divide, not an inverse view-projection (cheaper, and depth + depth_offset is exact where the
+// two nearly cancel), and its view position without the view matrix.
 fn load_gbuffer_point(coord: vec2<u32>, s: u32) -> GBufferPoint {
     let depth = textureLoad(gbuffer_depth, coord, s);
-    return GBufferPoint(world_from_depth(coord, s, depth), depth < 1.0);
+    let size = vec2<f32>(f32(frame.viewport_width), f32(frame.viewport_height));
+    let uv = (vec2<f32>(coord) + sample_offset(s)) / size;
+    let ndc = vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
+    let distance = frame.depth_scale / (depth + frame.depth_offset);
+    let ray = frame.ray_x * ndc.x + frame.ray_y * ndc.y + frame.ray_z;
+    let view = vec3<f32>(ndc / frame.projection_scale * distance, -distance);
+    return GBufferPoint(frame.camera_position + ray * distance, view, depth < 1.0);
 }
 
 // Whether the samples of pixel `coord` (on screen) hold different surfaces: one is background
 // and another not, or two normals or surface depths disagree. Always false at one sample.
+// Background is where the surface depth keeps its clear value 0 (geometry lies beyond the
+// near plane), so the test reads no depth.
 fn is_edge_pixel(coord: vec2<u32>) -> bool {
     var edge = false;
     if SAMPLES > 1u {
-        let background = textureLoad(gbuffer_depth, coord, 0u) >= 1.0;
         let normal = textureLoad(gbuffer_normal, coord, 0u).xyz;
         let surface = textureLoad(gbuffer_surface, coord, 0u).r;
+        let background = surface <= 0.0;
         for (var s = 1u; s < SAMPLES; s++) {
-            let other_background = textureLoad(gbuffer_depth, coord, s) >= 1.0;
             let other_normal = textureLoad(gbuffer_normal, coord, s).xyz;
             let other_surface = textureLoad(gbuffer_surface, coord, s).r;
+            let other_background = other_surface <= 0.0;
             let bent = dot(normal, other_normal) < EDGE_COS_NORMAL;
             let apart = abs(surface - other_surface) > EDGE_DEPTH_FRACTION * max(abs(surface), abs(other_surface));
             edge = edge || background != other_background || (!background && (bent || apart));

@@ -217,7 +217,7 @@ fn load_point(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Point {
     var point = Point(vec3<f32>(0.0), vec3<f32>(0.0), false);
     if all(coord < size) {
         let p = load_gbuffer_point(coord, s);
-        point = Point(p.world, (frame.view * vec4<f32>(p.world, 1.0)).xyz, p.valid);
+        point = Point(p.world, p.view, p.valid);
     }
     return point;
 }

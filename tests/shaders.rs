@@ -87,7 +87,12 @@ fn rust_structs_match_wgsl_layouts() {
         [
             view_proj,
             view,
-            inverse_view_proj,
+            ray_x,
+            depth_scale,
+            ray_y,
+            depth_offset,
+            ray_z,
+            _pad2,
             camera_position,
             light_count,
             ambient,

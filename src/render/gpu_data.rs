@@ -16,7 +16,12 @@ use crate::scene::{AlphaMode, Camera, Instance, Light, LightKind, Material, UvTr
 pub struct FrameUniforms {
     pub view_proj: [[f32; 4]; 4],
     pub view: [[f32; 4]; 4],
-    pub inverse_view_proj: [[f32; 4]; 4],
+    pub ray_x: [f32; 3],
+    pub depth_scale: f32,
+    pub ray_y: [f32; 3],
+    pub depth_offset: f32,
+    pub ray_z: [f32; 3],
+    pub _pad2: u32,
     pub camera_position: [f32; 3],
     pub light_count: u32,
     pub ambient: [f32; 3],
@@ -52,10 +57,20 @@ impl FrameUniforms {
         let aspect = width as f32 / height as f32;
         let (view_proj, view, eye) = camera_matrices(camera, aspect);
         let projection = camera.projection(aspect);
+        // The camera's axes in world space (the view matrix is a rigid look-at).
+        let camera_to_world = glam::Mat3::from_mat4(view).transpose();
+        // Depth d to view distance n*f / (f - d (f - n)), as a / (d + b) (wgpu's 0..1 depth).
+        let range = camera.near - camera.far;
+        let depth = (camera.near * camera.far / range, camera.far / range);
         Self {
             view_proj: view_proj.to_cols_array_2d(),
             view: view.to_cols_array_2d(),
-            inverse_view_proj: view_proj.inverse().to_cols_array_2d(),
+            ray_x: (camera_to_world.x_axis / projection.x_axis.x).to_array(),
+            depth_scale: depth.0,
+            ray_y: (camera_to_world.y_axis / projection.y_axis.y).to_array(),
+            depth_offset: depth.1,
+            ray_z: (-camera_to_world.z_axis).to_array(),
+            _pad2: 0,
             camera_position: eye.to_array(),
             light_count: lights,
             ambient: ambient.to_array(),
@@ -84,7 +99,7 @@ impl FrameUniforms {
 }
 
 // The sizes the shaders and the memory budget expect; tests/shaders.rs checks every offset.
-const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 288);
+const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 272);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
 const _: () = assert!(std::mem::size_of::<MaterialData>() == 112);
