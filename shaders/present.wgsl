@@ -114,6 +114,12 @@ fn debug_color(coord: vec2<u32>) -> vec3<f32> {
     if frame.debug_view == VIEW_HEATMAP {
         return heatmap(coord, point);
     }
+    if frame.debug_view == VIEW_EDGES {
+        // The lighting pass's alpha: the samples it shaded.
+        let hdr = textureLoad(hdr_image, coord, 0);
+        let lit = saturate(tonemap(clamp(hdr.rgb * frame.exposure, vec3<f32>(0.0), vec3<f32>(MAX_HDR)), frame.tonemap));
+        return select(lit * 0.3, vec3<f32>(1.0, 0.45, 0.0), hdr.a > 1.0);
+    }
     if !point.valid {
         return vec3<f32>(0.0);
     }

@@ -35,14 +35,15 @@ pub struct FrameArgs {
     /// Tile side in pixels: 8, 16 or 32.
     #[arg(long, default_value = "16", allow_hyphen_values = true)]
     pub tile: TileSize,
-    /// G-buffer samples a pixel: 1, or 4 (anti-aliased edges: the lighting pass shades edge
-    /// pixels at every sample).
-    #[arg(long, default_value = "1")]
+    /// G-buffer samples a pixel: 4 (anti-aliased edges: the lighting pass shades edge pixels at
+    /// every sample), or 1.
+    #[arg(long, default_value = "4")]
     pub msaa: Msaa,
     /// Seed of the random lights (and of their motion).
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
-    /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess.
+    /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess, edges
+    /// (the pixels shaded at every sample).
     #[arg(long, default_value = "lit")]
     pub view: DebugView,
 }

@@ -414,8 +414,8 @@ fn shoot_msaa(scene: &Scene, options: &RenderOptions) -> image::RgbaImage {
     .image
 }
 
-/// At four samples: the lit image, the heatmap (each sample's cell) and the markers (each
-/// occluded in proportion to the samples in front of it).
+/// At four samples: the lit image, the heatmap (each sample's cell), the edges view and the
+/// markers (each occluded in proportion to the samples in front of it).
 #[test]
 fn four_samples_lit_heatmap_and_markers() {
     let scene = marker_scene();
@@ -431,6 +431,11 @@ fn four_samples_lit_heatmap_and_markers() {
         ..Default::default()
     };
     check("msaa_markers", &shoot_msaa(&scene, &markers));
+    let edges = RenderOptions {
+        debug_view: DebugView::Edges,
+        ..Default::default()
+    };
+    check("msaa_edges", &shoot_msaa(&scene, &edges));
 }
 
 /// The four-sample golden catches a change of one sample's worth: the view moved a quarter

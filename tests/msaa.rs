@@ -7,7 +7,7 @@ use std::f32::consts::FRAC_PI_2;
 
 use common::{config, gpu, render_at, save_for_review};
 use glam::{DVec3, Mat4, Quat, Vec3};
-use tilelight::render::{Msaa, RenderOptions, TileSize};
+use tilelight::render::{DebugView, Msaa, RenderOptions, TileSize};
 use tilelight::scene::{Material, Mesh};
 use tilelight::{Camera, Light, Scene};
 
@@ -180,6 +180,28 @@ fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
         mismatched.len()
     );
     assert!(expected > 400, "the scene shows too few edges: {expected}");
+    // The edges view shows exactly these pixels, in orange.
+    let view = RenderOptions {
+        debug_view: DebugView::Edges,
+        ..Default::default()
+    };
+    let shown = render_at(
+        &gpu,
+        &scene,
+        config(WIDTH, HEIGHT, TileSize::Px16, Msaa::X4),
+        &view,
+    );
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let orange = shown.image.get_pixel(x, y).0[..3] == [255, 179, 0];
+            assert_eq!(
+                orange,
+                frame.hdr.pixel(x, y)[3] == 4.0,
+                "the edges view at ({x}, {y}): {:?}",
+                shown.image.get_pixel(x, y)
+            );
+        }
+    }
     assert!(
         mismatched.is_empty(),
         "{} pixels classified wrongly (x, y, GPU says edge), first {:?}; map (red GPU, green \

@@ -234,16 +234,20 @@ pub enum DebugView {
     Albedo,
     /// Phong shininess, log2 scaled: black 1, white 4096.
     Shininess,
+    /// The pixels the lighting pass shaded at every sample (edges, at four samples), orange
+    /// over the dimmed lit image.
+    Edges,
 }
 
 impl DebugView {
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Lit,
         Self::Heatmap,
         Self::Position,
         Self::Normal,
         Self::Albedo,
         Self::Shininess,
+        Self::Edges,
     ];
 
     /// The number the shader switches on (`VIEW_*`).
@@ -259,6 +263,7 @@ impl DebugView {
             Self::Normal => "normal",
             Self::Albedo => "albedo",
             Self::Shininess => "shininess",
+            Self::Edges => "edges",
         }
     }
 
@@ -380,6 +385,6 @@ mod tests {
         assert_eq!(TileSize::Px8.stats_words(), 2);
         assert_eq!(TileSize::Px16.stats_words(), 5);
         assert_eq!(TileSize::Px32.stats_words(), 17);
-        assert_eq!(DebugView::Shininess.next(), DebugView::Lit);
+        assert_eq!(DebugView::Edges.next(), DebugView::Lit);
     }
 }

@@ -39,7 +39,7 @@ try {
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page exception: ${e.message}`));
   await page.setViewport({ width: 400, height: 260 });
-  await page.goto(`http://127.0.0.1:${port}/index.html?width=320&height=180&lights=256&seed=3&t=0&markers=0`);
+  await page.goto(`http://127.0.0.1:${port}/index.html?width=320&height=180&lights=256&seed=3&t=0&markers=0&msaa=1`);
   const waitFrames = (n) => page.waitForFunction(
     (n) => window.tilelight.error !== null || window.tilelight.frames >= n, { timeout: 120000, polling: 200 }, n);
   await waitFrames(3);

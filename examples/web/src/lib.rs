@@ -110,7 +110,8 @@ impl App {
                 height,
                 output_format: format,
                 tile_size: TileSize::Px16,
-                msaa: Msaa::X1,
+                // Anti-aliased by default; `set_msaa` changes it.
+                msaa: Msaa::X4,
             },
         )
         .map_err(js_error)?;
@@ -275,7 +276,7 @@ impl App {
         Ok(())
     }
 
-    /// A debug view by name: lit, heatmap, position, normal, albedo, shininess.
+    /// A debug view by name: lit, heatmap, position, normal, albedo, shininess, edges.
     pub fn set_view(&mut self, name: &str) -> Result<(), JsValue> {
         self.options.debug_view = name.parse::<DebugView>().map_err(js_error)?;
         // The heatmap's scale: a hundred lights a pixel at most, or the count if fewer.
