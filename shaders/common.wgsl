@@ -40,8 +40,9 @@ struct FrameUniforms {
     coarse_tiles_y: u32,
     summary_words: u32,
     mask_words: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // Cluster slices per doubling of view distance (froxels.wgsl), and the far plane.
+    cluster_depth_scale: f32,
+    far: f32,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -80,4 +81,20 @@ fn cull_sphere(center: vec3<f32>, range: f32, eye_l1: f32) -> CullSphere {
 
 fn camera_l1() -> f32 {
     return dot(abs(frame.camera_position), vec3<f32>(1.0));
+}
+
+// Whether a sphere meets an axis-aligned box.
+fn sphere_hits_box(center: vec3<f32>, radius: f32, lo: vec3<f32>, hi: vec3<f32>) -> bool {
+    let outside = max(max(lo - center, center - hi), vec3<f32>(0.0));
+    return dot(outside, outside) <= radius * radius;
+}
+
+// Wronski, "Cull that cone!": true when the sphere lies wholly outside the cone (half-angle
+// <= 90 degrees) or beyond its range.
+fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool {
+    let v = center - light.position;
+    let along = dot(v, light.direction);
+    let across = sqrt(max(dot(v, v) - along * along, 0.0));
+    let distance_to_cone = light.cos_outer * across - along * light.sin_outer;
+    return distance_to_cone > radius || along > radius + light.range || along < -radius;
 }

@@ -6,7 +6,9 @@
 // GROUP_SIZE (invocations per workgroup side; TILE_SIZE / GROUP_SIZE pixels per invocation
 // per axis), CULL (false gives the brute-force reference: every pixel visits every light,
 // same code), BINNED (a tile's candidates are the lights binning.wgsl set in its coarse
-// tile's bitmask, not every light) and DEPTH_SLICES (cells also cull by 32 depth slices);
+// tile's bitmask, not every light), DEPTH_SLICES (cells also cull by 32 depth slices) and
+// CLUSTERED (each pixel shades its froxel's list from the cluster pass, froxels.wgsl: no
+// culling, no workgroup memory, no barriers);
 // and the numbers shared with Rust (TILE_SIZE, CELL_SIZE, LIGHTS_PER_ROUND, ...).
 //
 // `main` runs three phases: bound (the world and view bounds of each cell's G-buffer points),
@@ -61,11 +63,16 @@ const RESOLVE_BATCH: u32 = LIST_CAPACITY / (3u * ENTRIES_PER_EDGE) * ENTRIES_PER
 
 // The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl).
 @group(1) @binding(4) var hdr_output: texture_storage_2d<rgba16float, write>;
-// Per-tile culling statistics (tile_stats.wgsl), for benchmarks and the heatmap.
-@group(1) @binding(5) var<storage, read_write> tile_stats: array<u32>;
+// Per-tile culling statistics (tile_stats.wgsl), for benchmarks and the heatmap. Atomic for
+// the clustered variant, whose invocations take the maximum of their lists without a barrier.
+@group(1) @binding(5) var<storage, read_write> tile_stats: array<atomic<u32>>;
 @group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
 // Written by binning.wgsl: per coarse tile, summary words then mask words (see FrameUniforms).
 @group(3) @binding(0) var<storage, read> coarse_masks: array<u32>;
+// Written by clusters.wgsl (CLUSTERED): froxel f's lights are
+// cluster_indices[cluster_offsets[f] .. cluster_offsets[f + 1]].
+@group(3) @binding(1) var<storage, read> cluster_offsets: array<u32>;
+@group(3) @binding(2) var<storage, read> cluster_indices: array<u32>;
 
 // Bounds of each cell's G-buffer points as order-preserving keys, 6 a cell: world x, y, z then
 // view x, y, z. Bounds of the actual points are tighter than the tile frustum cut at the depth
@@ -132,10 +139,6 @@ fn union_box(a: TileBox, b: TileBox) -> TileBox {
     return TileBox(min(a.world_lo, b.world_lo), max(a.world_hi, b.world_hi), min(a.view_lo, b.view_lo), max(a.view_hi, b.view_hi), true);
 }
 
-fn sphere_hits_box(center: vec3<f32>, radius: f32, lo: vec3<f32>, hi: vec3<f32>) -> bool {
-    let outside = max(max(lo - center, center - hi), vec3<f32>(0.0));
-    return dot(outside, outside) <= radius * radius;
-}
 
 // First test, for every light: can light `i` reach the tile's world-space box? Cheap (16 of
 // the light's 64 bytes), and it removes most lights. Directional lights always pass.
@@ -146,15 +149,6 @@ fn may_reach_tile(i: u32, tile: TileBox, eye_l1: f32) -> bool {
     return lights[i].kind == LIGHT_DIRECTIONAL || sphere_hits_box(center, radius, tile.world_lo, tile.world_hi);
 }
 
-// Wronski, "Cull that cone!": true when the sphere lies wholly outside the cone (half-angle
-// <= 90 degrees) or beyond its range.
-fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool {
-    let v = center - light.position;
-    let along = dot(v, light.direction);
-    let across = sqrt(max(dot(v, v) - along * along, 0.0));
-    let distance_to_cone = light.cos_outer * across - along * light.sin_outer;
-    return distance_to_cone > radius || along > radius + light.range || along < -radius;
-}
 
 // The depth slice (0..31) of view-space z within a box's view-z range. Monotone in z: a
 // point inside a light's depth interval lies in a slice of the interval's mask.
@@ -203,6 +197,8 @@ fn cells_reached(i: u32, eye_l1: f32) -> u32 {
 // background (which is neither bounded nor shaded).
 struct Texel {
     surface: Surface,
+    // The view distance (CLUSTERED finds the froxel by it).
+    distance: f32,
     valid: bool,
 }
 
@@ -228,6 +224,7 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Texel {
     if all(coord < size) {
         let point = load_gbuffer_point(coord, s);
         texel.valid = point.valid;
+        texel.distance = -point.view.z;
         if texel.valid {
             let normal = textureLoad(gbuffer_normal, coord, s);
             let albedo = textureLoad(gbuffer_albedo, coord, s);
@@ -533,6 +530,81 @@ fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32) -> vec3<f32> {
     return sample_color(texel, total);
 }
 
+// CLUSTERED: sample s of pixel `coord` shaded with its froxel's list, in list (ascending)
+// order; a froxel whose list did not fit the buffer tests its coarse tile's lights here, with
+// the cluster pass's own test and order, so the sum is the same. `lights` is the list's
+// length, for the statistics.
+struct ListedShade {
+    color: vec3<f32>,
+    lights: u32,
+    valid: bool,
+}
+
+fn shade_from_froxel(coord: vec2<u32>, size: vec2<u32>, s: u32) -> ListedShade {
+    let specular_tint = frame.specular_tint != 0u;
+    let texel = load_surface(coord, size, s);
+    var total = vec3<f32>(0.0);
+    var listed = 0u;
+    if texel.valid {
+        let f = froxel_of(coord, texel.distance);
+        let start = cluster_offsets[f];
+        let end = cluster_offsets[f + 1u];
+        listed = end - start;
+        if end <= arrayLength(&cluster_indices) {
+            for (var j = start; j < end; j++) {
+                total += light_contribution(lights[cluster_indices[j]], texel.surface, specular_tint);
+            }
+        } else {
+            let box = froxel_box(f);
+            let eye_l1 = camera_l1();
+            let base = coarse_base(f % froxel_tiles());
+            for (var w = 0u; w < frame.mask_words; w++) {
+                var bits = coarse_masks[base + frame.summary_words + w];
+                while bits != 0u {
+                    let i = w * 32u + countTrailingZeros(bits);
+                    bits &= bits - 1u;
+                    if light_reaches_froxel(lights[i], box, eye_l1) {
+                        total += light_contribution(lights[i], texel.surface, specular_tint);
+                    }
+                }
+            }
+        }
+    }
+    return ListedShade(sample_color(texel, total), listed, texel.valid);
+}
+
+// The clustered variant: each invocation shades its own pixels (every sample of an edge
+// pixel) and raises its cell's and tile's statistics to the longest list it read (the
+// renderer clears them first).
+fn clustered(group: vec3<u32>, index: u32, size: vec2<u32>, tile_index: u32) {
+    var longest = 0u;
+    var geometry = false;
+    for (var k = 0u; k < PIXELS; k++) {
+        let coord = pixel_coord(group, index, k);
+        let first = shade_from_froxel(coord, size, 0u);
+        var most = first.lights;
+        geometry = geometry || first.valid;
+        if is_edge(coord, size) {
+            var sum = resolve_add(vec4<f32>(0.0), first.color);
+            for (var s = 1u; s < SAMPLES; s++) {
+                let other = shade_from_froxel(coord, size, s);
+                sum = resolve_add(sum, other.color);
+                most = max(most, other.lights);
+                geometry = geometry || other.valid;
+            }
+            write_pixel(coord, size, sum.rgb / sum.w, SAMPLES);
+        } else {
+            write_pixel(coord, size, first.color, 1u);
+        }
+        longest = max(longest, most);
+    }
+    let cell = cell_of(pixel_coord(group, index, 0u));
+    atomicMax(&tile_stats[tile_stats_cell(tile_index, cell)], longest);
+    // Invocations without geometry read no list (longest 0), so the maximum of these is the
+    // geometry bit and the longest list of the tile.
+    atomicMax(&tile_stats[tile_stats_header(tile_index)], longest | select(0u, TILE_STATS_GEOMETRY, geometry));
+}
+
 // Empties every workgroup variable that is filled by atomics.
 fn clear_workgroup(index: u32) {
     for (var w = index; w < CELLS * 6u; w += INVOCATIONS) {
@@ -688,8 +760,12 @@ fn main(
     if !CULL {
         brute_force(group, index, size);
         if index < TILE_STATS_WORDS {
-            tile_stats[tile_stats_header(tile_index) + index] = frame.light_count;
+            atomicStore(&tile_stats[tile_stats_header(tile_index) + index], frame.light_count);
         }
+        return;
+    }
+    if CLUSTERED {
+        clustered(group, index, size, tile_index);
         return;
     }
     clear_workgroup(index);
@@ -697,9 +773,9 @@ fn main(
     let tile = workgroupUniformLoad(&boxes[0]);
     let counts = cull_and_shade(group, index, size, tile);
     if index < CELLS {
-        tile_stats[tile_stats_cell(tile_index, index)] = counts.cell_lights;
+        atomicStore(&tile_stats[tile_stats_cell(tile_index, index)], counts.cell_lights);
     }
     if index == 0u {
-        tile_stats[tile_stats_header(tile_index)] = counts.tile_lights | select(0u, TILE_STATS_GEOMETRY, tile.occupied);
+        atomicStore(&tile_stats[tile_stats_header(tile_index)], counts.tile_lights | select(0u, TILE_STATS_GEOMETRY, tile.occupied));
     }
 }

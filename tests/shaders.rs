@@ -110,8 +110,8 @@ fn rust_structs_match_wgsl_layouts() {
             coarse_tiles_y,
             summary_words,
             mask_words,
-            _pad0,
-            _pad1,
+            cluster_depth_scale,
+            far,
         ]
     );
     for module in [&gbuffer, &lighting, &present] {

@@ -119,16 +119,16 @@ impl BinningPass {
 }
 
 /// The light-binning masks: one buffer, which the binning pass writes (through
-/// `write_layout`) and the lighting pass reads (through `read_layout`). Grown as sizes and
-/// light counts need, never shrunk, and never reallocated per frame once grown.
+/// `write_layout`) and the cluster and lighting passes read (`ClusterLists` binds it beside
+/// its lists). Grown as sizes and light counts need, never shrunk, and never reallocated per
+/// frame once grown.
 pub struct CoarseMasks {
-    buffer: wgpu::Buffer,
+    pub(crate) buffer: wgpu::Buffer,
     /// Group 1 of the binning pass.
     pub(crate) write_layout: wgpu::BindGroupLayout,
-    /// Group 3 of the lighting pass.
-    pub(crate) read_layout: wgpu::BindGroupLayout,
     write_group: wgpu::BindGroup,
-    read_group: wgpu::BindGroup,
+    /// How many times the buffer has been allocated, so that its readers know to bind it again.
+    pub(crate) generation: u64,
     /// The grid of the last frame prepared for binning.
     binned: Option<BinningGrid>,
 }
@@ -136,22 +136,16 @@ pub struct CoarseMasks {
 impl CoarseMasks {
     pub fn new(device: &wgpu::Device) -> Self {
         let compute = wgpu::ShaderStages::COMPUTE;
-        let layout = |label, read_only| {
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some(label),
-                entries: &[storage_entry(0, compute, read_only)],
-            })
-        };
-        let write_layout = layout("CoarseMasks::write_layout", false);
-        let read_layout = layout("CoarseMasks::read_layout", true);
-        let (buffer, write_group, read_group) =
-            Self::allocate(device, &write_layout, &read_layout, 4);
+        let write_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("CoarseMasks::write_layout"),
+            entries: &[storage_entry(0, compute, false)],
+        });
+        let (buffer, write_group) = Self::allocate(device, &write_layout, 4);
         Self {
             buffer,
             write_layout,
-            read_layout,
             write_group,
-            read_group,
+            generation: 0,
             binned: None,
         }
     }
@@ -159,9 +153,8 @@ impl CoarseMasks {
     fn allocate(
         device: &wgpu::Device,
         write_layout: &wgpu::BindGroupLayout,
-        read_layout: &wgpu::BindGroupLayout,
         bytes: u64,
-    ) -> (wgpu::Buffer, wgpu::BindGroup, wgpu::BindGroup) {
+    ) -> (wgpu::Buffer, wgpu::BindGroup) {
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("CoarseMasks::buffer"),
             size: bytes.max(4),
@@ -170,16 +163,12 @@ impl CoarseMasks {
                 | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let group = |layout, label| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout,
-                entries: &entries([buffer.as_entire_binding()]),
-            })
-        };
-        let write_group = group(write_layout, "CoarseMasks::write_group");
-        let read_group = group(read_layout, "CoarseMasks::read_group");
-        (buffer, write_group, read_group)
+        let write_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("CoarseMasks::write_group"),
+            layout: write_layout,
+            entries: &entries([buffer.as_entire_binding()]),
+        });
+        (buffer, write_group)
     }
 
     /// Makes room for `grid`, the grid of `lights` lights, growing by half as much again so
@@ -201,16 +190,11 @@ impl CoarseMasks {
         }
         if grid.bytes() > self.buffer.size() {
             let bytes = grown_size(grid.bytes(), limit);
-            (self.buffer, self.write_group, self.read_group) =
-                Self::allocate(device, &self.write_layout, &self.read_layout, bytes);
+            (self.buffer, self.write_group) = Self::allocate(device, &self.write_layout, bytes);
+            self.generation += 1;
         }
         self.binned = Some(*grid);
         Ok(())
-    }
-
-    /// Group 3 of the lighting pass.
-    pub(crate) fn read_group(&self) -> &wgpu::BindGroup {
-        &self.read_group
     }
 
     /// The masks of the last frame binned (None before one), read back.
@@ -255,7 +239,7 @@ impl BinningMasks {
 
 /// The size a mask buffer grows to for `bytes`: half as much again, in whole words (a
 /// storage binding's size is a multiple of 4), within `limit`.
-fn grown_size(bytes: u64, limit: u64) -> u64 {
+pub(crate) fn grown_size(bytes: u64, limit: u64) -> u64 {
     (bytes + bytes / 2).next_multiple_of(4).min(limit & !3)
 }
 

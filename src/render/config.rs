@@ -165,20 +165,25 @@ pub enum Culling {
     /// Binned, and a cell also rejects lights whose depth interval misses the depth slices
     /// its pixels occupy (Harada's 2.5D culling: 32 slices a cell).
     BinnedDepth,
+    /// A cluster pass lists, for every froxel (a coarse tile by one of 32 exponential depth
+    /// slices), the lights that can reach it, in ascending order and uncapped; each pixel
+    /// shades its froxel's list, with no culling of its own.
+    Clustered,
 }
 
 impl Culling {
-    pub const ALL: [Self; 3] = [Self::Flat, Self::Binned, Self::BinnedDepth];
+    pub const ALL: [Self; 4] = [Self::Flat, Self::Binned, Self::BinnedDepth, Self::Clustered];
 
     pub fn name(self) -> &'static str {
         match self {
             Self::Flat => "flat",
             Self::Binned => "binned",
             Self::BinnedDepth => "binned-depth",
+            Self::Clustered => "clustered",
         }
     }
 
-    /// Whether the light-binning pre-pass runs.
+    /// Whether the light-binning pre-pass runs (the cluster pass starts from its masks).
     pub fn binned(self) -> bool {
         self != Self::Flat
     }

@@ -2,6 +2,7 @@
 //! records into. A pass's `encode(&FrameContext, &mut CommandEncoder)` finds all it needs here.
 
 use crate::render::binning::{BinningGrid, CoarseMasks};
+use crate::render::clusters::ClusterLists;
 use crate::render::config::RenderOptions;
 use crate::render::gpu_scene::GpuScene;
 use crate::render::targets::RenderTargets;
@@ -20,6 +21,8 @@ pub struct FrameContext<'a> {
     /// The light-binning masks, and the grid this frame bins into.
     pub masks: &'a CoarseMasks,
     pub grid: BinningGrid,
+    /// The cluster lists (the lighting pass's group 3 in every variant, with the masks).
+    pub clusters: &'a ClusterLists,
     /// The caller's view, which the present pass draws into.
     pub output: &'a wgpu::TextureView,
     pub(crate) timer: Option<&'a GpuTimer>,

@@ -6,7 +6,7 @@ use glam::{Mat4, Vec3};
 
 use crate::render::binning::BinningGrid;
 use crate::render::config::RenderOptions;
-use crate::render::constants::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use crate::render::constants::{CLUSTER_SLICES, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
 use crate::scene::{AlphaMode, Camera, Instance, Light, LightKind, Material, UvTransform};
 
 /// `FrameUniforms` of shaders/common.wgsl: the camera and its projection, the light count and
@@ -39,8 +39,10 @@ pub struct FrameUniforms {
     pub coarse_tiles_y: u32,
     pub summary_words: u32,
     pub mask_words: u32,
-    pub _pad0: u32,
-    pub _pad1: u32,
+    /// Cluster slices per doubling of the view distance: slice k starts at
+    /// near * 2^(k / cluster_depth_scale).
+    pub cluster_depth_scale: f32,
+    pub far: f32,
 }
 
 impl FrameUniforms {
@@ -92,8 +94,8 @@ impl FrameUniforms {
             coarse_tiles_y: grid.tiles_y,
             summary_words: grid.summary_words,
             mask_words: grid.mask_words,
-            _pad0: 0,
-            _pad1: 0,
+            cluster_depth_scale: CLUSTER_SLICES as f32 / (camera.far / camera.near).log2(),
+            far: camera.far,
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Lighting pass (compute): per-tile light culling and Lambert + Phong shading into HDR.
 
-use crate::render::binning::CoarseMasks;
+use crate::render::clusters::ClusterLists;
 use crate::render::config::{Culling, ShadingMode, TileSize};
 use crate::render::frame::FrameContext;
 use crate::render::layout::{entries, gbuffer_entries, storage_entry, SceneLayouts};
@@ -25,7 +25,7 @@ impl LightingPass {
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
         scene_layouts: &SceneLayouts,
-        masks: &CoarseMasks,
+        clusters: &ClusterLists,
         targets: &RenderTargets,
         tile: TileSize,
     ) -> Self {
@@ -58,7 +58,7 @@ impl LightingPass {
                 Some(frame_layout),
                 Some(&targets_layout),
                 Some(&scene_layouts.lights),
-                Some(&masks.read_layout),
+                Some(&clusters.read_layout),
             ],
             immediate_size: 0,
         });
@@ -111,7 +111,7 @@ impl LightingPass {
             pass.set_bind_group(0, frame.frame, &[]);
             pass.set_bind_group(1, &self.targets_group, &[]);
             pass.set_bind_group(2, frame.scene.lights_bind_group(), &[]);
-            pass.set_bind_group(3, frame.masks.read_group(), &[]);
+            pass.set_bind_group(3, frame.clusters.read_group(), &[]);
             pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1);
         });
     }

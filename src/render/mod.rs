@@ -2,6 +2,7 @@
 //! driven on the caller's device, queue and encoder into the caller's texture view.
 
 pub mod binning;
+pub mod clusters;
 pub mod config;
 pub mod constants;
 pub mod frame;
@@ -28,6 +29,7 @@ use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 
 pub use binning::{BinningGrid, BinningMasks, BinningPass, CoarseMasks};
+pub use clusters::{ClusterData, ClusterLists, ClusterPass};
 pub use config::{
     Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap,
 };
@@ -55,6 +57,7 @@ pub struct Renderer {
     config: RendererConfig,
     scene_layouts: SceneLayouts,
     binning: BinningPass,
+    clusters_pass: ClusterPass,
     gbuffer: GBufferPass,
     lighting: LightingPass,
     markers: MarkerPass,
@@ -62,6 +65,7 @@ pub struct Renderer {
     gbuffer_readback: GBufferReadback,
     targets: RenderTargets,
     masks: CoarseMasks,
+    clusters: ClusterLists,
     frame_uniforms: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     /// Why the device was lost, once wgpu's device-lost callback has said so.
@@ -95,6 +99,7 @@ impl Renderer {
         let frame_layout = layout::frame_layout(device);
         let scene_layouts = SceneLayouts::new(device);
         let masks = CoarseMasks::new(device);
+        let clusters = ClusterLists::new(device, &masks);
         let frame_uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::frame_uniforms"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -111,12 +116,13 @@ impl Renderer {
             device: device.clone(),
             config,
             binning: BinningPass::new(device, &frame_layout, &scene_layouts, &masks),
+            clusters_pass: ClusterPass::new(device, &frame_layout, &scene_layouts, &clusters),
             gbuffer: GBufferPass::new(device, &frame_layout, &scene_layouts, config.msaa),
             lighting: LightingPass::new(
                 device,
                 &frame_layout,
                 &scene_layouts,
-                &masks,
+                &clusters,
                 &targets,
                 tile,
             ),
@@ -126,6 +132,7 @@ impl Renderer {
             scene_layouts,
             targets,
             masks,
+            clusters,
             frame_uniforms,
             frame_bind_group,
             lost,
@@ -216,8 +223,11 @@ impl Renderer {
         let (lights, size) = (scene.light_count(), (self.config.width, self.config.height));
         let grid = self.binning_grid(lights);
         let binned = options.mode == ShadingMode::Tiled && options.culling.binned();
+        let clustered = binned && options.culling == Culling::Clustered;
         if binned {
             self.masks.prepare(&self.device, &grid, lights)?;
+            let lists = clustered.then_some(&grid);
+            self.clusters.prepare(&self.device, lists, &self.masks)?;
         }
         let uniforms = FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid);
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
@@ -228,6 +238,7 @@ impl Renderer {
             targets: &self.targets,
             masks: &self.masks,
             grid,
+            clusters: &self.clusters,
             output,
             timer: timer.as_deref(),
         };
@@ -236,6 +247,11 @@ impl Renderer {
         // in a row, it also slowed SwiftShader's lighting pass).
         if binned {
             self.binning.encode(&frame, encoder);
+        }
+        if clustered {
+            self.clusters_pass.encode(&frame, encoder);
+            // The clustered lighting pass raises the statistics to its longest lists.
+            encoder.clear_buffer(&self.targets.tile_stats, 0, None);
         }
         self.gbuffer.encode(&frame, encoder);
         self.lighting.encode(&frame, encoder);
@@ -270,6 +286,15 @@ impl Renderer {
         queue: &wgpu::Queue,
     ) -> Result<Option<BinningMasks>> {
         self.masks.read(device, queue)
+    }
+
+    /// Reads back the cluster lists of the last clustered frame (None before one).
+    pub fn read_cluster_lists(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Option<ClusterData>> {
+        self.clusters.read(device, queue)
     }
 
     /// Reads back how many lights passed culling in each tile of the last frame.

@@ -4,8 +4,8 @@
 
 use crate::render::config::{Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
 use crate::render::constants::{
-    BINNING_GROUP_SIZE, CELL_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
-    TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+    BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_SLICES, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL,
+    LIGHT_POINT, LIGHT_SPOT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
 use crate::render::present::HEAT_STOPS;
 
@@ -17,6 +17,8 @@ const GBUFFER_SAMPLES: &str = include_str!("../../shaders/gbuffer_samples.wgsl")
 const GBUFFER_READBACK: &str = include_str!("../../shaders/gbuffer_readback.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
 const BINNING: &str = include_str!("../../shaders/binning.wgsl");
+const FROXELS: &str = include_str!("../../shaders/froxels.wgsl");
+const CLUSTERS: &str = include_str!("../../shaders/clusters.wgsl");
 const PRESENT: &str = include_str!("../../shaders/present.wgsl");
 const MIPMAP: &str = include_str!("../../shaders/mipmap.wgsl");
 const MARKERS: &str = include_str!("../../shaders/markers.wgsl");
@@ -47,6 +49,8 @@ pub enum ShaderVariant {
         culling: Culling,
     },
     Binning,
+    /// The cluster pass (count, scan and fill).
+    Clusters,
     /// The present pass; `debug_views` builds the debug views instead of the lit image, and
     /// `tile` is the lighting tile whose statistics the heatmap reads.
     Present {
@@ -67,7 +71,7 @@ pub enum ShaderVariant {
 impl ShaderVariant {
     /// All variants, for validation.
     pub fn all() -> Vec<Self> {
-        let mut all = vec![Self::GBuffer, Self::Binning, Self::Mipmap];
+        let mut all = vec![Self::GBuffer, Self::Binning, Self::Clusters, Self::Mipmap];
         for msaa in Msaa::ALL {
             all.extend([Self::Markers { msaa }, Self::GBufferReadback { msaa }]);
             for tile in TileSize::ALL {
@@ -120,6 +124,7 @@ impl ShaderVariant {
                 msaa.name()
             ),
             Self::Binning => "BinningPass::shader".into(),
+            Self::Clusters => "ClusterPass::shader".into(),
             Self::Present {
                 tile,
                 msaa,
@@ -149,6 +154,7 @@ impl ShaderVariant {
             Self::Present { tile, .. } => numbers.extend(tile_numbers(tile)),
             Self::GBuffer
             | Self::Binning
+            | Self::Clusters
             | Self::Mipmap
             | Self::Markers { .. }
             | Self::GBufferReadback { .. } => {}
@@ -166,7 +172,7 @@ impl ShaderVariant {
             | Self::Present { msaa, .. }
             | Self::Markers { msaa }
             | Self::GBufferReadback { msaa } => Some(msaa),
-            Self::GBuffer | Self::Binning | Self::Mipmap => None,
+            Self::GBuffer | Self::Binning | Self::Clusters | Self::Mipmap => None,
         }
     }
 
@@ -214,10 +220,12 @@ impl ShaderVariant {
                 switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
                 switch(&mut prefix, "BINNED", culling.binned());
                 switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
+                switch(&mut prefix, "CLUSTERED", culling == Culling::Clustered);
                 [
                     &prefix,
                     COMMON,
                     GBUFFER_SAMPLES,
+                    FROXELS,
                     LIGHTING_EQUATIONS,
                     TILE_STATS,
                     LIGHTING,
@@ -225,6 +233,7 @@ impl ShaderVariant {
                 .concat()
             }
             Self::Binning => [&prefix, COMMON, BINNING].concat(),
+            Self::Clusters => [&prefix, COMMON, FROXELS, CLUSTERS].concat(),
             Self::Present {
                 encode_srgb,
                 debug_views,
@@ -280,6 +289,7 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("CELL_SIZE", CELL_SIZE),
         number("LIGHTS_PER_ROUND", LIGHTS_PER_ROUND),
         number("BINNING_GROUP_SIZE", BINNING_GROUP_SIZE),
+        number("CLUSTER_SLICES", CLUSTER_SLICES),
         number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),
         number("TILE_STATS_GEOMETRY", TILE_STATS_GEOMETRY),
     ]);

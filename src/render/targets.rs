@@ -110,7 +110,10 @@ impl RenderTargets {
             tile_stats: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("LightingPass::tile_stats"),
                 size: u64::from(tiles_x * tiles_y * tile.stats_words()) * 4,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                // COPY_DST: clustered frames clear it first.
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::COPY_SRC
+                    | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
         })

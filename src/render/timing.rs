@@ -13,13 +13,15 @@ use crate::error::{Error, Result};
 pub mod scope {
     /// The light-binning pre-pass, in frames that bin.
     pub const BINNING: &str = "BinningPass";
+    /// The cluster pass, in clustered frames.
+    pub const CLUSTERS: &str = "ClusterPass";
     pub const GBUFFER: &str = "GBufferPass";
     pub const LIGHTING: &str = "LightingPass";
     /// The light markers, in frames that draw them.
     pub const MARKERS: &str = "MarkerPass";
     pub const PRESENT: &str = "PresentPass";
     /// Every scope, in the order a frame runs them.
-    pub const ALL: [&str; 5] = [BINNING, GBUFFER, LIGHTING, MARKERS, PRESENT];
+    pub const ALL: [&str; 6] = [BINNING, CLUSTERS, GBUFFER, LIGHTING, MARKERS, PRESENT];
 }
 
 /// GPU milliseconds of each pass of one frame.
@@ -28,6 +30,8 @@ pub struct PassTimes {
     pub gbuffer_ms: f64,
     /// The light-binning pre-pass (0 in frames without it).
     pub binning_ms: f64,
+    /// The cluster pass (0 in frames without it).
+    pub clusters_ms: f64,
     pub lighting_ms: f64,
     pub present_ms: f64,
     /// The light markers (0 in frames without them).
@@ -36,7 +40,12 @@ pub struct PassTimes {
 
 impl PassTimes {
     pub fn total_ms(&self) -> f64 {
-        self.gbuffer_ms + self.binning_ms + self.lighting_ms + self.markers_ms + self.present_ms
+        self.gbuffer_ms
+            + self.binning_ms
+            + self.clusters_ms
+            + self.lighting_ms
+            + self.markers_ms
+            + self.present_ms
     }
 
     /// The times of one frame's scopes; None unless every pass was timed.
@@ -49,6 +58,7 @@ impl PassTimes {
         Some(Self {
             gbuffer_ms: ms(scope::GBUFFER)?,
             binning_ms: ms(scope::BINNING).unwrap_or(0.0),
+            clusters_ms: ms(scope::CLUSTERS).unwrap_or(0.0),
             lighting_ms: ms(scope::LIGHTING)?,
             present_ms: ms(scope::PRESENT)?,
             markers_ms: ms(scope::MARKERS).unwrap_or(0.0),
@@ -63,6 +73,9 @@ impl fmt::Display for PassTimes {
         write!(f, "G-buffer {:.2}", self.gbuffer_ms)?;
         if self.binning_ms > 0.0 {
             write!(f, ", binning {:.2}", self.binning_ms)?;
+        }
+        if self.clusters_ms > 0.0 {
+            write!(f, ", clusters {:.2}", self.clusters_ms)?;
         }
         write!(f, ", lighting {:.2}", self.lighting_ms)?;
         if self.markers_ms > 0.0 {
@@ -205,6 +218,7 @@ mod tests {
         let times = PassTimes {
             gbuffer_ms: 1.2,
             binning_ms: 0.0,
+            clusters_ms: 0.0,
             lighting_ms: 5.024,
             present_ms: 0.4,
             markers_ms: 0.25,
