@@ -24,7 +24,7 @@ var<workgroup> partial_sums: array<u32, SCAN_GROUP>;
 fn walk_froxel(f: u32, start: u32, fill: bool) -> u32 {
     let box = froxel_box(f);
     let eye_l1 = camera_l1();
-    let base = coarse_base(f % froxel_tiles());
+    let base = coarse_base(f);
     var n = 0u;
     // Rounds of LIGHTS_PER_ROUND lights with their summary bit set, then their mask words.
     for (var sw = 0u; sw < frame.summary_words; sw++) {

@@ -557,7 +557,7 @@ fn shade_from_froxel(coord: vec2<u32>, size: vec2<u32>, s: u32) -> ListedShade {
         } else {
             let box = froxel_box(f);
             let eye_l1 = camera_l1();
-            let base = coarse_base(f % froxel_tiles());
+            let base = coarse_base(f);
             for (var w = 0u; w < frame.mask_words; w++) {
                 var bits = coarse_masks[base + frame.summary_words + w];
                 while bits != 0u {

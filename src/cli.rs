@@ -28,8 +28,9 @@ pub struct FrameArgs {
     #[arg(long, default_value = "tiled")]
     pub mode: ShadingMode,
     /// How tiled shading finds a tile's lights: binned (a pre-pass bins lights into 64-pixel
-    /// coarse tiles), binned-depth (binned, and 32 depth slices a cell) or flat (every tile
-    /// tests every light). All three give the same image.
+    /// coarse tiles), binned-depth (binned, and 32 depth slices a cell), flat (every tile
+    /// tests every light) or clustered (a cluster pass lists each froxel's lights, and pixels
+    /// shade their froxel's list). All four give the same image.
     #[arg(long, default_value = "binned")]
     pub culling: Culling,
     /// Tile side in pixels: 8, 16 or 32.

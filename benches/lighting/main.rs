@@ -74,6 +74,8 @@ struct Measurement {
     gbuffer_ms: Spread,
     /// The light-binning pre-pass (zeros for flat and brute force).
     binning_ms: Spread,
+    /// The cluster pass (zeros but for clustered).
+    clusters_ms: Spread,
     lighting_ms: Spread,
     present_ms: Spread,
     frame_wall_ms: Spread,
@@ -103,6 +105,9 @@ struct Measurement {
     binning_mask_bytes_per_light: f64,
     /// Side of a coarse tile in pixels (0 without binning).
     coarse_tile: u32,
+    /// Bytes of cluster lists and offsets the frame used, and the longest list (clustered).
+    cluster_list_bytes: u64,
+    cluster_longest_list: u32,
     /// GPU objects (buffers, textures, views, bind groups) created during the timed frames.
     gpu_objects_created_per_frame: f64,
 }
@@ -135,7 +140,7 @@ struct Options {
     #[arg(long = "mode", value_delimiter = ',', default_values = ["brute", "tiled"])]
     modes: Vec<ShadingMode>,
     /// Culling variants of tiled shading: flat, binned, binned-depth.
-    #[arg(long = "culling", value_delimiter = ',', default_values = ["flat", "binned", "binned-depth"])]
+    #[arg(long = "culling", value_delimiter = ',', default_values = ["flat", "binned", "binned-depth", "clustered"])]
     cullings: Vec<Culling>,
     /// Samples a pixel: 1, 4.
     #[arg(long = "msaa", value_delimiter = ',', default_values = ["1"])]
@@ -427,6 +432,13 @@ fn measure(
             }
         }
     }
+    let (cluster_list_bytes, cluster_longest_list) = match config.culling {
+        Some(Culling::Clustered) => renderer
+            .read_cluster_lists(&gpu.device, &gpu.queue)
+            .expect("cluster lists")
+            .map_or((0, 0), |lists| lists.bytes_and_longest()),
+        _ => (0, 0),
+    };
     let hdr = renderer.read_hdr(&gpu.device, &gpu.queue).expect("hdr");
     let edges = hdr.pixels().filter(|p| p[3] > 1.0).count();
     let pick = |f: fn(&PassTimes) -> f64| Spread::of(samples.iter().map(|(t, _)| f(t)).collect());
@@ -435,6 +447,7 @@ fn measure(
         frames,
         gbuffer_ms: pick(|t| t.gbuffer_ms),
         binning_ms: pick(|t| t.binning_ms),
+        clusters_ms: pick(|t| t.clusters_ms),
         lighting_ms: pick(|t| t.lighting_ms),
         present_ms: pick(|t| t.present_ms),
         frame_wall_ms: Spread::of(samples.iter().map(|(_, w)| *w).collect()),
@@ -458,6 +471,8 @@ fn measure(
             0.0
         },
         coarse_tile: if binned { grid.coarse_size } else { 0 },
+        cluster_list_bytes,
+        cluster_longest_list,
         gpu_objects_created_per_frame: (objects_after.saturating_sub(objects_before)) as f64
             / frames as f64,
     }
@@ -466,7 +481,7 @@ fn measure(
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
+        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, clusters {:>6.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
         c.variant(),
         c.lights,
         c.width,
@@ -476,6 +491,7 @@ fn print_row(m: &Measurement) {
         m.lighting_ms.median,
         m.lighting_ms.p95,
         m.binning_ms.median,
+        m.clusters_ms.median,
         m.gbuffer_ms.median,
         m.present_ms.median,
         m.lights_per_tile_mean,
@@ -558,14 +574,14 @@ fn write_outputs(
     .expect("write results.json");
 
     let mut csv = String::from(
-        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,gbuffer_ms,binning_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,gpu_objects_per_frame\n",
+        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,gbuffer_ms,binning_ms,clusters_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,gpu_objects_per_frame\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
         let c = &m.config;
         csv +=
             &format!(
-            "{},{},{},{},{},{},{:.4},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{}\n",
+            "{},{},{},{},{},{},{:.4},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{}\n",
             c.variant(),
             c.lights,
             c.width,
@@ -576,6 +592,7 @@ fn write_outputs(
             m.frames,
             m.gbuffer_ms.median,
             m.binning_ms.median,
+            m.clusters_ms.median,
             m.lighting_ms.median,
             m.lighting_ms.p95,
             m.present_ms.median,
@@ -592,6 +609,8 @@ fn write_outputs(
             m.light_bytes_per_light,
             m.binning_mask_bytes,
             m.coarse_tile,
+            m.cluster_list_bytes,
+            m.cluster_longest_list,
             m.gpu_objects_created_per_frame
         );
     }

@@ -11,12 +11,13 @@ use crate::{Measurement, ShadingMode};
 const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 const PANEL: (u32, u32) = (420, 460);
 const LEGEND_WIDTH: u32 = 190;
-const VARIANTS: [&str; 4] = ["brute", "flat", "binned", "binned-depth"];
-const COLORS: [RGBColor; 4] = [
+const VARIANTS: [&str; 5] = ["brute", "flat", "binned", "binned-depth", "clustered"];
+const COLORS: [RGBColor; 5] = [
     RGBColor(40, 40, 40),
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
 ];
 
 /// One line: its label, colour, dash (for tile sizes beyond the first) and points.
@@ -129,6 +130,10 @@ fn chart(
     }
     let panels: Vec<Vec<Line>> = sizes.iter().map(|&s| lines(results, s, keep, y)).collect();
     let points = || panels.iter().flatten().flat_map(|l| l.points.iter());
+    // No point to draw (no variant the plots know): no chart, rather than an empty range.
+    if points().next().is_none() {
+        return Ok(());
+    }
     let (y_lo, y_hi) = points().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
     let (x_lo, x_hi) = points().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
     let (y_lo, y_hi) = if log_y {

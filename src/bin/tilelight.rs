@@ -10,8 +10,8 @@ use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    max_lights, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
-    Tonemap, OFFSCREEN_FORMAT,
+    max_lights, Culling, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
+    ShadingMode, Tonemap, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
 use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
@@ -312,10 +312,15 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         Some(t) => println!(
             "GPU: G-buffer {:.2} ms, {}lighting {:.2} ms, {}present {:.2} ms, total {:.2} ms",
             t.gbuffer_ms,
-            if options.mode == ShadingMode::Tiled && options.culling.binned() {
-                format!("binning {:.2} ms, ", t.binning_ms)
-            } else {
-                String::new()
+            match (options.mode, options.culling) {
+                (ShadingMode::Tiled, Culling::Clustered) => format!(
+                    "binning {:.2} ms, clusters {:.2} ms, ",
+                    t.binning_ms, t.clusters_ms
+                ),
+                (ShadingMode::Tiled, culling) if culling.binned() => {
+                    format!("binning {:.2} ms, ", t.binning_ms)
+                }
+                _ => String::new(),
             },
             t.lighting_ms,
             if options.show_lights {

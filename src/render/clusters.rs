@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use crate::error::Result;
 use crate::render::binning::{grown_size, BinningGrid, CoarseMasks};
-use crate::render::constants::CLUSTER_SLICES;
+use crate::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
 use crate::render::frame::FrameContext;
 use crate::render::layout::{entries, storage_entry, SceneLayouts};
 use crate::render::limits::storage_limit;
@@ -24,9 +24,11 @@ const GROUP: u32 = 64;
 /// Most workgroups along one dispatch dimension (the WebGPU limit).
 const MAX_GROUPS_X: u32 = 65535;
 
-/// Froxels of a frame's grid.
-pub fn froxels(grid: &BinningGrid) -> u64 {
-    grid.coarse_tiles() * u64::from(CLUSTER_SLICES)
+/// Froxels of a `width` x `height` frame: `CLUSTER_TILE`-pixel tiles by `CLUSTER_SLICES`.
+pub fn froxels(width: u32, height: u32) -> u64 {
+    u64::from(width.div_ceil(CLUSTER_TILE))
+        * u64::from(height.div_ceil(CLUSTER_TILE))
+        * u64::from(CLUSTER_SLICES)
 }
 
 /// The cluster lists: per froxel an offset into one buffer of light indices. The cluster pass
@@ -48,8 +50,8 @@ pub struct ClusterLists {
     read_group: wgpu::BindGroup,
     /// The masks' allocation the groups bind.
     masks_generation: u64,
-    /// The grid of the last clustered frame.
-    grid: Option<BinningGrid>,
+    /// The binning grid and size of the last clustered frame.
+    grid: Option<(BinningGrid, (u32, u32))>,
 }
 
 impl ClusterLists {
@@ -103,23 +105,24 @@ impl ClusterLists {
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
-        clustered: Option<&BinningGrid>,
+        clustered: Option<(&BinningGrid, (u32, u32))>,
         masks: &CoarseMasks,
     ) -> Result<()> {
         let limit = storage_limit(device) & !3;
         let mut rebind = masks.generation != self.masks_generation;
-        let Some(grid) = clustered else {
+        let Some((grid, (width, height))) = clustered else {
             if rebind {
                 self.rebind(device, masks);
             }
             return Ok(());
         };
-        let offsets = (froxels(grid) + 1) * 4;
+        let froxels = froxels(width, height);
+        let offsets = (froxels + 1) * 4;
         if offsets > self.offsets.size() {
             self.offsets = buffer(device, "ClusterLists::offsets", offsets.min(limit));
             rebind = true;
         }
-        let mut wanted = (froxels(grid) * FIRST_CAPACITY_PER_FROXEL * 4).min(limit);
+        let mut wanted = (froxels * FIRST_CAPACITY_PER_FROXEL * 4).min(limit);
         if self.total_ready.swap(false, Ordering::AcqRel) {
             let total = {
                 let range = self.total.slice(..).get_mapped_range().ok();
@@ -137,7 +140,7 @@ impl ClusterLists {
         if rebind {
             self.rebind(device, masks);
         }
-        self.grid = Some(*grid);
+        self.grid = Some((*grid, (width, height)));
         Ok(())
     }
 
@@ -179,7 +182,7 @@ impl ClusterLists {
 
     /// The lists of the last clustered frame (None before one), read back.
     pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Option<ClusterData>> {
-        let Some(grid) = self.grid else {
+        let Some((grid, (width, height))) = self.grid else {
             return Ok(None);
         };
         let words = |b: &wgpu::Buffer| -> Result<Vec<u32>> {
@@ -188,9 +191,11 @@ impl ClusterLists {
             )?))
         };
         let mut offsets = words(&self.offsets)?;
-        offsets.truncate(froxels(&grid) as usize + 1);
+        offsets.truncate(froxels(width, height) as usize + 1);
         Ok(Some(ClusterData {
             grid,
+            tiles_x: width.div_ceil(CLUSTER_TILE),
+            tiles_y: height.div_ceil(CLUSTER_TILE),
             offsets,
             indices: words(&self.indices)?,
         }))
@@ -200,7 +205,11 @@ impl ClusterLists {
 /// The cluster lists of a frame, read back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClusterData {
+    /// The binning grid whose masks gave the candidates.
     pub grid: BinningGrid,
+    /// Cluster tiles (`CLUSTER_TILE` pixels) across and down.
+    pub tiles_x: u32,
+    pub tiles_y: u32,
     /// Froxel f's list is `indices[offsets[f]..offsets[f + 1]]` where that fits `indices`;
     /// a froxel beyond it was shaded from its coarse tile's lights instead.
     pub offsets: Vec<u32>,
@@ -208,7 +217,7 @@ pub struct ClusterData {
 }
 
 impl ClusterData {
-    /// The lights of froxel `f` (slice `f / tiles` of coarse tile `f % tiles`), or None where
+    /// The lights of froxel `f` (slice `f / tiles` of cluster tile `f % tiles`), or None where
     /// the list did not fit the buffer.
     pub fn list(&self, f: usize) -> Option<&[u32]> {
         let (start, end) = (self.offsets[f] as usize, self.offsets[f + 1] as usize);
@@ -307,7 +316,7 @@ impl ClusterPass {
     /// Lists the lights of every froxel of the frame's grid, after binning.
     pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let lists = frame.clusters;
-        let froxels = froxels(&frame.grid);
+        let froxels = froxels(frame.targets.width, frame.targets.height);
         let groups = (froxels as u32).div_ceil(GROUP);
         frame.compute_pass(encoder, scope::CLUSTERS, |pass| {
             pass.set_bind_group(0, frame.frame, &[]);

@@ -151,9 +151,9 @@ impl ShadingMode {
     }
 }
 
-/// How the tiled lighting pass finds the lights of a tile. Every variant shades the same
-/// lights in the same order, so all three give the brute-force image bit for bit; they differ
-/// in what they cost.
+/// How the tiled lighting pass finds the lights of a tile. Every variant shades the lights
+/// that reach a point in ascending order, so all four give the brute-force image bit for bit;
+/// they differ in what they cost.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Culling {
     /// Every tile tests every light of the scene (the baseline).

@@ -15,9 +15,13 @@ pub const CELL_SIZE: u32 = 8;
 /// binning masks stands for (`LIGHTS_PER_ROUND`): 16 for each invocation of an 8x8 workgroup.
 pub const LIGHTS_PER_ROUND: u32 = 1024;
 
-/// Depth slices of the cluster grid (`CLUSTER_SLICES`): each coarse tile's view frustum is
+/// Depth slices of the cluster grid (`CLUSTER_SLICES`): each cluster tile's view frustum is
 /// cut into this many froxels, exponentially spaced from the near plane to the far one.
 pub const CLUSTER_SLICES: u32 = 32;
+
+/// Side of a cluster tile in pixels (`CLUSTER_TILE`); it divides the coarse tile, whose binned
+/// lights are a froxel's candidates.
+pub const CLUSTER_TILE: u32 = 32;
 
 /// Invocations of a binning workgroup, one a light (`BINNING_GROUP_SIZE`).
 pub const BINNING_GROUP_SIZE: u32 = 64;

@@ -226,7 +226,7 @@ impl Renderer {
         let clustered = binned && options.culling == Culling::Clustered;
         if binned {
             self.masks.prepare(&self.device, &grid, lights)?;
-            let lists = clustered.then_some(&grid);
+            let lists = clustered.then_some((&grid, size));
             self.clusters.prepare(&self.device, lists, &self.masks)?;
         }
         let uniforms = FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid);

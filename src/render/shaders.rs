@@ -4,8 +4,8 @@
 
 use crate::render::config::{Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
 use crate::render::constants::{
-    BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_SLICES, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL,
-    LIGHT_POINT, LIGHT_SPOT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+    BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_SLICES, CLUSTER_TILE, LIGHTS_PER_ROUND,
+    LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
 use crate::render::present::HEAT_STOPS;
 
@@ -290,6 +290,7 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("LIGHTS_PER_ROUND", LIGHTS_PER_ROUND),
         number("BINNING_GROUP_SIZE", BINNING_GROUP_SIZE),
         number("CLUSTER_SLICES", CLUSTER_SLICES),
+        number("CLUSTER_TILE", CLUSTER_TILE),
         number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),
         number("TILE_STATS_GEOMETRY", TILE_STATS_GEOMETRY),
     ]);

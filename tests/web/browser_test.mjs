@@ -88,7 +88,7 @@ try {
   // A blank copy would make every comparison pass: the frame must be mostly lit.
   const lit = await grab(true);
   if (!(lit > 320 * 180 / 4)) problems.push(`the canvas copy has only ${lit} lit pixels`);
-  for (const shading of ['flat', 'binned-depth', 'brute', 'binned']) {
+  for (const shading of ['flat', 'binned-depth', 'clustered', 'brute', 'binned']) {
     await page.select('#shading', shading);
     await waitFrames((await page.evaluate(() => window.tilelight.frames)) + 2);
     const { worst, differing } = await grab(false);

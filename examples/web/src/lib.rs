@@ -265,7 +265,7 @@ impl App {
     }
 
     /// How to shade: `brute` (the brute-force reference), or tiled with a culling variant:
-    /// `binned`, `binned-depth` or `flat`.
+    /// `binned`, `binned-depth`, `flat` or `clustered`.
     pub fn set_shading(&mut self, name: &str) -> Result<(), JsValue> {
         if name == ShadingMode::BruteForce.name() {
             self.options.mode = ShadingMode::BruteForce;
