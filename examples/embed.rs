@@ -47,7 +47,7 @@ impl Viewer {
                 height: config.height,
                 output_format: config.format,
                 tile_size: TileSize::Px16,
-                msaa: Msaa::X1,
+                msaa: Msaa::X4,
             },
         )?;
         let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, scene)?;

@@ -34,7 +34,7 @@
 //!     height: 180,
 //!     output_format: OFFSCREEN_FORMAT,
 //!     tile_size: TileSize::Px16,
-//!     msaa: Msaa::X1,
+//!     msaa: Msaa::X4,
 //! };
 //! let mut renderer = Renderer::new(&gpu.device, config)?;
 //! let gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &scene)?;
