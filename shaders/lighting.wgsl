@@ -598,11 +598,16 @@ fn clustered(group: vec3<u32>, index: u32, size: vec2<u32>, tile_index: u32) {
         }
         longest = max(longest, most);
     }
-    let cell = cell_of(pixel_coord(group, index, 0u));
-    atomicMax(&tile_stats[tile_stats_cell(tile_index, cell)], longest);
+    // Only values above the cleared 0 are written: atomics serialise on some devices.
+    if longest > 0u {
+        atomicMax(&tile_stats[tile_stats_cell(tile_index, cell_of(pixel_coord(group, index, 0u)))], longest);
+    }
     // Invocations without geometry read no list (longest 0), so the maximum of these is the
     // geometry bit and the longest list of the tile.
-    atomicMax(&tile_stats[tile_stats_header(tile_index)], longest | select(0u, TILE_STATS_GEOMETRY, geometry));
+    let header = longest | select(0u, TILE_STATS_GEOMETRY, geometry);
+    if header > 0u {
+        atomicMax(&tile_stats[tile_stats_header(tile_index)], header);
+    }
 }
 
 // Empties every workgroup variable that is filled by atomics.
