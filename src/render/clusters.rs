@@ -7,7 +7,7 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::render::binning::{grown_size, BinningGrid, CoarseMasks};
 use crate::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
 use crate::render::frame::FrameContext;
@@ -118,8 +118,16 @@ impl ClusterLists {
         };
         let froxels = froxels(width, height);
         let offsets = (froxels + 1) * 4;
+        if offsets > limit {
+            return Err(Error::ExceedsDevice {
+                what: format!("the cluster offsets of a {width}x{height} frame"),
+                size: offsets,
+                limit,
+                unit: "bytes",
+            });
+        }
         if offsets > self.offsets.size() {
-            self.offsets = buffer(device, "ClusterLists::offsets", offsets.min(limit));
+            self.offsets = buffer(device, "ClusterLists::offsets", offsets);
             rebind = true;
         }
         let mut wanted = (froxels * FIRST_CAPACITY_PER_FROXEL * 4).min(limit);
