@@ -1,6 +1,6 @@
 //! Tiled shading must equal the brute-force reference with every culling variant (flat,
-//! binned, binned-depth), at one sample a pixel and at four: culling is conservative, no tile
-//! list overflows, the light order is the same, and at four samples both shade the same edge
+//! binned, binned-depth, clustered), at one sample a pixel and at four: culling is
+//! conservative, no tile or froxel list overflows or drops a light, the light order is the same, and at four samples both shade the same edge
 //! pixels' samples and resolve them alike, so the HDR output is bit-identical.
 
 mod common;

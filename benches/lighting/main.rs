@@ -1,7 +1,7 @@
-//! GPU timing benchmarks: brute force and the three culling variants of tiled shading (flat,
-//! binned, binned-depth) across light counts, resolutions, tile sizes and sample counts on the
-//! fixed benchmark scene, side by side in one run, with culling tightness, memory figures and
-//! plots.
+//! GPU timing benchmarks: brute force and the four culling variants of tiled shading (flat,
+//! binned, binned-depth, clustered) across light counts, resolutions, tile sizes and sample
+//! counts on the fixed benchmark scene, side by side in one run, with culling tightness, memory
+//! figures and plots.
 //!
 //! `cargo bench --bench lighting` runs the default sweep, sized for a 2-core machine with
 //! software Vulkan (configurations predicted to take too long are skipped and listed);
