@@ -237,7 +237,7 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Texel {
 
 // Whether pixel `coord` is an edge pixel of the frame (false off screen).
 fn is_edge(coord: vec2<u32>, size: vec2<u32>) -> bool {
-    return SAMPLES > 1u && all(coord < size) && is_edge_pixel(coord);
+    return all(coord < size) && is_edge_pixel(coord);
 }
 
 // The radiance of a shaded sample: ambient plus the lights' sum; none for background.

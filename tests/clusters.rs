@@ -6,9 +6,10 @@ mod common;
 
 use common::{config, draw, gpu};
 use glam::{DVec3, Vec3};
+use tilelight::reference::light_reaches;
 use tilelight::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
 use tilelight::render::{ClusterData, Culling, Msaa, RenderOptions, Renderer, TileSize};
-use tilelight::scene::{generated, LightKind};
+use tilelight::scene::generated;
 use tilelight::{Light, Scene};
 
 const WIDTH: u32 = 333;
@@ -35,26 +36,6 @@ fn cluster(scene: &Scene, frames: usize) -> ClusterData {
         .unwrap();
     gpu.finish().unwrap();
     lists.expect("a clustered frame's lists")
-}
-
-/// Whether `light` adds anything at `p` (inside its range and, for a spot, its outer cone).
-fn reaches(light: &Light, p: DVec3) -> bool {
-    match light.kind {
-        LightKind::Directional { .. } => true,
-        LightKind::Point { position, range } => p.distance(position.as_dvec3()) < f64::from(range),
-        LightKind::Spot {
-            position,
-            direction,
-            range,
-            outer_angle,
-            ..
-        } => {
-            let to = p - position.as_dvec3();
-            to.length() < f64::from(range)
-                && to.normalize().dot(direction.normalize().as_dvec3())
-                    > f64::from(outer_angle).cos()
-        }
-    }
 }
 
 /// Checks every froxel of `data` against `scene`'s lights at a grid of points through its
@@ -110,7 +91,7 @@ fn check(scene: &Scene, data: &ClusterData) -> f64 {
                     let t = t0 * (t1 / t0).powf(f64::from(d) / 6.0);
                     let p = eye + ray * (t / along);
                     for (l, light) in scene.lights.iter().enumerate() {
-                        must[l] |= reaches(light, p);
+                        must[l] |= light_reaches(light, p);
                     }
                 }
             }

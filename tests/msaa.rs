@@ -5,7 +5,7 @@ mod common;
 
 use std::f32::consts::FRAC_PI_2;
 
-use common::{config, gpu, render_at, save_for_review};
+use common::{config, gpu, linear_to_srgb, render_at, save_for_review, srgb_to_linear};
 use glam::{DVec3, Mat4, Quat, Vec3};
 use tilelight::render::{DebugView, Msaa, RenderOptions, TileSize};
 use tilelight::scene::{Material, Mesh};
@@ -250,19 +250,6 @@ fn thin_bars() -> Scene {
         Light::point(Vec3::new(1.0, 3.0, 2.0), 8.0, Vec3::new(1.0, 0.8, 0.5), 3.0),
     ];
     scene
-}
-
-fn srgb_to_linear(v: u8) -> f64 {
-    let c = f64::from(v) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
-fn linear_to_srgb(c: f64) -> f64 {
-    255.0 * tilelight::reference::linear_to_srgb(c.clamp(0.0, 1.0))
 }
 
 /// The mean error, in 8-bit steps, of `image` against a render of the same view at `scale`

@@ -5,7 +5,7 @@
 mod common;
 
 use common::golden::compare;
-use common::{gpu, render};
+use common::{gpu, linear_to_srgb, render, srgb_to_linear};
 use glam::{Mat4, Vec3};
 use tilelight::gpu::GpuContext;
 use tilelight::render::mipmaps::level_count;
@@ -13,24 +13,6 @@ use tilelight::render::readback::read_texture_level;
 use tilelight::render::{Msaa, RenderOptions, RendererConfig, TileSize, OFFSCREEN_FORMAT};
 use tilelight::scene::{BaseColorTexture, Material, Mesh, MipFilter, SamplerDesc, TextureImage};
 use tilelight::{Camera, GpuScene, Renderer, Scene};
-
-fn srgb_to_linear(c: u8) -> f64 {
-    let c = f64::from(c) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
-fn linear_to_srgb(c: f64) -> f64 {
-    let s = if c <= 0.0031308 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    };
-    s * 255.0
-}
 
 /// The next level of an RGBA8 sRGB image: each texel the linear-space mean of the 2x2 above.
 fn cpu_level(width: u32, height: u32, rgba: &[u8]) -> Vec<f64> {

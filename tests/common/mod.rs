@@ -152,3 +152,18 @@ pub fn save_for_review(name: &str, image: &image::RgbaImage) -> std::path::PathB
     image.save(&path).expect("save review image");
     path
 }
+
+/// An 8-bit sRGB value in linear light (IEC 61966-2-1).
+pub fn srgb_to_linear(v: u8) -> f64 {
+    let c = f64::from(v) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// A linear value as an sRGB value on the 0..255 scale, unrounded.
+pub fn linear_to_srgb(c: f64) -> f64 {
+    255.0 * tilelight::reference::linear_to_srgb(c.clamp(0.0, 1.0))
+}
