@@ -98,3 +98,15 @@ fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool 
     let distance_to_cone = light.cos_outer * across - along * light.sin_outer;
     return distance_to_cone > radius || along > radius + light.range || along < -radius;
 }
+
+// The heatmap's colour scale (HEAT_STOPS, emitted by the loader): dark blue, blue, green,
+// yellow, red from 0 to 1; white above the scale.
+fn heat(t: f32) -> vec3<f32> {
+    if t > 1.0 {
+        return vec3<f32>(1.0);
+    }
+    let stops = HEAT_STOPS;
+    let x = saturate(t) * 4.0;
+    let i = min(u32(x), 3u);
+    return mix(stops[i], stops[i + 1u], x - f32(i));
+}

@@ -1,94 +1,9 @@
-// gbuffer.wgsl — rasterises every instance into depth, normal + specular intensity, colour +
-// shininess and the surface's view depth at the pixel centre (the inputs of the lighting
-// pass, which rebuilds world positions from the depth). The normal is the perturbed one where
-// a material has a normal map; alpha-masked materials drop their cut-out fragments. With
+// gbuffer.wgsl — rasterises every opaque and alpha-masked instance into depth, normal +
+// specular intensity, colour + shininess and the surface's view depth at the pixel centre
+// (the inputs of the lighting pass, which rebuilds world positions from the depth). The
+// normal is the perturbed one where a material has a normal map (surface.wgsl); alpha-masked
+// materials drop their cut-out fragments; blended ones are the transparent pass's. With
 // multisampling the shader runs once a pixel and its outputs go to every sample it covers.
-
-struct InstanceData {
-    model: mat4x4<f32>,
-    // Inverse transpose of the model matrix, for normals under non-uniform scale.
-    normal_matrix: mat4x4<f32>,
-    material: u32,
-    // 1 when the transform mirrors (negative determinant): the winding of front faces flips,
-    // and so does the handedness of the tangent basis.
-    mirrored: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
-struct MaterialData {
-    base_color: vec3<f32>,
-    shininess: f32,
-    specular: f32,
-    double_sided: u32,
-    // Fragments whose alpha is below this are dropped (-1 for opaque materials).
-    alpha_cutoff: f32,
-    // glTF normalTexture.scale: multiplies the map's X and Y.
-    normal_scale: f32,
-    // The textures' UV transforms (KHR_texture_transform): uv' = (row0.xyz . (u, v, 1),
-    // row1.xyz . (u, v, 1)), for the base colour and the normal map.
-    uv_row0: vec4<f32>,
-    uv_row1: vec4<f32>,
-    normal_uv_row0: vec4<f32>,
-    normal_uv_row1: vec4<f32>,
-    base_alpha: f32,
-    has_normal_map: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
-@group(1) @binding(0) var<storage, read> instances: array<InstanceData>;
-@group(1) @binding(1) var<storage, read> materials: array<MaterialData>;
-@group(2) @binding(0) var base_color_texture: texture_2d<f32>;
-@group(2) @binding(1) var base_color_sampler: sampler;
-@group(2) @binding(2) var normal_texture: texture_2d<f32>;
-@group(2) @binding(3) var normal_sampler: sampler;
-
-struct VertexInput {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-    // xyz the tangent, w the bitangent's sign (glTF TANGENT).
-    @location(3) tangent: vec4<f32>,
-    // Linear RGBA, multiplying the material's colour and alpha.
-    @location(4) color: vec4<f32>,
-}
-
-struct VertexOutput {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-    @location(3) tangent: vec4<f32>,
-    @location(4) color: vec4<f32>,
-    @location(5) normal_uv: vec2<f32>,
-    @location(6) @interpolate(flat) instance: u32,
-}
-
-fn transform_uv(row0: vec4<f32>, row1: vec4<f32>, uv: vec2<f32>) -> vec2<f32> {
-    let p = vec3<f32>(uv, 1.0);
-    return vec2<f32>(dot(row0.xyz, p), dot(row1.xyz, p));
-}
-
-@vertex
-fn vs_main(v: VertexInput, @builtin(instance_index) instance: u32) -> VertexOutput {
-    let data = instances[instance];
-    let world = data.model * vec4<f32>(v.position, 1.0);
-    var out: VertexOutput;
-    out.clip = frame.view_proj * world;
-    out.world = world.xyz;
-    out.normal = (data.normal_matrix * vec4<f32>(v.normal, 0.0)).xyz;
-    // Tangents are surface directions: they transform with the model matrix itself.
-    let handedness = select(1.0, -1.0, data.mirrored != 0u);
-    out.tangent = vec4<f32>((data.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w * handedness);
-    out.color = v.color;
-    // Affine, so transforming at the vertices is exact after interpolation.
-    let material = materials[data.material];
-    out.uv = transform_uv(material.uv_row0, material.uv_row1, v.uv);
-    out.normal_uv = transform_uv(material.normal_uv_row0, material.normal_uv_row1, v.uv);
-    out.instance = instance;
-    return out;
-}
 
 struct GBufferOutput {
     @location(0) normal_specular: vec4<f32>,
@@ -101,52 +16,14 @@ struct GBufferOutput {
 
 @fragment
 fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> GBufferOutput {
-    // Derivatives and implicit-LOD sampling first, while control flow is still uniform.
-    let face_normal = cross(dpdx(in.world), dpdy(in.world));
-    let texel = textureSample(base_color_texture, base_color_sampler, in.uv);
-    let normal_texel = textureSample(normal_texture, normal_sampler, in.normal_uv);
-    let data = instances[in.instance];
-    let material = materials[data.material];
-    // Cut-outs: the texture's alpha as sampled at its mip level, times the factor's and the
-    // vertex's.
-    if material.base_alpha * texel.a * in.color.a < material.alpha_cutoff {
+    let m = sample_material(in, front_facing);
+    // Cut-outs (opaque materials have a cutoff of -1).
+    if m.alpha < materials[instances[in.instance].material].alpha_cutoff || !m.visible {
         discard;
-    }
-    // One pipeline draws single- and double-sided materials: back faces of single-sided ones
-    // are dropped here, and double-sided back faces shade with the normal turned to the viewer.
-    let front = front_facing != (data.mirrored != 0u);
-    if !front && material.double_sided == 0u {
-        discard;
-    }
-    var normal = in.normal;
-    if dot(normal, normal) < 1e-12 {
-        // Opposing vertex normals can cancel; fall back to the face normal, turned to the eye.
-        normal = face_normal * sign(dot(face_normal, frame.camera_position - in.world));
-    } else {
-        if material.has_normal_map != 0u {
-            normal = perturbed(normalize(normal), in.tangent, normal_texel.xyz, material.normal_scale);
-        }
-        // A back face is the front face turned round, its normal map included.
-        if !front {
-            normal = -normal;
-        }
     }
     var out: GBufferOutput;
     out.surface = -(frame.view * vec4<f32>(in.world, 1.0)).z;
-    out.normal_specular = vec4<f32>(normalize(normal), material.specular);
-    out.albedo_shininess = vec4<f32>(material.base_color * texel.rgb * in.color.rgb, material.shininess);
+    out.normal_specular = vec4<f32>(m.normal, m.specular);
+    out.albedo_shininess = vec4<f32>(m.albedo, m.shininess);
     return out;
-}
-
-// The normal map's normal in the tangent basis (T, B = cross(N, T) * w, N), the tangent made
-// orthogonal to the interpolated normal first. A degenerate tangent leaves the normal as it is.
-fn perturbed(n: vec3<f32>, tangent: vec4<f32>, map: vec3<f32>, scale: f32) -> vec3<f32> {
-    let along = tangent.xyz - n * dot(n, tangent.xyz);
-    if dot(along, along) < 1e-12 {
-        return n;
-    }
-    let t = normalize(along);
-    let b = cross(n, t) * tangent.w;
-    let m = map * 2.0 - 1.0;
-    return normalize(t * (m.x * scale) + b * (m.y * scale) + n * m.z);
 }

@@ -530,10 +530,8 @@ fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32) -> vec3<f32> {
     return sample_color(texel, total);
 }
 
-// CLUSTERED: sample s of pixel `coord` shaded with its froxel's list, in list (ascending)
-// order; a froxel whose list did not fit the buffer tests its coarse tile's lights here, with
-// the cluster pass's own test and order, so the sum is the same. `lights` is the list's
-// length, for the statistics.
+// CLUSTERED: sample s of pixel `coord` shaded with its froxel's list (froxel_lights.wgsl).
+// `lights` is the list's length, for the statistics.
 struct ListedShade {
     color: vec3<f32>,
     lights: u32,
@@ -541,36 +539,12 @@ struct ListedShade {
 }
 
 fn shade_from_froxel(coord: vec2<u32>, size: vec2<u32>, s: u32) -> ListedShade {
-    let specular_tint = frame.specular_tint != 0u;
     let texel = load_surface(coord, size, s);
-    var total = vec3<f32>(0.0);
-    var listed = 0u;
+    var sum = FroxelLights(vec3<f32>(0.0), 0u);
     if texel.valid {
-        let f = froxel_of(coord, texel.distance);
-        let start = cluster_offsets[f];
-        let end = cluster_offsets[f + 1u];
-        listed = end - start;
-        if end <= arrayLength(&cluster_indices) {
-            for (var j = start; j < end; j++) {
-                total += light_contribution(lights[cluster_indices[j]], texel.surface, specular_tint);
-            }
-        } else {
-            let box = froxel_box(f);
-            let eye_l1 = camera_l1();
-            let base = coarse_base(f);
-            for (var w = 0u; w < frame.mask_words; w++) {
-                var bits = coarse_masks[base + frame.summary_words + w];
-                while bits != 0u {
-                    let i = w * 32u + countTrailingZeros(bits);
-                    bits &= bits - 1u;
-                    if light_reaches_froxel(lights[i], box, eye_l1) {
-                        total += light_contribution(lights[i], texel.surface, specular_tint);
-                    }
-                }
-            }
-        }
+        sum = froxel_lights(froxel_of(coord, texel.distance), texel.surface, frame.specular_tint != 0u);
     }
-    return ListedShade(sample_color(texel, total), listed, texel.valid);
+    return ListedShade(sample_color(texel, sum.total), sum.listed, texel.valid);
 }
 
 // The clustered variant: each invocation shades its own pixels (every sample of an edge

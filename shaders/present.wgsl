@@ -1,6 +1,7 @@
 // present.wgsl — exposure, tonemap and sRGB encoding of the HDR image, drawn as one
 // fullscreen triangle into a window surface or an offscreen texture; or a debug view: the
-// lights-per-pixel heatmap with its legend, or a G-buffer channel.
+// lights-per-pixel heatmap with its legend, a G-buffer channel, the edge pixels or the
+// transparent surfaces' froxel lists.
 //
 // The loader prefixes ENCODE_SRGB: true when the target format stores its bytes as given
 // (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb);
@@ -43,17 +44,6 @@ fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
     let low = c * 12.92;
     let high = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
     return select(high, low, c <= vec3<f32>(0.0031308));
-}
-
-// Dark blue, blue, green, yellow, red from 0 to 1; white above the scale.
-fn heat(t: f32) -> vec3<f32> {
-    if t > 1.0 {
-        return vec3<f32>(1.0);
-    }
-    let stops = HEAT_STOPS;
-    let x = saturate(t) * 4.0;
-    let i = min(u32(x), 3u);
-    return mix(stops[i], stops[i + 1u], x - f32(i));
 }
 
 // A 3x5 pixel font for the legend's numbers: bit 14 is the top-left pixel, row by row.
@@ -119,6 +109,10 @@ fn debug_color(coord: vec2<u32>) -> vec3<f32> {
         let hdr = textureLoad(hdr_image, coord, 0);
         let lit = saturate(tonemap(clamp(hdr.rgb * frame.exposure, vec3<f32>(0.0), vec3<f32>(MAX_HDR)), frame.tonemap));
         return select(lit * 0.3, vec3<f32>(1.0, 0.45, 0.0), hdr.a > 1.0);
+    }
+    if frame.debug_view == VIEW_FROXELS {
+        // The transparent pass drew each pane's froxel list length over the lit image.
+        return textureLoad(hdr_image, coord, 0).rgb;
     }
     if !point.valid {
         return vec3<f32>(0.0);

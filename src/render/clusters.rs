@@ -32,8 +32,8 @@ pub fn froxels(width: u32, height: u32) -> u64 {
 }
 
 /// The cluster lists: per froxel an offset into one buffer of light indices. The cluster pass
-/// writes them (with the binning masks it reads, `write_layout`), the lighting pass reads all
-/// three (`read_layout`, its group 3, which every lighting variant binds). The offsets follow
+/// writes them (with the binning masks it reads, `write_layout`), the lighting and transparent
+/// passes read all three (`read_layout`, their group 3, which every lighting variant binds). The offsets follow
 /// the grid; the indices grow, by half as much again, to the total of the last frame whose
 /// total came back, and never shrink: no allocation per frame once grown.
 pub struct ClusterLists {
@@ -56,19 +56,24 @@ pub struct ClusterLists {
 
 impl ClusterLists {
     pub fn new(device: &wgpu::Device, masks: &CoarseMasks) -> Self {
-        let compute = wgpu::ShaderStages::COMPUTE;
-        let layout = |label, read_only: bool| {
+        let layout = |label, read_only: bool, stages| {
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some(label),
                 entries: &[
-                    storage_entry(0, compute, true),
-                    storage_entry(1, compute, read_only),
-                    storage_entry(2, compute, read_only),
+                    storage_entry(0, stages, true),
+                    storage_entry(1, stages, read_only),
+                    storage_entry(2, stages, read_only),
                 ],
             })
         };
-        let write_layout = layout("ClusterLists::write_layout", false);
-        let read_layout = layout("ClusterLists::read_layout", true);
+        let compute = wgpu::ShaderStages::COMPUTE;
+        let write_layout = layout("ClusterLists::write_layout", false, compute);
+        // Read by the lighting pass and the transparent pass's fragments.
+        let read_layout = layout(
+            "ClusterLists::read_layout",
+            true,
+            compute | wgpu::ShaderStages::FRAGMENT,
+        );
         let offsets = buffer(device, "ClusterLists::offsets", 8);
         let indices = buffer(device, "ClusterLists::indices", 4);
         let (write_group, read_group) = bind(
@@ -164,7 +169,7 @@ impl ClusterLists {
         self.masks_generation = masks.generation;
     }
 
-    /// Group 3 of the lighting pass.
+    /// Group 3 of the lighting and transparent passes.
     pub(crate) fn read_group(&self) -> &wgpu::BindGroup {
         &self.read_group
     }

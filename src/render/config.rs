@@ -242,10 +242,13 @@ pub enum DebugView {
     /// The pixels the lighting pass shaded at every sample (edges, at four samples), orange
     /// over the dimmed lit image.
     Edges,
+    /// The lights each transparent surface's froxel lists, on the heatmap's scale (every light
+    /// in brute force), over the lit image as it is (no exposure or tonemap).
+    Froxels,
 }
 
 impl DebugView {
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::Lit,
         Self::Heatmap,
         Self::Position,
@@ -253,6 +256,7 @@ impl DebugView {
         Self::Albedo,
         Self::Shininess,
         Self::Edges,
+        Self::Froxels,
     ];
 
     /// The number the shader switches on (`VIEW_*`).
@@ -269,6 +273,7 @@ impl DebugView {
             Self::Albedo => "albedo",
             Self::Shininess => "shininess",
             Self::Edges => "edges",
+            Self::Froxels => "froxels",
         }
     }
 
@@ -390,6 +395,6 @@ mod tests {
         assert_eq!(TileSize::Px8.stats_words(), 2);
         assert_eq!(TileSize::Px16.stats_words(), 5);
         assert_eq!(TileSize::Px32.stats_words(), 17);
-        assert_eq!(DebugView::Edges.next(), DebugView::Lit);
+        assert_eq!(DebugView::Froxels.next(), DebugView::Lit);
     }
 }

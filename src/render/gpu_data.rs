@@ -166,7 +166,7 @@ impl From<&Light> for GpuLight {
     }
 }
 
-/// `InstanceData` of shaders/gbuffer.wgsl.
+/// `InstanceData` of shaders/surface.wgsl.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct InstanceData {
@@ -193,7 +193,7 @@ impl From<&Instance> for InstanceData {
     }
 }
 
-/// `MaterialData` of shaders/gbuffer.wgsl.
+/// `MaterialData` of shaders/surface.wgsl.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct MaterialData {
@@ -201,7 +201,8 @@ pub struct MaterialData {
     pub shininess: f32,
     pub specular: f32,
     pub double_sided: u32,
-    /// Fragments with less alpha are dropped; -1 for opaque materials.
+    /// Fragments with less alpha are dropped from the G-buffer; -1 for opaque and blended
+    /// materials.
     pub alpha_cutoff: f32,
     pub normal_scale: f32,
     /// The base-colour texture's UV transform, two rows of a 2x3 matrix (w unused).
@@ -231,7 +232,7 @@ impl From<&Material> for MaterialData {
             specular: material.specular,
             double_sided: u32::from(material.double_sided),
             alpha_cutoff: match material.alpha_mode {
-                AlphaMode::Opaque => -1.0,
+                AlphaMode::Opaque | AlphaMode::Blend => -1.0,
                 AlphaMode::Mask(cutoff) => cutoff,
             },
             normal_scale: material.normal_texture.as_ref().map_or(0.0, |t| t.scale),

@@ -8,7 +8,7 @@ use crate::render::gpu_data::{GpuLight, InstanceData, MaterialData, Vertex, LIGH
 use crate::render::layout::{entries, SceneLayouts};
 use crate::render::limits::{check_light_count, check_scene, max_lights};
 use crate::render::textures::SceneTextures;
-use crate::scene::{validate_ambient, validate_lights, Light, Scene};
+use crate::scene::{validate_ambient, validate_lights, AlphaMode, Light, Scene};
 
 /// Vertex and index buffers of one mesh.
 pub struct GpuMesh {
@@ -22,20 +22,27 @@ pub struct Draw {
     pub instance: u32,
     pub mesh: usize,
     pub material: usize,
+    /// The world-space centre of the mesh's bounds: the transparent pass sorts by its depth.
+    pub centre: glam::Vec3,
 }
 
 /// GPU copy of a [`Scene`]. Geometry and materials are fixed; lights can be replaced every
 /// frame with [`GpuScene::set_lights`].
 pub struct GpuScene {
     pub meshes: Vec<GpuMesh>,
+    /// The opaque and alpha-masked draws, which the G-buffer pass draws, in scene order.
     pub draws: Vec<Draw>,
+    /// The alpha-blended draws, which the transparent pass sorts and draws.
+    pub transparent_draws: Vec<Draw>,
+    /// Instance and material records and the lights (group 1 of the G-buffer and transparent
+    /// passes); bound again when the light buffer grows.
     pub scene_bind_group: wgpu::BindGroup,
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     lights: LightBuffer,
     ambient: glam::Vec3,
-    // Kept alive for the bind groups that read them.
-    _instances: wgpu::Buffer,
-    _materials: wgpu::Buffer,
+    instances: wgpu::Buffer,
+    materials: wgpu::Buffer,
+    instances_layout: wgpu::BindGroupLayout,
     textures: SceneTextures,
 }
 
@@ -97,11 +104,6 @@ impl GpuScene {
         };
         let instances = storage("GpuScene::instances", bytemuck::cast_slice(&instance_data));
         let materials = storage("GpuScene::materials", bytemuck::cast_slice(&material_data));
-        let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuScene::instances"),
-            layout: &layouts.instances,
-            entries: &entries([instances.as_entire_binding(), materials.as_entire_binding()]),
-        });
 
         let textures = SceneTextures::upload(device, queue, scene);
         let material_bind_groups = scene
@@ -122,28 +124,39 @@ impl GpuScene {
             })
             .collect();
 
-        let draws = scene
+        let (transparent_draws, draws) = scene
             .instances
             .iter()
             .enumerate()
-            .map(|(i, inst)| Draw {
-                instance: i as u32,
-                mesh: inst.mesh,
-                material: inst.material,
+            .map(|(i, inst)| {
+                let (lo, hi) = scene.meshes[inst.mesh].bounds().unwrap_or_default();
+                Draw {
+                    instance: i as u32,
+                    mesh: inst.mesh,
+                    material: inst.material,
+                    centre: inst.transform.transform_point3(0.5 * (lo + hi)),
+                }
             })
-            .collect();
+            .partition(|draw| scene.materials[draw.material].alpha_mode == AlphaMode::Blend);
 
         let mut lights = LightBuffer::new(device, &layouts.lights, 0);
         lights.set(device, queue, &scene.lights)?;
+        let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("GpuScene::scene"),
+            layout: &layouts.instances,
+            entries: &scene_entries(&instances, &materials, &lights),
+        });
         Ok(Self {
             meshes,
             draws,
+            transparent_draws,
             scene_bind_group,
             material_bind_groups,
             lights,
             ambient: scene.ambient,
-            _instances: instances,
-            _materials: materials,
+            instances,
+            materials,
+            instances_layout: layouts.instances.clone(),
             textures,
         })
     }
@@ -156,7 +169,14 @@ impl GpuScene {
         queue: &wgpu::Queue,
         lights: &[Light],
     ) -> Result<()> {
-        self.lights.set(device, queue, lights)
+        if self.lights.set(device, queue, lights)? {
+            self.scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("GpuScene::scene"),
+                layout: &self.instances_layout,
+                entries: &scene_entries(&self.instances, &self.materials, &self.lights),
+            });
+        }
+        Ok(())
     }
 
     pub fn ambient(&self) -> glam::Vec3 {
@@ -219,10 +239,17 @@ impl LightBuffer {
         }
     }
 
-    fn set(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lights: &[Light]) -> Result<()> {
+    /// Uploads `lights`; true when the buffer was reallocated (its bind groups are new).
+    fn set(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        lights: &[Light],
+    ) -> Result<bool> {
         check_light_count(device, lights.len())?;
         validate_lights(lights)?;
-        if lights.len() > self.capacity {
+        let grow = lights.len() > self.capacity;
+        if grow {
             let grown = lights
                 .len()
                 .next_power_of_two()
@@ -235,6 +262,18 @@ impl LightBuffer {
             queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(&self.staging));
         }
         self.count = lights.len() as u32;
-        Ok(())
+        Ok(grow)
     }
+}
+
+fn scene_entries<'a>(
+    instances: &'a wgpu::Buffer,
+    materials: &'a wgpu::Buffer,
+    lights: &'a LightBuffer,
+) -> [wgpu::BindGroupEntry<'a>; 3] {
+    entries([
+        instances.as_entire_binding(),
+        materials.as_entire_binding(),
+        lights.buffer.as_entire_binding(),
+    ])
 }

@@ -113,11 +113,12 @@ pub(crate) fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 /// The layouts of what an uploaded scene binds: the passes' pipelines are built on them, and
 /// a `GpuScene` makes its bind groups from them.
 pub struct SceneLayouts {
-    /// G-buffer group 1: instance and material records.
+    /// G-buffer and transparent group 1: instance and material records, and the lights (which
+    /// the transparent pass's fragments shade with).
     pub(crate) instances: wgpu::BindGroupLayout,
-    /// G-buffer group 2: a material's base-colour texture and normal map, with their samplers.
+    /// G-buffer and transparent group 2: a material's base-colour texture and normal map, with their samplers.
     pub(crate) material: wgpu::BindGroupLayout,
-    /// The light records: binning group 2, lighting group 2 and marker group 1.
+    /// The light records: binning, cluster, lighting and marker group 2.
     pub(crate) lights: wgpu::BindGroupLayout,
 }
 
@@ -127,7 +128,11 @@ impl SceneLayouts {
         Self {
             instances: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("SceneLayouts::instances"),
-                entries: &[storage(0), storage(1)],
+                entries: &[
+                    storage(0),
+                    storage(1),
+                    storage_entry(2, wgpu::ShaderStages::FRAGMENT, true),
+                ],
             }),
             material: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("SceneLayouts::material"),

@@ -1,5 +1,6 @@
-//! The renderer: light binning, G-buffer, tiled lighting, light markers and present passes,
-//! driven on the caller's device, queue and encoder into the caller's texture view.
+//! The renderer: light binning, cluster, G-buffer, tiled lighting, transparent, light marker
+//! and present passes, driven on the caller's device, queue and encoder into the caller's
+//! texture view.
 
 pub mod binning;
 pub mod clusters;
@@ -22,6 +23,7 @@ pub mod shaders;
 pub mod targets;
 pub mod textures;
 pub mod timing;
+pub mod transparent;
 
 use std::sync::{Arc, Mutex};
 
@@ -48,6 +50,7 @@ pub use present::PresentPass;
 pub use readback::{GBufferImage, HdrImage, TileStats};
 pub use targets::RenderTargets;
 pub use timing::{GpuTimer, PassTimes, Spread};
+pub use transparent::TransparentPass;
 
 use gpu_data::FrameUniforms;
 
@@ -60,6 +63,7 @@ pub struct Renderer {
     clusters_pass: ClusterPass,
     gbuffer: GBufferPass,
     lighting: LightingPass,
+    transparent: TransparentPass,
     markers: MarkerPass,
     present: PresentPass,
     gbuffer_readback: GBufferReadback,
@@ -126,6 +130,13 @@ impl Renderer {
                 &targets,
                 tile,
             ),
+            transparent: TransparentPass::new(
+                device,
+                &frame_layout,
+                &scene_layouts,
+                &clusters,
+                config.msaa,
+            ),
             markers: MarkerPass::new(device, &frame_layout, &scene_layouts, &targets),
             present: PresentPass::new(device, &frame_layout, &targets, config.output_format, tile),
             gbuffer_readback: GBufferReadback::new(device, &frame_layout, &targets),
@@ -178,6 +189,7 @@ impl Renderer {
             self.config.msaa,
         )?;
         self.lighting.resize(device, &self.targets);
+        self.transparent.resize();
         self.markers.resize(device, &self.targets);
         self.present.resize(device, &self.targets);
         self.config.width = width;
@@ -205,7 +217,8 @@ impl Renderer {
 
     /// Records one frame into `encoder`, into `output`, a view of this renderer's size and
     /// output format. The frame uniforms are written through `queue` and take effect at the
-    /// next submit. A binned frame first grows the binning masks if it needs more.
+    /// next submit. A binned frame first grows the binning masks if it needs more, and a frame
+    /// with cluster lists (clustered culling, or tiled shading of alpha-blended draws) them.
     #[allow(clippy::too_many_arguments)]
     pub fn render(
         &mut self,
@@ -222,13 +235,18 @@ impl Renderer {
         camera.validate().map_err(Error::InvalidCamera)?;
         let (lights, size) = (scene.light_count(), (self.config.width, self.config.height));
         let grid = self.binning_grid(lights);
-        let binned = options.mode == ShadingMode::Tiled && options.culling.binned();
-        let clustered = binned && options.culling == Culling::Clustered;
+        let tiled = options.mode == ShadingMode::Tiled;
+        let clustered = tiled && options.culling == Culling::Clustered;
+        // The transparent pass shades from froxel lists, which start from the binning masks,
+        // whatever the opaque surfaces' culling.
+        let lists = clustered || (tiled && !scene.transparent_draws.is_empty());
+        let binned = (tiled && options.culling.binned()) || lists;
         if binned {
             self.masks.prepare(&self.device, &grid, lights)?;
-            let lists = clustered.then_some((&grid, size));
+            let lists = lists.then_some((&grid, size));
             self.clusters.prepare(&self.device, lists, &self.masks)?;
         }
+        self.transparent.prepare(&self.device, scene, camera, size);
         let uniforms = FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid);
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
         let frame = FrameContext {
@@ -248,13 +266,16 @@ impl Renderer {
         if binned {
             self.binning.encode(&frame, encoder);
         }
-        if clustered {
+        if lists {
             self.clusters_pass.encode(&frame, encoder);
+        }
+        if clustered {
             // The clustered lighting pass raises the statistics to its longest lists.
             encoder.clear_buffer(&self.targets.tile_stats, 0, None);
         }
         self.gbuffer.encode(&frame, encoder);
         self.lighting.encode(&frame, encoder);
+        self.transparent.encode(&frame, encoder);
         if options.show_lights && lights > 0 {
             self.markers.encode(&frame, encoder);
         }
@@ -288,7 +309,7 @@ impl Renderer {
         self.masks.read(device, queue)
     }
 
-    /// Reads back the cluster lists of the last clustered frame (None before one).
+    /// Reads back the cluster lists of the last frame that made them (None before one).
     pub fn read_cluster_lists(
         &self,
         device: &wgpu::Device,

@@ -12,6 +12,7 @@ use crate::render::present::HEAT_STOPS;
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
 const TILE_STATS: &str = include_str!("../../shaders/tile_stats.wgsl");
+const SURFACE: &str = include_str!("../../shaders/surface.wgsl");
 const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const GBUFFER_SAMPLES: &str = include_str!("../../shaders/gbuffer_samples.wgsl");
 const GBUFFER_READBACK: &str = include_str!("../../shaders/gbuffer_readback.wgsl");
@@ -19,6 +20,8 @@ const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
 const BINNING: &str = include_str!("../../shaders/binning.wgsl");
 const FROXELS: &str = include_str!("../../shaders/froxels.wgsl");
 const CLUSTERS: &str = include_str!("../../shaders/clusters.wgsl");
+const FROXEL_LIGHTS: &str = include_str!("../../shaders/froxel_lights.wgsl");
+const TRANSPARENT: &str = include_str!("../../shaders/transparent.wgsl");
 const PRESENT: &str = include_str!("../../shaders/present.wgsl");
 const MIPMAP: &str = include_str!("../../shaders/mipmap.wgsl");
 const MARKERS: &str = include_str!("../../shaders/markers.wgsl");
@@ -51,6 +54,10 @@ pub enum ShaderVariant {
     Binning,
     /// The cluster pass (count, scan and fill).
     Clusters,
+    /// The transparent pass: froxel lists (tiled) or every light (brute force).
+    Transparent {
+        mode: ShadingMode,
+    },
     /// The present pass; `debug_views` builds the debug views instead of the lit image, and
     /// `tile` is the lighting tile whose statistics the heatmap reads.
     Present {
@@ -72,6 +79,9 @@ impl ShaderVariant {
     /// All variants, for validation.
     pub fn all() -> Vec<Self> {
         let mut all = vec![Self::GBuffer, Self::Binning, Self::Clusters, Self::Mipmap];
+        all.extend(
+            [ShadingMode::Tiled, ShadingMode::BruteForce].map(|mode| Self::Transparent { mode }),
+        );
         for msaa in Msaa::ALL {
             all.extend([Self::Markers { msaa }, Self::GBufferReadback { msaa }]);
             for tile in TileSize::ALL {
@@ -125,6 +135,7 @@ impl ShaderVariant {
             ),
             Self::Binning => "BinningPass::shader".into(),
             Self::Clusters => "ClusterPass::shader".into(),
+            Self::Transparent { mode } => format!("TransparentPass::shader({})", mode.name()),
             Self::Present {
                 tile,
                 msaa,
@@ -155,6 +166,7 @@ impl ShaderVariant {
             Self::GBuffer
             | Self::Binning
             | Self::Clusters
+            | Self::Transparent { .. }
             | Self::Mipmap
             | Self::Markers { .. }
             | Self::GBufferReadback { .. } => {}
@@ -172,7 +184,11 @@ impl ShaderVariant {
             | Self::Present { msaa, .. }
             | Self::Markers { msaa }
             | Self::GBufferReadback { msaa } => Some(msaa),
-            Self::GBuffer | Self::Binning | Self::Clusters | Self::Mipmap => None,
+            Self::GBuffer
+            | Self::Binning
+            | Self::Clusters
+            | Self::Transparent { .. }
+            | Self::Mipmap => None,
         }
     }
 
@@ -189,6 +205,16 @@ impl ShaderVariant {
         for n in numbers {
             prefix.push_str(&format!("const {}: u32 = {}u;\n", n.name, n.value));
         }
+        // The heatmap's colours, for common.wgsl's `heat`.
+        let stops: Vec<String> = HEAT_STOPS
+            .iter()
+            .map(|[r, g, b]| format!("vec3<f32>({r:?}, {g:?}, {b:?})"))
+            .collect();
+        prefix.push_str(&format!(
+            "const HEAT_STOPS = array<vec3<f32>, {}>({});\n",
+            HEAT_STOPS.len(),
+            stops.join(", ")
+        ));
         let switch = |prefix: &mut String, name: &str, on: bool| {
             prefix.push_str(&format!("const {name}: bool = {on};\n"));
         };
@@ -215,7 +241,7 @@ impl ShaderVariant {
             ));
         }
         match *self {
-            Self::GBuffer => [&prefix, COMMON, GBUFFER].concat(),
+            Self::GBuffer => [&prefix, COMMON, SURFACE, GBUFFER].concat(),
             Self::Lighting { mode, culling, .. } => {
                 switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
                 switch(&mut prefix, "BINNED", culling.binned());
@@ -227,6 +253,7 @@ impl ShaderVariant {
                     GBUFFER_SAMPLES,
                     FROXELS,
                     LIGHTING_EQUATIONS,
+                    FROXEL_LIGHTS,
                     TILE_STATS,
                     LIGHTING,
                 ]
@@ -234,6 +261,19 @@ impl ShaderVariant {
             }
             Self::Binning => [&prefix, COMMON, BINNING].concat(),
             Self::Clusters => [&prefix, COMMON, FROXELS, CLUSTERS].concat(),
+            Self::Transparent { mode } => {
+                switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
+                [
+                    &prefix,
+                    COMMON,
+                    FROXELS,
+                    LIGHTING_EQUATIONS,
+                    FROXEL_LIGHTS,
+                    SURFACE,
+                    TRANSPARENT,
+                ]
+                .concat()
+            }
             Self::Present {
                 encode_srgb,
                 debug_views,
@@ -241,15 +281,6 @@ impl ShaderVariant {
             } => {
                 switch(&mut prefix, "ENCODE_SRGB", encode_srgb);
                 switch(&mut prefix, "DEBUG_VIEWS", debug_views);
-                let stops: Vec<String> = HEAT_STOPS
-                    .iter()
-                    .map(|[r, g, b]| format!("vec3<f32>({r:?}, {g:?}, {b:?})"))
-                    .collect();
-                prefix.push_str(&format!(
-                    "const HEAT_STOPS = array<vec3<f32>, {}>({});\n",
-                    HEAT_STOPS.len(),
-                    stops.join(", ")
-                ));
                 [&prefix, COMMON, GBUFFER_SAMPLES, TILE_STATS, PRESENT].concat()
             }
             // Mipmaps read and write texels only: no frame, no shared numbers.

@@ -17,11 +17,22 @@ pub mod scope {
     pub const CLUSTERS: &str = "ClusterPass";
     pub const GBUFFER: &str = "GBufferPass";
     pub const LIGHTING: &str = "LightingPass";
+    /// The transparent pass (with its composite at four samples), in frames with
+    /// alpha-blended draws.
+    pub const TRANSPARENT: &str = "TransparentPass";
     /// The light markers, in frames that draw them.
     pub const MARKERS: &str = "MarkerPass";
     pub const PRESENT: &str = "PresentPass";
     /// Every scope, in the order a frame runs them.
-    pub const ALL: [&str; 6] = [BINNING, CLUSTERS, GBUFFER, LIGHTING, MARKERS, PRESENT];
+    pub const ALL: [&str; 7] = [
+        BINNING,
+        CLUSTERS,
+        GBUFFER,
+        LIGHTING,
+        TRANSPARENT,
+        MARKERS,
+        PRESENT,
+    ];
 }
 
 /// GPU milliseconds of each pass of one frame.
@@ -33,6 +44,8 @@ pub struct PassTimes {
     /// The cluster pass (0 in frames without it).
     pub clusters_ms: f64,
     pub lighting_ms: f64,
+    /// The transparent pass (0 in frames without alpha-blended draws).
+    pub transparent_ms: f64,
     pub present_ms: f64,
     /// The light markers (0 in frames without them).
     pub markers_ms: f64,
@@ -44,22 +57,28 @@ impl PassTimes {
             + self.binning_ms
             + self.clusters_ms
             + self.lighting_ms
+            + self.transparent_ms
             + self.markers_ms
             + self.present_ms
     }
 
     /// The times of one frame's scopes; None unless every pass was timed.
     fn from_scopes(scopes: &[GpuTimerQueryResult]) -> Option<Self> {
+        // A scope may time several passes (the transparent pass and its composite).
         let ms = |name: &str| {
-            let scope = scopes.iter().find(|s| s.label == name)?;
-            let time = scope.time.as_ref()?;
-            Some((time.end - time.start).max(0.0) * 1e3)
+            let mut times = scopes.iter().filter(|s| s.label == name).peekable();
+            times.peek()?;
+            times.try_fold(0.0, |sum, scope| {
+                let time = scope.time.as_ref()?;
+                Some(sum + (time.end - time.start).max(0.0) * 1e3)
+            })
         };
         Some(Self {
             gbuffer_ms: ms(scope::GBUFFER)?,
             binning_ms: ms(scope::BINNING).unwrap_or(0.0),
             clusters_ms: ms(scope::CLUSTERS).unwrap_or(0.0),
             lighting_ms: ms(scope::LIGHTING)?,
+            transparent_ms: ms(scope::TRANSPARENT).unwrap_or(0.0),
             present_ms: ms(scope::PRESENT)?,
             markers_ms: ms(scope::MARKERS).unwrap_or(0.0),
         })
@@ -67,7 +86,7 @@ impl PassTimes {
 }
 
 impl fmt::Display for PassTimes {
-    /// The passes' GPU milliseconds, leaving out binning and the markers in frames without
+    /// The passes' GPU milliseconds, leaving out the optional passes in frames without
     /// them: `G-buffer 1.20, binning 0.31, lighting 5.02, present 0.40 ms`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "G-buffer {:.2}", self.gbuffer_ms)?;
@@ -78,6 +97,9 @@ impl fmt::Display for PassTimes {
             write!(f, ", clusters {:.2}", self.clusters_ms)?;
         }
         write!(f, ", lighting {:.2}", self.lighting_ms)?;
+        if self.transparent_ms > 0.0 {
+            write!(f, ", transparent {:.2}", self.transparent_ms)?;
+        }
         if self.markers_ms > 0.0 {
             write!(f, ", markers {:.2}", self.markers_ms)?;
         }

@@ -85,8 +85,7 @@ pub struct NormalTexture {
     pub transform: UvTransform,
 }
 
-/// How a material's alpha (colour x texture x vertex alpha) is used. A deferred renderer has
-/// no transparency pass: glTF's BLEND is drawn as `Mask(0.5)` by the importer.
+/// How a material's alpha (colour x texture x vertex alpha) is used.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum AlphaMode {
     /// Alpha is ignored.
@@ -94,6 +93,9 @@ pub enum AlphaMode {
     Opaque,
     /// Fragments with alpha below the cutoff are not drawn (foliage, grilles).
     Mask(f32),
+    /// Alpha-blended over what lies behind (glass, water): drawn by the transparent pass after
+    /// the opaque image is lit, back to front, not into the G-buffer.
+    Blend,
 }
 
 /// An affine map of texture coordinates, as glTF's KHR_texture_transform defines it:
@@ -205,7 +207,7 @@ impl Material {
             }
         }
         let alpha_ok = match self.alpha_mode {
-            AlphaMode::Opaque => true,
+            AlphaMode::Opaque | AlphaMode::Blend => true,
             AlphaMode::Mask(cutoff) => cutoff.is_finite() && cutoff >= 0.0,
         };
         if !(alpha_ok && self.base_alpha.is_finite() && self.base_alpha >= 0.0) {

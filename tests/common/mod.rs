@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod culling;
+pub mod glass;
 pub mod golden;
 pub mod xserver;
 

@@ -37,14 +37,7 @@ impl Importer<'_> {
             gltf::material::AlphaMode::Mask => {
                 AlphaMode::Mask(material.alpha_cutoff().unwrap_or(0.5))
             }
-            // A deferred renderer has no transparency pass: blended surfaces become cut-outs.
-            gltf::material::AlphaMode::Blend => {
-                log::warn!(
-                    "material '{name}' is alpha-blended (BLEND); drawn as an alpha mask at 0.5, \
-                     since deferred shading has no transparency pass"
-                );
-                AlphaMode::Mask(0.5)
-            }
+            gltf::material::AlphaMode::Blend => AlphaMode::Blend,
         };
         let mut converted = Material {
             base_color: Vec3::new(r, g, b),

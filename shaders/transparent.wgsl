@@ -1,0 +1,58 @@
+// transparent.wgsl — the transparent pass: alpha-blended (BLEND) surfaces drawn over the lit
+// opaque image, back to front, each fragment shaded with the lights of its froxel
+// (froxel_lights.wgsl) by the lighting pass's own equations, and blended premultiplied
+// "over": colour * alpha + behind * (1 - alpha). Depth is tested against the opaque surfaces'
+// and never written, so the panes of glass hide nothing but what the blending dims.
+//
+// The loader prefixes CULL (false gives the brute-force reference: every fragment visits
+// every light in index order, the order a froxel list keeps, so the sums are the same bit for
+// bit). At four samples the surfaces go into a multisampled layer cleared to transparent,
+// resolved to one sample a pixel, and `fs_composite` blends that over the HDR image.
+
+@group(1) @binding(2) var<storage, read> lights: array<GpuLight>;
+// Written by binning.wgsl and clusters.wgsl (see froxels.wgsl).
+@group(3) @binding(0) var<storage, read> coarse_masks: array<u32>;
+@group(3) @binding(1) var<storage, read> cluster_offsets: array<u32>;
+@group(3) @binding(2) var<storage, read> cluster_indices: array<u32>;
+// The composite's input: the resolved layer, premultiplied.
+@group(1) @binding(3) var glass_layer: texture_2d<f32>;
+
+@fragment
+fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    let m = sample_material(in, front_facing);
+    if !m.visible {
+        discard;
+    }
+    let alpha = saturate(m.alpha);
+    let p = in.world_centroid;
+    let s = Surface(p, m.normal, normalize(frame.camera_position - p), m.albedo, m.shininess, m.specular);
+    let specular_tint = frame.specular_tint != 0u;
+    var sum = FroxelLights(vec3<f32>(0.0), frame.light_count);
+    if CULL {
+        let distance = -(frame.view * vec4<f32>(p, 1.0)).z;
+        sum = froxel_lights(froxel_of(vec2<u32>(in.clip.xy), distance), s, specular_tint);
+    } else {
+        for (var i = 0u; i < frame.light_count; i++) {
+            sum.total += light_contribution(lights[i], s, specular_tint);
+        }
+    }
+    if frame.debug_view == VIEW_FROXELS {
+        // The lights this fragment visits, opaque, on the heatmap's scale.
+        return vec4<f32>(heat(f32(sum.listed) / f32(max(frame.heatmap_max, 1u))), 1.0);
+    }
+    let color = ambient_term(frame.ambient, s) + sum.total;
+    return vec4<f32>(color * alpha, alpha);
+}
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
+    // (0,0), (2,0), (0,2) in uv: one triangle covering the whole screen.
+    let uv = vec2<f32>(f32((vertex << 1u) & 2u), f32(vertex & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+// Four samples: the resolved layer, blended over the HDR image by the pipeline.
+@fragment
+fn fs_composite(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return textureLoad(glass_layer, vec2<u32>(position.xy), 0);
+}

@@ -1,0 +1,324 @@
+//! Transparent pass: the alpha-blended (BLEND) draws, sorted back to front and blended
+//! premultiplied "over" the lit HDR image, each fragment shaded with its froxel's light list
+//! (every light in brute force), depth-tested against the G-buffer's depth without writing it.
+//! At four samples the draws go into a multisampled layer, resolved and then composited.
+
+use crate::render::clusters::ClusterLists;
+use crate::render::config::{Msaa, ShadingMode};
+use crate::render::frame::FrameContext;
+use crate::render::gpu_data::Vertex;
+use crate::render::gpu_scene::GpuScene;
+use crate::render::layout::{texture_entry, SceneLayouts};
+use crate::render::shaders::ShaderVariant;
+use crate::render::targets::{self, Target};
+use crate::render::timing::scope;
+use crate::scene::Camera;
+
+/// Premultiplied "over": `source + destination * (1 - source alpha)`.
+const OVER: wgpu::BlendComponent = wgpu::BlendComponent {
+    src_factor: wgpu::BlendFactor::One,
+    dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+    operation: wgpu::BlendOperation::Add,
+};
+
+/// The four-sample layer the draws blend into, and its one-sample resolve, which the
+/// composite reads.
+struct Layer {
+    size: (u32, u32),
+    samples: Target,
+    resolved: Target,
+    group: wgpu::BindGroup,
+}
+
+pub struct TransparentPass {
+    msaa: Msaa,
+    tiled: wgpu::RenderPipeline,
+    brute_force: wgpu::RenderPipeline,
+    /// Four samples: blends the resolved layer over the HDR image.
+    composite: Option<wgpu::RenderPipeline>,
+    composite_layout: wgpu::BindGroupLayout,
+    /// Made by the first four-sample frame with transparent draws, and again after a resize.
+    layer: Option<Layer>,
+    /// The frame's transparent draws (indices into `GpuScene::transparent_draws`), farthest
+    /// first.
+    order: Vec<usize>,
+}
+
+impl TransparentPass {
+    /// Group 0 is the frame, group 1 the scene's instances, materials and lights, group 2 each
+    /// material, group 3 the cluster lists with the binning masks.
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        scene_layouts: &SceneLayouts,
+        clusters: &ClusterLists,
+        msaa: Msaa,
+    ) -> Self {
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("TransparentPass::pipeline_layout"),
+            bind_group_layouts: &[
+                Some(frame_layout),
+                Some(&scene_layouts.instances),
+                Some(&scene_layouts.material),
+                Some(&clusters.read_layout),
+            ],
+            immediate_size: 0,
+        });
+        // At one sample the draws blend straight into the HDR image, whose alpha holds the
+        // samples the lighting pass shaded; the four-sample layer keeps its coverage in alpha.
+        let write_mask = match msaa {
+            Msaa::X1 => wgpu::ColorWrites::COLOR,
+            Msaa::X4 => wgpu::ColorWrites::ALL,
+        };
+        let pipeline = |mode| {
+            let variant = ShaderVariant::Transparent { mode };
+            let module = variant.create_module(device);
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(&variant.label()),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(Vertex::layout())],
+                },
+                // As in the G-buffer pass, back faces are the fragment shader's to drop.
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: targets::DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: msaa.samples(),
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: targets::HDR_FORMAT,
+                        blend: Some(wgpu::BlendState {
+                            color: OVER,
+                            alpha: OVER,
+                        }),
+                        write_mask,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let composite_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("TransparentPass::composite_layout"),
+            entries: &[texture_entry(3, wgpu::ShaderStages::FRAGMENT, false)],
+        });
+        let composite =
+            (msaa == Msaa::X4).then(|| composite_pipeline(device, frame_layout, &composite_layout));
+        Self {
+            msaa,
+            tiled: pipeline(ShadingMode::Tiled),
+            brute_force: pipeline(ShadingMode::BruteForce),
+            composite,
+            composite_layout,
+            layer: None,
+            order: Vec::new(),
+        }
+    }
+
+    /// Sorts the scene's transparent draws back to front for `camera`: by the view depth of
+    /// each draw's bounds centre, ties in scene order. At four samples, makes the layer when
+    /// the frame has transparent draws and no layer of its size exists.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        scene: &GpuScene,
+        camera: &Camera,
+        size: (u32, u32),
+    ) {
+        let view = camera.view();
+        let depth = |i: usize| view.transform_point3(scene.transparent_draws[i].centre).z;
+        self.order.clear();
+        self.order.extend(0..scene.transparent_draws.len());
+        // View space looks down -z: the farthest has the smallest z. The sort is stable.
+        self.order.sort_by(|&a, &b| depth(a).total_cmp(&depth(b)));
+        let wanted = self.msaa == Msaa::X4 && !self.order.is_empty();
+        if wanted && self.layer.as_ref().is_none_or(|l| l.size != size) {
+            self.layer = Some(self.new_layer(device, size));
+        }
+    }
+
+    /// Forgets the layer of the old size (`Renderer::resize`).
+    pub fn resize(&mut self) {
+        self.layer = None;
+    }
+
+    fn new_layer(&self, device: &wgpu::Device, size: (u32, u32)) -> Layer {
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let samples = Target::new(
+            device,
+            "TransparentPass::layer",
+            size,
+            self.msaa.samples(),
+            targets::HDR_FORMAT,
+            usage,
+        );
+        let resolved = Target::new(
+            device,
+            "TransparentPass::resolved_layer",
+            size,
+            1,
+            targets::HDR_FORMAT,
+            usage | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("TransparentPass::composite"),
+            layout: &self.composite_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 3,
+                resource: wgpu::BindingResource::TextureView(&resolved.view),
+            }],
+        });
+        Layer {
+            size,
+            samples,
+            resolved,
+            group,
+        }
+    }
+
+    /// Draws the sorted transparent draws over the HDR image (nothing without them).
+    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+        if self.order.is_empty() {
+            return;
+        }
+        let targets = frame.targets;
+        let layer = self.layer.as_ref().filter(|_| self.msaa == Msaa::X4);
+        let colour = match layer {
+            Some(layer) => wgpu::RenderPassColorAttachment {
+                view: &layer.samples.view,
+                depth_slice: None,
+                resolve_target: Some(&layer.resolved.view),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Discard,
+                },
+            },
+            None => load_hdr(&targets.hdr.view),
+        };
+        let desc = wgpu::RenderPassDescriptor {
+            label: Some(scope::TRANSPARENT),
+            color_attachments: &[Some(colour)],
+            // Tested against, never written: read-only.
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth.view,
+                depth_ops: None,
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        };
+        let scene = frame.scene;
+        frame.render_pass(encoder, desc, |pass| {
+            pass.set_pipeline(match frame.options.mode {
+                ShadingMode::Tiled => &self.tiled,
+                ShadingMode::BruteForce => &self.brute_force,
+            });
+            pass.set_bind_group(0, frame.frame, &[]);
+            pass.set_bind_group(1, &scene.scene_bind_group, &[]);
+            pass.set_bind_group(3, frame.clusters.read_group(), &[]);
+            for &i in &self.order {
+                let draw = &scene.transparent_draws[i];
+                let mesh = &scene.meshes[draw.mesh];
+                pass.set_bind_group(2, &scene.material_bind_groups[draw.material], &[]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
+            }
+        });
+        if let (Some(layer), Some(composite)) = (layer, &self.composite) {
+            let desc = wgpu::RenderPassDescriptor {
+                label: Some(scope::TRANSPARENT),
+                color_attachments: &[Some(load_hdr(&targets.hdr.view))],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            };
+            frame.render_pass(encoder, desc, |pass| {
+                pass.set_pipeline(composite);
+                pass.set_bind_group(0, frame.frame, &[]);
+                pass.set_bind_group(1, &layer.group, &[]);
+                pass.draw(0..3, 0..1);
+            });
+        }
+    }
+}
+
+/// The HDR image as a colour attachment that keeps what the lighting pass wrote.
+fn load_hdr(view: &wgpu::TextureView) -> wgpu::RenderPassColorAttachment<'_> {
+    wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: wgpu::LoadOp::Load,
+            store: wgpu::StoreOp::Store,
+        },
+    }
+}
+
+/// The four-sample composite: a fullscreen triangle reading the resolved layer, blended over
+/// the HDR image's colour (its alpha keeps the lighting pass's sample counts).
+fn composite_pipeline(
+    device: &wgpu::Device,
+    frame_layout: &wgpu::BindGroupLayout,
+    composite_layout: &wgpu::BindGroupLayout,
+) -> wgpu::RenderPipeline {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("TransparentPass::composite_pipeline_layout"),
+        bind_group_layouts: &[Some(frame_layout), Some(composite_layout)],
+        immediate_size: 0,
+    });
+    let module = ShaderVariant::Transparent {
+        mode: ShadingMode::Tiled,
+    }
+    .create_module(device);
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("TransparentPass::composite"),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_fullscreen"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_composite"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: targets::HDR_FORMAT,
+                blend: Some(wgpu::BlendState {
+                    color: OVER,
+                    alpha: OVER,
+                }),
+                write_mask: wgpu::ColorWrites::COLOR,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}

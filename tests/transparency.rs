@@ -1,0 +1,469 @@
+//! The transparent pass: alpha-blended panes shaded from their froxels' lists equal brute
+//! force bit for bit (panes at several depths, lights between pane and wall or in front of a
+//! pane only, a pane over the whole screen, panes on froxel depth boundaries, 2100 lights on
+//! every froxel), the blend matches a CPU reference of back-to-front compositing, the sort
+//! follows depth, alpha 0 and 1 are exact, and the froxel view shows the lists.
+
+mod common;
+
+use common::culling::{brute, compare, tiled, unproject, HEIGHT, WIDTH};
+use common::glass::{self, add_pane, EYE};
+use common::{config, draw, gpu, render_at, Frame};
+use glam::{DVec3, Vec3};
+use tilelight::gpu::GpuContext;
+use tilelight::reference::{self, ShadingInputs, Surface};
+use tilelight::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
+use tilelight::render::present::heat_colour;
+use tilelight::render::{Culling, DebugView, Msaa, RenderOptions, Renderer, ShadingMode, TileSize};
+use tilelight::scene::{LightKind, Material};
+use tilelight::{Light, Scene};
+
+/// Tiled (binned and flat culling, which must bin for the panes too) against brute force at
+/// both sample counts.
+fn equals_brute_force(gpu: &GpuContext, name: &str, scene: &Scene) {
+    for msaa in Msaa::ALL {
+        let reference = brute(gpu, scene, msaa);
+        for culling in [Culling::Binned, Culling::Flat] {
+            let frame = tiled(gpu, scene, TileSize::Px16, culling, msaa);
+            let name = format!("{name}-{}-msaa{}", culling.name(), msaa.name());
+            let channels = compare(&name, &frame, &reference);
+            println!("{name}: {channels} channels identical");
+        }
+    }
+}
+
+/// The HDR colour of pixel (x, y).
+fn rgb(frame: &Frame, x: u32, y: u32) -> Vec3 {
+    let [r, g, b, _] = frame.hdr.pixel(x, y);
+    Vec3::new(r, g, b)
+}
+
+/// The pane that covers the middle of the view, `distance` from the eye, facing it.
+fn centre_pane(scene: &mut Scene, distance: f32, size: f32, material: Material) {
+    let material = scene.add_material(material);
+    add_pane(
+        scene,
+        Vec3::new(0.0, 1.0, EYE.z - distance),
+        (size, size),
+        0.0,
+        material,
+    );
+}
+
+#[test]
+fn panes_at_several_depths_equal_brute_force_in_every_variant() {
+    let gpu = gpu();
+    let scene = glass::panes(300, 7);
+    for msaa in Msaa::ALL {
+        let reference = brute(&gpu, &scene, msaa);
+        for culling in Culling::ALL {
+            let frame = tiled(&gpu, &scene, TileSize::Px16, culling, msaa);
+            let name = format!("panes-{}-msaa{}", culling.name(), msaa.name());
+            let channels = compare(&name, &frame, &reference);
+            println!("{name}: {channels} channels identical");
+        }
+    }
+}
+
+#[test]
+fn a_light_between_pane_and_wall_shows_through_the_pane() {
+    let gpu = gpu();
+    let mut dark = glass::wall();
+    centre_pane(
+        &mut dark,
+        12.0,
+        4.0,
+        glass::glass(Vec3::new(0.3, 0.6, 0.9), 0.5),
+    );
+    let mut lit = dark.clone();
+    // 6 units from the eye, 2 in front of the wall: it lights the wall behind the pane and
+    // only the pane's back, which faces away from the eye.
+    lit.lights
+        .push(Light::point(Vec3::new(0.0, 1.0, 2.0), 3.0, Vec3::ONE, 2.0));
+    equals_brute_force(&gpu, "between", &lit);
+    let (x, y) = (WIDTH / 2, HEIGHT / 2);
+    let before = rgb(&brute(&gpu, &dark, Msaa::X1), x, y);
+    let after = rgb(&brute(&gpu, &lit, Msaa::X1), x, y);
+    assert!(
+        after.min_element() > before.max_element() + 0.05,
+        "the wall's light should show through the pane: {before} -> {after}"
+    );
+}
+
+#[test]
+fn a_light_in_front_of_the_pane_only_lights_the_pane() {
+    let gpu = gpu();
+    let mut dark = glass::wall();
+    centre_pane(
+        &mut dark,
+        12.0,
+        4.0,
+        glass::glass(Vec3::new(0.9, 0.9, 0.9), 0.5),
+    );
+    let mut lit = dark.clone();
+    // One unit in front of the pane, five from the wall: its range reaches the pane only.
+    lit.lights
+        .push(Light::point(Vec3::new(0.0, 1.0, 7.0), 1.5, Vec3::ONE, 2.0));
+    equals_brute_force(&gpu, "in-front", &lit);
+    let (before, after) = (brute(&gpu, &dark, Msaa::X1), brute(&gpu, &lit, Msaa::X1));
+    let (x, y) = (WIDTH / 2, HEIGHT / 2);
+    assert!(
+        rgb(&after, x, y).x > rgb(&before, x, y).x + 0.05,
+        "the pane should be lit"
+    );
+    // Away from the pane the wall is untouched, bit for bit.
+    for (x, y) in [(5, 5), (WIDTH - 5, HEIGHT - 5), (20, HEIGHT / 2)] {
+        assert_eq!(
+            after.hdr.pixel(x, y),
+            before.hdr.pixel(x, y),
+            "wall at ({x}, {y})"
+        );
+    }
+}
+
+#[test]
+fn a_pane_over_the_whole_screen_equals_brute_force() {
+    let gpu = gpu();
+    let mut scene = glass::panes(200, 11);
+    centre_pane(
+        &mut scene,
+        3.0,
+        100.0,
+        glass::glass(Vec3::new(0.6, 0.7, 0.8), 0.3),
+    );
+    equals_brute_force(&gpu, "whole-screen", &scene);
+}
+
+#[test]
+fn panes_on_froxel_depth_boundaries_equal_brute_force() {
+    let gpu = gpu();
+    let mut scene = glass::panes(300, 3);
+    let camera = scene.camera;
+    let slice_start =
+        |k: u32| camera.near * (camera.far / camera.near).powf(k as f32 / CLUSTER_SLICES as f32);
+    // The slices that start between the eye and the wall (18 units): a pane on each boundary,
+    // and one a hair either side of it.
+    let boundaries: Vec<f32> = (0..CLUSTER_SLICES)
+        .map(slice_start)
+        .filter(|&d| d > 4.0 && d < 17.0)
+        .collect();
+    assert!(boundaries.len() >= 3, "{boundaries:?}");
+    for (k, &d) in boundaries.iter().enumerate() {
+        for (j, nudge) in [-1e-4f32, 0.0, 1e-4].into_iter().enumerate() {
+            let material = scene.add_material(glass::glass(Vec3::new(0.8, 0.5, 0.3), 0.2));
+            let x = (k as f32 - 1.0) * 2.5 + j as f32 * 0.6;
+            let at = Vec3::new(x, 1.0 + j as f32 * 0.5, EYE.z - d * (1.0 + nudge));
+            add_pane(&mut scene, at, (1.5, 1.5), 0.0, material);
+        }
+    }
+    equals_brute_force(&gpu, "froxel-boundaries", &scene);
+}
+
+#[test]
+fn lights_beyond_any_cap_on_every_froxel_equal_brute_force() {
+    let gpu = gpu();
+    let mut scene = glass::panes(0, 0);
+    scene.lights.clear();
+    let field = glass::panes(2100, 5).lights;
+    // Every light reaches every froxel of the frustum up to the far plane.
+    scene.lights.extend(field.into_iter().map(|mut light| {
+        if let LightKind::Point { range, .. } = &mut light.kind {
+            *range = 1000.0;
+        }
+        light.intensity = 1.5e-3;
+        light
+    }));
+    scene
+        .lights
+        .retain(|l| matches!(l.kind, LightKind::Point { .. }));
+    let lights = scene.lights.len();
+    assert!(lights > 1500, "{lights} lights");
+    // The first frame's lists do not fit (each froxel tests its coarse tile's lights itself);
+    // the second frame's do.
+    let options = RenderOptions::default();
+    for msaa in Msaa::ALL {
+        let reference = brute(&gpu, &scene, msaa);
+        let mut renderer =
+            Renderer::new(&gpu.device, config(WIDTH, HEIGHT, TileSize::Px16, msaa)).unwrap();
+        for frame_index in 0..2 {
+            let output = draw(&gpu, &mut renderer, &scene, &options).unwrap();
+            let frame = Frame {
+                hdr: renderer.read_hdr(&gpu.device, &gpu.queue).unwrap(),
+                gbuffer: renderer.read_gbuffer(&gpu.device, &gpu.queue).unwrap(),
+                image: output.read(&gpu.device, &gpu.queue).unwrap(),
+                tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue).unwrap(),
+                tiles_x: renderer.targets().tiles_x,
+            };
+            let lists = renderer
+                .read_cluster_lists(&gpu.device, &gpu.queue)
+                .unwrap()
+                .expect("the panes' cluster lists");
+            if frame_index == 1 {
+                let froxels = lists.offsets.len() - 1;
+                for f in 0..froxels {
+                    let list = lists.list(f).expect("the grown lists fit");
+                    assert_eq!(list.len(), lights, "froxel {f}");
+                }
+            }
+            let name = format!("uncapped-frame{frame_index}-msaa{}", msaa.name());
+            compare(&name, &frame, &reference);
+        }
+    }
+}
+
+/// The CPU reference of a frame of `scene` whose panes all face the eye square on (planes of
+/// constant z) and cover its centre: per pixel, the wall from the read-back G-buffer, and
+/// each pane hit by the pixel's ray shaded in f64 and blended over it, farthest first.
+fn composite_reference(frame: &Frame, scene: &Scene, panes: &[(f32, usize)]) -> Vec<DVec3> {
+    let inputs = ShadingInputs {
+        lights: &scene.lights,
+        ambient: scene.ambient.as_dvec3(),
+        eye: scene.camera.eye.as_dvec3(),
+        specular_tint: RenderOptions::default().specular_tint,
+    };
+    let behind = reference::shade_gbuffer(&frame.gbuffer, &inputs);
+    let mut order = panes.to_vec();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    (0..WIDTH * HEIGHT)
+        .map(|i| {
+            let (x, y) = (i % WIDTH, i / WIDTH);
+            let along = unproject(&scene.camera, x as f32 + 0.5, y as f32 + 0.5, 1.0).as_dvec3();
+            let eye = scene.camera.eye.as_dvec3();
+            let ray = (along - eye).normalize();
+            let mut colour = behind[i as usize];
+            for &(z, material) in &order {
+                let m = &scene.materials[material];
+                let position = eye + ray * ((f64::from(z) - eye.z) / ray.z);
+                let surface = Surface {
+                    position,
+                    normal: DVec3::Z,
+                    albedo: m.base_color.as_dvec3(),
+                    shininess: m.shininess.into(),
+                    specular: m.specular.into(),
+                };
+                let alpha = f64::from(m.base_alpha);
+                colour = reference::shade(&surface, &inputs) * alpha + colour * (1.0 - alpha);
+            }
+            colour
+        })
+        .collect()
+}
+
+/// The wall behind two panes over the whole view, drawn nearest first in scene order (the
+/// pass must sort them), lit by `lights`; with the panes' z and material indices.
+fn two_panes(lights: &[Light]) -> (Scene, [(f32, usize); 2]) {
+    let mut scene = glass::wall();
+    let far_pane = scene.add_material(glass::glass(Vec3::new(0.9, 0.3, 0.2), 0.55));
+    let near_pane = scene.add_material(glass::glass(Vec3::new(0.2, 0.5, 0.9), 0.35));
+    add_pane(
+        &mut scene,
+        Vec3::new(0.0, 1.0, 9.0),
+        (100.0, 100.0),
+        0.0,
+        near_pane,
+    );
+    add_pane(
+        &mut scene,
+        Vec3::new(0.0, 1.0, 4.0),
+        (100.0, 100.0),
+        0.0,
+        far_pane,
+    );
+    scene.lights.extend_from_slice(lights);
+    (scene, [(9.0, near_pane), (4.0, far_pane)])
+}
+
+#[test]
+fn blending_matches_a_cpu_reference_of_back_to_front_compositing() {
+    let gpu = gpu();
+    let points: Vec<Light> = [(0, 2.0), (1, 6.0), (2, 11.0), (3, 6.5)]
+        .into_iter()
+        .map(|(k, z)| {
+            let at = Vec3::new(k as f32 * 2.0 - 3.0, 1.0 + (k % 2) as f32, z);
+            Light::point(at, 6.0, Vec3::new(1.0, 0.8, 0.6), 1.5)
+        })
+        .collect();
+    let directional = [
+        Light::directional(Vec3::new(0.3, -0.4, -1.0), Vec3::new(1.0, 0.9, 0.8), 0.8),
+        Light::directional(Vec3::new(-0.5, 0.2, -1.0), Vec3::new(0.3, 0.4, 1.0), 0.4),
+    ];
+    // The reference shades the panes at the pixel centre. At four samples the pipeline
+    // shades a fragment somewhere among its covered samples (the centroid) and the lighting
+    // pass a simple pixel at its first sample, so the four-sample frame is held to it under
+    // directional lights, whose light barely changes across a pixel; point lights near the
+    // panes are checked at one sample, where both points are the pixel centre.
+    let cases = [
+        (points.as_slice(), Msaa::X1),
+        (directional.as_slice(), Msaa::X1),
+        (directional.as_slice(), Msaa::X4),
+    ];
+    for (lights, msaa) in cases {
+        let (scene, panes) = two_panes(lights);
+        let size = config(WIDTH, HEIGHT, TileSize::Px16, msaa);
+        let frame = render_at(&gpu, &scene, size, &RenderOptions::default());
+        let expected = composite_reference(&frame, &scene, &panes);
+        let worst = worst_relative_error(&frame, &expected);
+        let what = format!("{} lights, msaa {}", lights.len(), msaa.name());
+        println!("{what}: worst relative error {worst:.2e}");
+        // Three roundings to half floats (the wall, then each blend) are a few steps of 2^-11;
+        // four samples add the layer's rounding and the fragment's shift from the centre.
+        let bound = match msaa {
+            Msaa::X1 => 3e-3,
+            Msaa::X4 => 5e-3,
+        };
+        assert!(
+            worst < bound,
+            "{what}: blend differs from the CPU reference by {worst:.2e}"
+        );
+    }
+}
+
+/// The largest relative error of `frame`'s HDR against `expected` (relative to at least 0.05).
+fn worst_relative_error(frame: &Frame, expected: &[DVec3]) -> f64 {
+    let mut worst = (0.0f64, 0u32);
+    for (i, want) in expected.iter().enumerate() {
+        let [r, g, b, _] = frame.hdr.pixel(i as u32 % WIDTH, i as u32 / WIDTH);
+        let got = DVec3::new(r.into(), g.into(), b.into());
+        let error = ((got - want).abs() / want.abs().max(DVec3::splat(0.05))).max_element();
+        if error > worst.0 {
+            worst = (error, i as u32);
+        }
+    }
+    worst.0
+}
+
+#[test]
+fn panes_blend_in_depth_order_whatever_the_scene_order() {
+    let gpu = gpu();
+    let centre = (WIDTH / 2, HEIGHT / 2);
+    let frame_of = |red_z: f32, blue_z: f32, red_first: bool| {
+        let mut scene = glass::wall();
+        scene.lights.push(Light::directional(
+            Vec3::new(0.3, -0.4, -1.0),
+            Vec3::ONE,
+            1.0,
+        ));
+        let matte = |colour| Material {
+            specular: 0.0,
+            ..glass::glass(colour, 0.6)
+        };
+        let red = scene.add_material(matte(Vec3::new(1.0, 0.0, 0.0)));
+        let blue = scene.add_material(matte(Vec3::new(0.0, 0.0, 1.0)));
+        let panes = [(red, red_z), (blue, blue_z)];
+        for k in 0..2 {
+            let (material, z) = panes[if red_first { k } else { 1 - k }];
+            add_pane(
+                &mut scene,
+                Vec3::new(0.0, 1.0, z),
+                (6.0, 6.0),
+                0.0,
+                material,
+            );
+        }
+        brute(&gpu, &scene, Msaa::X1)
+    };
+    let red_front = frame_of(8.0, 4.0, true);
+    let c = rgb(&red_front, centre.0, centre.1);
+    assert!(c.x > 1.5 * c.z, "red in front should dominate: {c}");
+    let blue_front = frame_of(4.0, 8.0, true);
+    let c = rgb(&blue_front, centre.0, centre.1);
+    assert!(c.z > 1.5 * c.x, "blue in front should dominate: {c}");
+    // The order of the instances in the scene does not matter, only depth.
+    let reordered = frame_of(8.0, 4.0, false);
+    assert_eq!(red_front.hdr.bits, reordered.hdr.bits);
+}
+
+#[test]
+fn alpha_zero_leaves_the_image_and_alpha_one_hides_what_is_behind() {
+    let gpu = gpu();
+    let bare = glass::panes(100, 9);
+    let mut clear = bare.clone();
+    for material in &mut clear.materials[1..] {
+        material.base_alpha = 0.0;
+    }
+    for msaa in Msaa::ALL {
+        let options = RenderOptions::default();
+        let size = config(WIDTH, HEIGHT, TileSize::Px16, msaa);
+        let mut wall_only = bare.clone();
+        wall_only.instances.truncate(1);
+        let (a, b) = (
+            render_at(&gpu, &clear, size, &options),
+            render_at(&gpu, &wall_only, size, &options),
+        );
+        assert_eq!(a.hdr.bits, b.hdr.bits, "alpha 0 at msaa {}", msaa.name());
+    }
+    // An opaque-alpha pane over two different walls: where it covers, the same pixels.
+    let mut grey = glass::wall();
+    centre_pane(
+        &mut grey,
+        8.0,
+        3.0,
+        glass::glass(Vec3::new(0.4, 0.7, 0.3), 1.0),
+    );
+    grey.lights
+        .push(Light::point(Vec3::new(1.0, 2.0, 12.0), 8.0, Vec3::ONE, 1.0));
+    let mut red = grey.clone();
+    red.materials[0].base_color = Vec3::new(0.9, 0.1, 0.1);
+    let (a, b) = (brute(&gpu, &grey, Msaa::X1), brute(&gpu, &red, Msaa::X1));
+    let (x, y) = (WIDTH / 2, HEIGHT / 2);
+    for (dx, dy) in [(0, 0), (-10, -10), (10, 10)] {
+        let (px, py) = ((x as i32 + dx) as u32, (y as i32 + dy) as u32);
+        assert_eq!(
+            a.hdr.pixel(px, py),
+            b.hdr.pixel(px, py),
+            "covered pixel ({px}, {py})"
+        );
+    }
+    assert_ne!(
+        a.hdr.pixel(5, 5),
+        b.hdr.pixel(5, 5),
+        "the walls differ where uncovered"
+    );
+}
+
+#[test]
+fn the_froxel_view_shows_each_panes_list_length() {
+    let gpu = gpu();
+    let mut scene = glass::panes(400, 2);
+    // A pane facing the eye 10 units away, inside one depth slice.
+    let distance = 10.0;
+    centre_pane(&mut scene, distance, 2.0, glass::glass(Vec3::ONE, 0.5));
+    for mode in [ShadingMode::Tiled, ShadingMode::BruteForce] {
+        let options = RenderOptions {
+            mode,
+            debug_view: DebugView::Froxels,
+            ..Default::default()
+        };
+        let mut renderer =
+            Renderer::new(&gpu.device, config(WIDTH, HEIGHT, TileSize::Px16, Msaa::X1)).unwrap();
+        // The second frame's lists fit.
+        draw(&gpu, &mut renderer, &scene, &options).unwrap();
+        draw(&gpu, &mut renderer, &scene, &options).unwrap();
+        let hdr = renderer.read_hdr(&gpu.device, &gpu.queue).unwrap();
+        let (x, y) = (WIDTH / 2, HEIGHT / 2);
+        let listed = match mode {
+            ShadingMode::Tiled => {
+                let lists = renderer
+                    .read_cluster_lists(&gpu.device, &gpu.queue)
+                    .unwrap()
+                    .unwrap();
+                let camera = scene.camera;
+                let scale = CLUSTER_SLICES as f32 / (camera.far / camera.near).log2();
+                let slice = ((distance / camera.near).log2() * scale).floor() as u32;
+                let tile = (y / CLUSTER_TILE) * lists.tiles_x + x / CLUSTER_TILE;
+                let f = slice * lists.tiles_x * lists.tiles_y + tile;
+                lists.list(f as usize).unwrap().len()
+            }
+            ShadingMode::BruteForce => scene.lights.len(),
+        };
+        let want = heat_colour(listed as f32 / scene.lights.len() as f32);
+        let got = hdr.pixel(x, y);
+        for c in 0..3 {
+            assert!(
+                (got[c] - want[c]).abs() < 2e-3,
+                "{}: {listed} lights listed, colour {got:?}, heat {want:?}",
+                mode.name()
+            );
+        }
+    }
+}
