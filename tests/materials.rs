@@ -256,12 +256,12 @@ fn vertex_colours_multiply_the_material() {
 }
 
 #[test]
-fn alpha_modes_import_as_masks() {
+fn alpha_modes_import_as_masks_and_blends() {
     let scene = load("normal_mapped.gltf");
     assert_eq!(scene.materials[0].alpha_mode, AlphaMode::Mask(0.5));
     let blend = load("blend.gltf");
-    assert_eq!(blend.materials[0].alpha_mode, AlphaMode::Mask(0.5));
-    // The CLI says once which material was turned from BLEND into a mask.
+    assert_eq!(blend.materials[0].alpha_mode, AlphaMode::Blend);
+    // A blended material renders with no warning: the transparent pass draws it.
     let out = Command::new(env!("CARGO_BIN_EXE_tilelight"))
         .args([
             "render",
@@ -277,13 +277,7 @@ fn alpha_modes_import_as_masks() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    assert_eq!(
-        stderr
-            .matches("material 'glass' is alpha-blended (BLEND); drawn as an alpha mask at 0.5")
-            .count(),
-        1,
-        "{stderr}"
-    );
+    assert!(!stderr.contains("glass"), "{stderr}");
 }
 
 /// A one-colour RGBA8 image: every sample of it, at any level and filter, is this texel.

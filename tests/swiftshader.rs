@@ -1,5 +1,6 @@
 //! The culling variants on the second software driver, SwiftShader: every variant equals brute
-//! force and repeats itself exactly, as on lavapipe (`tiled_vs_brute.rs`). The Vulkan loader
+//! force and repeats itself exactly, as on lavapipe (`tiled_vs_brute.rs`), with and without
+//! alpha-blended panes (`transparency.rs`). The Vulkan loader
 //! picks its drivers when a process starts, so the test runs itself again in a child process
 //! with `VK_ICD_FILENAMES` naming SwiftShader, and the child does the rendering.
 
@@ -8,6 +9,8 @@ mod common;
 use std::process::Command;
 
 use common::culling::{brute, edge_case_scene, every_variant_equals, seeded_scene, tiled};
+use common::glass;
+use glam::Vec3;
 use tilelight::render::{Culling, Msaa, TileSize};
 
 /// SwiftShader's Vulkan driver manifest, from Debian's `chromium-common`.
@@ -60,6 +63,26 @@ fn on_swiftshader() {
                 "{name}: two {} frames differ",
                 culling.name()
             );
+        }
+    }
+    // Alpha-blended panes, shaded from froxel lists by the transparent pass; one over the
+    // whole screen in the second scene.
+    let mut whole = glass::panes(200, 11);
+    let veil = whole.add_material(glass::glass(Vec3::new(0.6, 0.7, 0.8), 0.3));
+    glass::add_pane(
+        &mut whole,
+        Vec3::new(0.0, 1.0, 15.0),
+        (100.0, 100.0),
+        0.0,
+        veil,
+    );
+    for (name, scene) in [
+        ("panes", glass::panes(300, 7)),
+        ("whole-screen pane", whole),
+    ] {
+        for msaa in Msaa::ALL {
+            let reference = brute(&gpu, &scene, msaa);
+            every_variant_equals(&gpu, name, &scene, TileSize::Px16, msaa, &reference);
         }
     }
 }

@@ -8,14 +8,15 @@ mod common;
 
 use common::culling::{brute, compare, tiled, unproject, HEIGHT, WIDTH};
 use common::glass::{self, add_pane, EYE};
-use common::{config, draw, gpu, render_at, Frame};
+use common::{config, draw, golden, gpu, render_at, Frame};
 use glam::{DVec3, Vec3};
 use tilelight::gpu::GpuContext;
 use tilelight::reference::{self, ShadingInputs, Surface};
 use tilelight::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
 use tilelight::render::present::heat_colour;
 use tilelight::render::{Culling, DebugView, Msaa, RenderOptions, Renderer, ShadingMode, TileSize};
-use tilelight::scene::{LightKind, Material};
+use tilelight::scene::gltf_import::{self, ImportOptions};
+use tilelight::scene::{AlphaMode, LightKind, Material};
 use tilelight::{Light, Scene};
 
 /// Tiled (binned and flat culling, which must bin for the panes too) against brute force at
@@ -466,4 +467,28 @@ fn the_froxel_view_shows_each_panes_list_length() {
             );
         }
     }
+}
+
+#[test]
+fn alpha_blend_modes_match_brute_force_and_their_golden() {
+    let gpu = gpu();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/alpha_blend_modes.gltf");
+    let scene = gltf_import::load(&path, &ImportOptions::default()).expect("the fixture");
+    let modes: Vec<AlphaMode> = scene.materials.iter().map(|m| m.alpha_mode).collect();
+    assert_eq!(
+        modes,
+        [
+            AlphaMode::Opaque,
+            AlphaMode::Mask(0.25),
+            AlphaMode::Mask(0.75),
+            AlphaMode::Blend,
+            AlphaMode::Blend,
+            AlphaMode::Opaque
+        ]
+    );
+    let reference = brute(&gpu, &scene, Msaa::X4);
+    let frame = tiled(&gpu, &scene, TileSize::Px16, Culling::Binned, Msaa::X4);
+    compare("alpha-blend-modes", &frame, &reference);
+    golden::check("alpha_blend_modes", &frame.image);
 }

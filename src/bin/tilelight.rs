@@ -10,8 +10,8 @@ use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    max_lights, Culling, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
-    ShadingMode, Tonemap, OFFSCREEN_FORMAT,
+    max_lights, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
+    OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
 use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
@@ -309,28 +309,9 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         args.frame.tile.pixels()
     );
     match times.last() {
-        Some(t) => println!(
-            "GPU: G-buffer {:.2} ms, {}lighting {:.2} ms, {}present {:.2} ms, total {:.2} ms",
-            t.gbuffer_ms,
-            match (options.mode, options.culling) {
-                (ShadingMode::Tiled, Culling::Clustered) => format!(
-                    "binning {:.2} ms, clusters {:.2} ms, ",
-                    t.binning_ms, t.clusters_ms
-                ),
-                (ShadingMode::Tiled, culling) if culling.binned() => {
-                    format!("binning {:.2} ms, ", t.binning_ms)
-                }
-                _ => String::new(),
-            },
-            t.lighting_ms,
-            if options.show_lights {
-                format!("light markers {:.2} ms, ", t.markers_ms)
-            } else {
-                String::new()
-            },
-            t.present_ms,
-            t.total_ms()
-        ),
+        // Each pass the frame ran: binning and clusters where the frame used them, the
+        // transparent pass where it had blended draws, the markers where shown.
+        Some(t) => println!("GPU: {t}, total {:.2} ms", t.total_ms()),
         None => println!("GPU: no timestamp queries on this adapter (wall time only)"),
     }
     println!("wrote {}", args.out.display());
