@@ -242,12 +242,21 @@ mod tests {
             binning_ms: 0.0,
             clusters_ms: 0.0,
             lighting_ms: 5.024,
+            transparent_ms: 0.0,
             present_ms: 0.4,
             markers_ms: 0.25,
         };
         assert_eq!(
             times.to_string(),
             "G-buffer 1.20, lighting 5.02, markers 0.25, present 0.40 ms"
+        );
+        let glass = PassTimes {
+            transparent_ms: 0.5,
+            ..times
+        };
+        assert_eq!(
+            glass.to_string(),
+            "G-buffer 1.20, lighting 5.02, transparent 0.50, markers 0.25, present 0.40 ms"
         );
     }
 
