@@ -1,8 +1,9 @@
 //! The web build in a real browser: headless Chromium (Debian's) with WebGPU on SwiftShader
 //! loads examples/web, renders the stress scene at a fixed size, light count, seed and time,
 //! and its canvas matches the native renderer's frame of the same configuration on the same
-//! driver, at one sample a pixel and at four. The page must log no error, throw nothing, and show the importer's message for
-//! each broken glTF file while it keeps rendering (tests/web/browser_test.mjs drives it).
+//! driver, at one sample a pixel and at four, and with a dropped glTF file of alpha-blended
+//! glass at four. The page must log no error, throw nothing, and show the importer's message
+//! for each broken glTF file while it keeps rendering (tests/web/browser_test.mjs drives it).
 
 mod common;
 
@@ -58,24 +59,42 @@ fn the_web_build_renders_in_chromium_as_natively() {
                 root.join("tests/fixtures/malformed.gltf").display(),
                 root.join("tests/fixtures/image_without_source.gltf")
                     .display()
-            )),
+            ))
+            .arg(root.join(GLASS)),
         "the browser test",
     );
     println!("{log}");
     for msaa in ["1", "4"] {
-        compare_with_native(&web_png, &dir, msaa);
+        compare_with_native(&web_png, &dir, msaa, "builtin:boxes");
     }
+    compare_with_native(&web_png, &dir, "4", GLASS);
 }
 
-/// The page's frame at `msaa` samples against the native one of the same configuration.
-fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str) {
-    let web_png = match msaa {
-        "1" => web_png.to_path_buf(),
+/// The glass scene the page is given: every alpha mode, blended panels over a checkered wall.
+const GLASS: &str = "tests/fixtures/alpha_blend_modes.gltf";
+
+/// The page's frame of `scene` at `msaa` samples against the native one of the same
+/// configuration.
+fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str, scene: &str) {
+    let glass = scene == GLASS;
+    let web_png = match (msaa, glass) {
+        (_, true) => web_png.with_file_name("web-glass.png"),
+        ("1", _) => web_png.to_path_buf(),
         _ => web_png.with_file_name(format!("web-msaa{msaa}.png")),
     };
-    // The same frame natively, on the same driver: the stress scene, 256 lights of seed 3,
-    // the animation at t = 0.
-    let native_png = dir.join(format!("native-msaa{msaa}.png"));
+    // The same frame natively, on the same driver: the scene, 256 lights of seed 3, the
+    // animation at t = 0.
+    let native_png = match glass {
+        true => dir.join("native-glass.png"),
+        false => dir.join(format!("native-msaa{msaa}.png")),
+    };
+    let scene = match glass {
+        true => Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(scene)
+            .display()
+            .to_string(),
+        false => scene.to_string(),
+    };
     run(
         Command::new(env!("CARGO_BIN_EXE_stress"))
             .args([
@@ -94,6 +113,8 @@ fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str) {
                 "1",
                 "--msaa",
                 msaa,
+                "--scene",
+                &scene,
                 "--screenshot",
             ])
             .arg(&native_png)
@@ -101,7 +122,7 @@ fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str) {
         "the native frame",
     );
     let web = image::open(&web_png).unwrap().to_rgba8();
-    // Something was drawn: the lit floor, not a blank canvas.
+    // Something was drawn: the lit scene, not a blank canvas.
     let lit = web
         .pixels()
         .filter(|p| p.0[..3].iter().any(|&c| c > 40))
@@ -117,7 +138,7 @@ fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str) {
     // neighbouring 8-bit step. Nothing else differs, so the images agree far inside the
     // golden suite's limits (FLIP mean 0.005, 0.2% of pixels more than 4 steps apart).
     println!(
-        "web against native at {msaa} sample(s): FLIP mean {:.5}, {:.3}% of pixels more than 4 steps apart",
+        "web against native, {scene} at {msaa} sample(s): FLIP mean {:.5}, {:.3}% of pixels more than 4 steps apart",
         comparison.flip_mean,
         comparison.differing_fraction * 100.0
     );

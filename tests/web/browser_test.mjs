@@ -2,14 +2,16 @@
 // for frames, saves the canvas, and checks the page's health: no console error, no page
 // exception, and each broken glTF dropped on it shows the importer's message while it keeps
 // rendering; its frame time is never shorter than the GPU's; a lost device is followed by a new
-// one; and a browser without WebGPU gets a message instead of a blank canvas.
-// Usage: node browser_test.mjs WEB_FOLDER OUT.png BROKEN.gltf[,BROKEN.gltf...] [PAGE_SCREENSHOT.png]
+// one; and a browser without WebGPU gets a message instead of a blank canvas. A glTF file with
+// alpha-blended materials, dropped on a four-sample page, is saved beside OUT.png as
+// OUT-glass.png for the native comparison.
+// Usage: node browser_test.mjs WEB_FOLDER OUT.png BROKEN.gltf[,BROKEN.gltf...] GLASS.gltf [PAGE_SCREENSHOT.png]
 import { createServer } from 'node:http';
 import { readFile, writeFile } from 'node:fs/promises';
 import { extname, join } from 'node:path';
 import puppeteer from 'puppeteer-core';
 
-const [root, out, broken, pageShot] = process.argv.slice(2);
+const [root, out, broken, glass, pageShot] = process.argv.slice(2);
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
 const server = createServer(async (req, res) => {
   const path = decodeURIComponent(new URL(req.url, 'http://x').pathname);
@@ -106,6 +108,18 @@ try {
     if (error) problems.push(`the page failed at 4 samples: ${error}`);
     const url = await msaa.evaluate(() => document.getElementById('canvas').toDataURL('image/png'));
     await writeFile(out.replace(/\.png$/, '-msaa4.png'), Buffer.from(url.split(',')[1], 'base64'));
+    // Glass: the file with blended materials replaces the scene on the same page.
+    const before = await msaa.evaluate(() => window.tilelight.frames);
+    const bytes = [...await readFile(glass)];
+    await msaa.evaluate((name, bytes) => window.tilelight.loadFile(name, new Uint8Array(bytes)),
+      glass.split('/').pop(), bytes);
+    await msaa.waitForFunction((n) => window.tilelight.error !== null || window.tilelight.frames >= n,
+      { timeout: 120000, polling: 200 }, before + 3);
+    const line = await msaa.evaluate(() => document.getElementById('error').textContent);
+    if (line) problems.push(`the glass file gave a message: '${line}'`);
+    const glassUrl = await msaa.evaluate(() => document.getElementById('canvas').toDataURL('image/png'));
+    await writeFile(out.replace(/\.png$/, '-glass.png'), Buffer.from(glassUrl.split(',')[1], 'base64'));
+    console.log(`glass: ${glass.split('/').pop()} drawn at 4 samples`);
     await msaa.close();
   }
   // Broken files: the importer's message on the page, and frames go on.
