@@ -74,25 +74,31 @@ fn number_pixel(value: u32, origin: vec2<f32>, p: vec2<f32>) -> bool {
     return digit_pixel((value / divisor) % 10u, glyph_x, u32(q.y));
 }
 
-// The heatmap: each pixel coloured by the lights its 8x8 cell of its tile shades, and a legend
-// in the bottom-left corner (the colour scale from 0 to heatmap_max, with both numbers).
-fn heatmap(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
+// The heatmap's legend in the bottom-left corner: the colour scale from 0 to heatmap_max,
+// with both numbers. Its colour where pixel `coord` is part of it (alpha 1), else alpha 0.
+fn legend(coord: vec2<u32>) -> vec4<f32> {
     let size = textureDimensions(hdr_image);
     let p = vec2<f32>(coord) + 0.5;
     let bar = vec4<f32>(16.0, f32(size.y) - 28.0, 272.0, f32(size.y) - 16.0);
     if p.x >= bar.x && p.x < bar.z && p.y >= bar.y && p.y < bar.w {
         let t = (p.x - bar.x) / (bar.z - bar.x);
         let tick = fract(t * 4.0 + 0.002) < 0.008 && p.y > bar.w - 4.0;
-        return select(heat(t), vec3<f32>(1.0), tick);
+        return vec4<f32>(select(heat(t), vec3<f32>(1.0), tick), 1.0);
     }
     let label_y = bar.y - 14.0;
     if number_pixel(0u, vec2<f32>(bar.x, label_y), p) || number_pixel(frame.heatmap_max, vec2<f32>(bar.z - 24.0, label_y), p) {
-        return vec3<f32>(1.0);
+        return vec4<f32>(1.0);
     }
+    return vec4<f32>(0.0);
+}
+
+// The heatmap: each pixel coloured by the lights its 8x8 cell of its tile shades.
+fn heatmap(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
     if !point.valid {
         return vec3<f32>(0.1);
     }
     // The lighting pass's statistics (tile_stats.wgsl).
+    let size = textureDimensions(hdr_image);
     let tile = coord / TILE_SIZE;
     let tiles_x = (size.x + TILE_SIZE - 1u) / TILE_SIZE;
     let lights = tile_stats[tile_stats_cell(tile.y * tiles_x + tile.x, cell_of(coord))];
@@ -101,6 +107,12 @@ fn heatmap(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
 
 fn debug_color(coord: vec2<u32>) -> vec3<f32> {
     let point = load_gbuffer_point(coord, 0u);
+    if frame.debug_view == VIEW_HEATMAP || frame.debug_view == VIEW_FROXELS {
+        let key = legend(coord);
+        if key.a > 0.0 {
+            return key.rgb;
+        }
+    }
     if frame.debug_view == VIEW_HEATMAP {
         return heatmap(coord, point);
     }

@@ -11,7 +11,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 
-use crate::render::{Culling, DebugView, GpuTimer, Msaa, RenderOptions, ShadingMode, TileSize};
+use crate::render::readback::round_scale;
+use crate::render::{
+    Culling, DebugView, GpuTimer, Msaa, RenderOptions, Renderer, ShadingMode, TileSize,
+};
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
 use crate::scene::stage::LightSpread;
@@ -44,7 +47,7 @@ pub struct FrameArgs {
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess, edges
-    /// (the pixels shaded at every sample).
+    /// (the pixels shaded at every sample), froxels (the lights each glass pane's froxel lists).
     #[arg(long, default_value = "lit")]
     pub view: DebugView,
 }
@@ -119,6 +122,29 @@ pub fn spread_for(spec: &str) -> LightSpread {
     } else {
         LightSpread::Scaled
     }
+}
+
+/// A round top for the colour scale of `view` from the renderer's last frame: the most lights
+/// a cell shaded (heatmap), or the longest froxel list (froxels; every light in brute force);
+/// None for the other views.
+pub fn debug_view_scale(
+    renderer: &Renderer,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    view: DebugView,
+    lights: usize,
+) -> crate::Result<Option<u32>> {
+    Ok(match view {
+        DebugView::Heatmap => Some(renderer.read_tile_stats(device, queue)?.heatmap_scale()),
+        DebugView::Froxels => {
+            let longest = match renderer.read_cluster_lists(device, queue)? {
+                Some(lists) => lists.bytes_and_longest().1,
+                None => lights as u32,
+            };
+            Some(round_scale(longest))
+        }
+        _ => None,
+    })
 }
 
 /// GPU timing where the device has timestamp queries, keeping every frame when a trace file

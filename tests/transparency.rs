@@ -15,6 +15,7 @@ use tilelight::reference::{self, ShadingInputs, Surface};
 use tilelight::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
 use tilelight::render::present::heat_colour;
 use tilelight::render::{Culling, DebugView, Msaa, RenderOptions, Renderer, ShadingMode, TileSize};
+use tilelight::scene::generated;
 use tilelight::scene::gltf_import::{self, ImportOptions};
 use tilelight::scene::{AlphaMode, LightKind, Material};
 use tilelight::{Light, Scene};
@@ -491,4 +492,34 @@ fn alpha_blend_modes_match_brute_force_and_their_golden() {
     let frame = tiled(&gpu, &scene, TileSize::Px16, Culling::Binned, Msaa::X4);
     compare("alpha-blend-modes", &frame, &reference);
     golden::check("alpha_blend_modes", &frame.image);
+}
+
+#[test]
+fn the_benchmark_glass_covers_its_share_of_the_frame() {
+    let gpu = gpu();
+    let (width, height) = (320, 180);
+    let mut bare = generated::builtin("boxes", 64, 1).unwrap();
+    bare.ambient = Vec3::splat(0.05);
+    let mut glazed = bare.clone();
+    generated::add_glass_panes(&mut glazed, 0.1, width as f32 / height as f32);
+    let size = config(width, height, TileSize::Px16, Msaa::X1);
+    let options = RenderOptions::default();
+    let (a, b) = (
+        render_at(&gpu, &bare, size, &options),
+        render_at(&gpu, &glazed, size, &options),
+    );
+    let covered = a
+        .hdr
+        .bits
+        .iter()
+        .zip(&b.hdr.bits)
+        .filter(|(a, b)| a != b)
+        .count();
+    let share = covered as f64 / f64::from(width * height);
+    println!("the panes change {:.2}% of the pixels", share * 100.0);
+    assert!(
+        (share - 0.1).abs() < 0.01,
+        "the panes cover {:.2}% of the frame",
+        share * 100.0
+    );
 }

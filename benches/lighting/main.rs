@@ -13,6 +13,8 @@
 //!
 //! The scene: `generated::boxes()` (96-unit ground plane, 12x12 boxes) with a seeded light
 //! field over its footprint, 75% point / 25% spot lights, ranges 2 to 6 units, seed 2024.
+//! `--glass 0.1` adds twelve alpha-blended panes facing the camera, covering that share of
+//! the frame, for the transparent pass.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -74,9 +76,13 @@ struct Measurement {
     gbuffer_ms: Spread,
     /// The light-binning pre-pass (zeros for flat and brute force).
     binning_ms: Spread,
-    /// The cluster pass (zeros but for clustered).
+    /// The cluster pass (zeros but for clustered, or tiled with glass).
     clusters_ms: Spread,
     lighting_ms: Spread,
+    /// The transparent pass (zeros without glass).
+    transparent_ms: Spread,
+    /// The share of the frame the glass panes cover.
+    glass_coverage: f64,
     present_ms: Spread,
     frame_wall_ms: Spread,
     lights_per_tile_mean: f64,
@@ -145,6 +151,9 @@ struct Options {
     /// Samples a pixel: 1, 4.
     #[arg(long = "msaa", value_delimiter = ',', default_values = ["1"])]
     msaa: Vec<Msaa>,
+    /// Share of the frame covered by alpha-blended panes (0 to 0.5; 0.1 covers 10%).
+    #[arg(long, default_value_t = 0.0)]
+    glass: f64,
     /// The folder for results.{json,csv} and the plots [default: target/bench].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -224,6 +233,11 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
             };
             let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
             let mut scene = base.clone();
+            generated::add_glass_panes(
+                &mut scene,
+                options.glass as f32,
+                width as f32 / height as f32,
+            );
             let mut gpu_scene = renderer
                 .upload_scene(&gpu.device, &gpu.queue, &scene)
                 .expect("upload");
@@ -278,6 +292,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         (false, None) => 5,
                     };
                     let mut m = measure(gpu, &mut renderer, &gpu_scene, &scene, &output, c, frames);
+                    m.glass_coverage = options.glass.clamp(0.0, 0.5);
                     last.insert(key, (lights, m.lighting_ms.median));
                     // Culling tightness: shaded lights per pixel over the lights that truly
                     // reach it (from the CPU reference on the read-back G-buffer); culling
@@ -449,6 +464,8 @@ fn measure(
         binning_ms: pick(|t| t.binning_ms),
         clusters_ms: pick(|t| t.clusters_ms),
         lighting_ms: pick(|t| t.lighting_ms),
+        transparent_ms: pick(|t| t.transparent_ms),
+        glass_coverage: 0.0,
         present_ms: pick(|t| t.present_ms),
         frame_wall_ms: Spread::of(samples.iter().map(|(_, w)| *w).collect()),
         lights_per_tile_mean: mean,
@@ -481,7 +498,7 @@ fn measure(
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, clusters {:>6.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
+        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, clusters {:>6.2}, transparent {:>7.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
         c.variant(),
         c.lights,
         c.width,
@@ -492,6 +509,7 @@ fn print_row(m: &Measurement) {
         m.lighting_ms.p95,
         m.binning_ms.median,
         m.clusters_ms.median,
+        m.transparent_ms.median,
         m.gbuffer_ms.median,
         m.present_ms.median,
         m.lights_per_tile_mean,
@@ -574,14 +592,14 @@ fn write_outputs(
     .expect("write results.json");
 
     let mut csv = String::from(
-        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,gbuffer_ms,binning_ms,clusters_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,gpu_objects_per_frame\n",
+        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,gbuffer_ms,binning_ms,clusters_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,transparent_ms,glass_coverage,gpu_objects_per_frame\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
         let c = &m.config;
         csv +=
             &format!(
-            "{},{},{},{},{},{},{:.4},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{:.4},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{:.3},{}\n",
             c.variant(),
             c.lights,
             c.width,
@@ -611,6 +629,8 @@ fn write_outputs(
             m.coarse_tile,
             m.cluster_list_bytes,
             m.cluster_longest_list,
+            m.transparent_ms.median,
+            m.glass_coverage,
             m.gpu_objects_created_per_frame
         );
     }

@@ -10,8 +10,7 @@ use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    max_lights, DebugView, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
-    OFFSCREEN_FORMAT,
+    max_lights, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
 use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
@@ -265,11 +264,18 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let mut frame_ms = 0.0;
     let mut times = Vec::new();
     for frame in 0..2 {
-        if frame == 1 && args.frame.view == DebugView::Heatmap {
-            // Scale the heatmap to what the first frame shaded.
-            options.heatmap_max = renderer
-                .read_tile_stats(&gpu.device, &gpu.queue)?
-                .heatmap_scale();
+        if frame == 1 {
+            // Scale the heatmap or the froxel view to what the first frame shaded.
+            let scale = cli::debug_view_scale(
+                &renderer,
+                &gpu.device,
+                &gpu.queue,
+                args.frame.view,
+                scene.lights.len(),
+            )?;
+            if let Some(scale) = scale {
+                options.heatmap_max = scale;
+            }
         }
         let start = Instant::now();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());

@@ -204,16 +204,7 @@ impl TileStats {
     /// A round top for the heatmap's scale: the most lights any cell shades, rounded up to 1,
     /// 2 or 5 times a power of ten.
     pub fn heatmap_scale(&self) -> u32 {
-        let most = self.cell_lights.iter().copied().max().unwrap_or(0).max(1);
-        let mut step = 1u32;
-        loop {
-            for nice in [step, 2 * step, 5 * step] {
-                if nice >= most {
-                    return nice;
-                }
-            }
-            step = step.saturating_mul(10);
-        }
+        round_scale(self.cell_lights.iter().copied().max().unwrap_or(0))
     }
 
     /// Mean and maximum list length over the tiles with geometry ((0, 0) when there are none).
@@ -233,6 +224,21 @@ impl TileStats {
             sum as f64 / lit.len() as f64,
             lit.iter().copied().max().unwrap_or(0),
         )
+    }
+}
+
+/// The least of 1, 2, 5, 10, 20, 50, ... at or above `most`: a heatmap scale whose top is
+/// a round number.
+pub fn round_scale(most: u32) -> u32 {
+    let most = most.max(1);
+    let mut step = 1u32;
+    loop {
+        for nice in [step, 2 * step, 5 * step] {
+            if nice >= most {
+                return nice;
+            }
+        }
+        step = step.saturating_mul(10);
     }
 }
 

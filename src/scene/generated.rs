@@ -4,7 +4,7 @@ use glam::{Mat4, Quat, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 
-use super::{Camera, Light, Material, Mesh, Scene};
+use super::{AlphaMode, Camera, Light, Material, Mesh, Scene};
 use crate::error::{Error, Result};
 
 /// Names accepted by [`builtin`], with a one-line description each.
@@ -18,6 +18,10 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
         "the benchmark scene: ground plane and a grid of boxes of varied heights",
     ),
     (
+        "glass",
+        "the grid scene behind a row of tinted glass panes, with glass spheres among its objects",
+    ),
+    (
         "cubes",
         "the reading's photograph: a white, a red and a blue cube under white, blue and red lamps",
     ),
@@ -28,6 +32,7 @@ pub fn builtin(name: &str, lights: usize, seed: u64) -> Result<Scene> {
     let mut scene = match name {
         "grid" => grid(),
         "boxes" => boxes(),
+        "glass" => glass(),
         "cubes" => colour_cubes(),
         _ => {
             let names: Vec<&str> = BUILTIN_SCENES.iter().map(|(n, _)| *n).collect();
@@ -84,6 +89,48 @@ pub fn default_rig(scene: &Scene) -> Option<(Vec<Light>, Vec3)> {
     ))
 }
 
+/// Twelve alpha-blended square panes facing the camera, one in each cell of a 4x3 grid over
+/// the frame, together covering `share` of it (at most half) at aspect ratio `aspect`: a pane
+/// square to the view axis at view depth d covers side^2 / (4 d^2 tan^2(fov/2) aspect) of the
+/// frame wherever it sits. They stand at 25% to 60% of the way from the eye to the target.
+pub fn add_glass_panes(scene: &mut Scene, share: f32, aspect: f32) {
+    let share = share.clamp(0.0, 0.5);
+    if share == 0.0 {
+        return;
+    }
+    let camera = scene.camera;
+    let to_target = camera.target - camera.eye;
+    let forward = to_target.normalize();
+    let right = forward.cross(camera.up).normalize();
+    let up = right.cross(forward);
+    let tan = (camera.fov_y * 0.5).tan();
+    let mesh = scene.add_mesh(Mesh::plane(1.0));
+    let facing = Quat::from_rotation_arc(Vec3::Y, -forward);
+    for k in 0..12 {
+        let (column, row) = (k % 4, k / 4);
+        let depth = to_target.length() * (0.25 + 0.35 * k as f32 / 11.0);
+        let side = 2.0 * depth * tan * (aspect * share / 12.0).sqrt();
+        let ndc = (
+            (column as f32 + 0.5) / 2.0 - 1.0,
+            1.0 - (row as f32 + 0.5) / 1.5,
+        );
+        let at = camera.eye
+            + forward * depth
+            + right * (ndc.0 * depth * tan * aspect)
+            + up * (ndc.1 * depth * tan);
+        let hue = k as f32 / 12.0;
+        let material = scene.add_material(Material {
+            name: format!("glass {k}"),
+            base_alpha: 0.4,
+            alpha_mode: AlphaMode::Blend,
+            ..Material::new(Vec3::new(0.5 + 0.4 * hue, 0.7, 0.9 - 0.4 * hue), 64.0, 0.8)
+        });
+        let transform =
+            Mat4::from_scale_rotation_translation(Vec3::new(side, 1.0, side), facing, at);
+        scene.add_instance(mesh, material, transform);
+    }
+}
+
 /// Ground plane 48 units wide and a 7x7 grid of boxes, smooth spheres and faceted spheres.
 pub fn grid() -> Scene {
     let mut scene = Scene::new(Camera::look_at(
@@ -124,6 +171,52 @@ pub fn grid() -> Scene {
                 Mat4::from_rotation_translation(spin, at + Vec3::Y * lift),
             );
         }
+    }
+    scene
+}
+
+/// The grid scene with glass: a row of upright tinted panes (alpha 0.4 to 0.6) across the
+/// middle, one turned to cross the view, and three single-sided glass spheres among the
+/// objects, all alpha-blended.
+pub fn glass() -> Scene {
+    let mut scene = grid();
+    let pane = scene.add_mesh(Mesh::plane(1.0));
+    let tints = [
+        (Vec3::new(0.95, 0.2, 0.15), 0.55),
+        (Vec3::new(0.2, 0.9, 0.3), 0.45),
+        (Vec3::new(0.15, 0.35, 0.95), 0.6),
+        (Vec3::new(0.95, 0.8, 0.15), 0.4),
+        (Vec3::new(0.75, 0.25, 0.9), 0.55),
+    ];
+    // Upright: the plane's +Y normal turned to +Z, towards the camera.
+    let upright = Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
+    for (k, &(colour, alpha)) in tints.iter().enumerate() {
+        let material = scene.add_material(Material {
+            name: format!("glass pane {k}"),
+            base_alpha: alpha,
+            alpha_mode: AlphaMode::Blend,
+            double_sided: true,
+            ..Material::new(colour, 96.0, 0.9)
+        });
+        let turn = Quat::from_rotation_y(if k == 3 { 0.9 } else { 0.0 });
+        let at = Vec3::new((k as f32 - 2.0) * 7.0, 2.0, 5.0 + (k % 2) as f32 * 1.5);
+        let transform =
+            Mat4::from_scale_rotation_translation(Vec3::new(5.0, 1.0, 4.0), turn * upright, at);
+        scene.add_instance(pane, material, transform);
+    }
+    let ball = scene.add_mesh(Mesh::sphere(1.4, 32, 16));
+    let clear = scene.add_material(Material {
+        name: "glass sphere".into(),
+        base_alpha: 0.3,
+        alpha_mode: AlphaMode::Blend,
+        ..Material::new(Vec3::new(0.8, 0.9, 1.0), 128.0, 1.0)
+    });
+    for at in [
+        Vec3::new(-7.5, 1.4, 12.0),
+        Vec3::new(2.5, 1.4, 10.0),
+        Vec3::new(10.0, 1.4, -5.0),
+    ] {
+        scene.add_instance(ball, clear, Mat4::from_translation(at));
     }
     scene
 }

@@ -276,7 +276,7 @@ impl App {
         Ok(())
     }
 
-    /// A debug view by name: lit, heatmap, position, normal, albedo, shininess, edges.
+    /// A debug view by name: lit, heatmap, position, normal, albedo, shininess, edges, froxels.
     pub fn set_view(&mut self, name: &str) -> Result<(), JsValue> {
         self.options.debug_view = name.parse::<DebugView>().map_err(js_error)?;
         // The heatmap's scale: a hundred lights a pixel at most, or the count if fewer.

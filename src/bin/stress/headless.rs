@@ -7,8 +7,8 @@ use serde::Serialize;
 use tilelight::cli;
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    DebugView, GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer,
-    RendererConfig, ShadingMode, Spread, OFFSCREEN_FORMAT,
+    GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer, RendererConfig,
+    ShadingMode, Spread, OFFSCREEN_FORMAT,
 };
 
 use crate::{stage, update_lights, Args, FramePacer};
@@ -126,8 +126,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         renderer.read_tile_stats(&gpu.device, &gpu.queue)?
     };
     if let Some(path) = &args.screenshot {
-        if args.frame.view == DebugView::Heatmap {
-            options.heatmap_max = stats.heatmap_scale();
+        let lights = stage.scene.lights.len();
+        let scale =
+            cli::debug_view_scale(&renderer, &gpu.device, &gpu.queue, args.frame.view, lights)?;
+        if let Some(scale) = scale {
+            options.heatmap_max = scale;
         }
         render_frame(&mut renderer, &gpu_scene, &options, None)?;
         cli::write_image(&output.read(&gpu.device, &gpu.queue)?, path)?;
