@@ -319,3 +319,47 @@ fn four_samples_halve_the_edge_error_against_a_supersampled_reference() {
         );
     }
 }
+
+/// At four samples a 1280x720 G-buffer read back is larger than one storage binding of
+/// lavapipe (128 MiB): it comes back in bands of rows, each sample in its place.
+#[test]
+fn a_gbuffer_larger_than_one_binding_reads_back_whole() {
+    let gpu = gpu();
+    let (width, height) = (1280, 720);
+    let mut scene = Scene::new(Camera::look_at(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO));
+    let plane = scene.add_mesh(Mesh::plane(1.0));
+    let grey = scene.add_material(Material::new(Vec3::splat(0.5), 8.0, 0.0));
+    let wall = Mat4::from_scale_rotation_translation(
+        Vec3::splat(100.0),
+        Quat::from_rotation_x(FRAC_PI_2),
+        Vec3::ZERO,
+    );
+    scene.add_instance(plane, grey, wall);
+    let frame = render_at(
+        &gpu,
+        &scene,
+        config(width, height, TileSize::Px16, Msaa::X4),
+        &RenderOptions::default(),
+    );
+    let g = &frame.gbuffer;
+    let bytes = g.position.len() as u64 * 64;
+    assert!(
+        bytes > gpu.device.limits().max_storage_buffer_binding_size,
+        "{bytes} bytes fit one binding"
+    );
+    let pixels = (width * height) as usize;
+    for s in 0..4 {
+        let mut last_y = f32::INFINITY;
+        for y in 0..height as usize {
+            let p = g.position[s * pixels + y * width as usize + width as usize / 2];
+            assert!(p[3] > 0.0 && p[2].abs() < 1e-3, "sample {s} row {y}: {p:?}");
+            // Rows run down the wall: world y falls row by row, across every band.
+            assert!(
+                p[1] < last_y,
+                "sample {s} row {y}: y {} after {last_y}",
+                p[1]
+            );
+            last_y = p[1];
+        }
+    }
+}
