@@ -9,29 +9,29 @@ struct FroxelLights {
     listed: u32,
 }
 
-// The lights of froxel f at surface s. A froxel whose list did not fit the buffer tests its
-// coarse tile's lights here, with the cluster pass's own test and order, so the sum is the same.
+// The lights of froxel f at surface s, in ascending index: its list where the list fitted the
+// buffer, else every light binned in its coarse tile. That is a superset in the same order,
+// and the lights the list leaves out add exactly zero here (the culling rules), so the sum is
+// the same bit for bit. Both are loops whose trip count is zero when not taken, not the sides
+// of an `if`: lavapipe and SwiftShader run both sides of a branch, and on SwiftShader the
+// fallback (almost never taken) with the cluster pass's froxel test made the clustered
+// lighting pass of an empty frame three times as slow.
 fn froxel_lights(f: u32, s: Surface, specular_tint: bool) -> FroxelLights {
-    var total = vec3<f32>(0.0);
     let start = cluster_offsets[f];
     let end = cluster_offsets[f + 1u];
-    if end <= arrayLength(&cluster_indices) {
-        for (var j = start; j < end; j++) {
-            total += light_contribution(lights[cluster_indices[j]], s, specular_tint);
-        }
-    } else {
-        let box = froxel_box(f);
-        let eye_l1 = camera_l1();
-        let base = coarse_base(f);
-        for (var w = 0u; w < frame.mask_words; w++) {
-            var bits = coarse_masks[base + frame.summary_words + w];
-            while bits != 0u {
-                let i = w * 32u + countTrailingZeros(bits);
-                bits &= bits - 1u;
-                if light_reaches_froxel(lights[i], box, eye_l1) {
-                    total += light_contribution(lights[i], s, specular_tint);
-                }
-            }
+    let fits = end <= arrayLength(&cluster_indices);
+    var total = vec3<f32>(0.0);
+    for (var j = start; j < select(start, end, fits); j++) {
+        total += light_contribution(lights[cluster_indices[j]], s, specular_tint);
+    }
+    for (var w = 0u; w < select(frame.mask_words, 0u, fits); w++) {
+        // In the loop, which runs only on this path: the coarse tile's divisions, done for
+        // every pixel, cost SwiftShader a fifth of an empty frame's pass.
+        var bits = coarse_masks[coarse_base(f) + frame.summary_words + w];
+        while bits != 0u {
+            let i = w * 32u + countTrailingZeros(bits);
+            bits &= bits - 1u;
+            total += light_contribution(lights[i], s, specular_tint);
         }
     }
     return FroxelLights(total, end - start);
