@@ -1,4 +1,5 @@
-//! tilelight: a compute-shader tiled deferred lighting renderer on wgpu.
+//! tilelight: a compute-shader tiled deferred lighting renderer on wgpu, with a forward pass
+//! for alpha-blended glass.
 //!
 //! Module map:
 //! - [`gpu`]: headless device creation and capture of wgpu validation errors.
@@ -7,8 +8,10 @@
 //!   light motion, [`scene::stage`] a scene with still and moving lights,
 //!   [`scene::gltf_import`] glTF 2.0 files with KHR_lights_punctual.
 //! - [`render`]: the [`Renderer`] and its passes, one file each: [`render::binning`] (lights
-//!   into coarse tiles, compute), [`render::gbuffer`] (raster G-buffer), [`render::lighting`]
-//!   (per-tile culling and shading, compute), [`render::markers`] (light markers),
+//!   into coarse tiles, compute), [`render::clusters`] (each froxel's lights, compute),
+//!   [`render::gbuffer`] (raster G-buffer), [`render::lighting`] (per-tile culling and
+//!   shading, compute), [`render::transparent`] (alpha-blended surfaces, sorted and shaded
+//!   from their froxels' lists), [`render::markers`] (light markers),
 //!   [`render::present`] (exposure, tonemap, sRGB, debug views) and [`render::mipmaps`] (at
 //!   upload); the [`render::frame::FrameContext`] every pass encodes from; plus the shared
 //!   numbers, shader loading, the uploaded [`GpuScene`], render targets, GPU timing and
