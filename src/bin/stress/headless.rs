@@ -7,8 +7,8 @@ use serde::Serialize;
 use tilelight::cli;
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer, RendererConfig,
-    ShadingMode, Spread, OFFSCREEN_FORMAT,
+    Culling, GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer,
+    RendererConfig, ShadingMode, Spread, OFFSCREEN_FORMAT,
 };
 
 use crate::{stage, update_lights, Args, FramePacer};
@@ -30,7 +30,11 @@ struct Report {
     gbuffer_ms: Option<Spread>,
     /// The light-binning pre-pass, when it runs.
     binning_ms: Option<Spread>,
+    /// The cluster pass, when it runs (clustered culling, or tiled shading with glass).
+    clusters_ms: Option<Spread>,
     lighting_ms: Option<Spread>,
+    /// The transparent pass, when the scene has alpha-blended draws.
+    transparent_ms: Option<Spread>,
     present_ms: Option<Spread>,
     /// The light markers, when drawn.
     markers_ms: Option<Spread>,
@@ -139,6 +143,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     gpu.finish()?;
 
     let (mean, max) = stats.mean_max();
+    let tiled = options.mode == ShadingMode::Tiled;
+    let glass = !gpu_scene.transparent_draws.is_empty();
     let pick = |f: fn(&PassTimes) -> f64| {
         (!pass_times.is_empty()).then(|| Spread::of(pass_times.iter().map(f).collect()))
     };
@@ -158,9 +164,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "gpu timestamps"
         },
         gbuffer_ms: pick(|t| t.gbuffer_ms),
-        binning_ms: pick(|t| t.binning_ms)
-            .filter(|_| options.mode == ShadingMode::Tiled && options.culling.binned()),
+        binning_ms: pick(|t| t.binning_ms).filter(|_| tiled && (options.culling.binned() || glass)),
+        clusters_ms: pick(|t| t.clusters_ms)
+            .filter(|_| tiled && (options.culling == Culling::Clustered || glass)),
         lighting_ms: pick(|t| t.lighting_ms),
+        transparent_ms: pick(|t| t.transparent_ms).filter(|_| glass),
         present_ms: pick(|t| t.present_ms),
         markers_ms: pick(|t| t.markers_ms).filter(|_| options.show_lights),
         frame_ms: Spread::of(frame_ms),
@@ -199,7 +207,13 @@ fn print_table(r: &Report) {
     if r.binning_ms.is_some() {
         row("binning (GPU)", r.binning_ms);
     }
+    if r.clusters_ms.is_some() {
+        row("clusters (GPU)", r.clusters_ms);
+    }
     row("lighting (GPU)", r.lighting_ms);
+    if r.transparent_ms.is_some() {
+        row("transparent (GPU)", r.transparent_ms);
+    }
     if r.markers_ms.is_some() {
         row("light markers (GPU)", r.markers_ms);
     }

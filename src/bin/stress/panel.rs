@@ -310,7 +310,7 @@ fn choice<T: Copy + PartialEq>(
 /// Each pass's GPU milliseconds and the frame time over the last frames, on one scale.
 fn plot(ui: &mut egui::Ui, history: &VecDeque<Sample>) {
     type Series = (&'static str, Color32, fn(&Sample) -> Option<f64>);
-    let series: [Series; 6] = [
+    let series: [Series; 8] = [
         ("frame", Color32::WHITE, |s| Some(s.frame_ms)),
         ("G-buffer", Color32::from_rgb(90, 160, 255), |s| {
             s.times.map(|t| t.gbuffer_ms)
@@ -318,8 +318,14 @@ fn plot(ui: &mut egui::Ui, history: &VecDeque<Sample>) {
         ("binning", Color32::from_rgb(200, 120, 255), |s| {
             s.times.map(|t| t.binning_ms)
         }),
+        ("clusters", Color32::from_rgb(150, 90, 200), |s| {
+            s.times.map(|t| t.clusters_ms)
+        }),
         ("lighting", Color32::from_rgb(255, 170, 40), |s| {
             s.times.map(|t| t.lighting_ms)
+        }),
+        ("transparent", Color32::from_rgb(80, 220, 220), |s| {
+            s.times.map(|t| t.transparent_ms)
         }),
         ("markers", Color32::from_rgb(120, 220, 120), |s| {
             s.times.map(|t| t.markers_ms)
