@@ -7,9 +7,10 @@
 // cluster_indices[cluster_offsets[f] .. cluster_offsets[f + 1]]) and `fill` (the same test
 // again, writing the lights). Each froxel walks its candidates in ascending order by itself,
 // so the lists come out in ascending order with no atomics, the same every run. A froxel whose
-// list would not fit the buffer writes nothing; the lighting pass then tests its coarse tile's
-// lights itself (the same test, the same order), and the renderer grows the buffer for the
-// next frame: no light is ever dropped.
+// list would not fit the buffer writes nothing; its shaders then visit every light binned in
+// its coarse tile, a superset in the same order that sums to the same bit for bit
+// (froxel_lights.wgsl), and the renderer grows the buffer for the next frame: no light is ever
+// dropped.
 
 @group(1) @binding(0) var<storage, read> coarse_masks: array<u32>;
 @group(1) @binding(1) var<storage, read_write> cluster_offsets: array<u32>;

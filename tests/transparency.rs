@@ -180,7 +180,7 @@ fn lights_beyond_any_cap_on_every_froxel_equal_brute_force() {
         .retain(|l| matches!(l.kind, LightKind::Point { .. }));
     let lights = scene.lights.len();
     assert!(lights > 1500, "{lights} lights");
-    // The first frame's lists do not fit (each froxel tests its coarse tile's lights itself);
+    // The first frame's lists do not fit (each froxel shades its coarse tile's binned lights);
     // the second frame's do.
     let options = RenderOptions::default();
     for msaa in Msaa::ALL {
