@@ -1,4 +1,5 @@
-//! Property-based exactness: random scenes, cameras, light shapes and frame sizes, each
+//! Property-based exactness: random scenes (one with alpha-blended glass), cameras, light
+//! shapes and frame sizes, each
 //! rendered tiled (at a random tile size and culling variant) and brute force on one device.
 //! The frames must be equal bit for bit with no validation error, and a light with a NaN or a
 //! negative range must be refused with the typed error, never rendered.
@@ -156,7 +157,7 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
         1 => Just(None),
     ];
     (
-        prop_oneof![Just("grid"), Just("boxes"), Just("cubes")],
+        prop_oneof![Just("grid"), Just("boxes"), Just("cubes"), Just("glass")],
         fraction3(),
         look,
         0.2..=2.5f32,
