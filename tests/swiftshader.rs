@@ -10,7 +10,6 @@ use std::process::Command;
 
 use common::culling::{brute, edge_case_scene, every_variant_equals, seeded_scene, tiled};
 use common::glass;
-use glam::Vec3;
 use tilelight::render::{Culling, Msaa, TileSize};
 
 /// SwiftShader's Vulkan driver manifest, from Debian's `chromium-common`.
@@ -65,21 +64,23 @@ fn on_swiftshader() {
             );
         }
     }
-    // Alpha-blended panes, shaded from froxel lists by the transparent pass; one over the
-    // whole screen in the second scene.
-    let mut whole = glass::panes(200, 11);
-    let veil = whole.add_material(glass::glass(Vec3::new(0.6, 0.7, 0.8), 0.3));
-    glass::add_pane(
-        &mut whole,
-        Vec3::new(0.0, 1.0, 15.0),
-        (100.0, 100.0),
-        0.0,
-        veil,
-    );
-    for (name, scene) in [
+    // Alpha-blended panes, shaded from froxel lists by the transparent pass: the scenes of
+    // transparency.rs (the 2100-light one on its first frame, where no list fits).
+    let glass_scenes = [
         ("panes", glass::panes(300, 7)),
-        ("whole-screen pane", whole),
-    ] {
+        (
+            "light between pane and wall",
+            glass::light_between_pane_and_wall().1,
+        ),
+        (
+            "light in front of a pane",
+            glass::light_in_front_of_pane().1,
+        ),
+        ("whole-screen pane", glass::whole_screen_pane()),
+        ("froxel boundaries", glass::froxel_boundary_panes()),
+        ("lights on every froxel", glass::lights_on_every_froxel()),
+    ];
+    for (name, scene) in glass_scenes {
         for msaa in Msaa::ALL {
             let reference = brute(&gpu, &scene, msaa);
             every_variant_equals(&gpu, name, &scene, TileSize::Px16, msaa, &reference);

@@ -7,7 +7,7 @@
 mod common;
 
 use common::culling::{brute, compare, tiled, unproject, HEIGHT, WIDTH};
-use common::glass::{self, add_pane, EYE};
+use common::glass::{self, add_pane};
 use common::{config, draw, golden, gpu, render_at, Frame};
 use glam::{DVec3, Vec3};
 use tilelight::gpu::GpuContext;
@@ -17,7 +17,7 @@ use tilelight::render::present::heat_colour;
 use tilelight::render::{Culling, DebugView, Msaa, RenderOptions, Renderer, ShadingMode, TileSize};
 use tilelight::scene::generated;
 use tilelight::scene::gltf_import::{self, ImportOptions};
-use tilelight::scene::{AlphaMode, LightKind, Material};
+use tilelight::scene::{AlphaMode, Material};
 use tilelight::{Light, Scene};
 
 /// Tiled (binned and flat culling, which must bin for the panes too) against brute force at
@@ -40,18 +40,6 @@ fn rgb(frame: &Frame, x: u32, y: u32) -> Vec3 {
     Vec3::new(r, g, b)
 }
 
-/// The pane that covers the middle of the view, `distance` from the eye, facing it.
-fn centre_pane(scene: &mut Scene, distance: f32, size: f32, material: Material) {
-    let material = scene.add_material(material);
-    add_pane(
-        scene,
-        Vec3::new(0.0, 1.0, EYE.z - distance),
-        (size, size),
-        0.0,
-        material,
-    );
-}
-
 #[test]
 fn panes_at_several_depths_equal_brute_force_in_every_variant() {
     let gpu = gpu();
@@ -70,18 +58,7 @@ fn panes_at_several_depths_equal_brute_force_in_every_variant() {
 #[test]
 fn a_light_between_pane_and_wall_shows_through_the_pane() {
     let gpu = gpu();
-    let mut dark = glass::wall();
-    centre_pane(
-        &mut dark,
-        12.0,
-        4.0,
-        glass::glass(Vec3::new(0.3, 0.6, 0.9), 0.5),
-    );
-    let mut lit = dark.clone();
-    // 6 units from the eye, 2 in front of the wall: it lights the wall behind the pane and
-    // only the pane's back, which faces away from the eye.
-    lit.lights
-        .push(Light::point(Vec3::new(0.0, 1.0, 2.0), 3.0, Vec3::ONE, 2.0));
+    let (dark, lit) = glass::light_between_pane_and_wall();
     equals_brute_force(&gpu, "between", &lit);
     let (x, y) = (WIDTH / 2, HEIGHT / 2);
     let before = rgb(&brute(&gpu, &dark, Msaa::X1), x, y);
@@ -95,17 +72,7 @@ fn a_light_between_pane_and_wall_shows_through_the_pane() {
 #[test]
 fn a_light_in_front_of_the_pane_only_lights_the_pane() {
     let gpu = gpu();
-    let mut dark = glass::wall();
-    centre_pane(
-        &mut dark,
-        12.0,
-        4.0,
-        glass::glass(Vec3::new(0.9, 0.9, 0.9), 0.5),
-    );
-    let mut lit = dark.clone();
-    // One unit in front of the pane, five from the wall: its range reaches the pane only.
-    lit.lights
-        .push(Light::point(Vec3::new(0.0, 1.0, 7.0), 1.5, Vec3::ONE, 2.0));
+    let (dark, lit) = glass::light_in_front_of_pane();
     equals_brute_force(&gpu, "in-front", &lit);
     let (before, after) = (brute(&gpu, &dark, Msaa::X1), brute(&gpu, &lit, Msaa::X1));
     let (x, y) = (WIDTH / 2, HEIGHT / 2);
@@ -125,59 +92,18 @@ fn a_light_in_front_of_the_pane_only_lights_the_pane() {
 
 #[test]
 fn a_pane_over_the_whole_screen_equals_brute_force() {
-    let gpu = gpu();
-    let mut scene = glass::panes(200, 11);
-    centre_pane(
-        &mut scene,
-        3.0,
-        100.0,
-        glass::glass(Vec3::new(0.6, 0.7, 0.8), 0.3),
-    );
-    equals_brute_force(&gpu, "whole-screen", &scene);
+    equals_brute_force(&gpu(), "whole-screen", &glass::whole_screen_pane());
 }
 
 #[test]
 fn panes_on_froxel_depth_boundaries_equal_brute_force() {
-    let gpu = gpu();
-    let mut scene = glass::panes(300, 3);
-    let camera = scene.camera;
-    let slice_start =
-        |k: u32| camera.near * (camera.far / camera.near).powf(k as f32 / CLUSTER_SLICES as f32);
-    // The slices that start between the eye and the wall (18 units): a pane on each boundary,
-    // and one a hair either side of it.
-    let boundaries: Vec<f32> = (0..CLUSTER_SLICES)
-        .map(slice_start)
-        .filter(|&d| d > 4.0 && d < 17.0)
-        .collect();
-    assert!(boundaries.len() >= 3, "{boundaries:?}");
-    for (k, &d) in boundaries.iter().enumerate() {
-        for (j, nudge) in [-1e-4f32, 0.0, 1e-4].into_iter().enumerate() {
-            let material = scene.add_material(glass::glass(Vec3::new(0.8, 0.5, 0.3), 0.2));
-            let x = (k as f32 - 1.0) * 2.5 + j as f32 * 0.6;
-            let at = Vec3::new(x, 1.0 + j as f32 * 0.5, EYE.z - d * (1.0 + nudge));
-            add_pane(&mut scene, at, (1.5, 1.5), 0.0, material);
-        }
-    }
-    equals_brute_force(&gpu, "froxel-boundaries", &scene);
+    equals_brute_force(&gpu(), "froxel-boundaries", &glass::froxel_boundary_panes());
 }
 
 #[test]
 fn lights_beyond_any_cap_on_every_froxel_equal_brute_force() {
     let gpu = gpu();
-    let mut scene = glass::panes(0, 0);
-    scene.lights.clear();
-    let field = glass::panes(2100, 5).lights;
-    // Every light reaches every froxel of the frustum up to the far plane.
-    scene.lights.extend(field.into_iter().map(|mut light| {
-        if let LightKind::Point { range, .. } = &mut light.kind {
-            *range = 1000.0;
-        }
-        light.intensity = 1.5e-3;
-        light
-    }));
-    scene
-        .lights
-        .retain(|l| matches!(l.kind, LightKind::Point { .. }));
+    let scene = glass::lights_on_every_froxel();
     let lights = scene.lights.len();
     assert!(lights > 1500, "{lights} lights");
     // The first frame's lists do not fit (each froxel shades its coarse tile's binned lights);
@@ -396,7 +322,7 @@ fn alpha_zero_leaves_the_image_and_alpha_one_hides_what_is_behind() {
     }
     // An opaque-alpha pane over two different walls: where it covers, the same pixels.
     let mut grey = glass::wall();
-    centre_pane(
+    glass::centre_pane(
         &mut grey,
         8.0,
         3.0,
@@ -429,7 +355,7 @@ fn the_froxel_view_shows_each_panes_list_length() {
     let mut scene = glass::panes(400, 2);
     // A pane facing the eye 10 units away, inside one depth slice.
     let distance = 10.0;
-    centre_pane(&mut scene, distance, 2.0, glass::glass(Vec3::ONE, 0.5));
+    glass::centre_pane(&mut scene, distance, 2.0, glass::glass(Vec3::ONE, 0.5));
     for mode in [ShadingMode::Tiled, ShadingMode::BruteForce] {
         let options = RenderOptions {
             mode,

@@ -39,47 +39,20 @@ impl GBufferPass {
                 write_mask: wgpu::ColorWrites::ALL,
             })
         };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("GBufferPass::pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(Vertex::layout())],
-            },
-            // Back faces are dropped in the fragment shader, which knows the material's
-            // double-sidedness and the instance's mirroring; the rasteriser culls nothing.
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: targets::DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: msaa.samples(),
-                ..Default::default()
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[
-                    color(targets::NORMAL_FORMAT),
-                    color(targets::ALBEDO_FORMAT),
-                    color(targets::SURFACE_FORMAT),
-                ],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let targets = [
+            color(targets::NORMAL_FORMAT),
+            color(targets::ALBEDO_FORMAT),
+            color(targets::SURFACE_FORMAT),
+        ];
+        let pipeline = scene_pipeline(
+            device,
+            "GBufferPass::pipeline",
+            &layout,
+            &module,
+            msaa,
+            true,
+            &targets,
+        );
         Self { pipeline }
     }
 
@@ -123,12 +96,59 @@ impl GBufferPass {
             pass.set_bind_group(0, frame.frame, &[]);
             pass.set_bind_group(1, &scene.scene_bind_group, &[]);
             for draw in &scene.draws {
-                let mesh = &scene.meshes[draw.mesh];
-                pass.set_bind_group(2, &scene.material_bind_groups[draw.material], &[]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
+                scene.record(pass, draw);
             }
         });
     }
+}
+
+/// A pipeline that rasterises a scene's meshes (`surface.wgsl`'s vertex stage, `fs_main` of
+/// `module`) at `msaa` samples against the G-buffer's depth, writing depth or only testing it,
+/// into `targets`. The G-buffer and transparent passes draw with it.
+pub(crate) fn scene_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    msaa: Msaa,
+    depth_write: bool,
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(Vertex::layout())],
+        },
+        // Back faces are dropped in the fragment shader, which knows the material's
+        // double-sidedness and the instance's mirroring; the rasteriser culls nothing.
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: wgpu::FrontFace::Ccw,
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: targets::DEPTH_FORMAT,
+            depth_write_enabled: Some(depth_write),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: msaa.samples(),
+            ..Default::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }

@@ -202,6 +202,16 @@ impl GpuScene {
     pub fn lights_bind_group(&self) -> &wgpu::BindGroup {
         &self.lights.bind_group
     }
+
+    /// Records `draw` into `pass`: its material's bind group (group 2), its mesh and its
+    /// instance.
+    pub fn record(&self, pass: &mut wgpu::RenderPass<'_>, draw: &Draw) {
+        let mesh = &self.meshes[draw.mesh];
+        pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
+    }
 }
 
 struct LightBuffer {

@@ -6,7 +6,7 @@
 use crate::render::clusters::ClusterLists;
 use crate::render::config::{Msaa, ShadingMode};
 use crate::render::frame::FrameContext;
-use crate::render::gpu_data::Vertex;
+use crate::render::gbuffer::scene_pipeline;
 use crate::render::gpu_scene::GpuScene;
 use crate::render::layout::{texture_entry, SceneLayouts};
 use crate::render::shaders::ShaderVariant;
@@ -70,52 +70,27 @@ impl TransparentPass {
             Msaa::X1 => wgpu::ColorWrites::COLOR,
             Msaa::X4 => wgpu::ColorWrites::ALL,
         };
+        let target = [Some(wgpu::ColorTargetState {
+            format: targets::HDR_FORMAT,
+            blend: Some(wgpu::BlendState {
+                color: OVER,
+                alpha: OVER,
+            }),
+            write_mask,
+        })];
         let pipeline = |mode| {
             let variant = ShaderVariant::Transparent { mode };
             let module = variant.create_module(device);
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(&variant.label()),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(Vertex::layout())],
-                },
-                // As in the G-buffer pass, back faces are the fragment shader's to drop.
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: targets::DEPTH_FORMAT,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: msaa.samples(),
-                    ..Default::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: targets::HDR_FORMAT,
-                        blend: Some(wgpu::BlendState {
-                            color: OVER,
-                            alpha: OVER,
-                        }),
-                        write_mask,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            // Depth tested against the opaque surfaces, never written.
+            scene_pipeline(
+                device,
+                &variant.label(),
+                &layout,
+                &module,
+                msaa,
+                false,
+                &target,
+            )
         };
         let composite_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("TransparentPass::composite_layout"),
@@ -237,12 +212,7 @@ impl TransparentPass {
             pass.set_bind_group(1, &scene.scene_bind_group, &[]);
             pass.set_bind_group(3, frame.clusters.read_group(), &[]);
             for &i in &self.order {
-                let draw = &scene.transparent_draws[i];
-                let mesh = &scene.meshes[draw.mesh];
-                pass.set_bind_group(2, &scene.material_bind_groups[draw.material], &[]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
+                scene.record(pass, &scene.transparent_draws[i]);
             }
         });
         if let (Some(layer), Some(composite)) = (layer, &self.composite) {

@@ -4,7 +4,8 @@
 use std::f32::consts::FRAC_PI_2;
 
 use glam::{Mat4, Quat, Vec3};
-use tilelight::scene::{generated, AlphaMode, Material, Mesh};
+use tilelight::render::constants::CLUSTER_SLICES;
+use tilelight::scene::{generated, AlphaMode, LightKind, Material, Mesh};
 use tilelight::{Camera, Light, Scene};
 
 /// The camera of every glass scene: on +z, looking at the wall's centre.
@@ -108,5 +109,89 @@ pub fn panes(lights: usize, seed: u64) -> Scene {
         Vec3::ONE,
         0.15,
     ));
+    scene
+}
+
+/// A pane facing the eye `distance` from it across the middle of the view, `size` square.
+pub fn centre_pane(scene: &mut Scene, distance: f32, size: f32, material: Material) {
+    let material = scene.add_material(material);
+    add_pane(
+        scene,
+        Vec3::new(0.0, 1.0, EYE.z - distance),
+        (size, size),
+        0.0,
+        material,
+    );
+}
+
+/// The wall behind a pane 12 units from the eye, without and with a light between them: 6
+/// units from the eye, 2 in front of the wall, it lights the wall behind the pane and only the
+/// pane's back, which faces away from the eye.
+pub fn light_between_pane_and_wall() -> (Scene, Scene) {
+    let mut dark = wall();
+    centre_pane(&mut dark, 12.0, 4.0, glass(Vec3::new(0.3, 0.6, 0.9), 0.5));
+    let mut lit = dark.clone();
+    lit.lights
+        .push(Light::point(Vec3::new(0.0, 1.0, 2.0), 3.0, Vec3::ONE, 2.0));
+    (dark, lit)
+}
+
+/// The same pane, without and with a light one unit in front of it and five from the wall:
+/// its range reaches the pane only.
+pub fn light_in_front_of_pane() -> (Scene, Scene) {
+    let mut dark = wall();
+    centre_pane(&mut dark, 12.0, 4.0, glass(Vec3::new(0.9, 0.9, 0.9), 0.5));
+    let mut lit = dark.clone();
+    lit.lights
+        .push(Light::point(Vec3::new(0.0, 1.0, 7.0), 1.5, Vec3::ONE, 2.0));
+    (dark, lit)
+}
+
+/// The panes, and one more over the whole screen 3 units from the eye.
+pub fn whole_screen_pane() -> Scene {
+    let mut scene = panes(200, 11);
+    centre_pane(&mut scene, 3.0, 100.0, glass(Vec3::new(0.6, 0.7, 0.8), 0.3));
+    scene
+}
+
+/// The panes, and small panes facing the eye on every froxel depth boundary between 4 and 17
+/// units from it, and a hair either side of each.
+pub fn froxel_boundary_panes() -> Scene {
+    let mut scene = panes(300, 3);
+    let camera = scene.camera;
+    let slices = CLUSTER_SLICES as f32;
+    let slice_start = |k: u32| camera.near * (camera.far / camera.near).powf(k as f32 / slices);
+    let boundaries: Vec<f32> = (0..CLUSTER_SLICES)
+        .map(slice_start)
+        .filter(|&d| d > 4.0 && d < 17.0)
+        .collect();
+    assert!(boundaries.len() >= 3, "{boundaries:?}");
+    for (k, &d) in boundaries.iter().enumerate() {
+        for (j, nudge) in [-1e-4f32, 0.0, 1e-4].into_iter().enumerate() {
+            let material = scene.add_material(glass(Vec3::new(0.8, 0.5, 0.3), 0.2));
+            let x = (k as f32 - 1.0) * 2.5 + j as f32 * 0.6;
+            let at = Vec3::new(x, 1.0 + j as f32 * 0.5, EYE.z - d * (1.0 + nudge));
+            add_pane(&mut scene, at, (1.5, 1.5), 0.0, material);
+        }
+    }
+    scene
+}
+
+/// The panes under the point lights of a 2100-light field, each given a range of 1000 so that
+/// every one reaches every froxel up to the far plane: longer lists than any cap.
+pub fn lights_on_every_froxel() -> Scene {
+    let mut scene = panes(0, 0);
+    scene.lights = panes(2100, 5)
+        .lights
+        .into_iter()
+        .filter_map(|mut light| match &mut light.kind {
+            LightKind::Point { range, .. } => {
+                *range = 1000.0;
+                light.intensity = 1.5e-3;
+                Some(light)
+            }
+            _ => None,
+        })
+        .collect();
     scene
 }
