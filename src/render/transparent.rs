@@ -123,8 +123,10 @@ impl TransparentPass {
         let depth = |i: usize| view.transform_point3(scene.transparent_draws[i].centre).z;
         self.order.clear();
         self.order.extend(0..scene.transparent_draws.len());
-        // View space looks down -z: the farthest has the smallest z. The sort is stable.
-        self.order.sort_by(|&a, &b| depth(a).total_cmp(&depth(b)));
+        // View space looks down -z: the farthest has the smallest z; equal depths keep scene
+        // order. An unstable sort with the index as the tie-break allocates nothing.
+        self.order
+            .sort_unstable_by(|&a, &b| depth(a).total_cmp(&depth(b)).then(a.cmp(&b)));
         let wanted = self.msaa == Msaa::X4 && !self.order.is_empty();
         if wanted && self.layer.as_ref().is_none_or(|l| l.size != size) {
             self.layer = Some(self.new_layer(device, size));
