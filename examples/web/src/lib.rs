@@ -178,8 +178,11 @@ impl App {
     }
 
     /// Destroys the device, as a driver reset or a lost GPU would: the next frame fails with
-    /// the renderer's device-lost error (for the page's recovery test).
-    pub fn lose_device(&self) {
+    /// the renderer's device-lost error (for the page's recovery test). The GPU timer goes
+    /// first: a frame whose timestamp buffers had mapped before the destroy unmaps them, and
+    /// wgpu-profiler's readback of it then panics (one run in four of the browser test).
+    pub fn lose_device(&mut self) {
+        self.timer = None;
         self.device.destroy();
     }
 
