@@ -249,11 +249,13 @@ fn the_window_recovers_from_a_lost_device() {
 #[test]
 fn a_window_destroyed_from_outside_ends_the_process() {
     let x = XServer::start();
+    // Its stderr goes to a file, so that a failure says why the process ended.
+    let log = Path::new(env!("CARGO_TARGET_TMPDIR")).join("stress-destroyed-window.log");
     let mut child = Command::new(env!("CARGO_BIN_EXE_stress"))
         .args(["--lights", "64", "--width", "160", "--height", "120"])
         .env("DISPLAY", &x.display)
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
+        .stderr(std::fs::File::create(&log).unwrap())
         .spawn()
         .unwrap();
     let xdotool = |args: &[&str]| {
@@ -291,7 +293,11 @@ fn a_window_destroyed_from_outside_ends_the_process() {
         }
         std::thread::sleep(Duration::from_millis(100));
     };
-    assert!(status.success(), "{status}");
+    assert!(
+        status.success(),
+        "{status}: {}",
+        std::fs::read_to_string(&log).unwrap_or_default()
+    );
 }
 
 #[test]
