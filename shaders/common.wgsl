@@ -99,6 +99,13 @@ fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool 
     return distance_to_cone > radius || along > radius + light.range || along < -radius;
 }
 
+// One triangle covering the whole screen, vertex `vertex` of three: (0,0), (2,0), (0,2) in uv.
+// The present pass and the transparent pass's composite draw with it.
+fn fullscreen_position(vertex: u32) -> vec4<f32> {
+    let uv = vec2<f32>(f32((vertex << 1u) & 2u), f32(vertex & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
 // The heatmap's colour scale (HEAT_STOPS, emitted by the loader): dark blue, blue, green,
 // yellow, red from 0 to 1; white above the scale.
 fn heat(t: f32) -> vec3<f32> {

@@ -18,9 +18,7 @@ const MAX_HDR: f32 = 65504.0;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
-    // (0,0), (2,0), (0,2) in uv: one triangle covering the whole screen.
-    let uv = vec2<f32>(f32((vertex << 1u) & 2u), f32(vertex & 2u));
-    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    return fullscreen_position(vertex);
 }
 
 // Mirrored by reference::tonemap.

@@ -46,9 +46,7 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @loca
 
 @vertex
 fn vs_fullscreen(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
-    // (0,0), (2,0), (0,2) in uv: one triangle covering the whole screen.
-    let uv = vec2<f32>(f32((vertex << 1u) & 2u), f32(vertex & 2u));
-    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    return fullscreen_position(vertex);
 }
 
 // Four samples: the resolved layer, blended over the HDR image by the pipeline.

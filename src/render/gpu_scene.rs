@@ -141,11 +141,8 @@ impl GpuScene {
 
         let mut lights = LightBuffer::new(device, &layouts.lights, 0);
         lights.set(device, queue, &scene.lights)?;
-        let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuScene::scene"),
-            layout: &layouts.instances,
-            entries: &scene_entries(&instances, &materials, &lights),
-        });
+        let scene_bind_group =
+            bind_scene(device, &layouts.instances, &instances, &materials, &lights);
         Ok(Self {
             meshes,
             draws,
@@ -170,11 +167,13 @@ impl GpuScene {
         lights: &[Light],
     ) -> Result<()> {
         if self.lights.set(device, queue, lights)? {
-            self.scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("GpuScene::scene"),
-                layout: &self.instances_layout,
-                entries: &scene_entries(&self.instances, &self.materials, &self.lights),
-            });
+            self.scene_bind_group = bind_scene(
+                device,
+                &self.instances_layout,
+                &self.instances,
+                &self.materials,
+                &self.lights,
+            );
         }
         Ok(())
     }
@@ -276,14 +275,21 @@ impl LightBuffer {
     }
 }
 
-fn scene_entries<'a>(
-    instances: &'a wgpu::Buffer,
-    materials: &'a wgpu::Buffer,
-    lights: &'a LightBuffer,
-) -> [wgpu::BindGroupEntry<'a>; 3] {
-    entries([
-        instances.as_entire_binding(),
-        materials.as_entire_binding(),
-        lights.buffer.as_entire_binding(),
-    ])
+/// Group 1 of the G-buffer and transparent passes: instance and material records, lights.
+fn bind_scene(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    instances: &wgpu::Buffer,
+    materials: &wgpu::Buffer,
+    lights: &LightBuffer,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("GpuScene::scene"),
+        layout,
+        entries: &entries([
+            instances.as_entire_binding(),
+            materials.as_entire_binding(),
+            lights.buffer.as_entire_binding(),
+        ]),
+    })
 }

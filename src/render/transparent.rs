@@ -24,7 +24,6 @@ const OVER: wgpu::BlendComponent = wgpu::BlendComponent {
 /// The four-sample layer the draws blend into, and its one-sample resolve, which the
 /// composite reads.
 struct Layer {
-    size: (u32, u32),
     samples: Target,
     resolved: Target,
     group: wgpu::BindGroup,
@@ -39,9 +38,9 @@ pub struct TransparentPass {
     composite_layout: wgpu::BindGroupLayout,
     /// Made by the first four-sample frame with transparent draws, and again after a resize.
     layer: Option<Layer>,
-    /// The frame's transparent draws (indices into `GpuScene::transparent_draws`), farthest
-    /// first.
-    order: Vec<usize>,
+    /// The frame's transparent draws, farthest first: each one's view depth and its index in
+    /// `GpuScene::transparent_draws`.
+    order: Vec<(f32, usize)>,
 }
 
 impl TransparentPass {
@@ -111,7 +110,7 @@ impl TransparentPass {
 
     /// Sorts the scene's transparent draws back to front for `camera`: by the view depth of
     /// each draw's bounds centre, ties in scene order. At four samples, makes the layer when
-    /// the frame has transparent draws and no layer of its size exists.
+    /// the frame has transparent draws and no layer exists (`resize` forgets the old one).
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
@@ -120,15 +119,19 @@ impl TransparentPass {
         size: (u32, u32),
     ) {
         let view = camera.view();
-        let depth = |i: usize| view.transform_point3(scene.transparent_draws[i].centre).z;
         self.order.clear();
-        self.order.extend(0..scene.transparent_draws.len());
+        self.order.extend(
+            scene
+                .transparent_draws
+                .iter()
+                .enumerate()
+                .map(|(i, draw)| (view.transform_point3(draw.centre).z, i)),
+        );
         // View space looks down -z: the farthest has the smallest z; equal depths keep scene
         // order. An unstable sort with the index as the tie-break allocates nothing.
         self.order
-            .sort_unstable_by(|&a, &b| depth(a).total_cmp(&depth(b)).then(a.cmp(&b)));
-        let wanted = self.msaa == Msaa::X4 && !self.order.is_empty();
-        if wanted && self.layer.as_ref().is_none_or(|l| l.size != size) {
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if self.msaa == Msaa::X4 && !self.order.is_empty() && self.layer.is_none() {
             self.layer = Some(self.new_layer(device, size));
         }
     }
@@ -165,7 +168,6 @@ impl TransparentPass {
             }],
         });
         Layer {
-            size,
             samples,
             resolved,
             group,
@@ -178,7 +180,8 @@ impl TransparentPass {
             return;
         }
         let targets = frame.targets;
-        let layer = self.layer.as_ref().filter(|_| self.msaa == Msaa::X4);
+        // Only four-sample renderers make a layer.
+        let layer = self.layer.as_ref();
         let colour = match layer {
             Some(layer) => wgpu::RenderPassColorAttachment {
                 view: &layer.samples.view,
@@ -213,7 +216,7 @@ impl TransparentPass {
             pass.set_bind_group(0, frame.frame, &[]);
             pass.set_bind_group(1, &scene.scene_bind_group, &[]);
             pass.set_bind_group(3, frame.clusters.read_group(), &[]);
-            for &i in &self.order {
+            for &(_, i) in &self.order {
                 scene.record(pass, &scene.transparent_draws[i]);
             }
         });
