@@ -4,7 +4,7 @@
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 
-use super::{Light, LightKind};
+use crate::scene::light::{Light, LightKind};
 
 /// One light's motion: an orbit in the horizontal plane and a vertical bob.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,8 +4,12 @@ use glam::{Mat4, Quat, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 
-use super::{AlphaMode, Camera, Light, Material, Mesh, Scene};
 use crate::error::{Error, Result};
+use crate::scene::camera::Camera;
+use crate::scene::light::Light;
+use crate::scene::material::{AlphaMode, Material};
+use crate::scene::mesh::Mesh;
+use crate::scene::model::Scene;
 
 /// Names accepted by [`builtin`], with a one-line description each.
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
@@ -420,17 +424,17 @@ mod tests {
         assert_eq!(lights, field.generate(200, 9));
         assert_ne!(lights, field.generate(200, 10));
         assert_eq!(
-            crate::scene::validate_lights(&lights).map_err(|e| e.to_string()),
+            crate::scene::light::validate_lights(&lights).map_err(|e| e.to_string()),
             Ok(())
         );
         let spots = lights
             .iter()
-            .filter(|l| matches!(l.kind, crate::scene::LightKind::Spot { .. }))
+            .filter(|l| matches!(l.kind, crate::scene::light::LightKind::Spot { .. }))
             .count();
         assert!((25..=75).contains(&spots), "{spots} spots of 200");
         for light in &lights {
-            let (crate::scene::LightKind::Point { position, range }
-            | crate::scene::LightKind::Spot {
+            let (crate::scene::light::LightKind::Point { position, range }
+            | crate::scene::light::LightKind::Spot {
                 position, range, ..
             }) = light.kind
             else {
@@ -461,7 +465,7 @@ mod tests {
         assert!(ambient.min_element() > 0.0);
         let (lo, hi) = scene.bounds().unwrap();
         for light in &lights {
-            let crate::scene::LightKind::Point { position, range } = light.kind else {
+            let crate::scene::light::LightKind::Point { position, range } = light.kind else {
                 panic!("the rig has point lights");
             };
             assert!(position.distance(hi) < range && position.distance(lo) < range);

@@ -2,7 +2,9 @@
 //! lights that move over it. The stress binary and the web page both draw one.
 
 use crate::scene::animation::AnimatedLights;
-use crate::scene::{generated, Light, Scene};
+use crate::scene::generated;
+use crate::scene::light::Light;
+use crate::scene::model::Scene;
 
 /// Where a stage's random lights go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -4,9 +4,10 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::ImportOptions;
 use crate::error::GltfError;
-use crate::scene::{Camera, Scene};
+use crate::scene::camera::Camera;
+use crate::scene::gltf_import::options::ImportOptions;
+use crate::scene::model::Scene;
 
 /// The state of one import: the document, its loaded buffers, and the scene being built.
 pub(super) struct Importer<'a> {

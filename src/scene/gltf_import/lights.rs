@@ -2,8 +2,8 @@
 
 use glam::{Mat4, Vec3};
 
-use super::importer::Importer;
-use crate::scene::Light;
+use crate::scene::gltf_import::importer::Importer;
+use crate::scene::light::Light;
 
 impl Importer<'_> {
     pub(super) fn light(&self, light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {

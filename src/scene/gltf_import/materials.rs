@@ -3,10 +3,10 @@
 
 use glam::Vec3;
 
-use super::importer::{display_name, Importer};
-use super::sources;
 use crate::error::GltfError;
-use crate::scene::{
+use crate::scene::gltf_import::importer::{display_name, Importer};
+use crate::scene::gltf_import::sources;
+use crate::scene::material::{
     AlphaMode, BaseColorTexture, Material, MipFilter, NormalTexture, SamplerDesc, TextureImage,
     UvTransform, Wrap,
 };

@@ -7,9 +7,9 @@ use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
 use gltf::Semantic;
 
-use super::importer::{display_name, Importer};
 use crate::error::GltfError;
-use crate::scene::Mesh;
+use crate::scene::gltf_import::importer::{display_name, Importer};
+use crate::scene::mesh::Mesh;
 
 impl Importer<'_> {
     /// Our mesh and material for a glTF primitive (converted once, however many nodes use

@@ -3,9 +3,9 @@
 
 use glam::{Mat4, Vec3};
 
-use super::importer::{display_name, Importer};
 use crate::error::GltfError;
-use crate::scene::Camera;
+use crate::scene::camera::Camera;
+use crate::scene::gltf_import::importer::{display_name, Importer};
 
 impl Importer<'_> {
     /// Checks the hierarchy and adds every node of the scene with its world transform.

@@ -8,8 +8,8 @@ use std::path::{Component, Path, PathBuf};
 
 use base64::Engine;
 
-use super::ImportBudget;
 use crate::error::GltfError;
+use crate::scene::gltf_import::options::ImportBudget;
 
 /// The bytes of every buffer, in document order, each at least as long as it claims.
 pub(super) fn load_buffers(
