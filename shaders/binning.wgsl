@@ -17,8 +17,8 @@
 // Beyond this (view-space coordinate plus radius) squares could overflow f32: bin everywhere.
 const SAFE_EXTENT: f32 = 1e18;
 
-@group(1) @binding(0) var<storage, read_write> coarse_masks: array<atomic<u32>>;
-@group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
+// The masks this pass writes (the view group's `coarse_masks` is a placeholder here).
+@group(1) @binding(0) var<storage, read_write> masks_out: array<atomic<u32>>;
 
 // A sphere that holds everything the light can reach: the range sphere of a point light; for
 // a spot, the smallest sphere round its cone of half-angle `a` cut by the range sphere (for
@@ -118,8 +118,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
     for (var y = rect.y; y <= rect.w; y++) {
         for (var x = rect.x; x <= rect.z; x++) {
             let base = (u32(y) * frame.coarse_tiles_x + u32(x)) * stride;
-            atomicOr(&coarse_masks[base + mask_word], mask_bit);
-            atomicOr(&coarse_masks[base + summary_word], summary_bit);
+            atomicOr(&masks_out[base + mask_word], mask_bit);
+            atomicOr(&masks_out[base + summary_word], summary_bit);
         }
     }
 }

@@ -1,6 +1,6 @@
 // froxel_lights.wgsl — a point shaded with its froxel's light list: the clustered lighting
-// pass and the transparent pass both sum their lights here. Each user declares `lights`, the
-// binning masks (`coarse_masks`) and the cluster lists (`cluster_offsets`, `cluster_indices`).
+// pass and the transparent pass both sum their lights here, from the view group's lights,
+// binning masks and cluster lists (view.wgsl).
 
 struct FroxelLights {
     // The sum of the lights' contributions, in list (ascending index) order.

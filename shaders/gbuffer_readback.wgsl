@@ -11,7 +11,7 @@
 @group(2) @binding(0) var<storage, read_write> samples_out: array<vec4<f32>>;
 @group(2) @binding(1) var<uniform> band: vec4<u32>;
 
-@compute @workgroup_size(8, 8, 1)
+@compute @workgroup_size(READBACK_GROUP_SIZE, READBACK_GROUP_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = textureDimensions(gbuffer_normal);
     let rows = band.y;
@@ -21,7 +21,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let coord = vec2<u32>(id.x, band.x + id.y);
     for (var s = 0u; s < SAMPLES; s++) {
         let point = load_gbuffer_point(coord, s);
-        let record = 4u * ((s * rows + id.y) * size.x + id.x);
+        let record = READBACK_VEC4S_PER_SAMPLE * ((s * rows + id.y) * size.x + id.x);
         samples_out[record] = vec4<f32>(point.world, f32(point.valid));
         samples_out[record + 1u] = textureLoad(gbuffer_normal, coord, s);
         samples_out[record + 2u] = textureLoad(gbuffer_albedo, coord, s);

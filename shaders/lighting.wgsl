@@ -66,13 +66,6 @@ const RESOLVE_BATCH: u32 = LIST_CAPACITY / (3u * ENTRIES_PER_EDGE) * ENTRIES_PER
 // Per-tile culling statistics (tile_stats.wgsl), for benchmarks and the heatmap. Atomic for
 // the clustered variant, whose invocations take the maximum of their lists without a barrier.
 @group(1) @binding(5) var<storage, read_write> tile_stats: array<atomic<u32>>;
-@group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
-// Written by binning.wgsl: per coarse tile, summary words then mask words (see FrameUniforms).
-@group(3) @binding(0) var<storage, read> coarse_masks: array<u32>;
-// Written by clusters.wgsl (CLUSTERED): froxel f's lights are
-// cluster_indices[cluster_offsets[f] .. cluster_offsets[f + 1]].
-@group(3) @binding(1) var<storage, read> cluster_offsets: array<u32>;
-@group(3) @binding(2) var<storage, read> cluster_indices: array<u32>;
 
 // Bounds of each cell's G-buffer points as order-preserving keys, 6 a cell: world x, y, z then
 // view x, y, z. Bounds of the actual points are tighter than the tile frustum cut at the depth

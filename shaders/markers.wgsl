@@ -6,8 +6,6 @@
 // gbuffer_samples.wgsl): a disc shows in proportion to the samples it is in front of, so its
 // occluded edge is as smooth as the geometry's.
 
-@group(2) @binding(0) var<storage, read> lights: array<GpuLight>;
-
 // Radius of a marker in pixels at 720 lines; it scales with the render height.
 const MARKER_RADIUS: f32 = 3.0;
 // A marker's core is this many times the light's colour x intensity: bright enough to read

@@ -16,11 +16,6 @@ const MAX_HDR: f32 = 65504.0;
 @group(1) @binding(4) var hdr_image: texture_2d<f32>;
 @group(1) @binding(5) var<storage, read> tile_stats: array<u32>;
 
-@vertex
-fn vs_main(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
-    return fullscreen_position(vertex);
-}
-
 // Mirrored by reference::tonemap.
 fn tonemap(c: vec3<f32>, curve: u32) -> vec3<f32> {
     switch curve {

@@ -9,11 +9,6 @@
 // bit). At four samples the surfaces go into a multisampled layer cleared to transparent,
 // resolved to one sample a pixel, and `fs_composite` blends that over the HDR image.
 
-@group(1) @binding(2) var<storage, read> lights: array<GpuLight>;
-// Written by binning.wgsl and clusters.wgsl (see froxels.wgsl).
-@group(3) @binding(0) var<storage, read> coarse_masks: array<u32>;
-@group(3) @binding(1) var<storage, read> cluster_offsets: array<u32>;
-@group(3) @binding(2) var<storage, read> cluster_indices: array<u32>;
 // The composite's input: the resolved layer, premultiplied.
 @group(1) @binding(3) var glass_layer: texture_2d<f32>;
 
@@ -42,11 +37,6 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @loca
     }
     let color = ambient_term(frame.ambient, s) + sum.total;
     return vec4<f32>(color * alpha, alpha);
-}
-
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
-    return fullscreen_position(vertex);
 }
 
 // Four samples: the resolved layer, blended over the HDR image by the pipeline.

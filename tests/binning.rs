@@ -5,8 +5,8 @@
 mod common;
 
 use glam::{Mat4, Vec3, Vec4Swizzles};
-use tilelight::render::binning::COARSE_SIZE;
 use tilelight::render::constants::LIGHTS_PER_ROUND;
+use tilelight::render::grids::COARSE_SIZE;
 use tilelight::render::{
     BinningMasks, Culling, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
     TileSize, OFFSCREEN_FORMAT,

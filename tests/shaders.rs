@@ -5,7 +5,7 @@
 use naga::{valid, Module, TypeInner};
 use tilelight::render::gpu_data::{FrameUniforms, GpuLight, InstanceData, MaterialData, Vertex};
 use tilelight::render::shaders::{ShaderVariant, SharedNumber};
-use tilelight::render::TileSize;
+use tilelight::render::{TileSize, ViewBinding, VIEW_GROUP};
 
 fn parse(variant: &ShaderVariant) -> Result<Module, String> {
     parse_source(&variant.source())
@@ -262,8 +262,13 @@ fn every_user_of_a_shared_number_moves_with_it() {
             .filter(|v| matches!(v, ShaderVariant::Present { .. }))
     };
     let binning = || std::iter::once(&ShaderVariant::Binning);
+    let clusters = || std::iter::once(&ShaderVariant::Clusters);
+    let readback = || {
+        all.iter()
+            .filter(|v| matches!(v, ShaderVariant::GBufferReadback { .. }))
+    };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 7] = [
+    let users: [(&str, Users); 10] = [
         // The statistics the lighting pass writes and the heatmap reads.
         ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),
         (
@@ -277,6 +282,9 @@ fn every_user_of_a_shared_number_moves_with_it() {
         // The lighting pass's round, which a summary bit of the binning masks stands for.
         ("LIGHTS_PER_ROUND", Box::new(lighting().chain(binning()))),
         ("BINNING_GROUP_SIZE", Box::new(binning())),
+        ("CLUSTER_GROUP_SIZE", Box::new(clusters())),
+        ("READBACK_GROUP_SIZE", Box::new(readback())),
+        ("READBACK_VEC4S_PER_SAMPLE", Box::new(readback())),
     ];
     let mut still = Vec::new();
     for (name, variants) in users {
@@ -291,4 +299,84 @@ fn every_user_of_a_shared_number_moves_with_it() {
         "hand copies of shared numbers:\n{}",
         still.join("\n")
     );
+}
+
+/// The resources of `module` bound at `group`: (binding, name, is a storage buffer).
+fn group_bindings(module: &Module, group: u32) -> Vec<(u32, String, bool)> {
+    let mut bindings: Vec<_> = module
+        .global_variables
+        .iter()
+        .filter_map(|(_, var)| {
+            let binding = var.binding.as_ref().filter(|b| b.group == group)?;
+            let storage = matches!(var.space, naga::AddressSpace::Storage { .. });
+            Some((binding.binding, var.name.clone().unwrap_or_default(), storage))
+        })
+        .collect();
+    bindings.sort();
+    bindings
+}
+
+/// Every module but the mip-chain pass's declares the view group at group 0 exactly as
+/// `ViewBinding` lays it out (view.wgsl is the one file that declares it), and no module
+/// passes WebGPU's default limits: 4 bind groups, 8 storage buffers a stage (counted over
+/// every storage buffer the module declares, a bound on what any of its stages sees).
+#[test]
+fn every_pass_binds_the_view_group_within_webgpu_limits() {
+    let view: Vec<(u32, String)> = ViewBinding::ALL
+        .iter()
+        .map(|&b| (b as u32, b.name().to_owned()))
+        .collect();
+    assert_eq!(VIEW_GROUP, 0);
+    let limits = wgpu::Limits::default();
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for variant in ShaderVariant::all() {
+        let module = parse(&variant).unwrap();
+        let groups: std::collections::BTreeSet<u32> = module
+            .global_variables
+            .iter()
+            .filter_map(|(_, var)| var.binding.as_ref().map(|b| b.group))
+            .collect();
+        if groups.len() as u32 > limits.max_bind_groups {
+            failures.push(format!("{}: groups {groups:?}", variant.label()));
+        }
+        let storage = groups
+            .iter()
+            .flat_map(|&g| group_bindings(&module, g))
+            .filter(|(_, _, storage)| *storage)
+            .count() as u32;
+        if storage > limits.max_storage_buffers_per_shader_stage {
+            failures.push(format!("{}: {storage} storage buffers", variant.label()));
+        }
+        if variant == ShaderVariant::Mipmap {
+            continue;
+        }
+        let declared: Vec<(u32, String)> = group_bindings(&module, VIEW_GROUP)
+            .into_iter()
+            .map(|(binding, name, _)| (binding, name))
+            .collect();
+        if declared != view {
+            failures.push(format!("{}: view group {declared:?}", variant.label()));
+        }
+        checked += 1;
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_eq!(checked, ShaderVariant::all().len() - 1);
+}
+
+/// view.wgsl alone declares the view group: no other shader file names group 0.
+#[test]
+fn only_view_wgsl_declares_the_view_group() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let mut declaring = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        if text.contains("@group(0)") {
+            declaring.push(path.file_name().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    declaring.sort();
+    // The mip-chain pass is no pass of a frame: its one group is its source texture.
+    assert_eq!(declaring, ["mipmap.wgsl", "view.wgsl"]);
 }

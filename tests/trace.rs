@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use tilelight::render::timing::scope;
+use tilelight::render::timing::Pass;
 
 fn events(path: &Path) -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(path).unwrap();
@@ -20,12 +20,7 @@ fn events(path: &Path) -> Vec<serde_json::Value> {
 /// passes of each frame one after the other: with the default (binned) culling, the binning
 /// pass first.
 fn check_frames(events: &[serde_json::Value], frames: usize) {
-    let scopes = [
-        scope::BINNING,
-        scope::GBUFFER,
-        scope::LIGHTING,
-        scope::PRESENT,
-    ];
+    let scopes = [Pass::Binning, Pass::GBuffer, Pass::Lighting, Pass::Present].map(Pass::scope);
     assert_eq!(events.len(), frames * scopes.len(), "{events:?}");
     let mut last_end = f64::MIN;
     for (i, event) in events.iter().enumerate() {

@@ -16,7 +16,7 @@
 //! `--glass 0.1` adds twelve alpha-blended panes facing the camera, covering that share of
 //! the frame, for the transparent pass.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -24,8 +24,9 @@ use serde::Serialize;
 use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
-    Culling, GpuTimer, Msaa, OffscreenTarget, PassTimes, RenderOptions, RenderTargets, Renderer,
-    RendererConfig, ShadingMode, Spread, TileSize, CELL_SIZE, LIGHT_BYTES, OFFSCREEN_FORMAT,
+    Culling, GpuTimer, Msaa, OffscreenTarget, Pass, PassTimes, RenderOptions, RenderTargets,
+    Renderer, RendererConfig, ShadingMode, Spread, TileSize, CELL_SIZE, LIGHT_BYTES,
+    OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, LightField};
 
@@ -73,17 +74,13 @@ fn culling_name<S: serde::Serializer>(c: &Option<Culling>, s: S) -> Result<S::Ok
 struct Measurement {
     config: Config,
     frames: usize,
-    gbuffer_ms: Spread,
-    /// The light-binning pre-pass (zeros for flat and brute force).
-    binning_ms: Spread,
-    /// The cluster pass (zeros but for clustered, or tiled with glass).
-    clusters_ms: Spread,
-    lighting_ms: Spread,
-    /// The transparent pass (zeros without glass).
-    transparent_ms: Spread,
+    /// `<pass>_ms` for every pass of the pass list (`Pass::key`), GPU milliseconds; zeros for
+    /// a pass the frames did not run (binning for flat and brute force, the cluster pass but
+    /// for clustered or tiled with glass, the transparent pass without glass).
+    #[serde(flatten)]
+    passes: BTreeMap<String, Spread>,
     /// The share of the frame the glass panes cover.
     glass_coverage: f64,
-    present_ms: Spread,
     frame_wall_ms: Spread,
     lights_per_tile_mean: f64,
     lights_per_tile_max: u32,
@@ -293,7 +290,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                     };
                     let mut m = measure(gpu, &mut renderer, &gpu_scene, &scene, &output, c, frames);
                     m.glass_coverage = options.glass.clamp(0.0, 0.5);
-                    last.insert(key, (lights, m.lighting_ms.median));
+                    last.insert(key, (lights, m.ms(Pass::Lighting).median));
                     // Culling tightness: shaded lights per pixel over the lights that truly
                     // reach it (from the CPU reference on the read-back G-buffer); culling
                     // is the same at every sample count.
@@ -339,7 +336,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         .map(|m| {
             (
                 (m.config.lights, m.config.width, m.config.msaa),
-                m.lighting_ms.median,
+                m.ms(Pass::Lighting).median,
             )
         })
         .collect();
@@ -349,7 +346,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     {
         m.speedup_vs_brute = brute
             .get(&(m.config.lights, m.config.width, m.config.msaa))
-            .map(|b| b / m.lighting_ms.median);
+            .map(|b| b / m.ms(Pass::Lighting).median);
     }
     if !skipped.is_empty() {
         println!("skipped (predicted over {TILED_CAP_MS} ms tiled / {BRUTE_CAP_MS} ms brute per frame; run with --full):");
@@ -456,17 +453,18 @@ fn measure(
     };
     let hdr = renderer.read_hdr(&gpu.device, &gpu.queue).expect("hdr");
     let edges = hdr.pixels().filter(|p| p[3] > 1.0).count();
-    let pick = |f: fn(&PassTimes) -> f64| Spread::of(samples.iter().map(|(t, _)| f(t)).collect());
+    let passes = Pass::ALL
+        .into_iter()
+        .map(|pass| {
+            let ms = samples.iter().map(|(t, _)| t.ms(pass)).collect();
+            (pass_column(pass), Spread::of(ms))
+        })
+        .collect();
     Measurement {
         config,
         frames,
-        gbuffer_ms: pick(|t| t.gbuffer_ms),
-        binning_ms: pick(|t| t.binning_ms),
-        clusters_ms: pick(|t| t.clusters_ms),
-        lighting_ms: pick(|t| t.lighting_ms),
-        transparent_ms: pick(|t| t.transparent_ms),
+        passes,
         glass_coverage: 0.0,
-        present_ms: pick(|t| t.present_ms),
         frame_wall_ms: Spread::of(samples.iter().map(|(_, w)| *w).collect()),
         lights_per_tile_mean: mean,
         lights_per_tile_max: max,
@@ -495,23 +493,32 @@ fn measure(
     }
 }
 
+/// The column of `pass` in results.json and results.csv.
+fn pass_column(pass: Pass) -> String {
+    format!("{}_ms", pass.key())
+}
+
+impl Measurement {
+    /// The spread of `pass`'s GPU milliseconds.
+    fn ms(&self, pass: Pass) -> Spread {
+        self.passes[&pass_column(pass)]
+    }
+}
+
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting {:>9.2} ms (p95 {:>9.2}), binning {:>6.2}, clusters {:>6.2}, transparent {:>7.2}, gbuffer {:>6.2}, present {:>6.2}, {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
+        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting p95 {:>9.2} ms; {}; {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
         c.variant(),
         c.lights,
         c.width,
         c.height,
         c.tile,
         c.msaa,
-        m.lighting_ms.median,
-        m.lighting_ms.p95,
-        m.binning_ms.median,
-        m.clusters_ms.median,
-        m.transparent_ms.median,
-        m.gbuffer_ms.median,
-        m.present_ms.median,
+        m.ms(Pass::Lighting).p95,
+        Pass::ALL
+            .map(|pass| format!("{} {:.2}", pass.title(), m.ms(pass).median))
+            .join(", "),
         m.lights_per_tile_mean,
         m.lights_per_tile_max,
         m.culling_tightness
@@ -591,15 +598,19 @@ fn write_outputs(
     )
     .expect("write results.json");
 
-    let mut csv = String::from(
-        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,gbuffer_ms,binning_ms,clusters_ms,lighting_ms,lighting_p95_ms,present_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,transparent_ms,glass_coverage,gpu_objects_per_frame\n",
+    let pass_columns: Vec<String> = Pass::ALL.map(pass_column).to_vec();
+    let mut csv = format!(
+        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame\n",
+        pass_columns.join(",")
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
         let c = &m.config;
-        csv +=
-            &format!(
-            "{},{},{},{},{},{},{:.4},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{:.3},{}\n",
+        let passes: Vec<String> = Pass::ALL
+            .map(|pass| format!("{:.3}", m.ms(pass).median))
+            .to_vec();
+        csv += &format!(
+            "{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{}\n",
             c.variant(),
             c.lights,
             c.width,
@@ -608,12 +619,8 @@ fn write_outputs(
             c.msaa,
             m.edge_pixel_share,
             m.frames,
-            m.gbuffer_ms.median,
-            m.binning_ms.median,
-            m.clusters_ms.median,
-            m.lighting_ms.median,
-            m.lighting_ms.p95,
-            m.present_ms.median,
+            passes.join(","),
+            m.ms(Pass::Lighting).p95,
             m.frame_wall_ms.median,
             m.lights_per_tile_mean,
             m.lights_per_tile_max,
@@ -629,7 +636,6 @@ fn write_outputs(
             m.coarse_tile,
             m.cluster_list_bytes,
             m.cluster_longest_list,
-            m.transparent_ms.median,
             m.glass_coverage,
             m.gpu_objects_created_per_frame
         );

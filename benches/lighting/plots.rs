@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use plotters::prelude::*;
+use tilelight::render::Pass;
 
 use crate::{Measurement, ShadingMode};
 
@@ -46,7 +47,7 @@ pub fn draw(out: &Path, results: &[Measurement]) -> Result<(), String> {
         true,
         results,
         all,
-        |m| Some(m.lighting_ms.median),
+        |m| Some(m.ms(Pass::Lighting).median),
     )?;
     chart(
         &out.join("speedup_vs_lights.png"),

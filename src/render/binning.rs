@@ -2,135 +2,85 @@
 //! in per-coarse-tile bitmasks, which the lighting pass's tiles read instead of every light.
 
 use crate::error::{Error, Result};
-use crate::render::constants::{BINNING_GROUP_SIZE, LIGHTS_PER_ROUND};
-use crate::render::frame::FrameContext;
-use crate::render::layout::{entries, storage_entry, SceneLayouts};
+use crate::render::constants::BINNING_GROUP_SIZE;
+use crate::render::frame::{FrameContext, FramePass};
+use crate::render::grids::{grown_size, BinningGrid};
+use crate::render::layout::{entries, storage_entry};
 use crate::render::limits::storage_limit;
+use crate::render::pipelines::{
+    compute_pipeline, dispatch_shape, pipeline_layout, WorkgroupMemory,
+};
 use crate::render::readback;
 use crate::render::shaders::ShaderVariant;
-use crate::render::timing::scope;
+use crate::render::timing::Pass;
+use crate::render::view::ViewBindings;
 
-/// Side of a coarse tile in pixels, unless the masks would not fit one storage binding; then
-/// it doubles until they do (see [`BinningGrid::new`]). Unreal's light grid and HDRP
-/// pre-cull on 64-pixel tiles too.
-pub const COARSE_SIZE: u32 = 64;
-/// Most workgroups along one dispatch dimension (the WebGPU limit).
-const MAX_GROUPS_X: u32 = 65535;
-
-/// The coarse grid and the layout of its masks for one size and light count: per coarse
-/// tile, `summary_words` (a bit per round of `LIGHTS_PER_ROUND` lights) then `mask_words` (a
-/// bit per light).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct BinningGrid {
-    pub coarse_size: u32,
-    pub tiles_x: u32,
-    pub tiles_y: u32,
-    pub summary_words: u32,
-    pub mask_words: u32,
-}
-
-impl BinningGrid {
-    /// The grid for `width` x `height` and `lights`: 64-pixel coarse tiles, or larger ones
-    /// where the masks would pass `limit` bytes (one storage binding). A single coarse tile
-    /// needs only a bit a light, far less than the lights' own 64 bytes, so a grid always
-    /// exists for lights that fit the device.
-    pub fn new(width: u32, height: u32, lights: u32, limit: u64) -> Self {
-        let summary_words = lights.div_ceil(32 * LIGHTS_PER_ROUND);
-        let mask_words = lights.div_ceil(32);
-        let mut coarse_size = COARSE_SIZE;
-        loop {
-            let grid = Self {
-                coarse_size,
-                tiles_x: width.div_ceil(coarse_size),
-                tiles_y: height.div_ceil(coarse_size),
-                summary_words,
-                mask_words,
-            };
-            if grid.bytes() <= limit || (grid.tiles_x == 1 && grid.tiles_y == 1) {
-                return grid;
-            }
-            coarse_size *= 2;
-        }
-    }
-
-    pub fn coarse_tiles(&self) -> u64 {
-        u64::from(self.tiles_x) * u64::from(self.tiles_y)
-    }
-
-    /// Bytes of masks the binning pass clears and fills each frame.
-    pub fn bytes(&self) -> u64 {
-        self.coarse_tiles() * u64::from(self.summary_words + self.mask_words) * 4
-    }
-}
-
-/// The binning pipeline (long-lived; the masks it fills are the renderer's [`CoarseMasks`]).
+/// The binning pipeline and the masks it fills.
 pub struct BinningPass {
     pipeline: wgpu::ComputePipeline,
+    pub(crate) masks: CoarseMasks,
 }
 
 impl BinningPass {
-    /// Group 0 is the frame, group 1 the masks (written), group 2 the scene's lights.
-    pub fn new(
-        device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
-        scene_layouts: &SceneLayouts,
-        masks: &CoarseMasks,
-    ) -> Self {
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("BinningPass::pipeline_layout"),
-            bind_group_layouts: &[
-                Some(frame_layout),
-                Some(&masks.write_layout),
-                Some(&scene_layouts.lights),
-            ],
-            immediate_size: 0,
-        });
+    /// Group 0 is the view (its culling group), group 1 the masks, written.
+    pub fn new(device: &wgpu::Device, view: &ViewBindings) -> Self {
+        let masks = CoarseMasks::new(device);
+        let layout = pipeline_layout(
+            device,
+            "BinningPass::pipeline_layout",
+            &[&view.layout, &masks.write_layout],
+        );
         let module = ShaderVariant::Binning.create_module(device);
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("BinningPass::pipeline"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-        Self { pipeline }
+        let pipeline = compute_pipeline(
+            device,
+            "BinningPass::pipeline",
+            &layout,
+            &module,
+            "main",
+            WorkgroupMemory::Zeroed,
+        );
+        Self { pipeline, masks }
+    }
+}
+
+impl FramePass for BinningPass {
+    fn pass(&self) -> Pass {
+        Pass::Binning
+    }
+
+    fn runs(&self, frame: &FrameContext) -> bool {
+        frame.plan.bins
     }
 
     /// Clears the masks of the frame's grid and bins the scene's lights into them.
-    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
-        let masks = frame.masks;
-        encoder.clear_buffer(&masks.buffer, 0, Some(frame.grid.bytes().max(4)));
+    fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+        let masks = &self.masks;
+        let bytes = masks.binned.map_or(0, |grid| grid.bytes());
+        encoder.clear_buffer(&masks.buffer, 0, Some(bytes.max(4)));
         let groups = frame.scene.light_count().div_ceil(BINNING_GROUP_SIZE);
-        frame.compute_pass(encoder, scope::BINNING, |pass| {
+        frame.compute_pass(encoder, Pass::Binning.scope(), |pass| {
             if groups > 0 {
                 pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, frame.frame, &[]);
+                pass.set_bind_group(0, frame.culling_view, &[]);
                 pass.set_bind_group(1, &masks.write_group, &[]);
-                pass.set_bind_group(2, frame.scene.lights_bind_group(), &[]);
-                pass.dispatch_workgroups(
-                    groups.min(MAX_GROUPS_X),
-                    groups.div_ceil(MAX_GROUPS_X),
-                    1,
-                );
+                let (x, y) = dispatch_shape(groups);
+                pass.dispatch_workgroups(x, y, 1);
             }
         });
     }
 }
 
 /// The light-binning masks: one buffer, which the binning pass writes (through
-/// `write_layout`) and the cluster and lighting passes read (`ClusterLists` binds it beside
-/// its lists). Grown as sizes and light counts need, never shrunk, and never reallocated per
+/// `write_layout`) and the cluster pass (through its own group) and the shading passes
+/// (through the view group) read. Grown as sizes and light counts need, never shrunk, and never reallocated per
 /// frame once grown.
 pub struct CoarseMasks {
     pub(crate) buffer: wgpu::Buffer,
     /// Group 1 of the binning pass.
     pub(crate) write_layout: wgpu::BindGroupLayout,
     write_group: wgpu::BindGroup,
-    /// How many times the buffer has been allocated, so that its readers know to bind it again.
-    pub(crate) generation: u64,
     /// The grid of the last frame prepared for binning.
-    binned: Option<BinningGrid>,
+    pub(crate) binned: Option<BinningGrid>,
 }
 
 impl CoarseMasks {
@@ -145,7 +95,6 @@ impl CoarseMasks {
             buffer,
             write_layout,
             write_group,
-            generation: 0,
             binned: None,
         }
     }
@@ -191,7 +140,6 @@ impl CoarseMasks {
         if grid.bytes() > self.buffer.size() {
             let bytes = grown_size(grid.bytes(), limit);
             (self.buffer, self.write_group) = Self::allocate(device, &self.write_layout, bytes);
-            self.generation += 1;
         }
         self.binned = Some(*grid);
         Ok(())
@@ -237,12 +185,6 @@ impl BinningMasks {
     }
 }
 
-/// The size a mask buffer grows to for `bytes`: half as much again, in whole words (a
-/// storage binding's size is a multiple of 4), within `limit`.
-pub(crate) fn grown_size(bytes: u64, limit: u64) -> u64 {
-    (bytes + bytes / 2).next_multiple_of(4).min(limit & !3)
-}
-
 /// The indices of the set bits of `words`, low bit of word 0 first.
 fn bits(words: &[u32]) -> impl Iterator<Item = u32> + '_ {
     words.iter().enumerate().flat_map(|(w, &word)| {
@@ -250,31 +192,4 @@ fn bits(words: &[u32]) -> impl Iterator<Item = u32> + '_ {
             .filter(move |b| word & (1 << b) != 0)
             .map(move |b| w as u32 * 32 + b)
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn coarse_tiles_grow_until_the_masks_fit() {
-        let grid = BinningGrid::new(1280, 720, 65536, 128 << 20);
-        assert_eq!((grid.coarse_size, grid.tiles_x, grid.tiles_y), (64, 20, 12));
-        assert_eq!((grid.summary_words, grid.mask_words), (2, 2048));
-        assert_eq!(grid.bytes(), 240 * 2050 * 4);
-        let small = BinningGrid::new(1280, 720, 65536, 1 << 20);
-        // 64-pixel tiles would need 1.9 MiB; 128-pixel ones need 492 KiB.
-        assert_eq!(small.coarse_size, 128);
-        assert!(small.bytes() <= 1 << 20);
-        let none = BinningGrid::new(640, 360, 0, 1 << 20);
-        assert_eq!(none.bytes(), 0);
-    }
-
-    #[test]
-    fn the_mask_buffer_grows_in_whole_words() {
-        // 135 words: half again is 202.5 words, bound as 203.
-        assert_eq!(grown_size(540, 1 << 20), 812);
-        assert_eq!(grown_size(1 << 20, 1 << 20), 1 << 20);
-        assert_eq!(grown_size(1000, 1203), 1200);
-    }
 }

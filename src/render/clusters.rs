@@ -8,82 +8,58 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::render::binning::{grown_size, BinningGrid, CoarseMasks};
-use crate::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
-use crate::render::frame::FrameContext;
-use crate::render::layout::{entries, storage_entry, SceneLayouts};
+use crate::render::binning::CoarseMasks;
+use crate::render::constants::{CLUSTER_GROUP_SIZE, CLUSTER_TILE};
+use crate::render::frame::{FrameContext, FramePass};
+use crate::render::grids::{froxels, grown_size, BinningGrid};
+use crate::render::layout::{entries, storage_entry};
 use crate::render::limits::storage_limit;
+use crate::render::pipelines::{
+    compute_pipeline, dispatch_shape, pipeline_layout, WorkgroupMemory,
+};
 use crate::render::readback;
 use crate::render::shaders::ShaderVariant;
-use crate::render::timing::scope;
+use crate::render::timing::Pass;
+use crate::render::view::ViewBindings;
 
 /// Light indices a froxel list holds before the buffer first grows: 16 a froxel.
 const FIRST_CAPACITY_PER_FROXEL: u64 = 16;
-/// Invocations of the count and fill entry points (one a froxel).
-const GROUP: u32 = 64;
-/// Most workgroups along one dispatch dimension (the WebGPU limit).
-const MAX_GROUPS_X: u32 = 65535;
-
-/// Froxels of a `width` x `height` frame: `CLUSTER_TILE`-pixel tiles by `CLUSTER_SLICES`.
-pub fn froxels(width: u32, height: u32) -> u64 {
-    u64::from(width.div_ceil(CLUSTER_TILE))
-        * u64::from(height.div_ceil(CLUSTER_TILE))
-        * u64::from(CLUSTER_SLICES)
-}
 
 /// The cluster lists: per froxel an offset into one buffer of light indices. The cluster pass
-/// writes them (with the binning masks it reads, `write_layout`), the lighting and transparent
-/// passes read all three (`read_layout`, their group 3, which every lighting variant binds). The offsets follow
-/// the grid; the indices grow, by half as much again, to the total of the last frame whose
-/// total came back, and never shrink: no allocation per frame once grown.
+/// writes them (with the binning masks it reads, `write_layout`), the lighting and
+/// transparent passes read them through the view group. The offsets follow the grid; the
+/// indices grow, by half as much again, to the total of the last frame whose total came back,
+/// and never shrink: no allocation per frame once grown.
 pub struct ClusterLists {
-    offsets: wgpu::Buffer,
-    indices: wgpu::Buffer,
+    pub(crate) offsets: wgpu::Buffer,
+    pub(crate) indices: wgpu::Buffer,
     /// The list total of a frame, copied out and mapped when its commands are submitted.
     total: wgpu::Buffer,
     /// Set by the total's map callback; the next prepare reads it.
     total_ready: Arc<AtomicBool>,
     total_pending: Cell<bool>,
     pub(crate) write_layout: wgpu::BindGroupLayout,
-    pub(crate) read_layout: wgpu::BindGroupLayout,
     write_group: wgpu::BindGroup,
-    read_group: wgpu::BindGroup,
-    /// The masks' allocation the groups bind.
-    masks_generation: u64,
+    /// The masks' buffer the group binds.
+    bound_masks: wgpu::Buffer,
     /// The binning grid and size of the last clustered frame.
     grid: Option<(BinningGrid, (u32, u32))>,
 }
 
 impl ClusterLists {
     pub fn new(device: &wgpu::Device, masks: &CoarseMasks) -> Self {
-        let layout = |label, read_only: bool, stages| {
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some(label),
-                entries: &[
-                    storage_entry(0, stages, true),
-                    storage_entry(1, stages, read_only),
-                    storage_entry(2, stages, read_only),
-                ],
-            })
-        };
         let compute = wgpu::ShaderStages::COMPUTE;
-        let write_layout = layout("ClusterLists::write_layout", false, compute);
-        // Read by the lighting pass and the transparent pass's fragments.
-        let read_layout = layout(
-            "ClusterLists::read_layout",
-            true,
-            compute | wgpu::ShaderStages::FRAGMENT,
-        );
+        let write_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("ClusterLists::write_layout"),
+            entries: &[
+                storage_entry(0, compute, true),
+                storage_entry(1, compute, false),
+                storage_entry(2, compute, false),
+            ],
+        });
         let offsets = buffer(device, "ClusterLists::offsets", 8);
         let indices = buffer(device, "ClusterLists::indices", 4);
-        let (write_group, read_group) = bind(
-            device,
-            &write_layout,
-            &read_layout,
-            masks,
-            &offsets,
-            &indices,
-        );
+        let write_group = bind(device, &write_layout, &masks.buffer, &offsets, &indices);
         Self {
             offsets,
             indices,
@@ -96,16 +72,14 @@ impl ClusterLists {
             total_ready: Arc::new(AtomicBool::new(false)),
             total_pending: Cell::new(false),
             write_layout,
-            read_layout,
             write_group,
-            read_group,
-            masks_generation: masks.generation,
+            bound_masks: masks.buffer.clone(),
             grid: None,
         }
     }
 
-    /// Binds the masks again when they were reallocated (every binned frame reads them through
-    /// these groups), and for a clustered frame of `grid` makes room: offsets for its
+    /// Binds the masks again when they were reallocated, and for a clustered frame of `grid`
+    /// makes room: offsets for its
     /// froxels, and indices for the largest total a frame has reported (at first 16 a froxel).
     pub fn prepare(
         &mut self,
@@ -114,7 +88,7 @@ impl ClusterLists {
         masks: &CoarseMasks,
     ) -> Result<()> {
         let limit = storage_limit(device) & !3;
-        let mut rebind = masks.generation != self.masks_generation;
+        let mut rebind = masks.buffer != self.bound_masks;
         let Some((grid, (width, height))) = clustered else {
             if rebind {
                 self.rebind(device, masks);
@@ -158,20 +132,14 @@ impl ClusterLists {
     }
 
     fn rebind(&mut self, device: &wgpu::Device, masks: &CoarseMasks) {
-        (self.write_group, self.read_group) = bind(
+        self.write_group = bind(
             device,
             &self.write_layout,
-            &self.read_layout,
-            masks,
+            &masks.buffer,
             &self.offsets,
             &self.indices,
         );
-        self.masks_generation = masks.generation;
-    }
-
-    /// Group 3 of the lighting and transparent passes.
-    pub(crate) fn read_group(&self) -> &wgpu::BindGroup {
-        &self.read_group
+        self.bound_masks = masks.buffer.clone();
     }
 
     /// Light indices the buffer holds.
@@ -259,83 +227,80 @@ fn buffer(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
     })
 }
 
+/// The cluster pass's group 1: the masks it reads, the lists it writes.
 fn bind(
     device: &wgpu::Device,
-    write_layout: &wgpu::BindGroupLayout,
-    read_layout: &wgpu::BindGroupLayout,
-    masks: &CoarseMasks,
+    layout: &wgpu::BindGroupLayout,
+    masks: &wgpu::Buffer,
     offsets: &wgpu::Buffer,
     indices: &wgpu::Buffer,
-) -> (wgpu::BindGroup, wgpu::BindGroup) {
-    let group = |layout, label| {
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(label),
-            layout,
-            entries: &entries([
-                masks.buffer.as_entire_binding(),
-                offsets.as_entire_binding(),
-                indices.as_entire_binding(),
-            ]),
-        })
-    };
-    (
-        group(write_layout, "ClusterLists::write_group"),
-        group(read_layout, "ClusterLists::read_group"),
-    )
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("ClusterLists::write_group"),
+        layout,
+        entries: &entries([
+            masks.as_entire_binding(),
+            offsets.as_entire_binding(),
+            indices.as_entire_binding(),
+        ]),
+    })
 }
 
-/// The cluster pass's pipelines: count, scan, fill.
+/// The cluster pass's pipelines (count, scan, fill) and the lists they fill.
 pub struct ClusterPass {
     count: wgpu::ComputePipeline,
     scan: wgpu::ComputePipeline,
     fill: wgpu::ComputePipeline,
+    pub(crate) lists: ClusterLists,
 }
 
 impl ClusterPass {
-    /// Group 0 is the frame, group 1 the lists with the masks, group 2 the scene's lights.
-    pub fn new(
-        device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
-        scene_layouts: &SceneLayouts,
-        lists: &ClusterLists,
-    ) -> Self {
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("ClusterPass::pipeline_layout"),
-            bind_group_layouts: &[
-                Some(frame_layout),
-                Some(&lists.write_layout),
-                Some(&scene_layouts.lights),
-            ],
-            immediate_size: 0,
-        });
+    /// Group 0 is the view (its culling group), group 1 the masks and the lists.
+    pub fn new(device: &wgpu::Device, view: &ViewBindings, masks: &CoarseMasks) -> Self {
+        let lists = ClusterLists::new(device, masks);
+        let layout = pipeline_layout(
+            device,
+            "ClusterPass::pipeline_layout",
+            &[&view.layout, &lists.write_layout],
+        );
         let module = ShaderVariant::Clusters.create_module(device);
         let pipeline = |entry| {
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(&format!("ClusterPass::{entry}")),
-                layout: Some(&layout),
-                module: &module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            })
+            let label = format!("ClusterPass::{entry}");
+            compute_pipeline(
+                device,
+                &label,
+                &layout,
+                &module,
+                entry,
+                WorkgroupMemory::Zeroed,
+            )
         };
         Self {
             count: pipeline("count"),
             scan: pipeline("scan"),
             fill: pipeline("fill"),
+            lists,
         }
+    }
+}
+
+impl FramePass for ClusterPass {
+    fn pass(&self) -> Pass {
+        Pass::Clusters
+    }
+
+    fn runs(&self, frame: &FrameContext) -> bool {
+        frame.plan.lists
     }
 
     /// Lists the lights of every froxel of the frame's grid, after binning.
-    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
-        let lists = frame.clusters;
+    fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+        let lists = &self.lists;
         let froxels = froxels(frame.targets.width, frame.targets.height);
-        let groups = (froxels as u32).div_ceil(GROUP);
-        frame.compute_pass(encoder, scope::CLUSTERS, |pass| {
-            pass.set_bind_group(0, frame.frame, &[]);
+        let (x, y) = dispatch_shape((froxels as u32).div_ceil(CLUSTER_GROUP_SIZE));
+        frame.compute_pass(encoder, Pass::Clusters.scope(), |pass| {
+            pass.set_bind_group(0, frame.culling_view, &[]);
             pass.set_bind_group(1, &lists.write_group, &[]);
-            pass.set_bind_group(2, frame.scene.lights_bind_group(), &[]);
-            let (x, y) = (groups.min(MAX_GROUPS_X), groups.div_ceil(MAX_GROUPS_X));
             pass.set_pipeline(&self.count);
             pass.dispatch_workgroups(x, y, 1);
             pass.set_pipeline(&self.scan);

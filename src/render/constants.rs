@@ -23,8 +23,20 @@ pub const CLUSTER_SLICES: u32 = 32;
 /// lights are a froxel's candidates.
 pub const CLUSTER_TILE: u32 = 32;
 
+/// Invocations of a cluster-pass workgroup of the count and fill steps, one a froxel
+/// (`CLUSTER_GROUP_SIZE`).
+pub const CLUSTER_GROUP_SIZE: u32 = 64;
+
 /// Invocations of a binning workgroup, one a light (`BINNING_GROUP_SIZE`).
 pub const BINNING_GROUP_SIZE: u32 = 64;
+
+/// Invocations along each side of a G-buffer readback workgroup, one a pixel
+/// (`READBACK_GROUP_SIZE`).
+pub const READBACK_GROUP_SIZE: u32 = 8;
+
+/// The vec4s a G-buffer sample takes in the readback's copy (`READBACK_VEC4S_PER_SAMPLE`):
+/// world position, normal, albedo, surface depth.
+pub const READBACK_VEC4S_PER_SAMPLE: u32 = 4;
 
 /// Words at the head of a tile's statistics, before its per-cell counts
 /// (`TILE_STATS_HEADER_WORDS`): the length of the tile's list, bit 31 set when the tile has
@@ -34,3 +46,25 @@ pub const TILE_STATS_HEADER_WORDS: u32 = 1;
 /// The bit of a tile's header set when the tile has geometry (`TILE_STATS_GEOMETRY`); the
 /// bits below it hold the list length.
 pub const TILE_STATS_GEOMETRY: u32 = 1 << 31;
+
+/// The heatmap's colour scale in linear RGB, from no lights to its top, at five even stops;
+/// above the top it is white. The shaders get these as `HEAT_STOPS`, and [`heat_colour`] is
+/// the same scale for a legend drawn elsewhere (the stress window's panel).
+pub const HEAT_STOPS: [[f32; 3]; 5] = [
+    [0.02, 0.02, 0.25],
+    [0.0, 0.35, 1.0],
+    [0.0, 0.85, 0.2],
+    [1.0, 0.85, 0.0],
+    [1.0, 0.05, 0.0],
+];
+
+/// The heatmap's colour at `t` (0 no lights, 1 the scale's top), as the shaders' `heat`.
+pub fn heat_colour(t: f32) -> [f32; 3] {
+    if t > 1.0 {
+        return [1.0; 3];
+    }
+    let x = t.clamp(0.0, 1.0) * 4.0;
+    let i = (x as usize).min(3);
+    let f = x - i as f32;
+    std::array::from_fn(|c| HEAT_STOPS[i][c] + (HEAT_STOPS[i + 1][c] - HEAT_STOPS[i][c]) * f)
+}

@@ -1,28 +1,64 @@
 //! The frame context: what every pass binds in one frame, and the timed passes each pass
-//! records into. A pass's `encode(&FrameContext, &mut CommandEncoder)` finds all it needs here.
+//! records into. A pass's `encode(&FrameContext, &mut CommandEncoder)` finds here what the
+//! frame shares; what a pass alone uses, it owns.
 
-use crate::render::binning::{BinningGrid, CoarseMasks};
-use crate::render::clusters::ClusterLists;
-use crate::render::config::RenderOptions;
+use crate::render::config::{Culling, RenderOptions, ShadingMode};
 use crate::render::gpu_scene::GpuScene;
 use crate::render::targets::RenderTargets;
-use crate::render::timing::GpuTimer;
+use crate::render::timing::{GpuTimer, Pass};
+
+/// A pass of the frame: which one it is in the pass list, whether this frame runs it, and how
+/// it records. `Renderer::render` walks its passes in [`Pass::ALL`] order.
+pub trait FramePass {
+    fn pass(&self) -> Pass;
+
+    /// Whether `frame` runs this pass (most passes run in every frame).
+    fn runs(&self, _frame: &FrameContext) -> bool {
+        true
+    }
+
+    /// Records the pass into `encoder`, under the timing scope `self.pass().scope()`.
+    fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder);
+}
+
+/// Which culling structures a frame builds, decided once a frame from its options and scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FramePlan {
+    /// The binning pass fills the coarse masks (binned culling, or froxel lists to build).
+    pub bins: bool,
+    /// The cluster pass fills the froxel lists (clustered culling, or tiled shading of
+    /// alpha-blended draws, which shade from them whatever the opaque culling).
+    pub lists: bool,
+}
+
+impl FramePlan {
+    /// The plan of a frame shaded with `options`, of a scene with alpha-blended draws or not.
+    pub fn new(options: &RenderOptions, glass: bool) -> Self {
+        let tiled = options.mode == ShadingMode::Tiled;
+        // The transparent pass shades from froxel lists, which start from the binning masks,
+        // whatever the opaque surfaces' culling.
+        let lists = tiled && (options.culling == Culling::Clustered || glass);
+        Self {
+            bins: (tiled && options.culling.binned()) || lists,
+            lists,
+        }
+    }
+}
 
 /// One frame's bindings, borrowed from the renderer and the caller for the length of
 /// `Renderer::render`.
 pub struct FrameContext<'a> {
-    /// Group 0 of every pass: the frame uniforms.
-    pub frame: &'a wgpu::BindGroup,
-    /// The uploaded scene: draws, materials and the lights' bind group.
+    /// The view group (group 0) of the passes that shade: frame uniforms, lights, binning
+    /// masks and cluster lists.
+    pub view: &'a wgpu::BindGroup,
+    /// The view group of the passes that write the masks and lists (binning, clusters).
+    pub culling_view: &'a wgpu::BindGroup,
+    /// The uploaded scene: draws, materials and lights.
     pub scene: &'a GpuScene,
     pub options: &'a RenderOptions,
+    pub plan: FramePlan,
     /// The G-buffer, the HDR image and the tile statistics.
     pub targets: &'a RenderTargets,
-    /// The light-binning masks, and the grid this frame bins into.
-    pub masks: &'a CoarseMasks,
-    pub grid: BinningGrid,
-    /// The cluster lists (the lighting pass's group 3 in every variant, with the masks).
-    pub clusters: &'a ClusterLists,
     /// The caller's view, which the present pass draws into.
     pub output: &'a wgpu::TextureView,
     pub(crate) timer: Option<&'a GpuTimer>,

@@ -2,12 +2,14 @@
 //! one or four samples a pixel.
 
 use crate::render::config::Msaa;
-use crate::render::frame::FrameContext;
+use crate::render::frame::{FrameContext, FramePass};
 use crate::render::gpu_data::Vertex;
 use crate::render::layout::SceneLayouts;
+use crate::render::pipelines::pipeline_layout;
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets;
-use crate::render::timing::scope;
+use crate::render::timing::Pass;
+use crate::render::view::ViewBindings;
 
 /// The pipeline and layouts of the G-buffer pass (long-lived; per-frame data lives elsewhere).
 pub struct GBufferPass {
@@ -15,22 +17,22 @@ pub struct GBufferPass {
 }
 
 impl GBufferPass {
-    /// Group 0 is the frame, groups 1 and 2 a scene's instances and each material.
+    /// Group 0 is the view, groups 1 and 2 a scene's instances and each material.
     pub fn new(
         device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
+        view: &ViewBindings,
         scene_layouts: &SceneLayouts,
         msaa: Msaa,
     ) -> Self {
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("GBufferPass::pipeline_layout"),
-            bind_group_layouts: &[
-                Some(frame_layout),
-                Some(&scene_layouts.instances),
-                Some(&scene_layouts.material),
+        let layout = pipeline_layout(
+            device,
+            "GBufferPass::pipeline_layout",
+            &[
+                &view.layout,
+                &scene_layouts.instances,
+                &scene_layouts.material,
             ],
-            immediate_size: 0,
-        });
+        );
         let module = ShaderVariant::GBuffer.create_module(device);
         let color = |format| {
             Some(wgpu::ColorTargetState {
@@ -55,9 +57,15 @@ impl GBufferPass {
         );
         Self { pipeline }
     }
+}
+
+impl FramePass for GBufferPass {
+    fn pass(&self) -> Pass {
+        Pass::GBuffer
+    }
 
     /// Draws every instance of the scene into the G-buffer.
-    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+    fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let clear = |view| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
@@ -71,7 +79,7 @@ impl GBufferPass {
         };
         let targets = frame.targets;
         let desc = wgpu::RenderPassDescriptor {
-            label: Some(scope::GBUFFER),
+            label: Some(Pass::GBuffer.scope()),
             color_attachments: &[
                 clear(&targets.normal.view),
                 clear(&targets.albedo.view),
@@ -93,7 +101,7 @@ impl GBufferPass {
         let scene = frame.scene;
         frame.render_pass(encoder, desc, |pass| {
             pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, frame.frame, &[]);
+            pass.set_bind_group(0, frame.view, &[]);
             pass.set_bind_group(1, &scene.scene_bind_group, &[]);
             for draw in &scene.draws {
                 scene.record(pass, draw);

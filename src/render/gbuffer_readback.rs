@@ -5,33 +5,38 @@
 use wgpu::util::DeviceExt;
 
 use crate::error::{Error, Result};
-use crate::render::layout::{entries, gbuffer_entries, storage_entry};
+use crate::render::constants::{READBACK_GROUP_SIZE, READBACK_VEC4S_PER_SAMPLE};
+use crate::render::layout::{entries, storage_entry};
 use crate::render::limits::storage_limit;
+use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::readback::{self, GBufferImage};
 use crate::render::shaders::ShaderVariant;
-use crate::render::targets::RenderTargets;
+use crate::render::targets::{RenderTargets, TargetBinding, TargetsGroup};
+use crate::render::view::ViewBindings;
 
-/// Floats a sample takes in the copy: four vec4s (see gbuffer_readback.wgsl).
-const FLOATS_PER_SAMPLE: usize = 16;
+/// Floats a sample takes in the copy.
+const FLOATS_PER_SAMPLE: usize = READBACK_VEC4S_PER_SAMPLE as usize * 4;
 
 pub struct GBufferReadback {
     pipeline: wgpu::ComputePipeline,
-    targets_layout: wgpu::BindGroupLayout,
+    /// Group 1: the G-buffer.
+    targets: TargetsGroup,
     output_layout: wgpu::BindGroupLayout,
 }
 
 impl GBufferReadback {
-    /// For G-buffers of `targets`' sample count; group 0 is the frame (the camera that drew it).
-    pub fn new(
-        device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
-        targets: &RenderTargets,
-    ) -> Self {
+    /// For G-buffers of `targets`' sample count; group 0 is the view (the camera that drew
+    /// the G-buffer).
+    pub fn new(device: &wgpu::Device, view: &ViewBindings, targets: &RenderTargets) -> Self {
         let compute = wgpu::ShaderStages::COMPUTE;
-        let targets_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("GBufferReadback::targets_layout"),
-            entries: &gbuffer_entries(0, compute, targets.msaa),
-        });
+        let msaa = targets.msaa;
+        let targets = TargetsGroup::new(
+            device,
+            "GBufferReadback::targets",
+            compute,
+            &[TargetBinding::GBuffer],
+            targets,
+        );
         let output_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("GBufferReadback::output_layout"),
             entries: &[
@@ -48,40 +53,41 @@ impl GBufferReadback {
                 },
             ],
         });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("GBufferReadback::pipeline_layout"),
-            bind_group_layouts: &[
-                Some(frame_layout),
-                Some(&targets_layout),
-                Some(&output_layout),
-            ],
-            immediate_size: 0,
-        });
-        let variant = ShaderVariant::GBufferReadback { msaa: targets.msaa };
+        let layout = pipeline_layout(
+            device,
+            "GBufferReadback::pipeline_layout",
+            &[&view.layout, &targets.layout, &output_layout],
+        );
+        let variant = ShaderVariant::GBufferReadback { msaa };
         let module = variant.create_module(device);
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some(&variant.label()),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
+        let pipeline = compute_pipeline(
+            device,
+            &variant.label(),
+            &layout,
+            &module,
+            "main",
+            WorkgroupMemory::Zeroed,
+        );
         Self {
             pipeline,
-            targets_layout,
+            targets,
             output_layout,
         }
     }
 
-    /// Every sample of `targets`' G-buffer as the lighting pass reads it, under the frame
-    /// uniforms in `frame` (those of the frame that drew it). Copied out in bands of rows that
+    /// Binds a new set of targets (after a resize).
+    pub fn resize(&mut self, device: &wgpu::Device, targets: &RenderTargets) {
+        self.targets.resize(device, targets);
+    }
+
+    /// Every sample of `targets`' G-buffer as the lighting pass reads it, under the view group
+    /// `view` (that of the frame that drew it). Copied out in bands of rows that
     /// each fit one storage binding.
     pub fn read(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        frame: &wgpu::BindGroup,
+        view: &wgpu::BindGroup,
         targets: &RenderTargets,
     ) -> Result<GBufferImage> {
         let samples = targets.msaa.samples();
@@ -97,11 +103,6 @@ impl GBufferReadback {
             });
         }
         let band_rows = ((limit / row_bytes) as usize).min(height);
-        let targets_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GBufferReadback::targets"),
-            layout: &self.targets_layout,
-            entries: &entries(targets.gbuffer_views()),
-        });
         let records = width * height * samples as usize;
         let mut image = GBufferImage {
             width: targets.width,
@@ -114,11 +115,13 @@ impl GBufferReadback {
         };
         for first in (0..height).step_by(band_rows) {
             let rows = band_rows.min(height - first);
-            let floats =
-                self.read_band(device, queue, frame, &targets_group, targets, first, rows)?;
+            let floats = self.read_band(device, queue, view, targets, first, rows)?;
             // Band record (s * rows + y) * width + x is image record (s * height + first + y)
             // * width + x.
-            for (i, record) in floats.chunks_exact(4).enumerate() {
+            for (i, record) in floats
+                .chunks_exact(READBACK_VEC4S_PER_SAMPLE as usize)
+                .enumerate()
+            {
                 let (s, within) = (i / (rows * width), i % (rows * width));
                 let to = (s * height + first) * width + within;
                 image.position[to] = record[0];
@@ -130,13 +133,11 @@ impl GBufferReadback {
         Ok(image)
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn read_band(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        frame: &wgpu::BindGroup,
-        targets_group: &wgpu::BindGroup,
+        view: &wgpu::BindGroup,
         targets: &RenderTargets,
         first: usize,
         rows: usize,
@@ -162,10 +163,14 @@ impl GBufferReadback {
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
             pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, frame, &[]);
-            pass.set_bind_group(1, targets_group, &[]);
+            pass.set_bind_group(0, view, &[]);
+            pass.set_bind_group(1, self.targets.group(), &[]);
             pass.set_bind_group(2, &output_group, &[]);
-            pass.dispatch_workgroups(targets.width.div_ceil(8), (rows as u32).div_ceil(8), 1);
+            pass.dispatch_workgroups(
+                targets.width.div_ceil(READBACK_GROUP_SIZE),
+                (rows as u32).div_ceil(READBACK_GROUP_SIZE),
+                1,
+            );
         }
         queue.submit([encoder.finish()]);
         Ok(bytemuck::pod_collect_to_vec(&readback::read_buffer(

@@ -4,9 +4,9 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
-use crate::render::binning::BinningGrid;
 use crate::render::config::RenderOptions;
 use crate::render::constants::{CLUSTER_SLICES, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use crate::render::grids::BinningGrid;
 use crate::scene::{AlphaMode, Camera, Instance, Light, LightKind, Material, UvTransform};
 
 /// `FrameUniforms` of shaders/common.wgsl: the camera and its projection, the light count and

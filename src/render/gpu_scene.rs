@@ -34,15 +34,11 @@ pub struct GpuScene {
     pub draws: Vec<Draw>,
     /// The alpha-blended draws, which the transparent pass sorts and draws.
     pub transparent_draws: Vec<Draw>,
-    /// Instance and material records and the lights (group 1 of the G-buffer and transparent
-    /// passes); bound again when the light buffer grows.
+    /// Instance and material records (group 1 of the G-buffer and transparent passes).
     pub scene_bind_group: wgpu::BindGroup,
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     lights: LightBuffer,
     ambient: glam::Vec3,
-    instances: wgpu::Buffer,
-    materials: wgpu::Buffer,
-    instances_layout: wgpu::BindGroupLayout,
     textures: SceneTextures,
 }
 
@@ -139,10 +135,13 @@ impl GpuScene {
             })
             .partition(|draw| scene.materials[draw.material].alpha_mode == AlphaMode::Blend);
 
-        let mut lights = LightBuffer::new(device, &layouts.lights, 0);
+        let mut lights = LightBuffer::new(device, 0);
         lights.set(device, queue, &scene.lights)?;
-        let scene_bind_group =
-            bind_scene(device, &layouts.instances, &instances, &materials, &lights);
+        let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("GpuScene::scene"),
+            layout: &layouts.instances,
+            entries: &entries([instances.as_entire_binding(), materials.as_entire_binding()]),
+        });
         Ok(Self {
             meshes,
             draws,
@@ -151,9 +150,6 @@ impl GpuScene {
             material_bind_groups,
             lights,
             ambient: scene.ambient,
-            instances,
-            materials,
-            instances_layout: layouts.instances.clone(),
             textures,
         })
     }
@@ -166,16 +162,7 @@ impl GpuScene {
         queue: &wgpu::Queue,
         lights: &[Light],
     ) -> Result<()> {
-        if self.lights.set(device, queue, lights)? {
-            self.scene_bind_group = bind_scene(
-                device,
-                &self.instances_layout,
-                &self.instances,
-                &self.materials,
-                &self.lights,
-            );
-        }
-        Ok(())
+        self.lights.set(device, queue, lights)
     }
 
     pub fn ambient(&self) -> glam::Vec3 {
@@ -198,8 +185,9 @@ impl GpuScene {
         self.textures.scene_textures()
     }
 
-    pub fn lights_bind_group(&self) -> &wgpu::BindGroup {
-        &self.lights.bind_group
+    /// The light records, which the view group binds.
+    pub(crate) fn lights_buffer(&self) -> &wgpu::Buffer {
+        &self.lights.buffer
     }
 
     /// Records `draw` into `pass`: its material's bind group (group 2), its mesh and its
@@ -215,8 +203,6 @@ impl GpuScene {
 
 struct LightBuffer {
     buffer: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
-    layout: wgpu::BindGroupLayout,
     capacity: usize,
     count: u32,
     // Reused conversion space: updating lights every frame allocates nothing.
@@ -224,7 +210,7 @@ struct LightBuffer {
 }
 
 impl LightBuffer {
-    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, capacity: usize) -> Self {
+    fn new(device: &wgpu::Device, capacity: usize) -> Self {
         // A storage binding may not be empty: keep room for at least one light.
         let capacity = capacity.max(1);
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -233,37 +219,25 @@ impl LightBuffer {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuScene::lights"),
-            layout,
-            entries: &entries([buffer.as_entire_binding()]),
-        });
         Self {
             buffer,
-            bind_group,
-            layout: layout.clone(),
             capacity,
             count: 0,
             staging: Vec::new(),
         }
     }
 
-    /// Uploads `lights`; true when the buffer was reallocated (its bind groups are new).
-    fn set(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        lights: &[Light],
-    ) -> Result<bool> {
+    /// Uploads `lights`, into a larger buffer when they do not fit (the view group binds the
+    /// new one at the next frame).
+    fn set(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lights: &[Light]) -> Result<()> {
         check_light_count(device, lights.len())?;
         validate_lights(lights)?;
-        let grow = lights.len() > self.capacity;
-        if grow {
+        if lights.len() > self.capacity {
             let grown = lights
                 .len()
                 .next_power_of_two()
                 .min(max_lights(device) as usize);
-            *self = Self::new(device, &self.layout, grown);
+            *self = Self::new(device, grown);
         }
         self.staging.clear();
         self.staging.extend(lights.iter().map(GpuLight::from));
@@ -271,25 +245,6 @@ impl LightBuffer {
             queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(&self.staging));
         }
         self.count = lights.len() as u32;
-        Ok(grow)
+        Ok(())
     }
-}
-
-/// Group 1 of the G-buffer and transparent passes: instance and material records, lights.
-fn bind_scene(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    instances: &wgpu::Buffer,
-    materials: &wgpu::Buffer,
-    lights: &LightBuffer,
-) -> wgpu::BindGroup {
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("GpuScene::scene"),
-        layout,
-        entries: &entries([
-            instances.as_entire_binding(),
-            materials.as_entire_binding(),
-            lights.buffer.as_entire_binding(),
-        ]),
-    })
 }

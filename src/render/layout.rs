@@ -1,8 +1,7 @@
 //! Bind-group layouts shared between the passes and the uploaded scene, and the entry helpers
-//! every layout is built from. Group 0 of every pass is the frame uniforms.
+//! every layout is built from. Group 0 of every pass is the view group (`view.rs`).
 
 use crate::render::config::Msaa;
-use crate::render::gpu_data::FrameUniforms;
 
 /// A layout entry for a 2D float texture (read with textureLoad unless `filterable`).
 pub(crate) fn texture_entry(
@@ -91,35 +90,14 @@ pub(crate) fn entries<'a, const N: usize>(
     })
 }
 
-/// Group 0 of every pass: the per-frame uniforms (`@group(0) @binding(0) frame`).
-pub(crate) fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("Renderer::frame_layout"),
-        entries: &[wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: wgpu::BufferSize::new(
-                    std::mem::size_of::<FrameUniforms>() as u64
-                ),
-            },
-            count: None,
-        }],
-    })
-}
-
 /// The layouts of what an uploaded scene binds: the passes' pipelines are built on them, and
 /// a `GpuScene` makes its bind groups from them.
 pub struct SceneLayouts {
-    /// G-buffer and transparent group 1: instance and material records, and the lights (which
-    /// the transparent pass's fragments shade with).
+    /// G-buffer and transparent group 1: instance and material records.
     pub(crate) instances: wgpu::BindGroupLayout,
-    /// G-buffer and transparent group 2: a material's base-colour texture and normal map, with their samplers.
+    /// G-buffer and transparent group 2: a material's base-colour texture and normal map,
+    /// with their samplers.
     pub(crate) material: wgpu::BindGroupLayout,
-    /// The light records: binning, cluster, lighting and marker group 2.
-    pub(crate) lights: wgpu::BindGroupLayout,
 }
 
 impl SceneLayouts {
@@ -128,11 +106,7 @@ impl SceneLayouts {
         Self {
             instances: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("SceneLayouts::instances"),
-                entries: &[
-                    storage(0),
-                    storage(1),
-                    storage_entry(2, wgpu::ShaderStages::FRAGMENT, true),
-                ],
+                entries: &[storage(0), storage(1)],
             }),
             material: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("SceneLayouts::material"),
@@ -142,14 +116,6 @@ impl SceneLayouts {
                     texture_entry(2, wgpu::ShaderStages::FRAGMENT, true),
                     sampler_entry(3),
                 ],
-            }),
-            lights: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("SceneLayouts::lights"),
-                entries: &[storage_entry(
-                    0,
-                    wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::VERTEX,
-                    true,
-                )],
             }),
         }
     }

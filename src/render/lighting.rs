@@ -1,67 +1,50 @@
 //! Lighting pass (compute): per-tile light culling and Lambert + Phong shading into HDR.
 
-use crate::render::clusters::ClusterLists;
 use crate::render::config::{Culling, ShadingMode, TileSize};
-use crate::render::frame::FrameContext;
-use crate::render::layout::{entries, gbuffer_entries, storage_entry, SceneLayouts};
+use crate::render::frame::{FrameContext, FramePass};
+use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::shaders::ShaderVariant;
-use crate::render::targets::{self, RenderTargets};
-use crate::render::timing::scope;
+use crate::render::targets::{RenderTargets, TargetBinding, TargetsGroup};
+use crate::render::timing::Pass;
+use crate::render::view::ViewBindings;
+
+/// What the lighting pass binds of the targets (group 1): it reads the G-buffer and writes the
+/// HDR image and the tile statistics.
+const TARGETS: &[TargetBinding] = &[
+    TargetBinding::GBuffer,
+    TargetBinding::HdrOutput,
+    TargetBinding::TileStats { writable: true },
+];
 
 /// Pipelines and layouts of the lighting pass for one tile size and sample count.
 pub struct LightingPass {
     /// Tiled shading, one pipeline per culling variant, in `Culling::ALL` order.
     tiled: Vec<wgpu::ComputePipeline>,
     brute_force: wgpu::ComputePipeline,
-    /// Group 1: the G-buffer, HDR output, per-tile counts (group 0 is the frame, group 2
-    /// the scene's lights, group 3 the binning masks).
-    targets_layout: wgpu::BindGroupLayout,
-    /// Group 1 over the renderer's current targets (rebuilt on resize, never per frame).
-    targets_group: wgpu::BindGroup,
+    /// Group 1: the G-buffer, the HDR output and the per-tile counts (group 0 is the view).
+    targets: TargetsGroup,
 }
 
 impl LightingPass {
     pub fn new(
         device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
-        scene_layouts: &SceneLayouts,
-        clusters: &ClusterLists,
+        view: &ViewBindings,
         targets: &RenderTargets,
         tile: TileSize,
     ) -> Self {
-        let compute = wgpu::ShaderStages::COMPUTE;
         let msaa = targets.msaa;
-        let [depth, normal, albedo, surface] = gbuffer_entries(0, compute, msaa);
-        let targets_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("LightingPass::targets_layout"),
-            entries: &[
-                depth,
-                normal,
-                albedo,
-                surface,
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::StorageTexture {
-                        access: wgpu::StorageTextureAccess::WriteOnly,
-                        format: targets::HDR_FORMAT,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                    },
-                    count: None,
-                },
-                storage_entry(5, compute, false),
-            ],
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("LightingPass::pipeline_layout"),
-            bind_group_layouts: &[
-                Some(frame_layout),
-                Some(&targets_layout),
-                Some(&scene_layouts.lights),
-                Some(&clusters.read_layout),
-            ],
-            immediate_size: 0,
-        });
+        let targets = TargetsGroup::new(
+            device,
+            "LightingPass::targets",
+            wgpu::ShaderStages::COMPUTE,
+            TARGETS,
+            targets,
+        );
+        let layout = pipeline_layout(
+            device,
+            "LightingPass::pipeline_layout",
+            &[&view.layout, &targets.layout],
+        );
         let pipeline = |mode, culling| {
             let variant = ShaderVariant::Lighting {
                 tile,
@@ -70,69 +53,51 @@ impl LightingPass {
                 culling,
             };
             let module = variant.create_module(device);
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(&variant.label()),
-                layout: Some(&layout),
-                module: &module,
-                entry_point: Some("main"),
-                // The shader writes every workgroup variable before reading it; the implicit
-                // zeroing cost SwiftShader more than the rest of an empty frame's pass.
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    zero_initialize_workgroup_memory: false,
-                    ..Default::default()
-                },
-                cache: None,
-            })
+            // The shader writes every workgroup variable before reading it.
+            compute_pipeline(
+                device,
+                &variant.label(),
+                &layout,
+                &module,
+                "main",
+                WorkgroupMemory::WrittenFirst,
+            )
         };
-        let targets_group = bind_targets(device, &targets_layout, targets);
         Self {
             tiled: Culling::ALL
                 .map(|culling| pipeline(ShadingMode::Tiled, culling))
                 .to_vec(),
             brute_force: pipeline(ShadingMode::BruteForce, Culling::Flat),
-            targets_layout,
-            targets_group,
+            targets,
         }
     }
 
     /// Binds a new set of targets (after a resize).
     pub fn resize(&mut self, device: &wgpu::Device, targets: &RenderTargets) {
-        self.targets_group = bind_targets(device, &self.targets_layout, targets);
+        self.targets.resize(device, targets);
+    }
+}
+
+impl FramePass for LightingPass {
+    fn pass(&self) -> Pass {
+        Pass::Lighting
     }
 
     /// Culls and shades every tile of the frame, or shades every light (brute force).
-    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+    fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let options = frame.options;
-        frame.compute_pass(encoder, scope::LIGHTING, |pass| {
+        if options.mode == ShadingMode::Tiled && options.culling == Culling::Clustered {
+            // The clustered variant raises the statistics to its longest lists.
+            encoder.clear_buffer(&frame.targets.tile_stats, 0, None);
+        }
+        frame.compute_pass(encoder, Pass::Lighting.scope(), |pass| {
             pass.set_pipeline(match options.mode {
                 ShadingMode::Tiled => &self.tiled[options.culling as usize],
                 ShadingMode::BruteForce => &self.brute_force,
             });
-            pass.set_bind_group(0, frame.frame, &[]);
-            pass.set_bind_group(1, &self.targets_group, &[]);
-            pass.set_bind_group(2, frame.scene.lights_bind_group(), &[]);
-            pass.set_bind_group(3, frame.clusters.read_group(), &[]);
+            pass.set_bind_group(0, frame.view, &[]);
+            pass.set_bind_group(1, self.targets.group(), &[]);
             pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1);
         });
     }
-}
-
-fn bind_targets(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    targets: &RenderTargets,
-) -> wgpu::BindGroup {
-    let [depth, normal, albedo, surface] = targets.gbuffer_views();
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("LightingPass::targets"),
-        layout,
-        entries: &entries([
-            depth,
-            normal,
-            albedo,
-            surface,
-            wgpu::BindingResource::TextureView(&targets.hdr.view),
-            targets.tile_stats.as_entire_binding(),
-        ]),
-    })
 }

@@ -3,41 +3,36 @@
 //! present pass, with one instanced draw however many lights there are. Off by default; off,
 //! the image is untouched.
 
-use crate::render::frame::FrameContext;
-use crate::render::layout::{entries, gbuffer_entries, SceneLayouts};
+use crate::render::frame::{FrameContext, FramePass};
+use crate::render::pipelines::pipeline_layout;
 use crate::render::shaders::ShaderVariant;
-use crate::render::targets::{self, RenderTargets};
-use crate::render::timing::scope;
+use crate::render::targets::{self, RenderTargets, TargetBinding, TargetsGroup};
+use crate::render::timing::Pass;
+use crate::render::view::ViewBindings;
 
 pub struct MarkerPass {
     pipeline: wgpu::RenderPipeline,
-    /// Group 1: the G-buffer, whose depth the shader tests against (rebuilt on resize).
-    targets_layout: wgpu::BindGroupLayout,
-    targets_group: wgpu::BindGroup,
+    /// Group 1: the G-buffer, whose depth the shader tests against.
+    targets: TargetsGroup,
 }
 
 impl MarkerPass {
-    /// Group 0 is the frame, group 1 the G-buffer, group 2 the scene's lights.
-    pub fn new(
-        device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
-        scene_layouts: &SceneLayouts,
-        targets: &RenderTargets,
-    ) -> Self {
-        let targets_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("MarkerPass::targets_layout"),
-            entries: &gbuffer_entries(0, wgpu::ShaderStages::FRAGMENT, targets.msaa),
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("MarkerPass::pipeline_layout"),
-            bind_group_layouts: &[
-                Some(frame_layout),
-                Some(&targets_layout),
-                Some(&scene_layouts.lights),
-            ],
-            immediate_size: 0,
-        });
-        let module = ShaderVariant::Markers { msaa: targets.msaa }.create_module(device);
+    /// Group 0 is the view (the lights), group 1 the G-buffer.
+    pub fn new(device: &wgpu::Device, view: &ViewBindings, targets: &RenderTargets) -> Self {
+        let msaa = targets.msaa;
+        let targets = TargetsGroup::new(
+            device,
+            "MarkerPass::targets",
+            wgpu::ShaderStages::FRAGMENT,
+            &[TargetBinding::GBuffer],
+            targets,
+        );
+        let layout = pipeline_layout(
+            device,
+            "MarkerPass::pipeline_layout",
+            &[&view.layout, &targets.layout],
+        );
+        let module = ShaderVariant::Markers { msaa }.create_module(device);
         // Additive: markers add light, as the lights themselves do.
         let add = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
@@ -74,23 +69,28 @@ impl MarkerPass {
             multiview_mask: None,
             cache: None,
         });
-        let targets_group = bind_targets(device, &targets_layout, targets);
-        Self {
-            pipeline,
-            targets_layout,
-            targets_group,
-        }
+        Self { pipeline, targets }
     }
 
     /// Binds a new set of targets (after a resize).
     pub fn resize(&mut self, device: &wgpu::Device, targets: &RenderTargets) {
-        self.targets_group = bind_targets(device, &self.targets_layout, targets);
+        self.targets.resize(device, targets);
+    }
+}
+
+impl FramePass for MarkerPass {
+    fn pass(&self) -> Pass {
+        Pass::Markers
+    }
+
+    fn runs(&self, frame: &FrameContext) -> bool {
+        frame.options.show_lights && frame.scene.light_count() > 0
     }
 
     /// Adds a marker for every light of the scene into the HDR image.
-    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+    fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let desc = wgpu::RenderPassDescriptor {
-            label: Some(scope::MARKERS),
+            label: Some(Pass::Markers.scope()),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: &frame.targets.hdr.view,
                 depth_slice: None,
@@ -107,22 +107,9 @@ impl MarkerPass {
         };
         frame.render_pass(encoder, desc, |pass| {
             pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, frame.frame, &[]);
-            pass.set_bind_group(1, &self.targets_group, &[]);
-            pass.set_bind_group(2, frame.scene.lights_bind_group(), &[]);
+            pass.set_bind_group(0, frame.view, &[]);
+            pass.set_bind_group(1, self.targets.group(), &[]);
             pass.draw(0..6, 0..frame.scene.light_count());
         });
     }
-}
-
-fn bind_targets(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    targets: &RenderTargets,
-) -> wgpu::BindGroup {
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("MarkerPass::targets"),
-        layout,
-        entries: &entries(targets.gbuffer_views()),
-    })
 }

@@ -2,6 +2,7 @@
 //! textures are sampled trilinearly (and anisotropically) instead of aliasing in the distance.
 
 use crate::render::layout::{entries, sampler_entry, texture_entry};
+use crate::render::pipelines::{fullscreen_pipeline, pipeline_layout};
 use crate::render::shaders::ShaderVariant;
 
 /// Levels of a full mip chain for a `width` x `height` texture (down to 1x1).
@@ -25,33 +26,16 @@ impl MipmapPass {
                 sampler_entry(1),
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("MipmapPass::pipeline_layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = pipeline_layout(device, "MipmapPass::pipeline_layout", &[&layout]);
         let module = ShaderVariant::Mipmap.create_module(device);
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("MipmapPass::pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = fullscreen_pipeline(
+            device,
+            "MipmapPass::pipeline",
+            &pipeline_layout,
+            &module,
+            "fs_main",
+            format.into(),
+        );
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("MipmapPass::sampler"),
             mag_filter: wgpu::FilterMode::Linear,

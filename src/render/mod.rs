@@ -11,12 +11,14 @@ pub mod gbuffer;
 pub mod gbuffer_readback;
 pub mod gpu_data;
 pub mod gpu_scene;
+pub mod grids;
 pub mod layout;
 pub mod lighting;
 pub mod limits;
 pub mod markers;
 pub mod mipmaps;
 pub mod offscreen;
+pub mod pipelines;
 pub mod present;
 pub mod readback;
 pub mod shaders;
@@ -24,23 +26,25 @@ pub mod targets;
 pub mod textures;
 pub mod timing;
 pub mod transparent;
+pub mod view;
 
 use std::sync::{Arc, Mutex};
 
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 
-pub use binning::{BinningGrid, BinningMasks, BinningPass, CoarseMasks};
+pub use binning::{BinningMasks, BinningPass, CoarseMasks};
 pub use clusters::{ClusterData, ClusterLists, ClusterPass};
 pub use config::{
     Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap,
 };
 pub use constants::CELL_SIZE;
-pub use frame::FrameContext;
+pub use frame::{FrameContext, FramePass, FramePlan};
 pub use gbuffer::GBufferPass;
 pub use gbuffer_readback::GBufferReadback;
 pub use gpu_data::LIGHT_BYTES;
 pub use gpu_scene::GpuScene;
+pub use grids::BinningGrid;
 pub use layout::SceneLayouts;
 pub use lighting::LightingPass;
 pub use limits::{check_light_count, max_lights};
@@ -49,18 +53,23 @@ pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
 pub use present::PresentPass;
 pub use readback::{GBufferImage, HdrImage, TileStats};
 pub use targets::RenderTargets;
-pub use timing::{GpuTimer, PassTimes, Spread};
+pub use timing::{GpuTimer, Pass, PassTimes, Spread};
 pub use transparent::TransparentPass;
+pub use view::{ViewBinding, ViewBindings, VIEW_GROUP};
 
 use gpu_data::FrameUniforms;
+use view::ViewBuffers;
 
 /// The passes, the frame's targets and uniforms, and the light-binning masks.
 pub struct Renderer {
     device: wgpu::Device,
     config: RendererConfig,
     scene_layouts: SceneLayouts,
+    view: ViewBindings,
+    /// Bins the lights into the coarse masks it owns.
     binning: BinningPass,
-    clusters_pass: ClusterPass,
+    /// Lists each froxel's lights into the cluster lists it owns.
+    clusters: ClusterPass,
     gbuffer: GBufferPass,
     lighting: LightingPass,
     transparent: TransparentPass,
@@ -68,10 +77,6 @@ pub struct Renderer {
     present: PresentPass,
     gbuffer_readback: GBufferReadback,
     targets: RenderTargets,
-    masks: CoarseMasks,
-    clusters: ClusterLists,
-    frame_uniforms: wgpu::Buffer,
-    frame_bind_group: wgpu::BindGroup,
     /// Why the device was lost, once wgpu's device-lost callback has said so.
     lost: Arc<Mutex<Option<String>>>,
 }
@@ -100,52 +105,25 @@ impl Renderer {
             config.tile_size,
             config.msaa,
         )?;
-        let frame_layout = layout::frame_layout(device);
+        let view = ViewBindings::new(device);
         let scene_layouts = SceneLayouts::new(device);
-        let masks = CoarseMasks::new(device);
-        let clusters = ClusterLists::new(device, &masks);
-        let frame_uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("Renderer::frame_uniforms"),
-            size: std::mem::size_of::<FrameUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("Renderer::frame"),
-            layout: &frame_layout,
-            entries: &layout::entries([frame_uniforms.as_entire_binding()]),
-        });
+        let binning = BinningPass::new(device, &view);
+        let clusters = ClusterPass::new(device, &view, &binning.masks);
         let tile = config.tile_size;
         Ok(Self {
             device: device.clone(),
             config,
-            binning: BinningPass::new(device, &frame_layout, &scene_layouts, &masks),
-            clusters_pass: ClusterPass::new(device, &frame_layout, &scene_layouts, &clusters),
-            gbuffer: GBufferPass::new(device, &frame_layout, &scene_layouts, config.msaa),
-            lighting: LightingPass::new(
-                device,
-                &frame_layout,
-                &scene_layouts,
-                &clusters,
-                &targets,
-                tile,
-            ),
-            transparent: TransparentPass::new(
-                device,
-                &frame_layout,
-                &scene_layouts,
-                &clusters,
-                config.msaa,
-            ),
-            markers: MarkerPass::new(device, &frame_layout, &scene_layouts, &targets),
-            present: PresentPass::new(device, &frame_layout, &targets, config.output_format, tile),
-            gbuffer_readback: GBufferReadback::new(device, &frame_layout, &targets),
+            gbuffer: GBufferPass::new(device, &view, &scene_layouts, config.msaa),
+            lighting: LightingPass::new(device, &view, &targets, tile),
+            transparent: TransparentPass::new(device, &view, &scene_layouts, config.msaa),
+            markers: MarkerPass::new(device, &view, &targets),
+            present: PresentPass::new(device, &view, &targets, config.output_format, tile),
+            gbuffer_readback: GBufferReadback::new(device, &view, &targets),
+            binning,
+            clusters,
+            view,
             scene_layouts,
             targets,
-            masks,
-            clusters,
-            frame_uniforms,
-            frame_bind_group,
             lost,
         })
     }
@@ -192,6 +170,7 @@ impl Renderer {
         self.transparent.resize();
         self.markers.resize(device, &self.targets);
         self.present.resize(device, &self.targets);
+        self.gbuffer_readback.resize(device, &self.targets);
         self.config.width = width;
         self.config.height = height;
         Ok(())
@@ -235,62 +214,66 @@ impl Renderer {
         camera.validate().map_err(Error::InvalidCamera)?;
         let (lights, size) = (scene.light_count(), (self.config.width, self.config.height));
         let grid = self.binning_grid(lights);
-        let tiled = options.mode == ShadingMode::Tiled;
-        let clustered = tiled && options.culling == Culling::Clustered;
-        // The transparent pass shades from froxel lists, which start from the binning masks,
-        // whatever the opaque surfaces' culling.
-        let lists = clustered || (tiled && !scene.transparent_draws.is_empty());
-        let binned = (tiled && options.culling.binned()) || lists;
-        if binned {
-            self.masks.prepare(&self.device, &grid, lights)?;
-            let lists = lists.then_some((&grid, size));
-            self.clusters.prepare(&self.device, lists, &self.masks)?;
+        let plan = FramePlan::new(options, !scene.transparent_draws.is_empty());
+        let masks = &mut self.binning.masks;
+        if plan.bins {
+            masks.prepare(&self.device, &grid, lights)?;
+            let lists = plan.lists.then_some((&grid, size));
+            self.clusters.lists.prepare(&self.device, lists, masks)?;
         }
         self.transparent.prepare(&self.device, scene, camera, size);
         let uniforms = FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid);
-        queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
+        queue.write_buffer(&self.view.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        self.view.prepare(
+            &self.device,
+            &ViewBuffers {
+                lights: scene.lights_buffer().clone(),
+                coarse_masks: masks.buffer.clone(),
+                cluster_offsets: self.clusters.lists.offsets.clone(),
+                cluster_indices: self.clusters.lists.indices.clone(),
+            },
+        );
         let frame = FrameContext {
-            frame: &self.frame_bind_group,
+            view: self.view.shading(),
+            culling_view: self.view.culling(),
             scene,
             options,
+            plan,
             targets: &self.targets,
-            masks: &self.masks,
-            grid,
-            clusters: &self.clusters,
             output,
             timer: timer.as_deref(),
         };
-        // Binning needs only the lights and the camera, so it goes first, where a GPU can
-        // overlap it with the raster work (right before the lighting pass, two compute passes
-        // in a row, it also slowed SwiftShader's lighting pass).
-        if binned {
-            self.binning.encode(&frame, encoder);
+        for pass in self.passes() {
+            if pass.runs(&frame) {
+                pass.encode(&frame, encoder);
+            }
         }
-        if lists {
-            self.clusters_pass.encode(&frame, encoder);
-        }
-        if clustered {
-            // The clustered lighting pass raises the statistics to its longest lists.
-            encoder.clear_buffer(&self.targets.tile_stats, 0, None);
-        }
-        self.gbuffer.encode(&frame, encoder);
-        self.lighting.encode(&frame, encoder);
-        self.transparent.encode(&frame, encoder);
-        if options.show_lights && lights > 0 {
-            self.markers.encode(&frame, encoder);
-        }
-        self.present.encode(&frame, encoder);
         if let Some(timer) = timer {
             timer.end_frame(encoder);
         }
         Ok(())
     }
 
+    /// The pass list, in [`Pass::ALL`] order. Binning needs only the lights and the camera, so
+    /// it goes first, where a GPU can overlap it with the raster work (right before the
+    /// lighting pass, two compute passes in a row, it also slowed SwiftShader's lighting pass).
+    fn passes(&self) -> [&dyn FramePass; Pass::ALL.len()] {
+        [
+            &self.binning,
+            &self.clusters,
+            &self.gbuffer,
+            &self.lighting,
+            &self.transparent,
+            &self.markers,
+            &self.present,
+        ]
+    }
+
     /// Reads back every sample of the G-buffer of the last frame rendered, with world
     /// positions rebuilt from depth as the lighting pass rebuilt them.
     pub fn read_gbuffer(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<GBufferImage> {
         self.gbuffer_readback
-            .read(device, queue, &self.frame_bind_group, &self.targets)
+            .read(device, queue, self.view.shading(), &self.targets)
     }
 
     /// Reads back the HDR output of the last frame's lighting pass.
@@ -306,7 +289,7 @@ impl Renderer {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
     ) -> Result<Option<BinningMasks>> {
-        self.masks.read(device, queue)
+        self.binning.masks.read(device, queue)
     }
 
     /// Reads back the cluster lists of the last frame that made them (None before one).
@@ -315,7 +298,7 @@ impl Renderer {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
     ) -> Result<Option<ClusterData>> {
-        self.clusters.read(device, queue)
+        self.clusters.lists.read(device, queue)
     }
 
     /// Reads back how many lights passed culling in each tile of the last frame.

@@ -4,12 +4,14 @@
 
 use crate::render::config::{Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
 use crate::render::constants::{
-    BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_SLICES, CLUSTER_TILE, LIGHTS_PER_ROUND,
-    LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+    BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_GROUP_SIZE, CLUSTER_SLICES, CLUSTER_TILE, HEAT_STOPS,
+    LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, READBACK_GROUP_SIZE,
+    READBACK_VEC4S_PER_SAMPLE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
-use crate::render::present::HEAT_STOPS;
 
+const VIEW: &str = include_str!("../../shaders/view.wgsl");
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
+const FULLSCREEN: &str = include_str!("../../shaders/fullscreen.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
 const TILE_STATS: &str = include_str!("../../shaders/tile_stats.wgsl");
 const SURFACE: &str = include_str!("../../shaders/surface.wgsl");
@@ -241,7 +243,7 @@ impl ShaderVariant {
             ));
         }
         match *self {
-            Self::GBuffer => [&prefix, COMMON, SURFACE, GBUFFER].concat(),
+            Self::GBuffer => [&prefix, VIEW, COMMON, SURFACE, GBUFFER].concat(),
             Self::Lighting { mode, culling, .. } => {
                 switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
                 switch(&mut prefix, "BINNED", culling.binned());
@@ -249,6 +251,7 @@ impl ShaderVariant {
                 switch(&mut prefix, "CLUSTERED", culling == Culling::Clustered);
                 [
                     &prefix,
+                    VIEW,
                     COMMON,
                     GBUFFER_SAMPLES,
                     FROXELS,
@@ -259,13 +262,15 @@ impl ShaderVariant {
                 ]
                 .concat()
             }
-            Self::Binning => [&prefix, COMMON, BINNING].concat(),
-            Self::Clusters => [&prefix, COMMON, FROXELS, CLUSTERS].concat(),
+            Self::Binning => [&prefix, VIEW, COMMON, BINNING].concat(),
+            Self::Clusters => [&prefix, VIEW, COMMON, FROXELS, CLUSTERS].concat(),
             Self::Transparent { mode } => {
                 switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
                 [
                     &prefix,
+                    VIEW,
                     COMMON,
+                    FULLSCREEN,
                     FROXELS,
                     LIGHTING_EQUATIONS,
                     FROXEL_LIGHTS,
@@ -281,13 +286,22 @@ impl ShaderVariant {
             } => {
                 switch(&mut prefix, "ENCODE_SRGB", encode_srgb);
                 switch(&mut prefix, "DEBUG_VIEWS", debug_views);
-                [&prefix, COMMON, GBUFFER_SAMPLES, TILE_STATS, PRESENT].concat()
+                [
+                    &prefix,
+                    VIEW,
+                    COMMON,
+                    FULLSCREEN,
+                    GBUFFER_SAMPLES,
+                    TILE_STATS,
+                    PRESENT,
+                ]
+                .concat()
             }
-            // Mipmaps read and write texels only: no frame, no shared numbers.
-            Self::Mipmap => MIPMAP.to_owned(),
-            Self::Markers { .. } => [&prefix, COMMON, GBUFFER_SAMPLES, MARKERS].concat(),
+            // Mipmaps read and write texels only: no view, no shared numbers.
+            Self::Mipmap => [FULLSCREEN, MIPMAP].concat(),
+            Self::Markers { .. } => [&prefix, VIEW, COMMON, GBUFFER_SAMPLES, MARKERS].concat(),
             Self::GBufferReadback { .. } => {
-                [&prefix, COMMON, GBUFFER_SAMPLES, GBUFFER_READBACK].concat()
+                [&prefix, VIEW, COMMON, GBUFFER_SAMPLES, GBUFFER_READBACK].concat()
             }
         }
     }
@@ -320,6 +334,9 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("CELL_SIZE", CELL_SIZE),
         number("LIGHTS_PER_ROUND", LIGHTS_PER_ROUND),
         number("BINNING_GROUP_SIZE", BINNING_GROUP_SIZE),
+        number("CLUSTER_GROUP_SIZE", CLUSTER_GROUP_SIZE),
+        number("READBACK_GROUP_SIZE", READBACK_GROUP_SIZE),
+        number("READBACK_VEC4S_PER_SAMPLE", READBACK_VEC4S_PER_SAMPLE),
         number("CLUSTER_SLICES", CLUSTER_SLICES),
         number("CLUSTER_TILE", CLUSTER_TILE),
         number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),

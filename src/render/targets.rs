@@ -1,7 +1,9 @@
-//! The frame's render targets: the G-buffer, the HDR lighting output and per-tile statistics.
+//! The frame's render targets: the G-buffer, the HDR lighting output and per-tile statistics,
+//! and the groups through which the passes bind them.
 
 use crate::error::{Error, Result};
 use crate::render::config::{Msaa, TileSize};
+use crate::render::layout::{gbuffer_entries, storage_entry, texture_entry};
 
 /// Depth, from which the shaders reconstruct each sample's world position (the inverse
 /// view-projection of the sample's point in the pixel at that depth); 1.0, the clear value,
@@ -152,4 +154,117 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<()> 
         height,
         reason,
     })
+}
+
+/// A target a pass reads or writes through its group of targets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum TargetBinding {
+    /// The G-buffer: four bindings, in `RenderTargets::gbuffer_views` order (depth, normal,
+    /// albedo, surface), read with textureLoad (gbuffer_samples.wgsl declares them).
+    GBuffer,
+    /// The HDR image as a write-only storage texture.
+    HdrOutput,
+    /// The HDR image as a texture read with textureLoad.
+    HdrImage,
+    /// The tile statistics, a storage buffer.
+    TileStats { writable: bool },
+}
+
+/// A pass's group of the frame's targets (group 1 of the lighting, marker and present passes
+/// and the G-buffer readback): its layout, built once, and its group over the current
+/// targets, bound again on resize and never per frame.
+pub(crate) struct TargetsGroup {
+    label: &'static str,
+    bindings: &'static [TargetBinding],
+    pub(crate) layout: wgpu::BindGroupLayout,
+    group: wgpu::BindGroup,
+}
+
+impl TargetsGroup {
+    /// The `bindings`, numbered from 0 in order, visible to `stages`, over `targets`.
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        stages: wgpu::ShaderStages,
+        bindings: &'static [TargetBinding],
+        targets: &RenderTargets,
+    ) -> Self {
+        let mut entries = Vec::new();
+        for binding in bindings {
+            let next = entries.len() as u32;
+            match *binding {
+                TargetBinding::GBuffer => {
+                    entries.extend(gbuffer_entries(next, stages, targets.msaa));
+                }
+                TargetBinding::HdrOutput => entries.push(wgpu::BindGroupLayoutEntry {
+                    binding: next,
+                    visibility: stages,
+                    ty: wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: HDR_FORMAT,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
+                    count: None,
+                }),
+                TargetBinding::HdrImage => entries.push(texture_entry(next, stages, false)),
+                TargetBinding::TileStats { writable } => {
+                    entries.push(storage_entry(next, stages, !writable));
+                }
+            }
+        }
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &entries,
+        });
+        let group = Self::bind(device, label, &layout, bindings, targets);
+        Self {
+            label,
+            bindings,
+            layout,
+            group,
+        }
+    }
+
+    /// Binds a new set of targets (after a resize).
+    pub(crate) fn resize(&mut self, device: &wgpu::Device, targets: &RenderTargets) {
+        self.group = Self::bind(device, self.label, &self.layout, self.bindings, targets);
+    }
+
+    pub(crate) fn group(&self) -> &wgpu::BindGroup {
+        &self.group
+    }
+
+    fn bind(
+        device: &wgpu::Device,
+        label: &str,
+        layout: &wgpu::BindGroupLayout,
+        bindings: &[TargetBinding],
+        targets: &RenderTargets,
+    ) -> wgpu::BindGroup {
+        let mut resources = Vec::new();
+        for binding in bindings {
+            match binding {
+                TargetBinding::GBuffer => resources.extend(targets.gbuffer_views()),
+                TargetBinding::HdrOutput | TargetBinding::HdrImage => {
+                    resources.push(wgpu::BindingResource::TextureView(&targets.hdr.view));
+                }
+                TargetBinding::TileStats { .. } => {
+                    resources.push(targets.tile_stats.as_entire_binding());
+                }
+            }
+        }
+        let entries: Vec<wgpu::BindGroupEntry> = resources
+            .into_iter()
+            .enumerate()
+            .map(|(binding, resource)| wgpu::BindGroupEntry {
+                binding: binding as u32,
+                resource,
+            })
+            .collect();
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout,
+            entries: &entries,
+        })
+    }
 }

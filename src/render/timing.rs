@@ -9,60 +9,121 @@ use wgpu_profiler::{GpuProfiler, GpuProfilerQuery, GpuProfilerSettings, GpuTimer
 
 use crate::error::{Error, Result};
 
-/// The timing scopes, one a pass: each pass's label is its scope's name.
-pub mod scope {
+/// The passes of a frame, in the order a frame runs them. Each pass declares here its name,
+/// which is its timing scope and its GPU objects' label; [`PassTimes`], the CLI's GPU line,
+/// the stress table and panel and the bench's columns all come from this list.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Pass {
     /// The light-binning pre-pass, in frames that bin.
-    pub const BINNING: &str = "BinningPass";
-    /// The cluster pass, in clustered frames.
-    pub const CLUSTERS: &str = "ClusterPass";
-    pub const GBUFFER: &str = "GBufferPass";
-    pub const LIGHTING: &str = "LightingPass";
+    Binning,
+    /// The cluster pass, in frames with froxel lists.
+    Clusters,
+    GBuffer,
+    Lighting,
     /// The transparent pass (with its composite at four samples), in frames with
     /// alpha-blended draws.
-    pub const TRANSPARENT: &str = "TransparentPass";
+    Transparent,
     /// The light markers, in frames that draw them.
-    pub const MARKERS: &str = "MarkerPass";
-    pub const PRESENT: &str = "PresentPass";
-    /// Every scope, in the order a frame runs them.
-    pub const ALL: [&str; 7] = [
-        BINNING,
-        CLUSTERS,
-        GBUFFER,
-        LIGHTING,
-        TRANSPARENT,
-        MARKERS,
-        PRESENT,
-    ];
+    Markers,
+    Present,
 }
 
-/// GPU milliseconds of each pass of one frame.
+impl Pass {
+    /// Every pass, in the order a frame runs them.
+    pub const ALL: [Self; 7] = [
+        Self::Binning,
+        Self::Clusters,
+        Self::GBuffer,
+        Self::Lighting,
+        Self::Transparent,
+        Self::Markers,
+        Self::Present,
+    ];
+
+    /// The timing scope, and the label of the pass's GPU passes: `LightingPass`.
+    pub const fn scope(self) -> &'static str {
+        match self {
+            Self::Binning => "BinningPass",
+            Self::Clusters => "ClusterPass",
+            Self::GBuffer => "GBufferPass",
+            Self::Lighting => "LightingPass",
+            Self::Transparent => "TransparentPass",
+            Self::Markers => "MarkerPass",
+            Self::Present => "PresentPass",
+        }
+    }
+
+    /// The name people read in the CLI's GPU line and the stress table: `G-buffer`.
+    pub const fn title(self) -> &'static str {
+        match self {
+            Self::Binning => "binning",
+            Self::Clusters => "clusters",
+            Self::GBuffer => "G-buffer",
+            Self::Lighting => "lighting",
+            Self::Transparent => "transparent",
+            Self::Markers => "light markers",
+            Self::Present => "present",
+        }
+    }
+
+    /// The key of the pass's column in the bench's and the stress report's files (`gbuffer`,
+    /// written as `gbuffer_ms`).
+    pub const fn key(self) -> &'static str {
+        match self {
+            Self::Binning => "binning",
+            Self::Clusters => "clusters",
+            Self::GBuffer => "gbuffer",
+            Self::Lighting => "lighting",
+            Self::Transparent => "transparent",
+            Self::Markers => "markers",
+            Self::Present => "present",
+        }
+    }
+
+    /// Whether every frame runs the pass; a pass that does not has no time in frames without
+    /// it.
+    pub const fn every_frame(self) -> bool {
+        matches!(self, Self::GBuffer | Self::Lighting | Self::Present)
+    }
+}
+
+/// GPU milliseconds of each pass of one frame, in [`Pass::ALL`] order; None for a pass the
+/// frame did not run.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PassTimes {
-    pub gbuffer_ms: f64,
-    /// The light-binning pre-pass (0 in frames without it).
-    pub binning_ms: f64,
-    /// The cluster pass (0 in frames without it).
-    pub clusters_ms: f64,
-    pub lighting_ms: f64,
-    /// The transparent pass (0 in frames without alpha-blended draws).
-    pub transparent_ms: f64,
-    pub present_ms: f64,
-    /// The light markers (0 in frames without them).
-    pub markers_ms: f64,
+    ms: [Option<f64>; Pass::ALL.len()],
 }
 
 impl PassTimes {
-    pub fn total_ms(&self) -> f64 {
-        self.gbuffer_ms
-            + self.binning_ms
-            + self.clusters_ms
-            + self.lighting_ms
-            + self.transparent_ms
-            + self.markers_ms
-            + self.present_ms
+    /// Times from `ms`, called for each pass: its milliseconds, None where it did not run.
+    pub fn from_fn(mut ms: impl FnMut(Pass) -> Option<f64>) -> Self {
+        Self {
+            ms: Pass::ALL.map(&mut ms),
+        }
     }
 
-    /// The times of one frame's scopes; None unless every pass was timed.
+    /// The pass's milliseconds, 0 when the frame did not run it.
+    pub fn ms(&self, pass: Pass) -> f64 {
+        self.ran(pass).unwrap_or(0.0)
+    }
+
+    /// The pass's milliseconds, None when the frame did not run it.
+    pub fn ran(&self, pass: Pass) -> Option<f64> {
+        self.ms[pass as usize]
+    }
+
+    /// The passes the frame ran, in order, with their milliseconds.
+    pub fn iter(&self) -> impl Iterator<Item = (Pass, f64)> + '_ {
+        Pass::ALL
+            .into_iter()
+            .filter_map(|pass| Some((pass, self.ran(pass)?)))
+    }
+
+    pub fn total_ms(&self) -> f64 {
+        self.iter().map(|(_, ms)| ms).sum()
+    }
+
+    /// The times of one frame's scopes; None unless every pass of every frame was timed.
     fn from_scopes(scopes: &[GpuTimerQueryResult]) -> Option<Self> {
         // A scope may time several passes (the transparent pass and its composite).
         let ms = |name: &str| {
@@ -73,37 +134,23 @@ impl PassTimes {
                 Some(sum + (time.end - time.start).max(0.0) * 1e3)
             })
         };
-        Some(Self {
-            gbuffer_ms: ms(scope::GBUFFER)?,
-            binning_ms: ms(scope::BINNING).unwrap_or(0.0),
-            clusters_ms: ms(scope::CLUSTERS).unwrap_or(0.0),
-            lighting_ms: ms(scope::LIGHTING)?,
-            transparent_ms: ms(scope::TRANSPARENT).unwrap_or(0.0),
-            present_ms: ms(scope::PRESENT)?,
-            markers_ms: ms(scope::MARKERS).unwrap_or(0.0),
-        })
+        let times = Self::from_fn(|pass| ms(pass.scope()));
+        Pass::ALL
+            .iter()
+            .all(|&pass| !pass.every_frame() || times.ran(pass).is_some())
+            .then_some(times)
     }
 }
 
 impl fmt::Display for PassTimes {
-    /// The passes' GPU milliseconds, leaving out the optional passes in frames without
-    /// them: `G-buffer 1.20, binning 0.31, lighting 5.02, present 0.40 ms`.
+    /// The GPU milliseconds of the passes the frame ran:
+    /// `G-buffer 1.20, binning 0.31, lighting 5.02, present 0.40 ms`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "G-buffer {:.2}", self.gbuffer_ms)?;
-        if self.binning_ms > 0.0 {
-            write!(f, ", binning {:.2}", self.binning_ms)?;
+        for (i, (pass, ms)) in self.iter().enumerate() {
+            let separator = if i == 0 { "" } else { ", " };
+            write!(f, "{separator}{} {ms:.2}", pass.title())?;
         }
-        if self.clusters_ms > 0.0 {
-            write!(f, ", clusters {:.2}", self.clusters_ms)?;
-        }
-        write!(f, ", lighting {:.2}", self.lighting_ms)?;
-        if self.transparent_ms > 0.0 {
-            write!(f, ", transparent {:.2}", self.transparent_ms)?;
-        }
-        if self.markers_ms > 0.0 {
-            write!(f, ", markers {:.2}", self.markers_ms)?;
-        }
-        write!(f, ", present {:.2} ms", self.present_ms)
+        write!(f, " ms")
     }
 }
 
@@ -237,27 +284,26 @@ mod tests {
 
     #[test]
     fn pass_times_name_the_passes_that_ran() {
-        let times = PassTimes {
-            gbuffer_ms: 1.2,
-            binning_ms: 0.0,
-            clusters_ms: 0.0,
-            lighting_ms: 5.024,
-            transparent_ms: 0.0,
-            present_ms: 0.4,
-            markers_ms: 0.25,
-        };
+        let times = PassTimes::from_fn(|pass| match pass {
+            Pass::GBuffer => Some(1.2),
+            Pass::Lighting => Some(5.024),
+            Pass::Present => Some(0.4),
+            Pass::Markers => Some(0.25),
+            _ => None,
+        });
         assert_eq!(
             times.to_string(),
-            "G-buffer 1.20, lighting 5.02, markers 0.25, present 0.40 ms"
+            "G-buffer 1.20, lighting 5.02, light markers 0.25, present 0.40 ms"
         );
-        let glass = PassTimes {
-            transparent_ms: 0.5,
-            ..times
-        };
+        let glass = PassTimes::from_fn(|pass| match pass {
+            Pass::Transparent => Some(0.5),
+            _ => times.ran(pass),
+        });
         assert_eq!(
             glass.to_string(),
-            "G-buffer 1.20, lighting 5.02, transparent 0.50, markers 0.25, present 0.40 ms"
+            "G-buffer 1.20, lighting 5.02, transparent 0.50, light markers 0.25, present 0.40 ms"
         );
+        assert!((glass.total_ms() - 7.374).abs() < 1e-9);
     }
 
     #[test]

@@ -3,15 +3,16 @@
 //! (every light in brute force), depth-tested against the G-buffer's depth without writing it.
 //! At four samples the draws go into a multisampled layer, resolved and then composited.
 
-use crate::render::clusters::ClusterLists;
 use crate::render::config::{Msaa, ShadingMode};
-use crate::render::frame::FrameContext;
+use crate::render::frame::{FrameContext, FramePass};
 use crate::render::gbuffer::scene_pipeline;
 use crate::render::gpu_scene::GpuScene;
 use crate::render::layout::{texture_entry, SceneLayouts};
+use crate::render::pipelines::{fullscreen_pipeline, pipeline_layout};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{self, Target};
-use crate::render::timing::scope;
+use crate::render::timing::Pass;
+use crate::render::view::ViewBindings;
 use crate::scene::Camera;
 
 /// Premultiplied "over": `source + destination * (1 - source alpha)`.
@@ -44,25 +45,23 @@ pub struct TransparentPass {
 }
 
 impl TransparentPass {
-    /// Group 0 is the frame, group 1 the scene's instances, materials and lights, group 2 each
-    /// material, group 3 the cluster lists with the binning masks.
+    /// Group 0 is the view (lights, binning masks, cluster lists), group 1 the scene's
+    /// instances and materials, group 2 each material.
     pub fn new(
         device: &wgpu::Device,
-        frame_layout: &wgpu::BindGroupLayout,
+        view: &ViewBindings,
         scene_layouts: &SceneLayouts,
-        clusters: &ClusterLists,
         msaa: Msaa,
     ) -> Self {
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("TransparentPass::pipeline_layout"),
-            bind_group_layouts: &[
-                Some(frame_layout),
-                Some(&scene_layouts.instances),
-                Some(&scene_layouts.material),
-                Some(&clusters.read_layout),
+        let layout = pipeline_layout(
+            device,
+            "TransparentPass::pipeline_layout",
+            &[
+                &view.layout,
+                &scene_layouts.instances,
+                &scene_layouts.material,
             ],
-            immediate_size: 0,
-        });
+        );
         // At one sample the draws blend straight into the HDR image, whose alpha holds the
         // samples the lighting pass shaded; the four-sample layer keeps its coverage in alpha.
         let write_mask = match msaa {
@@ -96,7 +95,7 @@ impl TransparentPass {
             entries: &[texture_entry(3, wgpu::ShaderStages::FRAGMENT, false)],
         });
         let composite =
-            (msaa == Msaa::X4).then(|| composite_pipeline(device, frame_layout, &composite_layout));
+            (msaa == Msaa::X4).then(|| composite_pipeline(device, view, &composite_layout));
         Self {
             msaa,
             tiled: pipeline(ShadingMode::Tiled),
@@ -173,9 +172,19 @@ impl TransparentPass {
             group,
         }
     }
+}
+
+impl FramePass for TransparentPass {
+    fn pass(&self) -> Pass {
+        Pass::Transparent
+    }
+
+    fn runs(&self, _frame: &FrameContext) -> bool {
+        !self.order.is_empty()
+    }
 
     /// Draws the sorted transparent draws over the HDR image (nothing without them).
-    pub fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
+    fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         if self.order.is_empty() {
             return;
         }
@@ -195,7 +204,7 @@ impl TransparentPass {
             None => load_hdr(&targets.hdr.view),
         };
         let desc = wgpu::RenderPassDescriptor {
-            label: Some(scope::TRANSPARENT),
+            label: Some(Pass::Transparent.scope()),
             color_attachments: &[Some(colour)],
             // Tested against, never written: read-only.
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -213,16 +222,15 @@ impl TransparentPass {
                 ShadingMode::Tiled => &self.tiled,
                 ShadingMode::BruteForce => &self.brute_force,
             });
-            pass.set_bind_group(0, frame.frame, &[]);
+            pass.set_bind_group(0, frame.view, &[]);
             pass.set_bind_group(1, &scene.scene_bind_group, &[]);
-            pass.set_bind_group(3, frame.clusters.read_group(), &[]);
             for &(_, i) in &self.order {
                 scene.record(pass, &scene.transparent_draws[i]);
             }
         });
         if let (Some(layer), Some(composite)) = (layer, &self.composite) {
             let desc = wgpu::RenderPassDescriptor {
-                label: Some(scope::TRANSPARENT),
+                label: Some(Pass::Transparent.scope()),
                 color_attachments: &[Some(load_hdr(&targets.hdr.view))],
                 depth_stencil_attachment: None,
                 timestamp_writes: None,
@@ -231,7 +239,7 @@ impl TransparentPass {
             };
             frame.render_pass(encoder, desc, |pass| {
                 pass.set_pipeline(composite);
-                pass.set_bind_group(0, frame.frame, &[]);
+                pass.set_bind_group(0, frame.view, &[]);
                 pass.set_bind_group(1, &layer.group, &[]);
                 pass.draw(0..3, 0..1);
             });
@@ -256,44 +264,32 @@ fn load_hdr(view: &wgpu::TextureView) -> wgpu::RenderPassColorAttachment<'_> {
 /// the HDR image's colour (its alpha keeps the lighting pass's sample counts).
 fn composite_pipeline(
     device: &wgpu::Device,
-    frame_layout: &wgpu::BindGroupLayout,
+    view: &ViewBindings,
     composite_layout: &wgpu::BindGroupLayout,
 ) -> wgpu::RenderPipeline {
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("TransparentPass::composite_pipeline_layout"),
-        bind_group_layouts: &[Some(frame_layout), Some(composite_layout)],
-        immediate_size: 0,
-    });
+    let layout = pipeline_layout(
+        device,
+        "TransparentPass::composite_pipeline_layout",
+        &[&view.layout, composite_layout],
+    );
     let module = ShaderVariant::Transparent {
         mode: ShadingMode::Tiled,
     }
     .create_module(device);
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("TransparentPass::composite"),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_fullscreen"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: Default::default(),
-        depth_stencil: None,
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_composite"),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: targets::HDR_FORMAT,
-                blend: Some(wgpu::BlendState {
-                    color: OVER,
-                    alpha: OVER,
-                }),
-                write_mask: wgpu::ColorWrites::COLOR,
-            })],
+    let target = wgpu::ColorTargetState {
+        format: targets::HDR_FORMAT,
+        blend: Some(wgpu::BlendState {
+            color: OVER,
+            alpha: OVER,
         }),
-        multiview_mask: None,
-        cache: None,
-    })
+        write_mask: wgpu::ColorWrites::COLOR,
+    };
+    fullscreen_pipeline(
+        device,
+        "TransparentPass::composite",
+        &layout,
+        &module,
+        "fs_composite",
+        target,
+    )
 }

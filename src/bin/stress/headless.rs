@@ -1,14 +1,16 @@
 //! Headless stress runs: N animated frames offscreen, then a table of per-pass GPU times,
 //! frame time, light-update time and lights per tile, optionally as JSON.
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use serde::Serialize;
 use tilelight::cli;
 use tilelight::gpu::GpuContext;
+use tilelight::render::timing::Pass;
 use tilelight::render::{
-    Culling, GpuScene, GpuTimer, OffscreenTarget, PassTimes, RenderOptions, Renderer,
-    RendererConfig, ShadingMode, Spread, OFFSCREEN_FORMAT,
+    GpuScene, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
+    Spread, OFFSCREEN_FORMAT,
 };
 
 use crate::{stage, update_lights, Args, FramePacer};
@@ -27,17 +29,10 @@ struct Report {
     frames: u64,
     /// "gpu timestamps", or "cpu wall time" where the adapter has no timestamp queries.
     timing_source: &'static str,
-    gbuffer_ms: Option<Spread>,
-    /// The light-binning pre-pass, when it runs.
-    binning_ms: Option<Spread>,
-    /// The cluster pass, when it runs (clustered culling, or tiled shading with glass).
-    clusters_ms: Option<Spread>,
-    lighting_ms: Option<Spread>,
-    /// The transparent pass, when the scene has alpha-blended draws.
-    transparent_ms: Option<Spread>,
-    present_ms: Option<Spread>,
-    /// The light markers, when drawn.
-    markers_ms: Option<Spread>,
+    /// `<pass>_ms` for every pass the frames ran (`Pass::key`), in GPU milliseconds; the
+    /// passes of every frame are null without timestamps.
+    #[serde(flatten)]
+    passes: BTreeMap<String, Option<Spread>>,
     frame_ms: Spread,
     light_update_ms: Spread,
     lights_per_tile_mean: f64,
@@ -143,11 +138,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     gpu.finish()?;
 
     let (mean, max) = stats.mean_max();
-    let tiled = options.mode == ShadingMode::Tiled;
-    let glass = !gpu_scene.transparent_draws.is_empty();
-    let pick = |f: fn(&PassTimes) -> f64| {
-        (!pass_times.is_empty()).then(|| Spread::of(pass_times.iter().map(f).collect()))
-    };
+    let passes = Pass::ALL
+        .into_iter()
+        .filter_map(|pass| {
+            let times: Vec<f64> = pass_times.iter().filter_map(|t| t.ran(pass)).collect();
+            let spread = (!times.is_empty()).then(|| Spread::of(times));
+            (spread.is_some() || pass.every_frame()).then(|| (format!("{}_ms", pass.key()), spread))
+        })
+        .collect();
     let report = Report {
         adapter: gpu.adapter_summary(),
         scene: args.scene.clone(),
@@ -163,14 +161,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         } else {
             "gpu timestamps"
         },
-        gbuffer_ms: pick(|t| t.gbuffer_ms),
-        binning_ms: pick(|t| t.binning_ms).filter(|_| tiled && (options.culling.binned() || glass)),
-        clusters_ms: pick(|t| t.clusters_ms)
-            .filter(|_| tiled && (options.culling == Culling::Clustered || glass)),
-        lighting_ms: pick(|t| t.lighting_ms),
-        transparent_ms: pick(|t| t.transparent_ms).filter(|_| glass),
-        present_ms: pick(|t| t.present_ms),
-        markers_ms: pick(|t| t.markers_ms).filter(|_| options.show_lights),
+        passes,
         frame_ms: Spread::of(frame_ms),
         light_update_ms: Spread::of(update_ms),
         lights_per_tile_mean: mean,
@@ -203,21 +194,11 @@ fn print_table(r: &Report) {
         Some(s) => println!("{name:<22} {:>8.2}ms {:>8.2}ms", s.median, s.p95),
         None => println!("{name:<22} {:>10} {:>10}", "n/a", "n/a"),
     };
-    row("G-buffer (GPU)", r.gbuffer_ms);
-    if r.binning_ms.is_some() {
-        row("binning (GPU)", r.binning_ms);
+    for pass in Pass::ALL {
+        if let Some(&spread) = r.passes.get(&format!("{}_ms", pass.key())) {
+            row(&format!("{} (GPU)", pass.title()), spread);
+        }
     }
-    if r.clusters_ms.is_some() {
-        row("clusters (GPU)", r.clusters_ms);
-    }
-    row("lighting (GPU)", r.lighting_ms);
-    if r.transparent_ms.is_some() {
-        row("transparent (GPU)", r.transparent_ms);
-    }
-    if r.markers_ms.is_some() {
-        row("light markers (GPU)", r.markers_ms);
-    }
-    row("present (GPU)", r.present_ms);
     row("frame (wall)", Some(r.frame_ms));
     row("light update (CPU)", Some(r.light_update_ms));
     println!(

@@ -8,8 +8,10 @@ use std::str::FromStr;
 
 use anyhow::{anyhow, bail};
 use egui::{Color32, Pos2, Rect, Rgba, Sense, Stroke, Vec2};
-use tilelight::render::present::heat_colour;
-use tilelight::render::{Culling, DebugView, Msaa, PassTimes, RenderOptions, ShadingMode, Tonemap};
+use tilelight::render::constants::heat_colour;
+use tilelight::render::{
+    Culling, DebugView, Msaa, Pass, PassTimes, RenderOptions, ShadingMode, Tonemap,
+};
 use tilelight::scene::stage::Stage;
 use winit::window::Window;
 
@@ -307,36 +309,41 @@ fn choice<T: Copy + PartialEq>(
         });
 }
 
-/// Each pass's GPU milliseconds and the frame time over the last frames, on one scale.
+/// Line colours of the passes, in `Pass::ALL` order (a pass past the end takes them again).
+const PASS_COLOURS: [Color32; 7] = [
+    Color32::from_rgb(200, 120, 255),
+    Color32::from_rgb(150, 90, 200),
+    Color32::from_rgb(90, 160, 255),
+    Color32::from_rgb(255, 170, 40),
+    Color32::from_rgb(80, 220, 220),
+    Color32::from_rgb(120, 220, 120),
+    Color32::from_rgb(255, 90, 90),
+];
+
+/// Each pass's GPU milliseconds and the frame time over the last frames, on one scale: the
+/// frame first, then every pass of the pass list.
 fn plot(ui: &mut egui::Ui, history: &VecDeque<Sample>) {
-    type Series = (&'static str, Color32, fn(&Sample) -> Option<f64>);
-    let series: [Series; 8] = [
-        ("frame", Color32::WHITE, |s| Some(s.frame_ms)),
-        ("G-buffer", Color32::from_rgb(90, 160, 255), |s| {
-            s.times.map(|t| t.gbuffer_ms)
-        }),
-        ("binning", Color32::from_rgb(200, 120, 255), |s| {
-            s.times.map(|t| t.binning_ms)
-        }),
-        ("clusters", Color32::from_rgb(150, 90, 200), |s| {
-            s.times.map(|t| t.clusters_ms)
-        }),
-        ("lighting", Color32::from_rgb(255, 170, 40), |s| {
-            s.times.map(|t| t.lighting_ms)
-        }),
-        ("transparent", Color32::from_rgb(80, 220, 220), |s| {
-            s.times.map(|t| t.transparent_ms)
-        }),
-        ("markers", Color32::from_rgb(120, 220, 120), |s| {
-            s.times.map(|t| t.markers_ms)
-        }),
-        ("present", Color32::from_rgb(255, 90, 90), |s| {
-            s.times.map(|t| t.present_ms)
-        }),
-    ];
+    let value = |s: &Sample, pass: Option<Pass>| match pass {
+        None => Some(s.frame_ms),
+        Some(pass) => s.times.map(|t| t.ms(pass)),
+    };
+    let series: Vec<(&str, Color32, Option<Pass>)> =
+        std::iter::once(("frame", Color32::WHITE, None))
+            .chain(Pass::ALL.into_iter().enumerate().map(|(i, pass)| {
+                (
+                    pass.title(),
+                    PASS_COLOURS[i % PASS_COLOURS.len()],
+                    Some(pass),
+                )
+            }))
+            .collect();
     let top = history
         .iter()
-        .flat_map(|s| series.iter().filter_map(|(_, _, value)| value(s)))
+        .flat_map(|s| {
+            series
+                .iter()
+                .filter_map(move |&(_, _, pass)| value(s, pass))
+        })
         .fold(1.0f64, f64::max);
     let (response, painter) = ui.allocate_painter(Vec2::new(300.0, 100.0), Sense::hover());
     let rect = response.rect;
@@ -347,25 +354,25 @@ fn plot(ui: &mut egui::Ui, history: &VecDeque<Sample>) {
             rect.bottom() - rect.height() * (ms / top) as f32,
         )
     };
-    for (_, colour, value) in &series {
+    for &(_, colour, pass) in &series {
         let points: Vec<Pos2> = history
             .iter()
             .enumerate()
-            .filter_map(|(i, s)| Some(point(i, value(s)?)))
+            .filter_map(|(i, s)| Some(point(i, value(s, pass)?)))
             .collect();
         if points.len() > 1 {
-            painter.line(points, Stroke::new(1.5, *colour));
+            painter.line(points, Stroke::new(1.5, colour));
         }
     }
     ui.horizontal_wrapped(|ui| {
         ui.label(format!("0 to {top:.1} ms:"));
         let latest = history.back();
-        for (name, colour, value) in &series {
-            let text = match latest.and_then(value) {
+        for &(name, colour, pass) in &series {
+            let text = match latest.and_then(|s| value(s, pass)) {
                 Some(ms) => format!("{name} {ms:.2}"),
                 None => format!("{name} n/a"),
             };
-            ui.colored_label(*colour, text);
+            ui.colored_label(colour, text);
         }
     });
 }
