@@ -309,7 +309,11 @@ fn group_bindings(module: &Module, group: u32) -> Vec<(u32, String, bool)> {
         .filter_map(|(_, var)| {
             let binding = var.binding.as_ref().filter(|b| b.group == group)?;
             let storage = matches!(var.space, naga::AddressSpace::Storage { .. });
-            Some((binding.binding, var.name.clone().unwrap_or_default(), storage))
+            Some((
+                binding.binding,
+                var.name.clone().unwrap_or_default(),
+                storage,
+            ))
         })
         .collect();
     bindings.sort();

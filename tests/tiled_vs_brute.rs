@@ -96,7 +96,12 @@ fn tiled_equals_brute_force_for_every_tile_size() {
 fn tiled_output_is_identical_run_to_run() {
     let gpu = gpu();
     let scene = seeded_scene(7, 1500);
-    for (culling, msaa) in Culling::ALL.into_iter().zip([Msaa::X1, Msaa::X4, Msaa::X4]) {
+    let mut runs = 0;
+    for (culling, msaa) in Culling::ALL
+        .into_iter()
+        .flat_map(|c| Msaa::ALL.map(|m| (c, m)))
+    {
+        runs += 1;
         let first = tiled(&gpu, &scene, TileSize::Px16, culling, msaa);
         let second = tiled(&gpu, &scene, TileSize::Px16, culling, msaa);
         assert!(
@@ -107,6 +112,8 @@ fn tiled_output_is_identical_run_to_run() {
         );
         assert_eq!(first.tile_stats, second.tile_stats, "{}", culling.name());
     }
+    // Every culling variant at both sample counts.
+    assert_eq!(runs, Culling::ALL.len() * Msaa::ALL.len());
 }
 
 #[test]

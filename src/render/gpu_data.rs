@@ -9,7 +9,7 @@ use crate::render::constants::{CLUSTER_SLICES, LIGHT_DIRECTIONAL, LIGHT_POINT, L
 use crate::render::grids::BinningGrid;
 use crate::scene::{AlphaMode, Camera, Instance, Light, LightKind, Material, UvTransform};
 
-/// `FrameUniforms` of shaders/common.wgsl: the camera and its projection, the light count and
+/// `FrameUniforms` of shaders/view.wgsl: the camera and its projection, the light count and
 /// ambient, the present pass's settings, the viewport, and the frame's binning grid.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
@@ -110,7 +110,7 @@ const _: () = assert!(std::mem::size_of::<Vertex>() == 64);
 /// Bytes of light data per light on the GPU.
 pub const LIGHT_BYTES: u64 = std::mem::size_of::<GpuLight>() as u64;
 
-/// `GpuLight` of shaders/common.wgsl: 64 bytes a light.
+/// `GpuLight` of shaders/view.wgsl: 64 bytes a light.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuLight {
