@@ -396,7 +396,7 @@ fn measure(
         culling: config.culling.unwrap_or(Culling::Flat),
         ..Default::default()
     };
-    let binned = config.culling.is_some_and(Culling::binned);
+    let binned = config.culling.is_some_and(Culling::needs_binning);
     let grid = renderer.binning_grid(config.lights as u32);
     let mut frame = |timer: &mut GpuTimer| -> (PassTimes, f64) {
         let start = Instant::now();

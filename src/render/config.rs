@@ -89,11 +89,6 @@ impl TileSize {
         }
     }
 
-    /// Invocations per workgroup side.
-    pub fn group_size(self) -> u32 {
-        8
-    }
-
     /// Cells along a tile side.
     pub fn cells_per_side(self) -> u32 {
         self.pixels() / CELL_SIZE
@@ -183,9 +178,16 @@ impl Culling {
         }
     }
 
-    /// Whether the light-binning pre-pass runs (the cluster pass starts from its masks).
-    pub fn binned(self) -> bool {
+    /// Whether the light-binning pre-pass runs: every variant but flat (the cluster pass
+    /// starts from its masks).
+    pub fn needs_binning(self) -> bool {
         self != Self::Flat
+    }
+
+    /// Whether a tile's candidates are the lights binned into its coarse tile (`BINNED` in
+    /// the lighting pass's tiled variant).
+    pub fn tiles_read_masks(self) -> bool {
+        matches!(self, Self::Binned | Self::BinnedDepth)
     }
 
     /// The variant after this one, wrapping round.

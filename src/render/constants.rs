@@ -23,6 +23,10 @@ pub const CLUSTER_SLICES: u32 = 32;
 /// lights are a froxel's candidates.
 pub const CLUSTER_TILE: u32 = 32;
 
+/// Invocations along each side of a lighting-pass workgroup, one tile (`GROUP_SIZE`): 64 at
+/// every tile size, each invocation shading `TILE_SIZE / GROUP_SIZE` pixels a side.
+pub const LIGHTING_GROUP_SIZE: u32 = 8;
+
 /// Invocations of a cluster-pass workgroup of the count and fill steps, one a froxel
 /// (`CLUSTER_GROUP_SIZE`).
 pub const CLUSTER_GROUP_SIZE: u32 = 64;

@@ -39,7 +39,7 @@ impl FramePlan {
         // whatever the opaque surfaces' culling.
         let lists = tiled && (options.culling == Culling::Clustered || glass);
         Self {
-            bins: (tiled && options.culling.binned()) || lists,
+            bins: (tiled && options.culling.needs_binning()) || lists,
             lists,
         }
     }

@@ -53,13 +53,20 @@ impl LightingPass {
                 culling,
             };
             let module = variant.create_module(device);
-            // The shader writes every workgroup variable before reading it.
+            // One entry point a variant (lighting.wgsl).
+            let entry = match (mode, culling) {
+                (ShadingMode::BruteForce, _) => "brute_force",
+                (ShadingMode::Tiled, Culling::Clustered) => "clustered",
+                (ShadingMode::Tiled, _) => "tiled",
+            };
+            // The tiled variant writes every workgroup variable before reading it; the
+            // others have none.
             compute_pipeline(
                 device,
                 &variant.label(),
                 &layout,
                 &module,
-                "main",
+                entry,
                 WorkgroupMemory::WrittenFirst,
             )
         };

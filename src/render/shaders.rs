@@ -5,9 +5,10 @@
 use crate::render::config::{Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
 use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_GROUP_SIZE, CLUSTER_SLICES, CLUSTER_TILE, HEAT_STOPS,
-    LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, READBACK_GROUP_SIZE,
-    READBACK_VEC4S_PER_SAMPLE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+    LIGHTING_GROUP_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
+    READBACK_GROUP_SIZE, READBACK_VEC4S_PER_SAMPLE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
+use crate::render::targets::HDR_FORMAT;
 
 const VIEW: &str = include_str!("../../shaders/view.wgsl");
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
@@ -19,6 +20,10 @@ const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const GBUFFER_SAMPLES: &str = include_str!("../../shaders/gbuffer_samples.wgsl");
 const GBUFFER_READBACK: &str = include_str!("../../shaders/gbuffer_readback.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
+const LIGHTING_PIXELS: &str = include_str!("../../shaders/lighting_pixels.wgsl");
+const TILED_BOUNDS: &str = include_str!("../../shaders/tiled_bounds.wgsl");
+const TILED_CULLING: &str = include_str!("../../shaders/tiled_culling.wgsl");
+const TILED_SHADING: &str = include_str!("../../shaders/tiled_shading.wgsl");
 const BINNING: &str = include_str!("../../shaders/binning.wgsl");
 const FROXELS: &str = include_str!("../../shaders/froxels.wgsl");
 const CLUSTERS: &str = include_str!("../../shaders/clusters.wgsl");
@@ -162,7 +167,7 @@ impl ShaderVariant {
         match *self {
             Self::Lighting { tile, .. } => {
                 numbers.extend(tile_numbers(tile));
-                numbers.push(number("GROUP_SIZE", tile.group_size()));
+                numbers.push(number("GROUP_SIZE", LIGHTING_GROUP_SIZE));
             }
             Self::Present { tile, .. } => numbers.extend(tile_numbers(tile)),
             Self::GBuffer
@@ -244,11 +249,14 @@ impl ShaderVariant {
         }
         match *self {
             Self::GBuffer => [&prefix, VIEW, COMMON, SURFACE, GBUFFER].concat(),
-            Self::Lighting { mode, culling, .. } => {
-                switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
-                switch(&mut prefix, "BINNED", culling.binned());
+            Self::Lighting { culling, .. } => {
+                switch(&mut prefix, "BINNED", culling.tiles_read_masks());
                 switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
-                switch(&mut prefix, "CLUSTERED", culling == Culling::Clustered);
+                // The lighting pass writes the HDR image as a storage texture of its format.
+                prefix.push_str(&format!(
+                    "alias HdrOutput = texture_storage_2d<{}, write>;\n",
+                    wgsl_texel_format(HDR_FORMAT)
+                ));
                 [
                     &prefix,
                     VIEW,
@@ -258,6 +266,10 @@ impl ShaderVariant {
                     LIGHTING_EQUATIONS,
                     FROXEL_LIGHTS,
                     TILE_STATS,
+                    LIGHTING_PIXELS,
+                    TILED_BOUNDS,
+                    TILED_CULLING,
+                    TILED_SHADING,
                     LIGHTING,
                 ]
                 .concat()
@@ -311,6 +323,15 @@ impl ShaderVariant {
             label: Some(&self.label()),
             source: wgpu::ShaderSource::Wgsl(self.source().into()),
         })
+    }
+}
+
+/// A storage texture format's WGSL name.
+fn wgsl_texel_format(format: wgpu::TextureFormat) -> &'static str {
+    match format {
+        wgpu::TextureFormat::Rgba16Float => "rgba16float",
+        wgpu::TextureFormat::Rgba32Float => "rgba32float",
+        other => unreachable!("no storage texture of {other:?} is written"),
     }
 }
 

@@ -1,0 +1,106 @@
+// lighting_pixels.wgsl — what every lighting variant (lighting.wgsl) shares: a workgroup's
+// pixels (an 8x8 workgroup per tile, SPAN x SPAN pixels an invocation, numbered cell by cell),
+// the G-buffer samples read as surfaces, the edge test, the tonemap-aware resolve of an edge
+// pixel's samples, and the pass's outputs (the HDR image and the tile statistics).
+
+const SPAN: u32 = TILE_SIZE / GROUP_SIZE;
+
+const PIXELS: u32 = SPAN * SPAN;
+
+const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
+
+// Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile;
+// CELLS_PER_SIDE and cell_of are in tile_stats.wgsl).
+const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
+
+const INVOCATIONS_PER_CELL: u32 = INVOCATIONS / CELLS;
+
+const BLOCKS_PER_CELL_SIDE: u32 = CELL_SIZE / SPAN;
+
+// The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl). HdrOutput, the HDR image's
+// storage-texture type, comes from the prefix (the format is the renderer's HDR format).
+@group(1) @binding(4) var hdr_output: HdrOutput;
+
+// Per-tile culling statistics (tile_stats.wgsl), for benchmarks and the heatmap. Atomic for
+// the clustered variant, whose invocations take the maximum of their lists without a barrier.
+@group(1) @binding(5) var<storage, read_write> tile_stats: array<atomic<u32>>;
+
+// Sample s of the G-buffer at `coord` as a surface; `valid` is false off screen and for
+// background (which is neither bounded nor shaded).
+struct Texel {
+    surface: Surface,
+    // The view distance (CLUSTERED finds the froxel by it).
+    distance: f32,
+    valid: bool,
+}
+
+// The G-buffer point of sample s at `coord` in world and view space, for the bounds.
+struct Point {
+    world: vec3<f32>,
+    view: vec3<f32>,
+    valid: bool,
+}
+
+fn load_point(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Point {
+    var point = Point(vec3<f32>(0.0), vec3<f32>(0.0), false);
+    if all(coord < size) {
+        let p = load_gbuffer_point(coord, s);
+        point = Point(p.world, p.view, p.valid);
+    }
+    return point;
+}
+
+fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Texel {
+    var texel: Texel;
+    texel.valid = false;
+    if all(coord < size) {
+        let point = load_gbuffer_point(coord, s);
+        texel.valid = point.valid;
+        texel.distance = -point.view.z;
+        if texel.valid {
+            let normal = textureLoad(gbuffer_normal, coord, s);
+            let albedo = textureLoad(gbuffer_albedo, coord, s);
+            let p = point.world;
+            texel.surface = Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb, albedo.a, normal.w);
+        }
+    }
+    return texel;
+}
+
+// Whether pixel `coord` is an edge pixel of the frame (false off screen).
+fn is_edge(coord: vec2<u32>, size: vec2<u32>) -> bool {
+    return all(coord < size) && is_edge_pixel(coord);
+}
+
+// The radiance of a shaded sample: ambient plus the lights' sum; none for background.
+fn sample_color(texel: Texel, total: vec3<f32>) -> vec3<f32> {
+    return select(vec3<f32>(0.0), ambient_term(frame.ambient, texel.surface) + total, texel.valid);
+}
+
+// Adds a sample's colour to an edge pixel's resolve: rgb the weighted sum, w the weights.
+// The weight 1 / (1 + luminance) is the tonemap-aware one (Karis): the mean of c / (1 + l(c))
+// is what a Reinhard-like tonemap sees, so an edge against a bright light does not alias
+// again after the tonemap.
+fn resolve_add(sum: vec4<f32>, color: vec3<f32>) -> vec4<f32> {
+    let weight = 1.0 / (1.0 + dot(color, vec3<f32>(0.2126, 0.7152, 0.0722)));
+    return sum + vec4<f32>(color * weight, weight);
+}
+
+// Pixel k of invocation `index`. An invocation has a SPAN x SPAN block of neighbours in one
+// cell, so it bounds its pixels itself before the workgroup atomics; and invocations are
+// numbered cell by cell, so consecutive ones (a SIMD group, a warp) share a cell and walk
+// the same light list in step.
+fn pixel_coord(group: vec3<u32>, index: u32, k: u32) -> vec2<u32> {
+    let cell = index / INVOCATIONS_PER_CELL;
+    let block = index % INVOCATIONS_PER_CELL;
+    let cell_origin = vec2<u32>(cell % CELLS_PER_SIDE, cell / CELLS_PER_SIDE) * CELL_SIZE;
+    let block_origin = vec2<u32>(block % BLOCKS_PER_CELL_SIDE, block / BLOCKS_PER_CELL_SIDE) * SPAN;
+    return group.xy * TILE_SIZE + cell_origin + block_origin + vec2<u32>(k % SPAN, k / SPAN);
+}
+
+// Writes a pixel's radiance and the samples it shaded.
+fn write_pixel(coord: vec2<u32>, size: vec2<u32>, color: vec3<f32>, samples: u32) {
+    if all(coord < size) {
+        textureStore(hdr_output, coord, vec4<f32>(color, f32(samples)));
+    }
+}
