@@ -60,7 +60,7 @@ pub use view::{ViewBinding, ViewBindings, VIEW_GROUP};
 use gpu_data::FrameUniforms;
 use view::ViewBuffers;
 
-/// The passes, the frame's targets and uniforms, and the light-binning masks.
+/// The passes (each owning what it alone writes), the frame's targets and the view group.
 pub struct Renderer {
     device: wgpu::Device,
     config: RendererConfig,
@@ -226,11 +226,11 @@ impl Renderer {
         queue.write_buffer(&self.view.uniforms, 0, bytemuck::bytes_of(&uniforms));
         self.view.prepare(
             &self.device,
-            &ViewBuffers {
-                lights: scene.lights_buffer().clone(),
-                coarse_masks: masks.buffer.clone(),
-                cluster_offsets: self.clusters.lists.offsets.clone(),
-                cluster_indices: self.clusters.lists.indices.clone(),
+            ViewBuffers {
+                lights: scene.lights_buffer(),
+                coarse_masks: &masks.buffer,
+                cluster_offsets: &self.clusters.lists.offsets,
+                cluster_indices: &self.clusters.lists.indices,
             },
         );
         let frame = FrameContext {

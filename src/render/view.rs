@@ -70,12 +70,27 @@ impl ViewBinding {
 }
 
 /// The buffers a view group binds besides the frame uniforms.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) struct ViewBuffers {
-    pub lights: wgpu::Buffer,
-    pub coarse_masks: wgpu::Buffer,
-    pub cluster_offsets: wgpu::Buffer,
-    pub cluster_indices: wgpu::Buffer,
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct ViewBuffers<'a> {
+    pub lights: &'a wgpu::Buffer,
+    pub coarse_masks: &'a wgpu::Buffer,
+    pub cluster_offsets: &'a wgpu::Buffer,
+    pub cluster_indices: &'a wgpu::Buffer,
+}
+
+impl<'a> ViewBuffers<'a> {
+    fn as_array(self) -> [&'a wgpu::Buffer; 4] {
+        [
+            self.lights,
+            self.coarse_masks,
+            self.cluster_offsets,
+            self.cluster_indices,
+        ]
+    }
+
+    fn cloned(self) -> [wgpu::Buffer; 4] {
+        self.as_array().map(Clone::clone)
+    }
 }
 
 /// The owner of the view group: its layout, the frame-uniform buffer and two groups over the
@@ -87,7 +102,8 @@ pub struct ViewBindings {
     pub(crate) layout: wgpu::BindGroupLayout,
     pub(crate) uniforms: wgpu::Buffer,
     placeholder: wgpu::Buffer,
-    bound: ViewBuffers,
+    /// What the groups bind now: lights, masks, offsets, indices.
+    bound: [wgpu::Buffer; 4],
     shading: wgpu::BindGroup,
     culling: wgpu::BindGroup,
 }
@@ -111,13 +127,14 @@ impl ViewBindings {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
-        let bound = ViewBuffers {
-            lights: placeholder.clone(),
-            coarse_masks: placeholder.clone(),
-            cluster_offsets: placeholder.clone(),
-            cluster_indices: placeholder.clone(),
+        let unbound = ViewBuffers {
+            lights: &placeholder,
+            coarse_masks: &placeholder,
+            cluster_offsets: &placeholder,
+            cluster_indices: &placeholder,
         };
-        let (shading, culling) = Self::bind(device, &layout, &uniforms, &placeholder, &bound);
+        let (shading, culling) = Self::bind(device, &layout, &uniforms, &placeholder, unbound);
+        let bound = unbound.cloned();
         Self {
             layout,
             uniforms,
@@ -128,17 +145,23 @@ impl ViewBindings {
         }
     }
 
-    /// Binds `buffers`, unless they are what the groups bind already.
-    pub(crate) fn prepare(&mut self, device: &wgpu::Device, buffers: &ViewBuffers) {
-        if *buffers != self.bound {
-            self.bound = buffers.clone();
+    /// Binds `buffers`, unless they are what the groups bind already (no GPU object is made
+    /// then).
+    pub(crate) fn prepare(&mut self, device: &wgpu::Device, buffers: ViewBuffers) {
+        let same = buffers
+            .as_array()
+            .iter()
+            .zip(&self.bound)
+            .all(|(a, b)| *a == b);
+        if !same {
             (self.shading, self.culling) = Self::bind(
                 device,
                 &self.layout,
                 &self.uniforms,
                 &self.placeholder,
-                &self.bound,
+                buffers,
             );
+            self.bound = buffers.cloned();
         }
     }
 
@@ -158,7 +181,7 @@ impl ViewBindings {
         layout: &wgpu::BindGroupLayout,
         uniforms: &wgpu::Buffer,
         placeholder: &wgpu::Buffer,
-        bound: &ViewBuffers,
+        bound: ViewBuffers,
     ) -> (wgpu::BindGroup, wgpu::BindGroup) {
         let group =
             |label, masks: &wgpu::Buffer, offsets: &wgpu::Buffer, indices: &wgpu::Buffer| {
@@ -181,9 +204,9 @@ impl ViewBindings {
         (
             group(
                 "ViewBindings::shading",
-                &bound.coarse_masks,
-                &bound.cluster_offsets,
-                &bound.cluster_indices,
+                bound.coarse_masks,
+                bound.cluster_offsets,
+                bound.cluster_indices,
             ),
             group(
                 "ViewBindings::culling",
