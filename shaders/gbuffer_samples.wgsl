@@ -1,17 +1,13 @@
 // gbuffer_samples.wgsl — the G-buffer as its readers see it (lighting, present, markers,
-// readback): bound at group 1, bindings 0-3, read one sample at a time, with each sample's
-// world position rebuilt from its depth and the test of whether a pixel's samples hold one
-// surface or an edge.
+// readback): read one sample at a time, with each sample's world position rebuilt from its
+// depth and the test of whether a pixel's samples hold one surface or an edge.
 //
-// The loader prefixes SAMPLES (1 or 4), SAMPLE_OFFSETS and the aliases GBufferColour and
-// GBufferDepth: texture_2d<f32> and texture_depth_2d at one sample, their multisampled forms
-// at four. textureLoad's last argument is the mip level of the first and the sample of the second, so
-// `textureLoad(t, coord, s)` reads sample s of either (s = 0, level 0, at one sample).
-
-@group(1) @binding(0) var gbuffer_depth: GBufferDepth;
-@group(1) @binding(1) var gbuffer_normal: GBufferColour;
-@group(1) @binding(2) var gbuffer_albedo: GBufferColour;
-@group(1) @binding(3) var gbuffer_surface: GBufferColour;
+// The loader prefixes the G-buffer's bindings (group 1: gbuffer_depth, gbuffer_normal,
+// gbuffer_albedo, gbuffer_surface, from `targets::GBUFFER_PLANES`), SAMPLES (1 or 4), SAMPLE_OFFSETS
+// and the aliases GBufferColour and GBufferDepth: texture_2d<f32> and texture_depth_2d at one
+// sample, their multisampled forms at four. textureLoad's last argument is the mip level of
+// the first and the sample of the second, so `textureLoad(t, coord, s)` reads sample s of
+// either (s = 0, level 0, at one sample).
 
 // Two samples hold one surface when their normals are within this angle (8 degrees, the
 // threshold of Lauritzen's tiled deferred MSAA)...

@@ -5,6 +5,7 @@
 use naga::{valid, Module, TypeInner};
 use tilelight::render::gpu_data::{FrameUniforms, GpuLight, InstanceData, MaterialData, Vertex};
 use tilelight::render::shaders::{ShaderVariant, SharedNumber};
+use tilelight::render::targets::GBUFFER_PLANES;
 use tilelight::render::{TileSize, ViewBinding, VIEW_GROUP};
 
 fn parse(variant: &ShaderVariant) -> Result<Module, String> {
@@ -383,4 +384,61 @@ fn only_view_wgsl_declares_the_view_group() {
     declaring.sort();
     // The mip-chain pass is no pass of a frame: its one group is its source texture.
     assert_eq!(declaring, ["mipmap.wgsl", "view.wgsl"]);
+}
+
+/// The G-buffer pass writes one output a colour plane of `targets::GBUFFER_PLANES`, at locations 0..
+/// in its order, each with the plane's channel count, and every reader's module declares the
+/// planes at group 1 in that order.
+#[test]
+fn the_gbuffer_pass_and_its_readers_follow_the_gbuffer_descriptor() {
+    let module = parse(&ShaderVariant::GBuffer).unwrap();
+    let fs = module
+        .entry_points
+        .iter()
+        .find(|e| e.name == "fs_main")
+        .expect("fs_main");
+    let ty = fs.function.result.as_ref().expect("a result").ty;
+    let TypeInner::Struct { members, .. } = &module.types[ty].inner else {
+        panic!("fs_main returns a struct");
+    };
+    let outputs: Vec<(u32, u32)> = members
+        .iter()
+        .map(|m| {
+            let Some(naga::Binding::Location { location, .. }) = m.binding else {
+                panic!("{:?} has no location", m.name);
+            };
+            let channels = match module.types[m.ty].inner {
+                TypeInner::Scalar(_) => 1,
+                TypeInner::Vector { size, .. } => size as u32,
+                ref other => panic!("{other:?}"),
+            };
+            (location, channels)
+        })
+        .collect();
+    let planes: Vec<(u32, u32)> = GBUFFER_PLANES[1..]
+        .iter()
+        .enumerate()
+        .map(|(i, plane)| (i as u32, plane.format.components() as u32))
+        .collect();
+    assert_eq!(outputs, planes);
+    let names: Vec<(u32, String)> = GBUFFER_PLANES
+        .iter()
+        .enumerate()
+        .map(|(i, plane)| (i as u32, format!("gbuffer_{}", plane.name)))
+        .collect();
+    let mut readers = 0;
+    for variant in ShaderVariant::all() {
+        let module = parse(&variant).unwrap();
+        let declared: Vec<(u32, String)> = group_bindings(&module, 1)
+            .into_iter()
+            .filter(|(_, name, _)| name.starts_with("gbuffer_"))
+            .map(|(binding, name, _)| (binding, name))
+            .collect();
+        if !declared.is_empty() {
+            assert_eq!(declared, names, "{}", variant.label());
+            readers += 1;
+        }
+    }
+    // The lighting, present, marker and readback variants.
+    assert!(readers > 20, "{readers} readers");
 }

@@ -41,11 +41,10 @@ impl GBufferPass {
                 write_mask: wgpu::ColorWrites::ALL,
             })
         };
-        let targets = [
-            color(targets::NORMAL_FORMAT),
-            color(targets::ALBEDO_FORMAT),
-            color(targets::SURFACE_FORMAT),
-        ];
+        let targets: Vec<_> = targets::GBUFFER_PLANES[1..]
+            .iter()
+            .map(|plane| color(plane.format))
+            .collect();
         let pipeline = scene_pipeline(
             device,
             "GBufferPass::pipeline",
@@ -78,15 +77,16 @@ impl FramePass for GBufferPass {
             })
         };
         let targets = frame.targets;
+        let colours: Vec<_> = targets
+            .gbuffer_colours()
+            .iter()
+            .map(|t| clear(&t.view))
+            .collect();
         let desc = wgpu::RenderPassDescriptor {
             label: Some(Pass::GBuffer.scope()),
-            color_attachments: &[
-                clear(&targets.normal.view),
-                clear(&targets.albedo.view),
-                clear(&targets.surface.view),
-            ],
+            color_attachments: &colours,
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth.view,
+                view: &targets.depth().view,
                 depth_ops: Some(wgpu::Operations {
                     // 1.0 marks background for every reader.
                     load: wgpu::LoadOp::Clear(1.0),

@@ -1,8 +1,6 @@
 //! Bind-group layouts shared between the passes and the uploaded scene, and the entry helpers
 //! every layout is built from. Group 0 of every pass is the view group (`view.rs`).
 
-use crate::render::config::Msaa;
-
 /// A layout entry for a 2D float texture (read with textureLoad unless `filterable`).
 pub(crate) fn texture_entry(
     binding: u32,
@@ -19,33 +17,6 @@ pub(crate) fn texture_entry(
         },
         count: None,
     }
-}
-
-/// The layout entries of the G-buffer at bindings `first`.. in `RenderTargets::gbuffer_views`
-/// order (depth, normal, albedo, surface), multisampled at 4 samples; read with textureLoad.
-pub(crate) fn gbuffer_entries(
-    first: u32,
-    visibility: wgpu::ShaderStages,
-    msaa: Msaa,
-) -> [wgpu::BindGroupLayoutEntry; 4] {
-    let multisampled = msaa != Msaa::X1;
-    let entry = |offset, sample_type| wgpu::BindGroupLayoutEntry {
-        binding: first + offset,
-        visibility,
-        ty: wgpu::BindingType::Texture {
-            sample_type,
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled,
-        },
-        count: None,
-    };
-    let colour = wgpu::TextureSampleType::Float { filterable: false };
-    [
-        entry(0, wgpu::TextureSampleType::Depth),
-        entry(1, colour),
-        entry(2, colour),
-        entry(3, colour),
-    ]
 }
 
 /// A layout entry for a filtering sampler of the fragment stage.

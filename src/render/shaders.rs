@@ -8,7 +8,7 @@ use crate::render::constants::{
     LIGHTING_GROUP_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
     READBACK_GROUP_SIZE, READBACK_VEC4S_PER_SAMPLE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
-use crate::render::targets::HDR_FORMAT;
+use crate::render::targets::{GBUFFER_PLANES, HDR_FORMAT};
 
 const VIEW: &str = include_str!("../../shaders/view.wgsl");
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
@@ -236,6 +236,18 @@ impl ShaderVariant {
             prefix.push_str(&format!(
                 "alias GBufferColour = {colour};\nalias GBufferDepth = {depth};\n"
             ));
+            // The G-buffer's planes at group 1, bindings 0.., as every reader binds them.
+            for (binding, plane) in GBUFFER_PLANES.iter().enumerate() {
+                let ty = if plane.format.is_depth_stencil_format() {
+                    "GBufferDepth"
+                } else {
+                    "GBufferColour"
+                };
+                prefix.push_str(&format!(
+                    "@group(1) @binding({binding}) var gbuffer_{}: {ty};\n",
+                    plane.name
+                ));
+            }
             let offsets: Vec<String> = msaa
                 .sample_offsets()
                 .iter()

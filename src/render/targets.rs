@@ -3,19 +3,49 @@
 
 use crate::error::{Error, Result};
 use crate::render::config::{Msaa, TileSize};
-use crate::render::layout::{gbuffer_entries, storage_entry, texture_entry};
+use crate::render::layout::{storage_entry, texture_entry};
 
-/// Depth, from which the shaders reconstruct each sample's world position (the inverse
-/// view-projection of the sample's point in the pixel at that depth); 1.0, the clear value,
-/// marks background. 32-bit float: positions need more than 16 or 24 bits give.
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// Unit normal (xyz) and specular intensity (w).
-pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// Linear albedo (rgb) and Phong shininess (a); 16-bit floats hold shininess up to 65504.
-pub const ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// The view depth of the drawn surface's plane at the pixel centre: the same in every sample
-/// a surface covers, so a pixel whose samples disagree here holds an edge.
-pub const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+/// One plane of the G-buffer: its name (`gbuffer_<name>` in WGSL, `GBufferPass::<name>` as a
+/// label) and its format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GBufferPlane {
+    pub name: &'static str,
+    pub format: wgpu::TextureFormat,
+}
+
+/// The G-buffer's layout, the one description that its textures, the G-buffer pass's
+/// attachments, every reader's layout entries and bindings (group 1, bindings 0.. in this
+/// order) and the WGSL declarations (emitted by the shader prefix) are made from. Depth comes
+/// first (the depth attachment); the colour planes follow at locations 0, 1, ... of the
+/// G-buffer pass's output (`GBufferOutput` in gbuffer.wgsl).
+pub const GBUFFER_PLANES: [GBufferPlane; 4] = [
+    // Depth, from which the shaders reconstruct each sample's world position (the inverse
+    // view-projection of the sample's point in the pixel at that depth); 1.0, the clear
+    // value, marks background. 32-bit float: positions need more than 16 or 24 bits give.
+    GBufferPlane {
+        name: "depth",
+        format: wgpu::TextureFormat::Depth32Float,
+    },
+    // Unit normal (xyz) and specular intensity (w).
+    GBufferPlane {
+        name: "normal",
+        format: wgpu::TextureFormat::Rgba16Float,
+    },
+    // Linear albedo (rgb) and Phong shininess (a); 16-bit floats hold shininess up to 65504.
+    GBufferPlane {
+        name: "albedo",
+        format: wgpu::TextureFormat::Rgba16Float,
+    },
+    // The view depth of the drawn surface's plane at the pixel centre: the same in every
+    // sample a surface covers, so a pixel whose samples disagree here holds an edge.
+    GBufferPlane {
+        name: "surface",
+        format: wgpu::TextureFormat::R32Float,
+    },
+];
+
+/// The depth plane's format (the G-buffer and transparent passes test against it).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = GBUFFER_PLANES[0].format;
 /// Linear HDR radiance written by the lighting pass.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
@@ -61,11 +91,8 @@ pub struct RenderTargets {
     pub tiles_x: u32,
     pub tiles_y: u32,
     pub msaa: Msaa,
-    /// The G-buffer, `msaa.samples()` samples a pixel.
-    pub depth: Target,
-    pub normal: Target,
-    pub albedo: Target,
-    pub surface: Target,
+    /// The G-buffer, `msaa.samples()` samples a pixel, in [`GBUFFER_PLANES`] order.
+    pub gbuffer: [Target; GBUFFER_PLANES.len()],
     /// The resolved lighting, one value a pixel: radiance in rgb, the samples shaded in alpha.
     pub hdr: Target,
     /// Culling statistics, `TileSize::stats_words` u32 a tile (see `TileStats`).
@@ -84,8 +111,17 @@ impl RenderTargets {
         // through a compute pass (`GBufferReadback`).
         let gbuffer = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
         let samples = msaa.samples();
-        let sampled =
-            |label, format| Target::new(device, label, (width, height), samples, format, gbuffer);
+        let plane = |plane: &GBufferPlane| {
+            let label = format!("GBufferPass::{}", plane.name);
+            Target::new(
+                device,
+                &label,
+                (width, height),
+                samples,
+                plane.format,
+                gbuffer,
+            )
+        };
         let tiles_x = width.div_ceil(tile.pixels());
         let tiles_y = height.div_ceil(tile.pixels());
         Ok(Self {
@@ -94,10 +130,7 @@ impl RenderTargets {
             tiles_x,
             tiles_y,
             msaa,
-            depth: sampled("GBufferPass::depth", DEPTH_FORMAT),
-            normal: sampled("GBufferPass::normal", NORMAL_FORMAT),
-            albedo: sampled("GBufferPass::albedo", ALBEDO_FORMAT),
-            surface: sampled("GBufferPass::surface", SURFACE_FORMAT),
+            gbuffer: GBUFFER_PLANES.each_ref().map(plane),
             hdr: Target::new(
                 device,
                 "LightingPass::hdr",
@@ -125,16 +158,24 @@ impl RenderTargets {
     /// the tile statistics: the G-buffer's bytes a sample times the samples, and the HDR image.
     pub fn bytes_per_pixel(msaa: Msaa) -> u64 {
         let bytes = |f: wgpu::TextureFormat| u64::from(f.block_copy_size(None).unwrap_or(4));
-        let gbuffer: u64 = [DEPTH_FORMAT, NORMAL_FORMAT, ALBEDO_FORMAT, SURFACE_FORMAT]
-            .into_iter()
-            .map(bytes)
-            .sum();
+        let gbuffer: u64 = GBUFFER_PLANES.iter().map(|plane| bytes(plane.format)).sum();
         gbuffer * u64::from(msaa.samples()) + bytes(HDR_FORMAT)
     }
 
-    /// The G-buffer views in the order every pass binds them: depth, normal, albedo, surface.
-    pub fn gbuffer_views(&self) -> [wgpu::BindingResource<'_>; 4] {
-        [&self.depth, &self.normal, &self.albedo, &self.surface]
+    /// The G-buffer's depth plane.
+    pub fn depth(&self) -> &Target {
+        &self.gbuffer[0]
+    }
+
+    /// The G-buffer's colour planes, in the G-buffer pass's output order.
+    pub fn gbuffer_colours(&self) -> &[Target] {
+        &self.gbuffer[1..]
+    }
+
+    /// The G-buffer views in the order every pass binds them ([`GBUFFER_PLANES`] order).
+    pub fn gbuffer_views(&self) -> [wgpu::BindingResource<'_>; GBUFFER_PLANES.len()] {
+        self.gbuffer
+            .each_ref()
             .map(|t| wgpu::BindingResource::TextureView(&t.view))
     }
 }
@@ -156,11 +197,37 @@ pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<()> 
     })
 }
 
+/// The layout entries of the G-buffer at bindings `first`.. in [`GBUFFER_PLANES`] order,
+/// multisampled at 4 samples; read with textureLoad.
+fn gbuffer_entries(
+    first: u32,
+    visibility: wgpu::ShaderStages,
+    msaa: Msaa,
+) -> Vec<wgpu::BindGroupLayoutEntry> {
+    (first..)
+        .zip(GBUFFER_PLANES)
+        .map(|(binding, plane)| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility,
+            ty: wgpu::BindingType::Texture {
+                sample_type: if plane.format.is_depth_stencil_format() {
+                    wgpu::TextureSampleType::Depth
+                } else {
+                    wgpu::TextureSampleType::Float { filterable: false }
+                },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: msaa != Msaa::X1,
+            },
+            count: None,
+        })
+        .collect()
+}
+
 /// A target a pass reads or writes through its group of targets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum TargetBinding {
-    /// The G-buffer: four bindings, in `RenderTargets::gbuffer_views` order (depth, normal,
-    /// albedo, surface), read with textureLoad (gbuffer_samples.wgsl declares them).
+    /// The G-buffer: a binding a plane, in [`GBUFFER_PLANES`] order, read with textureLoad (the
+    /// shader prefix declares them).
     GBuffer,
     /// The HDR image as a write-only storage texture.
     HdrOutput,

@@ -208,7 +208,7 @@ impl FramePass for TransparentPass {
             color_attachments: &[Some(colour)],
             // Tested against, never written: read-only.
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth.view,
+                view: &targets.depth().view,
                 depth_ops: None,
                 stencil_ops: None,
             }),
