@@ -29,7 +29,7 @@ const BLOCKS_PER_CELL_SIDE: u32 = CELL_SIZE / SPAN;
 // background (which is neither bounded nor shaded).
 struct Texel {
     surface: Surface,
-    // The view distance (CLUSTERED finds the froxel by it).
+    // The view distance (the clustered entry point finds the froxel by it).
     distance: f32,
     valid: bool,
 }
