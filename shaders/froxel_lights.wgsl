@@ -22,7 +22,7 @@ fn froxel_lights(f: u32, s: Surface, specular_tint: bool) -> FroxelLights {
     let fits = end <= arrayLength(&cluster_indices);
     var total = vec3<f32>(0.0);
     for (var j = start; j < select(start, end, fits); j++) {
-        total += light_contribution(lights[cluster_indices[j]], s, specular_tint);
+        total += shadowed_contribution(cluster_indices[j], s, specular_tint);
     }
     for (var w = 0u; w < select(frame.mask_words, 0u, fits); w++) {
         // In the loop, which runs only on this path: the coarse tile's divisions, done for
@@ -31,7 +31,7 @@ fn froxel_lights(f: u32, s: Surface, specular_tint: bool) -> FroxelLights {
         while bits != 0u {
             let i = w * 32u + countTrailingZeros(bits);
             bits &= bits - 1u;
-            total += light_contribution(lights[i], s, specular_tint);
+            total += shadowed_contribution(i, s, specular_tint);
         }
     }
     return FroxelLights(total, end - start);

@@ -36,7 +36,7 @@ fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32) -> vec3<f32> {
     var total = vec3<f32>(0.0);
     let count = select(0u, frame.light_count, texel.valid);
     for (var i = 0u; i < count; i++) {
-        total += light_contribution(lights[i], texel.surface, specular_tint);
+        total += shadowed_contribution(i, texel.surface, specular_tint);
     }
     return sample_color(texel, total);
 }

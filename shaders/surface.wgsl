@@ -1,57 +1,6 @@
-// surface.wgsl — what the G-buffer and transparent passes share: the instance and material
-// records (group 1), a material's textures (group 2), the vertex stage, and a material
-// evaluated at a fragment (its colour, alpha and perturbed normal, turned to the viewer on a
-// double-sided back face).
-
-struct InstanceData {
-    model: mat4x4<f32>,
-    // Inverse transpose of the model matrix, for normals under non-uniform scale.
-    normal_matrix: mat4x4<f32>,
-    material: u32,
-    // 1 when the transform mirrors (negative determinant): the winding of front faces flips,
-    // and so does the handedness of the tangent basis.
-    mirrored: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
-struct MaterialData {
-    base_color: vec3<f32>,
-    shininess: f32,
-    specular: f32,
-    double_sided: u32,
-    // Fragments whose alpha is below this are dropped (-1 for opaque materials).
-    alpha_cutoff: f32,
-    // glTF normalTexture.scale: multiplies the map's X and Y.
-    normal_scale: f32,
-    // The textures' UV transforms (KHR_texture_transform): uv' = (row0.xyz . (u, v, 1),
-    // row1.xyz . (u, v, 1)), for the base colour and the normal map.
-    uv_row0: vec4<f32>,
-    uv_row1: vec4<f32>,
-    normal_uv_row0: vec4<f32>,
-    normal_uv_row1: vec4<f32>,
-    base_alpha: f32,
-    has_normal_map: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
-@group(1) @binding(0) var<storage, read> instances: array<InstanceData>;
-@group(1) @binding(1) var<storage, read> materials: array<MaterialData>;
-@group(2) @binding(0) var base_color_texture: texture_2d<f32>;
-@group(2) @binding(1) var base_color_sampler: sampler;
-@group(2) @binding(2) var normal_texture: texture_2d<f32>;
-@group(2) @binding(3) var normal_sampler: sampler;
-
-struct VertexInput {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-    // xyz the tangent, w the bitangent's sign (glTF TANGENT).
-    @location(3) tangent: vec4<f32>,
-    // Linear RGBA, multiplying the material's colour and alpha.
-    @location(4) color: vec4<f32>,
-}
+// surface.wgsl — what the G-buffer and transparent passes share (after scene_records.wgsl):
+// the vertex stage, and a material evaluated at a fragment (its colour, alpha and perturbed
+// normal, turned to the viewer on a double-sided back face).
 
 struct VertexOutput {
     @builtin(position) clip: vec4<f32>,
@@ -66,11 +15,6 @@ struct VertexOutput {
     // triangle: what the transparent pass shades (at four samples the pixel centre can lie
     // outside it, where extrapolation can leave the pixel's froxel).
     @location(7) @interpolate(perspective, centroid) world_centroid: vec3<f32>,
-}
-
-fn transform_uv(row0: vec4<f32>, row1: vec4<f32>, uv: vec2<f32>) -> vec2<f32> {
-    let p = vec3<f32>(uv, 1.0);
-    return vec2<f32>(dot(row0.xyz, p), dot(row1.xyz, p));
 }
 
 @vertex

@@ -40,7 +40,7 @@ fn add_cell_lights(texel: Texel, cell: u32, length: u32, total: vec3<f32>, specu
         while bits != 0u {
             let entry = word * 32u + countTrailingZeros(bits);
             bits &= bits - 1u;
-            sum += light_contribution(lights[tile_list[entry]], texel.surface, specular_tint);
+            sum += shadowed_contribution(tile_list[entry], texel.surface, specular_tint);
         }
     }
     return sum;

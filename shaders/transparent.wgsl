@@ -28,7 +28,7 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @loca
         sum = froxel_lights(froxel_of(vec2<u32>(in.clip.xy), distance), s, specular_tint);
     } else {
         for (var i = 0u; i < frame.light_count; i++) {
-            sum.total += light_contribution(lights[i], s, specular_tint);
+            sum.total += shadowed_contribution(i, s, specular_tint);
         }
     }
     if frame.debug_view == VIEW_FROXELS {

@@ -1,5 +1,5 @@
 // view.wgsl — the view group, group 0 of every pass that draws, culls or shades: the per-frame
-// uniforms, the scene's lights, the light-binning masks and the cluster lists. Declared here
+// uniforms, the scene's lights, the light-binning masks, the cluster lists and the shadows. Declared here
 // alone; the Rust owner is src/render/view.rs (`ViewBindings`), whose layout entries follow
 // these bindings, and tests/shaders.rs checks both. The structs are mirrored by
 // src/render/gpu_data.rs and checked through naga.
@@ -64,6 +64,21 @@ struct GpuLight {
     _pad1: f32,
 }
 
+// One view of the shadow atlas (src/render/shadow_views.rs plans them).
+struct ShadowView {
+    // World to the view's clip space: depth 0 at its near plane, 1 at its far one.
+    view_proj: mat4x4<f32>,
+    // The view's tile in atlas UV: origin xy, side zw.
+    rect: vec4<f32>,
+    // The world size of a texel at clip w = 1 (w is the distance along a perspective view's
+    // axis, 1 in an orthographic view).
+    texel_size: f32,
+    // A directional light's cascade shades points up to this view distance.
+    split_far: f32,
+    _pad0: f32,
+    _pad1: f32,
+}
+
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var<storage, read> lights: array<GpuLight>;
 // Written by binning.wgsl: per coarse tile, summary words then mask words (see FrameUniforms).
@@ -72,3 +87,11 @@ struct GpuLight {
 // cluster_indices[cluster_offsets[f] .. cluster_offsets[f + 1]] (froxels.wgsl).
 @group(0) @binding(3) var<storage, read> cluster_offsets: array<u32>;
 @group(0) @binding(4) var<storage, read> cluster_indices: array<u32>;
+// Written by the shadow pass: every shadow view's depth, each in its own square tile.
+@group(0) @binding(5) var shadow_atlas: texture_depth_2d;
+@group(0) @binding(6) var shadow_sampler: sampler_comparison;
+@group(0) @binding(7) var<storage, read> shadow_views: array<ShadowView>;
+// Per light, texel (i % SHADOW_WORDS_ROW, i / SHADOW_WORDS_ROW): SHADOW_NONE, or its first
+// view in the low 24 bits and its view count above. A texture, so that the view group's
+// storage buffers leave room for each pass's own within WebGPU's 8 a stage.
+@group(0) @binding(8) var light_shadows: texture_2d<u32>;

@@ -13,7 +13,8 @@ use anyhow::{bail, Context};
 
 use crate::render::readback::round_scale;
 use crate::render::{
-    Culling, DebugView, GpuTimer, Msaa, RenderOptions, Renderer, ShadingMode, TileSize,
+    Culling, DebugView, GpuTimer, Msaa, RenderOptions, Renderer, ShadingMode, ShadowStats, Shadows,
+    TileSize,
 };
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
@@ -50,6 +51,15 @@ pub struct FrameArgs {
     /// (the pixels shaded at every sample), froxels (the lights each glass pane's froxel lists).
     #[arg(long, default_value = "lit")]
     pub view: DebugView,
+    /// Which lights cast shadows: marked (a glTF file's own lights and the default key and
+    /// fill; seeded lights are not marked), off, all, or N (the N lights whose range covers the
+    /// most of the screen).
+    #[arg(long, default_value = "marked")]
+    pub shadows: Shadows,
+    /// Side of the shadow atlas in texels: a power of two from 1024 to 16384, within the
+    /// device's largest texture.
+    #[arg(long, default_value_t = 4096, allow_hyphen_values = true)]
+    pub shadow_atlas: u32,
 }
 
 impl FrameArgs {
@@ -59,9 +69,25 @@ impl FrameArgs {
             mode: self.mode,
             culling: self.culling,
             debug_view: self.view,
+            shadows: self.shadows,
+            shadow_atlas: self.shadow_atlas,
             ..Default::default()
         }
     }
+}
+
+/// A frame's shadows for reports: `shadows: 2 lights, 12 views (12 drawn, 40 draws),
+/// 0 unfit, atlas 64.0 MiB`.
+pub fn shadow_line(stats: &ShadowStats) -> String {
+    format!(
+        "shadows: {} lights, {} views ({} drawn, {} draws), {} unfit, atlas {:.1} MiB",
+        stats.lights,
+        stats.views,
+        stats.views_drawn,
+        stats.draws,
+        stats.unfit,
+        stats.atlas_bytes as f64 / (1024.0 * 1024.0)
+    )
 }
 
 /// How a frame is shaded, for reports: `brute`, or `tiled` with its culling (`tiled/binned`).

@@ -119,6 +119,8 @@ pub enum SceneError {
 pub enum OptionsError {
     #[error("exposure must be finite and positive, not {0}")]
     Exposure(f32),
+    #[error("the shadow atlas side must be a power of two from 1024 to 16384, not {0}")]
+    ShadowAtlas(u32),
 }
 
 /// Why a glTF file could not be imported (the file's path comes with [`Error::Gltf`]).

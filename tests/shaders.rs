@@ -324,7 +324,9 @@ fn group_bindings(module: &Module, group: u32) -> Vec<(u32, String, bool)> {
 /// Every module but the mip-chain pass's declares the view group at group 0 exactly as
 /// `ViewBinding` lays it out (view.wgsl is the one file that declares it), and no module
 /// passes WebGPU's default limits: 4 bind groups, 8 storage buffers a stage (counted over
-/// every storage buffer the module declares, a bound on what any of its stages sees).
+/// every storage buffer the module declares, a bound on what any of its stages sees). The
+/// mip-chain and shadow passes bind no view group: the first is no pass of a frame, the
+/// second writes the atlas the view group samples.
 #[test]
 fn every_pass_binds_the_view_group_within_webgpu_limits() {
     let view: Vec<(u32, String)> = ViewBinding::ALL
@@ -353,7 +355,10 @@ fn every_pass_binds_the_view_group_within_webgpu_limits() {
         if storage > limits.max_storage_buffers_per_shader_stage {
             failures.push(format!("{}: {storage} storage buffers", variant.label()));
         }
-        if variant == ShaderVariant::Mipmap {
+        if matches!(
+            variant,
+            ShaderVariant::Mipmap | ShaderVariant::ShadowCasters
+        ) {
             continue;
         }
         let declared: Vec<(u32, String)> = group_bindings(&module, VIEW_GROUP)
@@ -366,7 +371,7 @@ fn every_pass_binds_the_view_group_within_webgpu_limits() {
         checked += 1;
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert_eq!(checked, ShaderVariant::all().len() - 1);
+    assert_eq!(checked, ShaderVariant::all().len() - 2);
 }
 
 /// view.wgsl alone declares the view group: no other shader file names group 0.
@@ -382,8 +387,12 @@ fn only_view_wgsl_declares_the_view_group() {
         }
     }
     declaring.sort();
-    // The mip-chain pass is no pass of a frame: its one group is its source texture.
-    assert_eq!(declaring, ["mipmap.wgsl", "view.wgsl"]);
+    // The mip-chain pass is no pass of a frame: its one group is its source texture. The
+    // shadow pass's group 0 is its view's matrix: it writes the atlas the view group samples.
+    assert_eq!(
+        declaring,
+        ["mipmap.wgsl", "shadow_casters.wgsl", "view.wgsl"]
+    );
 }
 
 /// The G-buffer pass writes one output a colour plane of `targets::GBUFFER_PLANES`, at locations 0..

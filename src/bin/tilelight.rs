@@ -263,6 +263,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     // The first frame pays for lazy driver work; the second is the one timed.
     let mut frame_ms = 0.0;
     let mut times = Vec::new();
+    let mut first_shadows = None;
     for frame in 0..2 {
         if frame == 1 {
             // Scale the heatmap or the froxel view to what the first frame shaded.
@@ -294,6 +295,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         }
         gpu.finish()?;
         frame_ms = start.elapsed().as_secs_f64() * 1e3;
+        first_shadows.get_or_insert(renderer.shadow_stats());
         if let Some(t) = timer.as_mut() {
             times.extend(t.collect(&gpu.device, true));
         }
@@ -319,6 +321,10 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         // transparent pass where it had blended draws, the markers where shown.
         Some(t) => println!("GPU: {t}, total {:.2} ms", t.total_ms()),
         None => println!("GPU: no timestamp queries on this adapter (wall time only)"),
+    }
+    // The first frame draws the shadow views; the still second frame keeps them.
+    if let Some(stats) = first_shadows {
+        println!("first frame {}", cli::shadow_line(&stats));
     }
     println!("wrote {}", args.out.display());
     cli::write_trace(timer.as_ref(), args.trace.as_deref())

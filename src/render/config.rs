@@ -4,7 +4,7 @@
 use std::str::FromStr;
 
 use crate::error::OptionsError;
-use crate::render::constants::{CELL_SIZE, TILE_STATS_HEADER_WORDS};
+use crate::render::constants::{CELL_SIZE, SHADOW_TILE_MAX, TILE_STATS_HEADER_WORDS};
 
 /// What a renderer is built for: its size, tile size, samples a pixel and the format of the
 /// views it renders into (a surface format or an offscreen one).
@@ -285,6 +285,51 @@ impl DebugView {
     }
 }
 
+/// Which lights cast shadows this frame. A light that casts gets shadow views in the shadow
+/// atlas, sized from how much of the screen its range covers; one that is asked to but does
+/// not fit the atlas at the smallest tile is counted in the frame's shadow statistics (`ShadowStats::unfit`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Shadows {
+    /// No light casts.
+    Off,
+    /// The lights marked [`crate::Light::casts_shadow`]: a glTF file's own lights and the
+    /// CLI's default rig; seeded lights are not marked.
+    #[default]
+    Marked,
+    /// The N most important lights of the frame, marked or not: ranked by the share of the
+    /// screen their range covers (a directional light covers all of it), ties by index.
+    Brightest(u32),
+    /// Every light.
+    All,
+}
+
+impl Shadows {
+    /// The name the command lines and reports use: `off`, `marked`, `all` or the count.
+    pub fn name(self) -> String {
+        match self {
+            Self::Off => "off".into(),
+            Self::Marked => "marked".into(),
+            Self::Brightest(n) => n.to_string(),
+            Self::All => "all".into(),
+        }
+    }
+}
+
+impl FromStr for Shadows {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "off" => Ok(Self::Off),
+            "marked" => Ok(Self::Marked),
+            "all" => Ok(Self::All),
+            n => n.parse().map(Self::Brightest).map_err(|_| {
+                format!("shadows must be off, marked, all or a light count, not '{s}'")
+            }),
+        }
+    }
+}
+
 /// `FromStr` by `name()` for the enums above, listing the names on failure.
 macro_rules! from_name {
     ($($ty:ty: $what:literal),*) => {$(
@@ -318,6 +363,13 @@ pub struct RenderOptions {
     pub heatmap_max: u32,
     /// Draw a small glowing disc at every point and spot light.
     pub show_lights: bool,
+    /// Which lights cast shadows.
+    pub shadows: Shadows,
+    /// The side of the shadow atlas in texels: a power of two from
+    /// [`RenderOptions::SHADOW_ATLAS`], at most the device's largest 2D texture (else
+    /// [`crate::Error::ExceedsDevice`]). The atlas (4 bytes a texel) is made at the first
+    /// frame that casts a shadow.
+    pub shadow_atlas: u32,
 }
 
 impl RenderOptions {
@@ -325,9 +377,16 @@ impl RenderOptions {
     /// value (at most 65504) finite in f32.
     pub const EXPOSURE: std::ops::RangeInclusive<f32> = (1.0 / 1048576.0)..=1048576.0;
 
+    /// The shadow atlas sides accepted (powers of two): from one largest tile up to 16384.
+    pub const SHADOW_ATLAS: std::ops::RangeInclusive<u32> = SHADOW_TILE_MAX..=16384;
+
     pub fn validate(&self) -> Result<(), OptionsError> {
         if !Self::EXPOSURE.contains(&self.exposure) {
             return Err(OptionsError::Exposure(self.exposure));
+        }
+        if !Self::SHADOW_ATLAS.contains(&self.shadow_atlas) || !self.shadow_atlas.is_power_of_two()
+        {
+            return Err(OptionsError::ShadowAtlas(self.shadow_atlas));
         }
         Ok(())
     }
@@ -344,6 +403,8 @@ impl Default for RenderOptions {
             debug_view: DebugView::Lit,
             heatmap_max: 0,
             show_lights: false,
+            shadows: Shadows::Marked,
+            shadow_atlas: 4096,
         }
     }
 }

@@ -51,6 +51,24 @@ pub const TILE_STATS_HEADER_WORDS: u32 = 1;
 /// bits below it hold the list length.
 pub const TILE_STATS_GEOMETRY: u32 = 1 << 31;
 
+/// The sides of a shadow view's square atlas tile in texels, powers of two: the smallest a
+/// casting light gets before it counts as unfit, and the largest any view gets.
+pub const SHADOW_TILE_MIN: u32 = 32;
+pub const SHADOW_TILE_MAX: u32 = 1024;
+
+/// Shadow cascades of a directional light (`SHADOW_CASCADES`): the view distance up to the
+/// scene's far side split in this many slices, each with its own orthographic view.
+pub const SHADOW_CASCADES: u32 = 3;
+
+/// A light's shadow word when it casts none (`SHADOW_NONE`); otherwise the word holds its
+/// first view in the low 24 bits and its view count above them.
+pub const SHADOW_NONE: u32 = u32::MAX;
+
+/// Lights a row of the light-shadow texture holds (`SHADOW_WORDS_ROW`): light i's word is
+/// texel (i % row, i / row). A texture, not a storage buffer, because the view group's
+/// storage buffers and the cluster pass's own would pass WebGPU's 8 a stage.
+pub const SHADOW_WORDS_ROW: u32 = 1024;
+
 /// The heatmap's colour scale in linear RGB, from no lights to its top, at five even stops;
 /// above the top it is white. The shaders get these as `HEAT_STOPS`, and [`heat_colour`] is
 /// the same scale for a legend drawn elsewhere (the stress window's panel).

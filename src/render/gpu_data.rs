@@ -103,6 +103,7 @@ impl FrameUniforms {
 // The sizes the shaders and the memory budget expect; tests/shaders.rs checks every offset.
 const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 272);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
+const _: () = assert!(std::mem::size_of::<GpuShadowView>() == 96);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
 const _: () = assert!(std::mem::size_of::<MaterialData>() == 112);
 const _: () = assert!(std::mem::size_of::<Vertex>() == 64);
@@ -164,6 +165,24 @@ impl From<&Light> for GpuLight {
             },
         }
     }
+}
+
+/// `ShadowView` of shaders/view.wgsl: one view of the shadow atlas, 96 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuShadowView {
+    /// World to the view's clip space (depth 0 at its near plane, 1 at its far one).
+    pub view_proj: [[f32; 4]; 4],
+    /// The view's tile in atlas UV: origin x, y and side x, y.
+    pub rect: [f32; 4],
+    /// The world size of one texel times the clip w (the distance along a perspective view's
+    /// axis; 1 for an orthographic view): how far the lookup offsets along the normal.
+    pub texel_size: f32,
+    /// A cascade shades up to this view distance (the last cascade's is the shadow's reach;
+    /// other views have f32::MAX).
+    pub split_far: f32,
+    pub _pad0: f32,
+    pub _pad1: f32,
 }
 
 /// `InstanceData` of shaders/surface.wgsl.

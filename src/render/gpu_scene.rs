@@ -24,6 +24,10 @@ pub struct Draw {
     pub material: usize,
     /// The world-space centre of the mesh's bounds: the transparent pass sorts by its depth.
     pub centre: glam::Vec3,
+    /// The instance's world-space bounds (min, max): the shadow pass culls casters by them.
+    pub bounds: (glam::Vec3, glam::Vec3),
+    /// Whether the material cuts out fragments by alpha (the shadow pass tests it too).
+    pub cutout: bool,
 }
 
 /// GPU copy of a [`Scene`]. Geometry and materials are fixed; lights can be replaced every
@@ -40,6 +44,11 @@ pub struct GpuScene {
     lights: LightBuffer,
     ambient: glam::Vec3,
     textures: SceneTextures,
+    /// The bounds of every instance together (None without instances).
+    bounds: Option<(glam::Vec3, glam::Vec3)>,
+    /// Unique among the scenes of this process: shadow views drawn from another scene are
+    /// stale.
+    id: u64,
 }
 
 impl GpuScene {
@@ -120,7 +129,7 @@ impl GpuScene {
             })
             .collect();
 
-        let (transparent_draws, draws) = scene
+        let (transparent_draws, draws): (Vec<Draw>, Vec<Draw>) = scene
             .instances
             .iter()
             .enumerate()
@@ -131,9 +140,19 @@ impl GpuScene {
                     mesh: inst.mesh,
                     material: inst.material,
                     centre: inst.transform.transform_point3(0.5 * (lo + hi)),
+                    bounds: world_bounds(inst.transform, lo, hi),
+                    cutout: matches!(
+                        scene.materials[inst.material].alpha_mode,
+                        AlphaMode::Mask(_)
+                    ),
                 }
             })
-            .partition(|draw| scene.materials[draw.material].alpha_mode == AlphaMode::Blend);
+            .partition(|draw: &Draw| scene.materials[draw.material].alpha_mode == AlphaMode::Blend);
+        let bounds = draws
+            .iter()
+            .chain(&transparent_draws)
+            .map(|d| d.bounds)
+            .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
 
         let mut lights = LightBuffer::new(device, 0);
         lights.set(device, queue, &scene.lights)?;
@@ -151,7 +170,23 @@ impl GpuScene {
             lights,
             ambient: scene.ambient,
             textures,
+            bounds,
+            id: NEXT_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
+    }
+
+    /// The bounds of every instance together, None without instances.
+    pub fn bounds(&self) -> Option<(glam::Vec3, glam::Vec3)> {
+        self.bounds
+    }
+
+    /// The lights as last set.
+    pub fn lights(&self) -> &[Light] {
+        &self.lights.lights
+    }
+
+    pub(crate) fn id(&self) -> u64 {
+        self.id
     }
 
     /// Replaces the lights (validated first: a bad light is an error naming it, and nothing
@@ -201,10 +236,32 @@ impl GpuScene {
     }
 }
 
+static NEXT_SCENE_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// The world-space bounds of the box (lo, hi) under `transform`: the box of its eight corners.
+fn world_bounds(transform: glam::Mat4, lo: glam::Vec3, hi: glam::Vec3) -> (glam::Vec3, glam::Vec3) {
+    (0..8)
+        .map(|corner| {
+            let pick = |bit: u32, a: f32, b: f32| if corner & bit == 0 { a } else { b };
+            let local = glam::Vec3::new(
+                pick(1, lo.x, hi.x),
+                pick(2, lo.y, hi.y),
+                pick(4, lo.z, hi.z),
+            );
+            transform.transform_point3(local)
+        })
+        .fold(
+            (glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY),
+            |(a, b), p| (a.min(p), b.max(p)),
+        )
+}
+
 struct LightBuffer {
     buffer: wgpu::Buffer,
     capacity: usize,
     count: u32,
+    /// The lights as set (the shadow planning reads them on the CPU).
+    lights: Vec<Light>,
     // Reused conversion space: updating lights every frame allocates nothing.
     staging: Vec<GpuLight>,
 }
@@ -223,6 +280,7 @@ impl LightBuffer {
             buffer,
             capacity,
             count: 0,
+            lights: Vec::new(),
             staging: Vec::new(),
         }
     }
@@ -245,6 +303,8 @@ impl LightBuffer {
             queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(&self.staging));
         }
         self.count = lights.len() as u32;
+        self.lights.clear();
+        self.lights.extend_from_slice(lights);
         Ok(())
     }
 }

@@ -22,6 +22,8 @@ pub mod pipelines;
 pub mod present;
 pub mod readback;
 pub mod shaders;
+pub mod shadow_views;
+pub mod shadows;
 pub mod targets;
 pub mod textures;
 pub mod timing;
@@ -36,7 +38,8 @@ use crate::scene::{Camera, Scene};
 pub use binning::{BinningMasks, BinningPass, CoarseMasks};
 pub use clusters::{ClusterData, ClusterLists, ClusterPass};
 pub use config::{
-    Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, TileSize, Tonemap,
+    Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows, TileSize,
+    Tonemap,
 };
 pub use constants::CELL_SIZE;
 pub use frame::{FrameContext, FramePass, FramePlan};
@@ -52,6 +55,8 @@ pub use markers::MarkerPass;
 pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
 pub use present::PresentPass;
 pub use readback::{GBufferImage, HdrImage, TileStats};
+pub use shadow_views::ShadowPlan;
+pub use shadows::{ShadowPass, ShadowStats, SHADOW_FORMAT};
 pub use targets::RenderTargets;
 pub use timing::{GpuTimer, Pass, PassTimes, Spread};
 pub use transparent::TransparentPass;
@@ -70,6 +75,8 @@ pub struct Renderer {
     binning: BinningPass,
     /// Lists each froxel's lights into the cluster lists it owns.
     clusters: ClusterPass,
+    /// Draws the shadow views into the shadow atlas it owns.
+    shadows: ShadowPass,
     gbuffer: GBufferPass,
     lighting: LightingPass,
     transparent: TransparentPass,
@@ -113,6 +120,7 @@ impl Renderer {
         Ok(Self {
             device: device.clone(),
             config,
+            shadows: ShadowPass::new(device, &scene_layouts),
             gbuffer: GBufferPass::new(device, &view, &scene_layouts, config.msaa),
             lighting: LightingPass::new(device, &view, &targets, tile),
             transparent: TransparentPass::new(device, &view, &scene_layouts, config.msaa),
@@ -222,8 +230,11 @@ impl Renderer {
             self.clusters.lists.prepare(&self.device, lists, masks)?;
         }
         self.transparent.prepare(&self.device, scene, camera, size);
+        self.shadows
+            .prepare(&self.device, queue, scene, camera, options, size)?;
         let uniforms = FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid);
         queue.write_buffer(&self.view.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let no_atlas = self.view.no_atlas.clone();
         self.view.prepare(
             &self.device,
             ViewBuffers {
@@ -231,6 +242,9 @@ impl Renderer {
                 coarse_masks: &masks.buffer,
                 cluster_offsets: &self.clusters.lists.offsets,
                 cluster_indices: &self.clusters.lists.indices,
+                shadow_atlas: self.shadows.atlas_view().unwrap_or(&no_atlas),
+                shadow_views: self.shadows.views_buffer(),
+                light_shadows: self.shadows.light_words_view(),
             },
         );
         let frame = FrameContext {
@@ -261,6 +275,7 @@ impl Renderer {
         [
             &self.binning,
             &self.clusters,
+            &self.shadows,
             &self.gbuffer,
             &self.lighting,
             &self.transparent,
@@ -299,6 +314,34 @@ impl Renderer {
         queue: &wgpu::Queue,
     ) -> Result<Option<ClusterData>> {
         self.clusters.lists.read(device, queue)
+    }
+
+    /// What the last frame's shadows took: lights and views, views redrawn, caster draws,
+    /// lights that did not fit, atlas bytes.
+    pub fn shadow_stats(&self) -> ShadowStats {
+        self.shadows.stats()
+    }
+
+    /// The last frame's shadow plan: every view with its tile, and each light's word.
+    pub fn shadow_plan(&self) -> &ShadowPlan {
+        self.shadows.plan()
+    }
+
+    /// Reads back the shadow atlas (None before the first frame that casts): one f32 depth a
+    /// texel, rows top first.
+    pub fn read_shadow_atlas(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Option<(u32, Vec<f32>)>> {
+        let Some(texture) = self.shadows.atlas_texture() else {
+            return Ok(None);
+        };
+        let bytes = readback::read_texture(device, queue, texture)?;
+        Ok(Some((
+            texture.width(),
+            bytemuck::pod_collect_to_vec(&bytes),
+        )))
     }
 
     /// Reads back how many lights passed culling in each tile of the last frame.

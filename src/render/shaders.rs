@@ -6,7 +6,8 @@ use crate::render::config::{Culling, DebugView, Msaa, ShadingMode, TileSize, Ton
 use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_GROUP_SIZE, CLUSTER_SLICES, CLUSTER_TILE, HEAT_STOPS,
     LIGHTING_GROUP_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
-    READBACK_GROUP_SIZE, READBACK_VEC4S_PER_SAMPLE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+    READBACK_GROUP_SIZE, READBACK_VEC4S_PER_SAMPLE, SHADOW_NONE, SHADOW_WORDS_ROW,
+    TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
 use crate::render::targets::{GBUFFER_PLANES, HDR_FORMAT};
 
@@ -15,7 +16,10 @@ const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const FULLSCREEN: &str = include_str!("../../shaders/fullscreen.wgsl");
 const LIGHTING_EQUATIONS: &str = include_str!("../../shaders/lighting_equations.wgsl");
 const TILE_STATS: &str = include_str!("../../shaders/tile_stats.wgsl");
+const SCENE_RECORDS: &str = include_str!("../../shaders/scene_records.wgsl");
 const SURFACE: &str = include_str!("../../shaders/surface.wgsl");
+const SHADOW_LOOKUP: &str = include_str!("../../shaders/shadow_lookup.wgsl");
+const SHADOW_CASTERS: &str = include_str!("../../shaders/shadow_casters.wgsl");
 const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const GBUFFER_SAMPLES: &str = include_str!("../../shaders/gbuffer_samples.wgsl");
 const GBUFFER_READBACK: &str = include_str!("../../shaders/gbuffer_readback.wgsl");
@@ -80,12 +84,20 @@ pub enum ShaderVariant {
     GBufferReadback {
         msaa: Msaa,
     },
+    /// The shadow pass: casters into the shadow atlas.
+    ShadowCasters,
 }
 
 impl ShaderVariant {
     /// All variants, for validation.
     pub fn all() -> Vec<Self> {
-        let mut all = vec![Self::GBuffer, Self::Binning, Self::Clusters, Self::Mipmap];
+        let mut all = vec![
+            Self::GBuffer,
+            Self::Binning,
+            Self::Clusters,
+            Self::Mipmap,
+            Self::ShadowCasters,
+        ];
         all.extend(
             [ShadingMode::Tiled, ShadingMode::BruteForce].map(|mode| Self::Transparent { mode }),
         );
@@ -158,6 +170,7 @@ impl ShaderVariant {
             Self::GBufferReadback { msaa } => {
                 format!("GBufferReadback::shader(msaa {})", msaa.name())
             }
+            Self::ShadowCasters => "ShadowPass::shader".into(),
         }
     }
 
@@ -176,7 +189,8 @@ impl ShaderVariant {
             | Self::Transparent { .. }
             | Self::Mipmap
             | Self::Markers { .. }
-            | Self::GBufferReadback { .. } => {}
+            | Self::GBufferReadback { .. }
+            | Self::ShadowCasters => {}
         }
         if let Some(msaa) = self.msaa() {
             numbers.push(number("SAMPLES", msaa.samples()));
@@ -195,7 +209,8 @@ impl ShaderVariant {
             | Self::Binning
             | Self::Clusters
             | Self::Transparent { .. }
-            | Self::Mipmap => None,
+            | Self::Mipmap
+            | Self::ShadowCasters => None,
         }
     }
 
@@ -260,7 +275,7 @@ impl ShaderVariant {
             ));
         }
         match *self {
-            Self::GBuffer => [&prefix, VIEW, COMMON, SURFACE, GBUFFER].concat(),
+            Self::GBuffer => [&prefix, VIEW, COMMON, SCENE_RECORDS, SURFACE, GBUFFER].concat(),
             Self::Lighting { culling, .. } => {
                 switch(&mut prefix, "BINNED", culling.tiles_read_masks());
                 switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
@@ -276,6 +291,7 @@ impl ShaderVariant {
                     GBUFFER_SAMPLES,
                     FROXELS,
                     LIGHTING_EQUATIONS,
+                    SHADOW_LOOKUP,
                     FROXEL_LIGHTS,
                     TILE_STATS,
                     LIGHTING_PIXELS,
@@ -297,7 +313,9 @@ impl ShaderVariant {
                     FULLSCREEN,
                     FROXELS,
                     LIGHTING_EQUATIONS,
+                    SHADOW_LOOKUP,
                     FROXEL_LIGHTS,
+                    SCENE_RECORDS,
                     SURFACE,
                     TRANSPARENT,
                 ]
@@ -327,6 +345,8 @@ impl ShaderVariant {
             Self::GBufferReadback { .. } => {
                 [&prefix, VIEW, COMMON, GBUFFER_SAMPLES, GBUFFER_READBACK].concat()
             }
+            // The shadow pass binds no view group: it writes the atlas the view group samples.
+            Self::ShadowCasters => [&prefix, FULLSCREEN, SCENE_RECORDS, SHADOW_CASTERS].concat(),
         }
     }
 
@@ -374,6 +394,8 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("CLUSTER_TILE", CLUSTER_TILE),
         number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),
         number("TILE_STATS_GEOMETRY", TILE_STATS_GEOMETRY),
+        number("SHADOW_NONE", SHADOW_NONE),
+        number("SHADOW_WORDS_ROW", SHADOW_WORDS_ROW),
     ]);
     numbers
 }

@@ -18,6 +18,8 @@ pub enum Pass {
     Binning,
     /// The cluster pass, in frames with froxel lists.
     Clusters,
+    /// The shadow pass, in frames that redraw a shadow view.
+    Shadows,
     GBuffer,
     Lighting,
     /// The transparent pass (with its composite at four samples), in frames with
@@ -30,9 +32,10 @@ pub enum Pass {
 
 impl Pass {
     /// Every pass, in the order a frame runs them.
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::Binning,
         Self::Clusters,
+        Self::Shadows,
         Self::GBuffer,
         Self::Lighting,
         Self::Transparent,
@@ -45,6 +48,7 @@ impl Pass {
         match self {
             Self::Binning => "BinningPass",
             Self::Clusters => "ClusterPass",
+            Self::Shadows => "ShadowPass",
             Self::GBuffer => "GBufferPass",
             Self::Lighting => "LightingPass",
             Self::Transparent => "TransparentPass",
@@ -58,6 +62,7 @@ impl Pass {
         match self {
             Self::Binning => "binning",
             Self::Clusters => "clusters",
+            Self::Shadows => "shadows",
             Self::GBuffer => "G-buffer",
             Self::Lighting => "lighting",
             Self::Transparent => "transparent",
@@ -72,6 +77,7 @@ impl Pass {
         match self {
             Self::Binning => "binning",
             Self::Clusters => "clusters",
+            Self::Shadows => "shadows",
             Self::GBuffer => "gbuffer",
             Self::Lighting => "lighting",
             Self::Transparent => "transparent",

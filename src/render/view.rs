@@ -1,6 +1,7 @@
 //! The view group: group 0 of every pass that draws, culls or shades. It holds the frame
-//! uniforms, the scene's lights, the light-binning masks and the cluster lists, declared once
-//! here and once in `shaders/view.wgsl`; groups after it are each pass's own.
+//! uniforms, the scene's lights, the light-binning masks, the cluster lists and the shadow
+//! atlas with its views, declared once here and once in `shaders/view.wgsl`; groups after it
+//! are each pass's own.
 
 use crate::render::gpu_data::FrameUniforms;
 use crate::render::layout::storage_entry;
@@ -21,15 +22,27 @@ pub enum ViewBinding {
     ClusterOffsets,
     /// `cluster_indices`: the froxels' light lists (written by the cluster pass).
     ClusterIndices,
+    /// `shadow_atlas`: the shadow views' depth (written by the shadow pass).
+    ShadowAtlas,
+    /// `shadow_sampler`: the comparison sampler the shadow lookups filter with.
+    ShadowSampler,
+    /// `shadow_views`: each shadow view's matrix and tile.
+    ShadowViews,
+    /// `light_shadows`: per light, its first shadow view and view count (a texture).
+    LightShadows,
 }
 
 impl ViewBinding {
-    pub const ALL: [Self; 5] = [
+    pub const ALL: [Self; 9] = [
         Self::Frame,
         Self::Lights,
         Self::CoarseMasks,
         Self::ClusterOffsets,
         Self::ClusterIndices,
+        Self::ShadowAtlas,
+        Self::ShadowSampler,
+        Self::ShadowViews,
+        Self::LightShadows,
     ];
 
     /// The binding's name in WGSL.
@@ -40,6 +53,10 @@ impl ViewBinding {
             Self::CoarseMasks => "coarse_masks",
             Self::ClusterOffsets => "cluster_offsets",
             Self::ClusterIndices => "cluster_indices",
+            Self::ShadowAtlas => "shadow_atlas",
+            Self::ShadowSampler => "shadow_sampler",
+            Self::ShadowViews => "shadow_views",
+            Self::LightShadows => "light_shadows",
         }
     }
 
@@ -62,39 +79,76 @@ impl ViewBinding {
                 count: None,
             },
             Self::Lights => storage_entry(binding, stages | wgpu::ShaderStages::VERTEX, true),
-            Self::CoarseMasks | Self::ClusterOffsets | Self::ClusterIndices => {
+            Self::CoarseMasks | Self::ClusterOffsets | Self::ClusterIndices | Self::ShadowViews => {
                 storage_entry(binding, stages, true)
             }
+            Self::LightShadows => wgpu::BindGroupLayoutEntry {
+                binding,
+                visibility: stages,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Uint,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            Self::ShadowAtlas => wgpu::BindGroupLayoutEntry {
+                binding,
+                visibility: stages,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Depth,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            Self::ShadowSampler => wgpu::BindGroupLayoutEntry {
+                binding,
+                visibility: stages,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                count: None,
+            },
         }
     }
 }
 
-/// The buffers a view group binds besides the frame uniforms.
+/// The resources a view group binds besides the frame uniforms and the shadow sampler.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct ViewBuffers<'a> {
     pub lights: &'a wgpu::Buffer,
     pub coarse_masks: &'a wgpu::Buffer,
     pub cluster_offsets: &'a wgpu::Buffer,
     pub cluster_indices: &'a wgpu::Buffer,
+    pub shadow_atlas: &'a wgpu::TextureView,
+    pub shadow_views: &'a wgpu::Buffer,
+    pub light_shadows: &'a wgpu::TextureView,
 }
 
 impl<'a> ViewBuffers<'a> {
-    fn as_array(self) -> [&'a wgpu::Buffer; 4] {
+    fn as_array(self) -> [&'a wgpu::Buffer; 5] {
         [
             self.lights,
             self.coarse_masks,
             self.cluster_offsets,
             self.cluster_indices,
+            self.shadow_views,
         ]
     }
 
-    fn cloned(self) -> [wgpu::Buffer; 4] {
-        self.as_array().map(Clone::clone)
+    fn textures(self) -> [&'a wgpu::TextureView; 2] {
+        [self.shadow_atlas, self.light_shadows]
+    }
+
+    fn cloned(self) -> ([wgpu::Buffer; 5], [wgpu::TextureView; 2]) {
+        (
+            self.as_array().map(Clone::clone),
+            self.textures().map(Clone::clone),
+        )
     }
 }
 
-/// The owner of the view group: its layout, the frame-uniform buffer and two groups over the
-/// same layout. `shading` binds everything; `culling`, for the passes that write the masks
+/// The owner of the view group: its layout, the frame-uniform buffer, the shadow sampler and
+/// two groups over the same layout. `shading` binds everything; `culling`, for the passes that write the masks
 /// and lists through groups of their own, binds a placeholder in those slots, since a buffer
 /// may not be read and written in one dispatch. Both are rebuilt only when a buffer they bind
 /// is replaced (a new scene, or grown masks or lists), never per frame otherwise.
@@ -102,8 +156,12 @@ pub struct ViewBindings {
     pub(crate) layout: wgpu::BindGroupLayout,
     pub(crate) uniforms: wgpu::Buffer,
     placeholder: wgpu::Buffer,
-    /// What the groups bind now: lights, masks, offsets, indices.
-    bound: [wgpu::Buffer; 4],
+    /// What the atlas slot binds before the first frame that casts: one texel, never read.
+    pub(crate) no_atlas: wgpu::TextureView,
+    shadow_sampler: wgpu::Sampler,
+    /// What the groups bind now: lights, masks, offsets, indices, shadow views; the shadow
+    /// atlas and the light-shadow words.
+    bound: ([wgpu::Buffer; 5], [wgpu::TextureView; 2]),
     shading: wgpu::BindGroup,
     culling: wgpu::BindGroup,
 }
@@ -127,18 +185,58 @@ impl ViewBindings {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
+        // Bilinear comparisons: each tap of the lookup's kernel is itself a 2x2 filter.
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("ViewBindings::shadow_sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        let texel = |label, format| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: 1,
+                        height: 1,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let no_atlas = texel("ViewBindings::no_atlas", wgpu::TextureFormat::Depth32Float);
+        let no_words = texel("ViewBindings::no_words", wgpu::TextureFormat::R32Uint);
         let unbound = ViewBuffers {
             lights: &placeholder,
             coarse_masks: &placeholder,
             cluster_offsets: &placeholder,
             cluster_indices: &placeholder,
+            shadow_atlas: &no_atlas,
+            shadow_views: &placeholder,
+            light_shadows: &no_words,
         };
-        let (shading, culling) = Self::bind(device, &layout, &uniforms, &placeholder, unbound);
+        let (shading, culling) = Self::bind(
+            device,
+            &layout,
+            &uniforms,
+            &placeholder,
+            &shadow_sampler,
+            unbound,
+        );
         let bound = unbound.cloned();
         Self {
             layout,
             uniforms,
             placeholder,
+            no_atlas,
+            shadow_sampler,
             bound,
             shading,
             culling,
@@ -151,14 +249,20 @@ impl ViewBindings {
         let same = buffers
             .as_array()
             .iter()
-            .zip(&self.bound)
-            .all(|(a, b)| *a == b);
+            .zip(&self.bound.0)
+            .all(|(a, b)| *a == b)
+            && buffers
+                .textures()
+                .iter()
+                .zip(&self.bound.1)
+                .all(|(a, b)| *a == b);
         if !same {
             (self.shading, self.culling) = Self::bind(
                 device,
                 &self.layout,
                 &self.uniforms,
                 &self.placeholder,
+                &self.shadow_sampler,
                 buffers,
             );
             self.bound = buffers.cloned();
@@ -170,8 +274,8 @@ impl ViewBindings {
         &self.shading
     }
 
-    /// The group of the binning and cluster passes: the frame and the lights, with
-    /// placeholders where the masks and lists go.
+    /// The group of the binning and cluster passes: the frame, the lights and the shadows,
+    /// with placeholders where the masks and lists go.
     pub fn culling(&self) -> &wgpu::BindGroup {
         &self.culling
     }
@@ -181,26 +285,35 @@ impl ViewBindings {
         layout: &wgpu::BindGroupLayout,
         uniforms: &wgpu::Buffer,
         placeholder: &wgpu::Buffer,
+        shadow_sampler: &wgpu::Sampler,
         bound: ViewBuffers,
     ) -> (wgpu::BindGroup, wgpu::BindGroup) {
-        let group =
-            |label, masks: &wgpu::Buffer, offsets: &wgpu::Buffer, indices: &wgpu::Buffer| {
-                let resource = |binding| match binding {
-                    ViewBinding::Frame => uniforms.as_entire_binding(),
-                    ViewBinding::Lights => bound.lights.as_entire_binding(),
-                    ViewBinding::CoarseMasks => masks.as_entire_binding(),
-                    ViewBinding::ClusterOffsets => offsets.as_entire_binding(),
-                    ViewBinding::ClusterIndices => indices.as_entire_binding(),
-                };
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(label),
-                    layout,
-                    entries: &ViewBinding::ALL.map(|binding| wgpu::BindGroupEntry {
-                        binding: binding as u32,
-                        resource: resource(binding),
-                    }),
-                })
+        let group = |label,
+                     masks: &wgpu::Buffer,
+                     offsets: &wgpu::Buffer,
+                     indices: &wgpu::Buffer| {
+            let resource = |binding| match binding {
+                ViewBinding::Frame => uniforms.as_entire_binding(),
+                ViewBinding::Lights => bound.lights.as_entire_binding(),
+                ViewBinding::CoarseMasks => masks.as_entire_binding(),
+                ViewBinding::ClusterOffsets => offsets.as_entire_binding(),
+                ViewBinding::ClusterIndices => indices.as_entire_binding(),
+                ViewBinding::ShadowAtlas => wgpu::BindingResource::TextureView(bound.shadow_atlas),
+                ViewBinding::ShadowSampler => wgpu::BindingResource::Sampler(shadow_sampler),
+                ViewBinding::ShadowViews => bound.shadow_views.as_entire_binding(),
+                ViewBinding::LightShadows => {
+                    wgpu::BindingResource::TextureView(bound.light_shadows)
+                }
             };
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout,
+                entries: &ViewBinding::ALL.map(|binding| wgpu::BindGroupEntry {
+                    binding: binding as u32,
+                    resource: resource(binding),
+                }),
+            })
+        };
         (
             group(
                 "ViewBindings::shading",

@@ -72,7 +72,8 @@ pub fn add_scaled_lights(scene: &mut Scene, count: usize, seed: u64) {
 
 /// A key light, a fill light and an ambient that make any model readable at first look,
 /// placed from its bounds and the camera: the key above and to the left of the viewer, the
-/// fill low on the other side. Both reach past the whole model. None for an empty scene.
+/// fill low on the other side. Both reach past the whole model and cast shadows. None for an
+/// empty scene.
 pub fn default_rig(scene: &Scene) -> Option<(Vec<Light>, Vec3)> {
     let (lo, hi) = scene.bounds()?;
     let center = 0.5 * (lo + hi);
@@ -86,8 +87,8 @@ pub fn default_rig(scene: &Scene) -> Option<(Vec<Light>, Vec3)> {
     let range = radius * 6.0;
     Some((
         vec![
-            Light::point(key, range, Vec3::ONE, 1.6),
-            Light::point(fill, range, Vec3::new(0.85, 0.9, 1.0), 0.5),
+            Light::point(key, range, Vec3::ONE, 1.6).casting_shadow(),
+            Light::point(fill, range, Vec3::new(0.85, 0.9, 1.0), 0.5).casting_shadow(),
         ],
         Vec3::splat(0.08),
     ))

@@ -28,6 +28,9 @@ pub struct Light {
     pub kind: LightKind,
     pub color: Vec3,
     pub intensity: f32,
+    /// Whether the light casts a shadow under the default [`crate::render::Shadows::Marked`]
+    /// (glTF files' lights and the default rig are marked; the constructors leave it off).
+    pub casts_shadow: bool,
 }
 
 impl Light {
@@ -36,6 +39,7 @@ impl Light {
             kind: LightKind::Directional { direction },
             color,
             intensity,
+            casts_shadow: false,
         }
     }
 
@@ -44,6 +48,7 @@ impl Light {
             kind: LightKind::Point { position, range },
             color,
             intensity,
+            casts_shadow: false,
         }
     }
 
@@ -67,6 +72,15 @@ impl Light {
             },
             color,
             intensity,
+            casts_shadow: false,
+        }
+    }
+
+    /// The light, marked to cast a shadow.
+    pub fn casting_shadow(self) -> Self {
+        Self {
+            casts_shadow: true,
+            ..self
         }
     }
 

@@ -17,7 +17,8 @@ impl Importer<'_> {
             .range()
             .or(self.options.default_light_range)
             .unwrap_or_else(|| 16.0 * intensity.max(0.0).sqrt());
-        match light.kind() {
+        // A file's lights are its author's: they cast shadows, as in every glTF viewer.
+        let light = match light.kind() {
             Kind::Directional => Light::directional(direction, color, intensity),
             Kind::Point => Light::point(position, range, color, intensity),
             Kind::Spot {
@@ -32,6 +33,7 @@ impl Importer<'_> {
                 color,
                 intensity,
             ),
-        }
+        };
+        light.casting_shadow()
     }
 }
