@@ -58,10 +58,7 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Texel {
         texel.valid = point.valid;
         texel.distance = -point.view.z;
         if texel.valid {
-            let normal = textureLoad(gbuffer_normal, coord, s);
-            let albedo = textureLoad(gbuffer_albedo, coord, s);
-            let p = point.world;
-            texel.surface = Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb, albedo.a, normal.w);
+            texel.surface = sample_surface(coord, s, point);
         }
     }
     return texel;

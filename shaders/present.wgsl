@@ -1,7 +1,7 @@
 // present.wgsl — exposure, tonemap and sRGB encoding of the HDR image, drawn as one
 // fullscreen triangle into a window surface or an offscreen texture; or a debug view: the
-// lights-per-pixel heatmap with its legend, a G-buffer channel, the edge pixels or the
-// transparent surfaces' froxel lists.
+// lights-per-pixel heatmap with its legend, a G-buffer channel, the edge pixels, the
+// transparent surfaces' froxel lists, the shadow atlas or the shadowed lights per pixel.
 //
 // The loader prefixes ENCODE_SRGB: true when the target format stores its bytes as given
 // (e.g. Bgra8Unorm), false when the format encodes sRGB by itself (e.g. Rgba8UnormSrgb);
@@ -98,9 +98,58 @@ fn heatmap(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
     return heat(f32(lights) / f32(max(frame.heatmap_max, 1u)));
 }
 
+// The shadow atlas, a square the frame's height from the left edge: depth as grey (nearer the
+// light brighter, cleared texels black), each view's tile outlined in orange; to its right the
+// lit image, dimmed.
+fn atlas_view(coord: vec2<u32>) -> vec3<f32> {
+    let side = f32(frame.viewport_height);
+    let p = vec2<f32>(coord) + 0.5;
+    if p.x >= side {
+        return 0.3 * saturate(tonemap(textureLoad(hdr_image, coord, 0).rgb * frame.exposure, frame.tonemap));
+    }
+    let uv = p / side;
+    let texels = textureDimensions(shadow_atlas);
+    let depth = textureLoad(shadow_atlas, min(vec2<u32>(uv * vec2<f32>(texels)), texels - 1u), 0);
+    let border = 1.0 / side;
+    for (var v = 0u; v < frame.shadow_views; v++) {
+        let r = shadow_views[v].rect;
+        let inside = all(uv >= r.xy) && all(uv < r.xy + r.zw);
+        let edge = any(uv < r.xy + border) || any(uv >= r.xy + r.zw - border);
+        if inside && edge {
+            return vec3<f32>(1.0, 0.45, 0.0);
+        }
+    }
+    return vec3<f32>(pow(saturate(1.0 - depth), 0.25));
+}
+
+// The shadowed lights pixel `coord` lies in the shadow of: casting lights that reach its first
+// sample and that their shadow views see as at least partly blocked, on the heatmap's scale.
+// Each light is visited once, at its first view.
+fn shadowed_lights(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
+    if !point.valid {
+        return vec3<f32>(0.1);
+    }
+    let s = sample_surface(coord, 0u, point);
+    var count = 0u;
+    for (var v = 0u; v < frame.shadow_views; v++) {
+        let index = shadow_views[v].light;
+        if (shadow_word(index) & 0xffffffu) != v {
+            continue;
+        }
+        let light = lights[index];
+        if any(light_contribution(light, s, false) > vec3<f32>(0.0)) && shadow_visibility(index, light, s) < 1.0 {
+            count += 1u;
+        }
+    }
+    return heat(f32(count) / f32(max(frame.heatmap_max, 1u)));
+}
+
 fn debug_color(coord: vec2<u32>) -> vec3<f32> {
     let point = load_gbuffer_point(coord, 0u);
-    if frame.debug_view == VIEW_HEATMAP || frame.debug_view == VIEW_FROXELS {
+    if frame.debug_view == VIEW_SHADOWS {
+        return atlas_view(coord);
+    }
+    if frame.debug_view == VIEW_HEATMAP || frame.debug_view == VIEW_FROXELS || frame.debug_view == VIEW_SHADOWED {
         let key = legend(coord);
         if key.a > 0.0 {
             return key.rgb;
@@ -108,6 +157,9 @@ fn debug_color(coord: vec2<u32>) -> vec3<f32> {
     }
     if frame.debug_view == VIEW_HEATMAP {
         return heatmap(coord, point);
+    }
+    if frame.debug_view == VIEW_SHADOWED {
+        return shadowed_lights(coord, point);
     }
     if frame.debug_view == VIEW_EDGES {
         // The lighting pass's alpha: the samples it shaded.

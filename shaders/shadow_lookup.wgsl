@@ -6,6 +6,11 @@
 // far enough that a surface does not shadow itself where its depth texels slope past it.
 const SHADOW_NORMAL_OFFSET: f32 = 1.5;
 
+// Light `index`'s shadow word (view.wgsl's light_shadows).
+fn shadow_word(index: u32) -> u32 {
+    return textureLoad(light_shadows, vec2<u32>(index % SHADOW_WORDS_ROW, index / SHADOW_WORDS_ROW), 0).x;
+}
+
 // Which of a light's `count` views (from `first`) holds point `p` at view distance `distance`:
 // the cube face of the direction from the light (six views), the first cascade that reaches
 // the distance (a directional light), or the single spot view. `count` when none does.
@@ -39,7 +44,7 @@ fn shadow_view_of(light: GpuLight, first: u32, count: u32, p: vec3<f32>) -> u32 
 // each tap a bilinear 2x2 comparison (the sampler's): a 4x4-texel tent. The taps stay inside
 // the view's tile, so a neighbouring tile never leaks in.
 fn shadow_visibility(index: u32, light: GpuLight, s: Surface) -> f32 {
-    let word = textureLoad(light_shadows, vec2<u32>(index % SHADOW_WORDS_ROW, index / SHADOW_WORDS_ROW), 0).x;
+    let word = shadow_word(index);
     if word == SHADOW_NONE {
         return 1.0;
     }
@@ -74,11 +79,14 @@ fn shadow_visibility(index: u32, light: GpuLight, s: Surface) -> f32 {
 }
 
 // Light `index`'s contribution to `s` (lighting_equations.wgsl) past the shadow casters: zero
-// wherever the light cannot reach, as culling needs, and looked up only where it adds light.
+// wherever the light cannot reach, as culling needs, and looked up only where it adds light in
+// a frame with shadow views. The loader's SHADOWS switch is false in the lighting pass's
+// variant for frames without shadow views, which then carries no lookup at all: inlined into
+// the light loops, its texture sampling would cost the loops even where it never runs.
 fn shadowed_contribution(index: u32, s: Surface, specular_tint: bool) -> vec3<f32> {
     let light = lights[index];
     let c = light_contribution(light, s, specular_tint);
-    if all(c == vec3<f32>(0.0)) {
+    if !SHADOWS || frame.shadow_views == 0u || all(c == vec3<f32>(0.0)) {
         return c;
     }
     return c * shadow_visibility(index, light, s);

@@ -19,7 +19,8 @@ struct FrameUniforms {
     ray_y: vec3<f32>,
     depth_offset: f32,
     ray_z: vec3<f32>,
-    _pad2: u32,
+    // Views in the shadow atlas this frame (shadow_views[0 .. shadow_views]).
+    shadow_views: u32,
     camera_position: vec3<f32>,
     light_count: u32,
     ambient: vec3<f32>,
@@ -75,7 +76,8 @@ struct ShadowView {
     texel_size: f32,
     // A directional light's cascade shades points up to this view distance.
     split_far: f32,
-    _pad0: f32,
+    // The light the view belongs to.
+    light: u32,
     _pad1: f32,
 }
 

@@ -48,7 +48,9 @@ pub struct FrameArgs {
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess, edges
-    /// (the pixels shaded at every sample), froxels (the lights each glass pane's froxel lists).
+    /// (the pixels shaded at every sample), froxels (the lights each glass pane's froxel lists),
+    /// shadows (the shadow atlas, tiles outlined), shadowed (the lights each pixel lies in the
+    /// shadow of).
     #[arg(long, default_value = "lit")]
     pub view: DebugView,
     /// Which lights cast shadows: marked (a glTF file's own lights and the default key and
@@ -169,6 +171,7 @@ pub fn debug_view_scale(
             };
             Some(round_scale(longest))
         }
+        DebugView::Shadowed => Some(round_scale(renderer.shadow_stats().lights.max(1))),
         _ => None,
     })
 }

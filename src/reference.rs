@@ -1,10 +1,12 @@
 //! CPU reference shading in f64: the oracle the GPU passes are tested against. It mirrors
-//! shaders/lighting_equations.wgsl and the tonemap of shaders/present.wgsl formula for formula.
+//! shaders/lighting_equations.wgsl, the shadow lookup of shaders/shadow_lookup.wgsl (against a
+//! read-back atlas) and the tonemap of shaders/present.wgsl formula for formula.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3, DVec4};
 
 use crate::render::config::Tonemap;
-use crate::render::readback::GBufferImage;
+use crate::render::constants::SHADOW_NONE;
+use crate::render::readback::{GBufferImage, ShadowImage};
 use crate::scene::{Light, LightKind};
 
 /// One G-buffer texel as the lighting pass sees it.
@@ -24,6 +26,8 @@ pub struct ShadingInputs<'a> {
     pub ambient: DVec3,
     pub eye: DVec3,
     pub specular_tint: bool,
+    /// The frame's shadows, read back; None shades every light unshadowed.
+    pub shadows: Option<&'a ShadowImage>,
 }
 
 /// `saturate(1 - d^2/r^2)^2`, zero at and beyond the range.
@@ -109,14 +113,135 @@ pub fn light_reaches(light: &Light, position: DVec3) -> bool {
     incidence(light, position).is_some()
 }
 
-/// Linear HDR colour of a surface: ambient plus every light.
+/// Linear HDR colour of a surface: ambient plus every light, each past its shadow.
 pub fn shade(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
     inputs.ambient * s.albedo
         + inputs
             .lights
             .iter()
-            .map(|light| light_contribution(light, s, inputs.eye, inputs.specular_tint))
+            .enumerate()
+            .map(|(i, light)| {
+                let c = light_contribution(light, s, inputs.eye, inputs.specular_tint);
+                match inputs.shadows {
+                    Some(shadows) if c != DVec3::ZERO => {
+                        c * shadow_visibility(shadows, i, light, s)
+                    }
+                    _ => c,
+                }
+            })
             .sum::<DVec3>()
+}
+
+/// How far a GPU may stray from [`shade`] because of its shadow filtering: 1/16 of the
+/// unshadowed contribution of every light whose lookup at `s` is partly lit. A sampler's
+/// bilinear weights are quantised (Vulkan lets it keep as few as 4 bits of the sub-texel
+/// position; lavapipe keeps 8), so a partly lit lookup is exact only to about that.
+pub fn shadow_slack(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
+    let Some(shadows) = inputs.shadows else {
+        return DVec3::ZERO;
+    };
+    inputs
+        .lights
+        .iter()
+        .enumerate()
+        .map(|(i, light)| {
+            let c = light_contribution(light, s, inputs.eye, inputs.specular_tint);
+            let v = if c == DVec3::ZERO {
+                1.0
+            } else {
+                shadow_visibility(shadows, i, light, s)
+            };
+            if v > 0.0 && v < 1.0 {
+                c / 16.0
+            } else {
+                DVec3::ZERO
+            }
+        })
+        .sum()
+}
+
+/// The normal offset of the shadow lookup, in texels of the view.
+const SHADOW_NORMAL_OFFSET: f64 = 1.5;
+
+/// The share (0 to 1) of light `index` that reaches `s` past the casters, as the shadow lookup
+/// finds it: the light's view that holds the point (cube face, cascade or spot view), the point
+/// moved off its surface by the normal offset, and percentage-closer filtering over 3x3 taps
+/// one texel apart, each a bilinear 2x2 comparison, kept inside the view's tile.
+pub fn shadow_visibility(shadows: &ShadowImage, index: usize, light: &Light, s: &Surface) -> f64 {
+    let word = shadows
+        .light_words
+        .get(index)
+        .copied()
+        .unwrap_or(SHADOW_NONE);
+    if word == SHADOW_NONE {
+        return 1.0;
+    }
+    let (first, count) = ((word & 0xff_ffff) as usize, (word >> 24) as usize);
+    let k = match light.kind {
+        LightKind::Directional { .. } => {
+            let view = shadows.camera_view.as_dmat4();
+            let distance = -view.transform_point3(s.position).z;
+            match (0..count).find(|&c| distance <= f64::from(shadows.views[first + c].split_far)) {
+                Some(c) => c,
+                None => return 1.0,
+            }
+        }
+        LightKind::Point { position, .. } | LightKind::Spot { position, .. } => {
+            if count == 1 {
+                0
+            } else {
+                let d = s.position - position.as_dvec3();
+                let a = d.abs();
+                if a.x >= a.y && a.x >= a.z {
+                    usize::from(d.x < 0.0)
+                } else if a.y >= a.z {
+                    2 + usize::from(d.y < 0.0)
+                } else {
+                    4 + usize::from(d.z < 0.0)
+                }
+            }
+        }
+    };
+    let view = &shadows.views[first + k];
+    let m = glam::Mat4::from_cols_array_2d(&view.view_proj).as_dmat4();
+    let w = (m * s.position.extend(1.0)).w;
+    let offset = s.normal * (SHADOW_NORMAL_OFFSET * f64::from(view.texel_size) * w.max(0.0));
+    let clip: DVec4 = m * (s.position + offset).extend(1.0);
+    if clip.w <= 0.0 || clip.z < 0.0 {
+        return 1.0;
+    }
+    let ndc = clip.truncate() / clip.w;
+    let rect = view.rect.map(f64::from);
+    let (origin, size) = (DVec2::new(rect[0], rect[1]), DVec2::new(rect[2], rect[3]));
+    let uv = origin + (ndc.truncate() * DVec2::new(0.5, -0.5) + 0.5) * size;
+    let side = f64::from(shadows.side);
+    let texel = 1.0 / side;
+    let (lo, hi) = (origin + texel, origin + size - texel);
+    let depth = ndc.z.min(1.0);
+    let stored = |x: i64, y: i64| {
+        let last = i64::from(shadows.side) - 1;
+        let (x, y) = (x.clamp(0, last), y.clamp(0, last));
+        f64::from(shadows.depth[(y * (last + 1) + x) as usize])
+    };
+    // A bilinear comparison (LessEqual, clamp to edge) at `at`.
+    let compare = |at: DVec2| {
+        let t = at * side - 0.5;
+        let base = t.floor();
+        let f = t - base;
+        let (x, y) = (base.x as i64, base.y as i64);
+        let pass = |x, y| f64::from(u8::from(depth <= stored(x, y)));
+        let top = pass(x, y) * (1.0 - f.x) + pass(x + 1, y) * f.x;
+        let bottom = pass(x, y + 1) * (1.0 - f.x) + pass(x + 1, y + 1) * f.x;
+        top * (1.0 - f.y) + bottom * f.y
+    };
+    let mut lit = 0.0;
+    for dy in -1..=1 {
+        for dx in -1..=1 {
+            let at = (uv + DVec2::new(f64::from(dx), f64::from(dy)) * texel).clamp(lo, hi);
+            lit += compare(at);
+        }
+    }
+    lit / 9.0
 }
 
 impl GBufferImage {

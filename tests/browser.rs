@@ -1,8 +1,8 @@
 //! The web build in a real browser: headless Chromium (Debian's) with WebGPU on SwiftShader
 //! loads examples/web, renders the stress scene at a fixed size, light count, seed and time,
 //! and its canvas matches the native renderer's frame of the same configuration on the same
-//! driver, at one sample a pixel and at four, and with a dropped glTF file of alpha-blended
-//! glass at four. The page must log no error, throw nothing, and show the importer's message
+//! driver, at one sample a pixel and at four (with 16 shadowed lights), and with a dropped glTF
+//! file of alpha-blended glass at four (shadowed too). The page must log no error, throw nothing, and show the importer's message
 //! for each broken glTF file while it keeps rendering (tests/web/browser_test.mjs drives it).
 
 mod common;
@@ -64,18 +64,20 @@ fn the_web_build_renders_in_chromium_as_natively() {
         "the browser test",
     );
     println!("{log}");
-    for msaa in ["1", "4"] {
-        compare_with_native(&web_png, &dir, msaa, "builtin:boxes");
+    // At four samples the page casts shadows from its 16 most important lights.
+    for (msaa, shadows) in [("1", "marked"), ("4", "16")] {
+        compare_with_native(&web_png, &dir, msaa, shadows, "builtin:boxes");
     }
-    compare_with_native(&web_png, &dir, "4", GLASS);
+    // The glass file is dropped on the four-sample page: its 16 most important lights cast.
+    compare_with_native(&web_png, &dir, "4", "16", GLASS);
 }
 
 /// The glass scene the page is given: every alpha mode, blended panels over a checkered wall.
 const GLASS: &str = "tests/fixtures/alpha_blend_modes.gltf";
 
-/// The page's frame of `scene` at `msaa` samples against the native one of the same
-/// configuration.
-fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str, scene: &str) {
+/// The page's frame of `scene` at `msaa` samples with `shadows` against the native one of the
+/// same configuration.
+fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str, shadows: &str, scene: &str) {
     let glass = scene == GLASS;
     let web_png = match (msaa, glass) {
         (_, true) => web_png.with_file_name("web-glass.png"),
@@ -113,6 +115,8 @@ fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str, scene: &str) {
                 "1",
                 "--msaa",
                 msaa,
+                "--shadows",
+                shadows,
                 "--scene",
                 &scene,
                 "--screenshot",

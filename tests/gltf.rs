@@ -383,14 +383,21 @@ fn an_imported_scene_agrees_with_the_cpu_reference() {
         ambient: scene.ambient.as_dvec3(),
         eye: scene.camera.eye.as_dvec3(),
         specular_tint: false,
+        shadows: frame.shadows.as_ref(),
     };
     let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
     for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
         let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
-        let error = ((got - *want).abs() / want.abs().max(DVec3::splat(1e-4))).max_element();
+        // The file's lights cast shadows: partly lit lookups add their filter's slack.
+        let slack = frame
+            .gbuffer
+            .surface(i)
+            .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
+        let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
+        let error = ((got - *want).abs() / bound).max_element();
         assert!(
-            error <= 1e-3,
-            "pixel {i}: GPU {got}, CPU {want} (relative error {error:.2e})"
+            error <= 1.0,
+            "pixel {i}: GPU {got}, CPU {want} ({error:.2} times the bound)"
         );
     }
     // The spheres' extras set shininess 64.

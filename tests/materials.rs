@@ -146,14 +146,21 @@ fn the_fixture_lights_as_the_cpu_says_and_alike_tiled_and_brute_force() {
             ambient: scene.ambient.as_dvec3(),
             eye: scene.camera.eye.as_dvec3(),
             specular_tint: false,
+            shadows: tiled.shadows.as_ref(),
         };
         let expected = reference::shade_gbuffer(&tiled.gbuffer, &inputs);
         for (i, (want, got)) in expected.iter().zip(tiled.hdr.pixels()).enumerate() {
             let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
-            let error = ((got - *want).abs() / want.abs().max(DVec3::splat(1e-4))).max_element();
+            // The fixture's lamp casts shadows: partly lit lookups add their filter's slack.
+            let slack = tiled
+                .gbuffer
+                .surface(i)
+                .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
+            let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
+            let error = ((got - *want).abs() / bound).max_element();
             assert!(
-                error <= 1e-3,
-                "lamp at x = {x}, pixel {i}: GPU {got}, CPU {want}"
+                error <= 1.0,
+                "lamp at x = {x}, pixel {i}: GPU {got}, CPU {want} ({error:.2} times the bound)"
             );
         }
         if x == 1.5 {

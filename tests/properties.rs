@@ -1,5 +1,5 @@
 //! Property-based exactness: random scenes (one with alpha-blended glass), cameras, light
-//! shapes and frame sizes, each
+//! shapes (a quarter of the lights casting shadows) and frame sizes, each
 //! rendered tiled (at a random tile size and culling variant) and brute force on one device.
 //! The frames must be equal bit for bit with no validation error, and a light with a NaN or a
 //! negative range must be refused with the typed error, never rendered.
@@ -88,6 +88,8 @@ struct LightCase {
     range: f32,
     color: Vec3,
     intensity: f32,
+    /// Marked to cast a shadow (the renderer's default `Shadows::Marked` then casts it).
+    casts_shadow: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -140,15 +142,19 @@ fn light_case() -> impl Strategy<Value = LightCase> {
         fraction3(),
         // Intensities from 1e-2 to 1e3, log-uniform: a bright light makes its range's rim count.
         (-2.0..=3.0f32).prop_map(|e| 10f32.powf(e)),
+        prop::bool::weighted(0.25),
     )
-        .prop_map(|(shape, place, aim, range, color, intensity)| LightCase {
-            shape,
-            place,
-            aim,
-            range,
-            color,
-            intensity,
-        })
+        .prop_map(
+            |(shape, place, aim, range, color, intensity, casts_shadow)| LightCase {
+                shape,
+                place,
+                aim,
+                range,
+                color,
+                intensity,
+                casts_shadow,
+            },
+        )
 }
 
 fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
@@ -225,7 +231,7 @@ impl Case {
                     Place::Behind(d) => camera.eye - forward * d,
                 };
                 let aim = direction(l.aim);
-                match l.shape {
+                let light = match l.shape {
                     Shape::Point => Light::point(position, l.range, l.color, l.intensity),
                     Shape::Spot { outer, inner } => {
                         // Outer half-angles from just above 0 to exactly 90 degrees.
@@ -241,6 +247,10 @@ impl Case {
                         )
                     }
                     Shape::Directional => Light::directional(aim, l.color, l.intensity),
+                };
+                Light {
+                    casts_shadow: l.casts_shadow,
+                    ..light
                 }
             })
             .collect();

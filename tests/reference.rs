@@ -78,6 +78,7 @@ fn lighting_pass_matches_cpu_reference() {
                 ambient: scene.ambient.as_dvec3(),
                 eye: scene.camera.eye.as_dvec3(),
                 specular_tint,
+                shadows: frame.shadows.as_ref(),
             };
             let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
             let mut worst = (0.0f64, 0usize);
@@ -138,6 +139,7 @@ fn lighting_pass_at_four_samples_matches_cpu_reference() {
             ambient: scene.ambient.as_dvec3(),
             eye: scene.camera.eye.as_dvec3(),
             specular_tint: false,
+            shadows: frame.shadows.as_ref(),
         };
         let edges: Vec<bool> = frame.hdr.pixels().map(|p| p[3] == 4.0).collect();
         let expected = reference::shade_resolved(&frame.gbuffer, &inputs, |p| edges[p]);
@@ -224,4 +226,91 @@ fn reaching_light_count_matches_a_plain_loop() {
         reached += count;
     }
     assert!(reached > 1000);
+}
+
+/// Shadowed lights against the CPU reference's shadow lookup in the read-back atlas (the same
+/// view choice, normal offset and 3x3 bilinear comparisons, in f64). Where every shadowed
+/// light's lookup is wholly lit or wholly blocked the limit is the unshadowed one; where one is
+/// partly lit the GPU's quantised filter weights add `reference::shadow_slack`.
+#[test]
+fn shadowed_lights_match_the_cpu_reference_lookup() {
+    let gpu = gpu();
+    let mut scene = every_light_type();
+    for light in scene.lights.iter_mut().take(5) {
+        light.casts_shadow = true;
+    }
+    let (width, height) = (257, 161);
+    for msaa in Msaa::ALL {
+        let frame = render_at(
+            &gpu,
+            &scene,
+            config(width, height, TileSize::Px16, msaa),
+            &RenderOptions::default(),
+        );
+        let shadows = frame.shadows.as_ref().expect("the frame cast shadows");
+        assert_eq!(
+            shadows
+                .light_words
+                .iter()
+                .filter(|&&w| w != u32::MAX)
+                .count(),
+            5
+        );
+        let inputs = ShadingInputs {
+            lights: &scene.lights,
+            ambient: scene.ambient.as_dvec3(),
+            eye: scene.camera.eye.as_dvec3(),
+            specular_tint: false,
+            shadows: Some(shadows),
+        };
+        let (mut hard, mut soft, mut blocked) = (0, 0, 0);
+        let mut worst = (0.0f64, 0usize);
+        let mut worst_hard = 0.0f64;
+        let pixels = (width * height) as usize;
+        for i in 0..pixels {
+            let got = frame.hdr.pixel(i as u32 % width, i as u32 / width);
+            // Pixels the lighting pass shaded once (at four samples, edges resolve several).
+            let Some(s) = frame.gbuffer.surface(i).filter(|_| got[3] == 1.0) else {
+                continue;
+            };
+            let want = reference::shade(&s, &inputs);
+            let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+            let slack = reference::shadow_slack(&s, &inputs);
+            for (k, light) in scene.lights.iter().enumerate().take(5) {
+                let c = reference::light_contribution(light, &s, inputs.eye, false);
+                let v = reference::shadow_visibility(shadows, k, light, &s);
+                blocked += usize::from(c != DVec3::ZERO && v == 0.0);
+            }
+            if slack == DVec3::ZERO {
+                hard += 1;
+            } else {
+                soft += 1;
+            }
+            let bound = want.abs().max(DVec3::splat(FLOOR)) * LIMIT + slack;
+            let error = ((got - want).abs() / bound).max_element();
+            if slack == DVec3::ZERO {
+                worst_hard = worst_hard.max(error);
+            }
+            if error > worst.0 {
+                worst = (error, i);
+            }
+        }
+        let (x, y) = (worst.1 as u32 % width, worst.1 as u32 / width);
+        println!(
+            "msaa {}: {hard} pixels wholly lit or blocked, {soft} partly lit, {blocked} light-pixel pairs blocked; worst {:.2} of its bound at ({x}, {y}), {worst_hard:.2} where no light is partly lit",
+            msaa.name(),
+            worst.0
+        );
+        assert!(
+            blocked > 1000 && soft > 100,
+            "the scene shows too few shadows"
+        );
+        assert!(
+            worst.0 <= 1.0,
+            "msaa {}: {:.2} times the bound at ({x}, {y}): GPU {:?}",
+            msaa.name(),
+            worst.0,
+            frame.hdr.pixel(x, y)
+        );
+    }
 }

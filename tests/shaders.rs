@@ -3,7 +3,9 @@
 //! WGSL share reaches each of its users through the shader prefix.
 
 use naga::{valid, Module, TypeInner};
-use tilelight::render::gpu_data::{FrameUniforms, GpuLight, InstanceData, MaterialData, Vertex};
+use tilelight::render::gpu_data::{
+    FrameUniforms, GpuLight, GpuShadowView, InstanceData, MaterialData, Vertex,
+};
 use tilelight::render::shaders::{ShaderVariant, SharedNumber};
 use tilelight::render::targets::GBUFFER_PLANES;
 use tilelight::render::{TileSize, ViewBinding, VIEW_GROUP};
@@ -74,6 +76,7 @@ fn rust_structs_match_wgsl_layouts() {
         msaa: Default::default(),
         mode: Default::default(),
         culling: Default::default(),
+        shadows: true,
     })
     .unwrap();
     let present = parse(&ShaderVariant::Present {
@@ -93,7 +96,7 @@ fn rust_structs_match_wgsl_layouts() {
             ray_y,
             depth_offset,
             ray_z,
-            _pad2,
+            shadow_views,
             camera_position,
             light_count,
             ambient,
@@ -128,6 +131,14 @@ fn rust_structs_match_wgsl_layouts() {
             ]
         ),
         "GpuLight"
+    );
+    assert_eq!(
+        wgsl_layout(&lighting, "ShadowView"),
+        rust_layout!(
+            GpuShadowView,
+            [view_proj, rect, texel_size, split_far, light, _pad1]
+        ),
+        "ShadowView"
     );
     assert_eq!(
         wgsl_layout(&gbuffer, "InstanceData"),
@@ -268,8 +279,12 @@ fn every_user_of_a_shared_number_moves_with_it() {
         all.iter()
             .filter(|v| matches!(v, ShaderVariant::GBufferReadback { .. }))
     };
+    let transparent = || {
+        all.iter()
+            .filter(|v| matches!(v, ShaderVariant::Transparent { .. }))
+    };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 10] = [
+    let users: [(&str, Users); 12] = [
         // The statistics the lighting pass writes and the heatmap reads.
         ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),
         (
@@ -286,6 +301,16 @@ fn every_user_of_a_shared_number_moves_with_it() {
         ("CLUSTER_GROUP_SIZE", Box::new(clusters())),
         ("READBACK_GROUP_SIZE", Box::new(readback())),
         ("READBACK_VEC4S_PER_SAMPLE", Box::new(readback())),
+        // The shadow lookup's word for a light without views, and the words' texture rows:
+        // every pass that looks shadows up.
+        (
+            "SHADOW_NONE",
+            Box::new(lighting().chain(transparent()).chain(present())),
+        ),
+        (
+            "SHADOW_WORDS_ROW",
+            Box::new(lighting().chain(transparent()).chain(present())),
+        ),
     ];
     let mut still = Vec::new();
     for (name, variants) in users {

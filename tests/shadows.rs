@@ -1,8 +1,9 @@
 //! Shadows: held to an independent CPU ray caster of the lighting equations through an
 //! analytic scene (boxes on a floor under a point, a spot and a directional light), tiled
 //! equal to brute force bit for bit with shadowed lights in every culling variant at one and
-//! four samples, still frames that redraw no shadow view, and lights at the edges of what a
-//! shadow view can hold.
+//! four samples, both on lavapipe and on SwiftShader; still frames that redraw no shadow view,
+//! lights at the edges of what a shadow view can hold, an atlas the device cannot hold, and
+//! the two shadow debug views.
 
 mod common;
 
@@ -66,6 +67,7 @@ impl Bench {
             image: self.output.read(device, queue)?,
             tile_stats: self.renderer.read_tile_stats(device, queue)?,
             tiles_x: self.renderer.targets().tiles_x,
+            shadows: self.renderer.read_shadows(device, queue)?,
         };
         gpu.finish()?;
         Ok((frame, self.renderer.shadow_stats()))
@@ -326,18 +328,25 @@ fn interior(truth: &[Option<Truth>], x: u32, y: u32, band: i32) -> bool {
 
 #[test]
 fn shadows_match_shadow_rays_cast_through_an_analytic_scene() {
-    let gpu = gpu();
+    shadow_rays_agree(&gpu());
+}
+
+/// Each analytic light alone: at least 99.5% of the pixels away from boundaries within 2/255
+/// of the ray caster, plenty lit and plenty in shadow, and partly lit pixels at the
+/// boundaries.
+fn shadow_rays_agree(gpu: &GpuContext) {
     let options = RenderOptions {
         tonemap: Tonemap::None,
         ..Default::default()
     };
     for (name, light) in analytic_lights() {
         let scene = analytic_scene(light);
-        let mut bench = Bench::new(&gpu, &scene, W, H, Msaa::X1);
-        let (frame, stats) = bench.frame(&gpu, &scene.camera, &options);
+        let mut bench = Bench::new(gpu, &scene, W, H, Msaa::X1);
+        let (frame, stats) = bench.frame(gpu, &scene.camera, &options);
         assert_eq!(stats.lights, 1, "{name}: {stats:?}");
         let truth = ray_cast(&light);
         let (mut compared, mut agree, mut shadowed, mut lit, mut penumbra) = (0, 0, 0, 0, 0);
+        let mut boundary = 0;
         let mut worst = (0.0f32, 0, 0);
         for y in 0..H {
             for x in 0..W {
@@ -350,9 +359,9 @@ fn shadows_match_shadow_rays_cast_through_an_analytic_scene() {
                     // enough to tell.
                     let full = t.unshadowed.max_element();
                     let share = gpu_colour.max_element() / full;
-                    if interior_surface(&truth, x, y) && full > 0.1 && share > 0.15 && share < 0.85
-                    {
-                        penumbra += 1;
+                    if interior_surface(&truth, x, y) && full > 0.1 {
+                        penumbra += usize::from(share > 0.15 && share < 0.85);
+                        boundary += usize::from(on_shadow_boundary(&truth, x, y));
                     }
                     continue;
                 }
@@ -376,7 +385,8 @@ fn shadows_match_shadow_rays_cast_through_an_analytic_scene() {
         let share = agree as f64 / compared as f64;
         println!(
             "{name}: {agree} of {compared} pixels within 2/255 ({:.3}%), {lit} lit, {shadowed} \
-             in shadow, {penumbra} penumbra pixels; worst {:.1} at {:?}",
+             in shadow, {penumbra} partly lit pixels along {boundary} boundary pixels; worst \
+             {:.1} at {:?}",
             100.0 * share,
             worst.0,
             (worst.1, worst.2)
@@ -397,14 +407,36 @@ fn shadows_match_shadow_rays_cast_through_an_analytic_scene() {
             lit > 2000 && shadowed > 800,
             "{name}: {lit} lit, {shadowed} shadowed"
         );
-        // Percentage-closer filtering blurs each boundary over a few pixels: a single tap
-        // (a broken kernel) leaves no partly lit pixels there.
+        // The 3x3 kernel of bilinear taps blurs each boundary over about four texels; one
+        // bilinear tap (a broken kernel) over two, and a single texel over none.
+        let width = penumbra as f64 / boundary.max(1) as f64;
         assert!(
-            penumbra > 40,
-            "{name}: only {penumbra} partly lit pixels at the boundaries"
+            width > PENUMBRA_WIDTH,
+            "{name}: {penumbra} partly lit pixels along {boundary} boundary pixels"
         );
     }
 }
+
+/// Whether a pixel's ray-cast verdict differs from a 4-neighbour's on the same surface.
+fn on_shadow_boundary(truth: &[Option<Truth>], x: u32, y: u32) -> bool {
+    let t = truth[(y * W + x) as usize].expect("a surface");
+    [(1, 0), (-1, 0), (0, 1), (0, -1)]
+        .iter()
+        .any(|&(dx, dy): &(i32, i32)| {
+            let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+            nx >= 0
+                && ny >= 0
+                && nx < W as i32
+                && ny < H as i32
+                && truth[(ny as u32 * W + nx as u32) as usize]
+                    .is_some_and(|n| n.surface == t.surface && n.lit != t.lit)
+        })
+}
+
+/// Partly lit pixels (15% to 85% of the light) per boundary pixel the kernel leaves at least:
+/// on lavapipe the 3x3 kernel left 0.64 to 0.80 for the three lights, a single bilinear tap
+/// 0.22 to 0.32.
+const PENUMBRA_WIDTH: f64 = 0.45;
 
 /// Whether the pixel's neighbours within 3 pixels all see its surface (a shadow boundary, not
 /// a silhouette).
@@ -475,15 +507,21 @@ fn shadowed_seeded_scene(seed: u64) -> Scene {
 
 #[test]
 fn tiled_equals_brute_force_with_shadowed_lights() {
-    let gpu = gpu();
-    for seed in [2, 5] {
+    tiled_equals_brute_with_shadows(&gpu(), &[2, 5]);
+}
+
+/// The seeded scenes of `seeds` with 48 of 400 lights shadowed, the analytic scene with all
+/// three lights, and the glass scene with every light shadowed: every culling variant equals
+/// brute force at one and four samples.
+fn tiled_equals_brute_with_shadows(gpu: &GpuContext, seeds: &[u64]) {
+    for &seed in seeds {
         let scene = shadowed_seeded_scene(seed);
         let marked = scene.lights.iter().filter(|l| l.casts_shadow).count();
         assert_eq!(scene.lights.len(), 400);
         assert!(marked >= 48, "{marked} marked");
         for msaa in Msaa::ALL {
             let stats =
-                every_variant_equals_brute(&gpu, &format!("shadowed-seed-{seed}"), &scene, msaa);
+                every_variant_equals_brute(gpu, &format!("shadowed-seed-{seed}"), &scene, msaa);
             assert!(
                 stats.lights > 10 && stats.views > 30,
                 "seed {seed}: {stats:?}"
@@ -497,14 +535,54 @@ fn tiled_equals_brute_force_with_shadowed_lights() {
         for (_, light) in analytic_lights() {
             scene.lights.push(light.casting_shadow());
         }
-        every_variant_equals_brute(&gpu, "analytic", &scene, msaa);
+        every_variant_equals_brute(gpu, "analytic", &scene, msaa);
         let mut glass = generated::builtin("glass", 40, 3).unwrap();
         for light in &mut glass.lights {
             light.casts_shadow = true;
         }
-        let stats = every_variant_equals_brute(&gpu, "glass", &glass, msaa);
+        let stats = every_variant_equals_brute(gpu, "glass", &glass, msaa);
         assert!(stats.lights > 0, "glass: {stats:?}");
     }
+}
+
+/// SwiftShader's Vulkan driver manifest, from Debian's `chromium-common`.
+const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
+
+/// The shadow rays and tiled against brute force on the second driver. The Vulkan loader picks
+/// its drivers when a process starts, so the test runs itself again in a child process with
+/// `VK_ICD_FILENAMES` naming SwiftShader, and the child renders (one seeded scene: SwiftShader
+/// is several times slower than lavapipe).
+#[test]
+fn shadows_hold_on_swiftshader() {
+    if std::env::var_os("VK_ICD_FILENAMES").is_some_and(|v| v == SWIFTSHADER_ICD) {
+        let gpu = gpu();
+        println!("adapter: {}", gpu.adapter_summary());
+        assert!(gpu.adapter_summary().starts_with("SwiftShader"));
+        shadow_rays_agree(&gpu);
+        tiled_equals_brute_with_shadows(&gpu, &[5]);
+        return;
+    }
+    assert!(
+        std::path::Path::new(SWIFTSHADER_ICD).exists(),
+        "SwiftShader is missing: {SWIFTSHADER_ICD} (on Debian: apt-get install -y chromium-common)"
+    );
+    let output = std::process::Command::new(std::env::current_exe().expect("the test binary"))
+        .args([
+            "--exact",
+            "shadows_hold_on_swiftshader",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD)
+        .output()
+        .expect("run the test again on SwiftShader");
+    let log = String::from_utf8_lossy(&output.stdout) + String::from_utf8_lossy(&output.stderr);
+    println!("{log}");
+    assert!(output.status.success(), "on SwiftShader:\n{log}");
+    assert!(
+        log.contains("adapter: SwiftShader"),
+        "the child did not run on SwiftShader:\n{log}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -628,4 +706,78 @@ fn an_atlas_the_device_cannot_hold_is_an_error_naming_the_limit() {
     // The renderer still works after the refusals.
     let (_, stats) = bench.frame(&gpu, &scene.camera, &RenderOptions::default());
     assert_eq!(stats.lights, 1);
+}
+
+// ---------------------------------------------------------------------------------------
+// The debug views.
+
+#[test]
+fn the_shadowed_view_marks_the_pixels_the_shadow_rays_find_in_shadow() {
+    let gpu = gpu();
+    let (name, light) = analytic_lights()[0];
+    let scene = analytic_scene(light);
+    let mut bench = Bench::new(&gpu, &scene, W, H, Msaa::X1);
+    let options = RenderOptions {
+        debug_view: tilelight::render::DebugView::Shadowed,
+        heatmap_max: 1,
+        ..Default::default()
+    };
+    let (frame, _) = bench.frame(&gpu, &scene.camera, &options);
+    let truth = ray_cast(&light);
+    let (mut compared, mut agree) = (0, 0);
+    for y in 0..H - 40 {
+        // (the legend's rows excluded)
+        for x in 0..W {
+            let Some(t) = truth[(y * W + x) as usize] else {
+                continue;
+            };
+            if !interior(&truth, x, y, 3) || t.unshadowed.max_element() <= 0.0 {
+                continue;
+            }
+            // One shadowed light on a scale of one: the heatmap's top (red) in shadow, its
+            // bottom (dark blue) in the light.
+            let red = frame.image.get_pixel(x, y).0[0] > 200;
+            compared += 1;
+            agree += usize::from(red != t.lit);
+        }
+    }
+    let share = agree as f64 / compared as f64;
+    println!(
+        "{name}: the shadowed view agrees with the shadow rays at {agree} of {compared} pixels"
+    );
+    assert!(compared > 20000 && share > 0.995, "{agree} of {compared}");
+}
+
+#[test]
+fn the_shadows_view_outlines_every_tile_of_the_atlas() {
+    let gpu = gpu();
+    let scene = analytic_scene(analytic_lights()[1].1);
+    let (width, height) = (320, 256);
+    let mut bench = Bench::new(&gpu, &scene, width, height, Msaa::X1);
+    let options = RenderOptions {
+        debug_view: tilelight::render::DebugView::Shadows,
+        shadow_atlas: 1024,
+        ..Default::default()
+    };
+    let (frame, stats) = bench.frame(&gpu, &scene.camera, &options);
+    assert_eq!(stats.views, 1, "{stats:?}");
+    // The atlas fills the left 256x256 pixels: a pixel is a quarter of the atlas's 4x4 texels.
+    let view = &bench.renderer.shadow_plan().views[0];
+    let [x, y, side] = view.tile;
+    let to_pixel = |t: u32| t * height / 1024;
+    let orange = |px: u32, py: u32| {
+        let p = frame.image.get_pixel(px, py).0;
+        p[0] > 200 && p[1] > 100 && p[1] < 200 && p[2] < 40
+    };
+    let (left, top, right) = (to_pixel(x), to_pixel(y), to_pixel(x + side) - 1);
+    assert!(
+        orange(left, top + 5) && orange(right, top + 5),
+        "the tile's sides are outlined"
+    );
+    assert!(
+        !orange(left + side / 8, top + side / 8),
+        "inside the tile is depth, not outline"
+    );
+    // Past the atlas, the dimmed lit image.
+    assert!(!orange(height + 10, 10));
 }

@@ -320,7 +320,7 @@ fn a_short_soak_changes_everything_and_memory_holds() {
 }
 
 #[test]
-fn the_panel_changes_the_light_count_and_the_culling_and_the_frame_follows() {
+fn the_panel_changes_the_light_count_the_culling_and_the_shadows_and_the_frame_follows() {
     let x = XServer::start();
     // The panel's changes go through the window's one path for them, whoever asks: the panel's
     // widgets, the keys, or --panel-action.
@@ -338,6 +338,8 @@ fn the_panel_changes_the_light_count_and_the_culling_and_the_frame_follows() {
             "10:lights=1024",
             "--panel-action",
             "20:culling=flat",
+            "--panel-action",
+            "25:shadows=16",
         ],
         Some(&x.display),
     );
@@ -351,9 +353,10 @@ fn the_panel_changes_the_light_count_and_the_culling_and_the_frame_follows() {
     assert_eq!(
         drawn,
         [
-            "frame 0: 256 lights, tiled/binned",
-            "frame 10: 1024 lights, tiled/binned",
-            "frame 20: 1024 lights, tiled/flat",
+            "frame 0: 256 lights, tiled/binned, shadows marked",
+            "frame 10: 1024 lights, tiled/binned, shadows marked",
+            "frame 20: 1024 lights, tiled/flat, shadows marked",
+            "frame 25: 1024 lights, tiled/flat, shadows 16",
         ],
         "{stdout}"
     );

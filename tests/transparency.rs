@@ -121,6 +121,7 @@ fn lights_beyond_any_cap_on_every_froxel_equal_brute_force() {
                 image: output.read(&gpu.device, &gpu.queue).unwrap(),
                 tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue).unwrap(),
                 tiles_x: renderer.targets().tiles_x,
+                shadows: renderer.read_shadows(&gpu.device, &gpu.queue).unwrap(),
             };
             let lists = renderer
                 .read_cluster_lists(&gpu.device, &gpu.queue)
@@ -148,6 +149,7 @@ fn composite_reference(frame: &Frame, scene: &Scene, panes: &[(f32, usize)]) -> 
         ambient: scene.ambient.as_dvec3(),
         eye: scene.camera.eye.as_dvec3(),
         specular_tint: RenderOptions::default().specular_tint,
+        shadows: frame.shadows.as_ref(),
     };
     let behind = reference::shade_gbuffer(&frame.gbuffer, &inputs);
     let mut order = panes.to_vec();

@@ -14,7 +14,10 @@
 //! The scene: `generated::boxes()` (96-unit ground plane, 12x12 boxes) with a seeded light
 //! field over its footprint, 75% point / 25% spot lights, ranges 2 to 6 units, seed 2024.
 //! `--glass 0.1` adds twelve alpha-blended panes facing the camera, covering that share of
-//! the frame, for the transparent pass.
+//! the frame, for the transparent pass. `--shadows off,16,64,256,all` makes the seeded lights
+//! cast (the N whose range covers the most of the screen, or all): each shadowed setting is
+//! measured twice, with the lights moving by a hair every frame (every shadow view redrawn)
+//! and still (none redrawn).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -25,10 +28,11 @@ use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
     Culling, GpuTimer, Msaa, OffscreenTarget, Pass, PassTimes, RenderOptions, RenderTargets,
-    Renderer, RendererConfig, ShadingMode, Spread, TileSize, CELL_SIZE, LIGHT_BYTES,
-    OFFSCREEN_FORMAT,
+    Renderer, RendererConfig, ShadingMode, ShadowStats, Shadows, Spread, TileSize, CELL_SIZE,
+    LIGHT_BYTES, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, LightField};
+use tilelight::scene::LightKind;
 
 const LIGHTS: [usize; 6] = [256, 1024, 4096, 16384, 65536, 262144];
 const SEED: u64 = 2024;
@@ -50,6 +54,12 @@ struct Config {
     tile: u32,
     /// G-buffer samples a pixel.
     msaa: u32,
+    /// Which lights cast shadows.
+    #[serde(serialize_with = "shadows_name")]
+    shadows: Shadows,
+    /// Whether the lights stand still (the shadow views are kept) or move by a hair every
+    /// frame (every view is redrawn).
+    still: bool,
 }
 
 impl Config {
@@ -61,6 +71,10 @@ impl Config {
 
 fn mode_name<S: serde::Serializer>(mode: &ShadingMode, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(mode.name())
+}
+
+fn shadows_name<S: serde::Serializer>(shadows: &Shadows, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&shadows.name())
 }
 
 fn culling_name<S: serde::Serializer>(c: &Option<Culling>, s: S) -> Result<S::Ok, S::Error> {
@@ -82,6 +96,9 @@ struct Measurement {
     /// The share of the frame the glass panes cover.
     glass_coverage: f64,
     frame_wall_ms: Spread,
+    /// CPU milliseconds of `Renderer::render`: planning (the shadow plan and caster culling
+    /// included), uploads and recording, before the submit.
+    record_cpu_ms: Spread,
     lights_per_tile_mean: f64,
     lights_per_tile_max: u32,
     /// Mean over pixels with geometry of the lights their tile shaded.
@@ -113,6 +130,15 @@ struct Measurement {
     cluster_longest_list: u32,
     /// GPU objects (buffers, textures, views, bind groups) created during the timed frames.
     gpu_objects_created_per_frame: f64,
+    /// The last timed frame's shadows: casting lights, views, views redrawn and caster draws,
+    /// lights that did not fit, atlas bytes and atlas texels a view.
+    shadow_lights: u32,
+    shadow_views: u32,
+    shadow_views_drawn: u32,
+    shadow_draws: u32,
+    shadow_unfit: u32,
+    shadow_atlas_bytes: u64,
+    shadow_texels_per_view: f64,
 }
 
 /// A resolution written WIDTHxHEIGHT.
@@ -151,6 +177,10 @@ struct Options {
     /// Share of the frame covered by alpha-blended panes (0 to 0.5; 0.1 covers 10%).
     #[arg(long, default_value_t = 0.0)]
     glass: f64,
+    /// Which seeded lights cast shadows: off, a count (the lights covering the most of the
+    /// screen) or all; each setting but off is measured moving and still.
+    #[arg(long, value_delimiter = ',', default_values = ["off"])]
+    shadows: Vec<Shadows>,
     /// The folder for results.{json,csv} and the plots [default: target/bench].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -208,7 +238,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     let mut results: Vec<Measurement> = Vec::new();
     // Lighting ms per (resolution, tile, mode) at the last light count measured, to predict
     // the next: lighting cost grows about linearly with the light count.
-    type Key<'a> = (u32, u32, u32, u32, &'a str);
+    type Key<'a> = (u32, u32, u32, u32, &'a str, String);
     let mut last: HashMap<Key, (usize, f64)> = HashMap::new();
     // Per pixel: lights truly reaching it, and lights truly reaching its cell.
     let mut reaching: HashMap<(usize, u32), (Vec<u32>, Vec<u32>)> = HashMap::new();
@@ -250,7 +280,14 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         options.cullings.iter().map(|&c| (mode, Some(c))).collect()
                     }
                 });
-                for (mode, culling) in variants {
+                let shadows = options.shadows.iter().flat_map(|&shadows| match shadows {
+                    Shadows::Off => vec![(shadows, true)],
+                    _ => vec![(shadows, false), (shadows, true)],
+                });
+                let variants: Vec<_> = variants
+                    .flat_map(|v| shadows.clone().map(move |s| (v, s)))
+                    .collect();
+                for ((mode, culling), (shadows, still)) in variants {
                     let c = Config {
                         lights,
                         width,
@@ -259,6 +296,8 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         culling,
                         tile: tile.pixels(),
                         msaa: msaa.samples(),
+                        shadows,
+                        still,
                     };
                     // Brute force does the same work at every tile size: once is enough; and at
                     // 1920x1080 it takes minutes a frame here, with no target to check.
@@ -268,7 +307,15 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                     {
                         continue;
                     }
-                    let key = (width, height, tile.pixels(), c.msaa, c.variant());
+                    let shadow_name = format!("{}{}", shadows.name(), if still { "" } else { "~" });
+                    let key = (
+                        width,
+                        height,
+                        tile.pixels(),
+                        c.msaa,
+                        c.variant(),
+                        shadow_name,
+                    );
                     let predicted = last.get(&key).map(|&(n, ms)| ms * lights as f64 / n as f64);
                     let cap = match mode {
                         ShadingMode::Tiled => TILED_CAP_MS,
@@ -288,7 +335,15 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                         (false, Some(p)) => ((6000.0 / p) as usize).clamp(2, 10),
                         (false, None) => 5,
                     };
-                    let mut m = measure(gpu, &mut renderer, &gpu_scene, &scene, &output, c, frames);
+                    let mut m = measure(
+                        gpu,
+                        &mut renderer,
+                        &mut gpu_scene,
+                        &scene,
+                        &output,
+                        c,
+                        frames,
+                    );
                     m.glass_coverage = options.glass.clamp(0.0, 0.5);
                     last.insert(key, (lights, m.ms(Pass::Lighting).median));
                     // Culling tightness: shaded lights per pixel over the lights that truly
@@ -330,22 +385,18 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         }
     }
     // Speedups against the brute-force run of the same resolution and light count.
-    let brute: HashMap<(usize, u32, u32), f64> = results
+    let same = |c: &Config| (c.lights, c.width, c.msaa, c.shadows, c.still);
+    let brute: HashMap<_, f64> = results
         .iter()
         .filter(|m| m.config.mode == ShadingMode::BruteForce)
-        .map(|m| {
-            (
-                (m.config.lights, m.config.width, m.config.msaa),
-                m.ms(Pass::Lighting).median,
-            )
-        })
+        .map(|m| (same(&m.config), m.ms(Pass::Lighting).median))
         .collect();
     for m in results
         .iter_mut()
         .filter(|m| m.config.mode == ShadingMode::Tiled)
     {
         m.speedup_vs_brute = brute
-            .get(&(m.config.lights, m.config.width, m.config.msaa))
+            .get(&same(&m.config))
             .map(|b| b / m.ms(Pass::Lighting).median);
     }
     if !skipped.is_empty() {
@@ -384,7 +435,7 @@ fn gpu_objects(gpu: &GpuContext) -> usize {
 fn measure(
     gpu: &GpuContext,
     renderer: &mut Renderer,
-    gpu_scene: &tilelight::GpuScene,
+    gpu_scene: &mut tilelight::GpuScene,
     scene: &tilelight::Scene,
     output: &OffscreenTarget,
     config: Config,
@@ -394,11 +445,33 @@ fn measure(
     let options = RenderOptions {
         mode: config.mode,
         culling: config.culling.unwrap_or(Culling::Flat),
+        shadows: config.shadows,
         ..Default::default()
     };
     let binned = config.culling.is_some_and(Culling::needs_binning);
     let grid = renderer.binning_grid(config.lights as u32);
-    let mut frame = |timer: &mut GpuTimer| -> (PassTimes, f64) {
+    // Moving lights: every frame each light moves by a hair (1e-4 units, back and forth), so
+    // every shadow view is redrawn while the image stays the same.
+    let mut moved = scene.lights.clone();
+    let mut count = 0u32;
+    let mut frame = |timer: &mut GpuTimer| -> (PassTimes, f64, f64) {
+        if !config.still {
+            count += 1;
+            let nudge = if count % 2 == 0 { 1e-4 } else { 0.0 };
+            for (light, original) in moved.iter_mut().zip(&scene.lights) {
+                if let (
+                    LightKind::Point { position, .. } | LightKind::Spot { position, .. },
+                    LightKind::Point { position: from, .. }
+                    | LightKind::Spot { position: from, .. },
+                ) = (&mut light.kind, original.kind)
+                {
+                    *position = from + glam::Vec3::X * nudge;
+                }
+            }
+            gpu_scene
+                .set_lights(&gpu.device, &gpu.queue, &moved)
+                .expect("lights");
+        }
         let start = Instant::now();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         renderer
@@ -412,11 +485,12 @@ fn measure(
                 Some(timer),
             )
             .expect("render");
+        let record = start.elapsed().as_secs_f64() * 1e3;
         gpu.queue.submit([encoder.finish()]);
         timer.after_submit();
         let times = timer.collect(&gpu.device, true);
         let wall = start.elapsed().as_secs_f64() * 1e3;
-        (times.last().copied().expect("frame timing"), wall)
+        (times.last().copied().expect("frame timing"), wall, record)
     };
     // One warm-up frame (pipeline and driver caches), then the timed ones; none before a
     // single frame of many seconds, where it would double the run for nothing.
@@ -424,9 +498,15 @@ fn measure(
         frame(&mut timer);
     }
     let objects_before = gpu_objects(gpu);
-    let samples: Vec<(PassTimes, f64)> = (0..frames).map(|_| frame(&mut timer)).collect();
+    let samples: Vec<(PassTimes, f64, f64)> = (0..frames).map(|_| frame(&mut timer)).collect();
     let objects_after = gpu_objects(gpu);
     gpu.finish().expect("no validation errors");
+    let shadows: ShadowStats = renderer.shadow_stats();
+    if !config.still {
+        gpu_scene
+            .set_lights(&gpu.device, &gpu.queue, &scene.lights)
+            .expect("lights");
+    }
 
     let counts = renderer
         .read_tile_stats(&gpu.device, &gpu.queue)
@@ -456,7 +536,7 @@ fn measure(
     let passes = Pass::ALL
         .into_iter()
         .map(|pass| {
-            let ms = samples.iter().map(|(t, _)| t.ms(pass)).collect();
+            let ms = samples.iter().map(|(t, _, _)| t.ms(pass)).collect();
             (pass_column(pass), Spread::of(ms))
         })
         .collect();
@@ -465,7 +545,8 @@ fn measure(
         frames,
         passes,
         glass_coverage: 0.0,
-        frame_wall_ms: Spread::of(samples.iter().map(|(_, w)| *w).collect()),
+        frame_wall_ms: Spread::of(samples.iter().map(|(_, w, _)| *w).collect()),
+        record_cpu_ms: Spread::of(samples.iter().map(|(_, _, r)| *r).collect()),
         lights_per_tile_mean: mean,
         lights_per_tile_max: max,
         shaded_per_pixel: shaded as f64 / covered.max(1) as f64,
@@ -490,6 +571,13 @@ fn measure(
         cluster_longest_list,
         gpu_objects_created_per_frame: (objects_after.saturating_sub(objects_before)) as f64
             / frames as f64,
+        shadow_lights: shadows.lights,
+        shadow_views: shadows.views,
+        shadow_views_drawn: shadows.views_drawn,
+        shadow_draws: shadows.draws,
+        shadow_unfit: shadows.unfit,
+        shadow_atlas_bytes: shadows.atlas_bytes,
+        shadow_texels_per_view: shadows.texels as f64 / f64::from(shadows.views.max(1)),
     }
 }
 
@@ -508,13 +596,15 @@ impl Measurement {
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {}: lighting p95 {:>9.2} ms; {}; {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames",
+        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {} shadows {}{}: lighting p95 {:>9.2} ms; {}; {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames; shadow views {} ({} drawn, {} draws, {} unfit)",
         c.variant(),
         c.lights,
         c.width,
         c.height,
         c.tile,
         c.msaa,
+        c.shadows.name(),
+        if c.still { "" } else { " moving" },
         m.ms(Pass::Lighting).p95,
         Pass::ALL
             .map(|pass| format!("{} {:.2}", pass.title(), m.ms(pass).median))
@@ -524,7 +614,11 @@ fn print_row(m: &Measurement) {
         m.culling_tightness
             .zip(m.cell_limit_tightness)
             .map_or("n/a".into(), |(t, l)| format!("{t:.2} (cell limit {l:.2})")),
-        m.frames
+        m.frames,
+        m.shadow_views,
+        m.shadow_views_drawn,
+        m.shadow_draws,
+        m.shadow_unfit
     );
 }
 
@@ -600,7 +694,7 @@ fn write_outputs(
 
     let pass_columns: Vec<String> = Pass::ALL.map(pass_column).to_vec();
     let mut csv = format!(
-        "variant,lights,width,height,tile,msaa,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame\n",
+        "variant,lights,width,height,tile,msaa,shadows,still,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,record_cpu_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame,shadow_lights,shadow_views,shadow_views_drawn,shadow_draws,shadow_unfit,shadow_atlas_bytes,shadow_texels_per_view\n",
         pass_columns.join(",")
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
@@ -610,18 +704,21 @@ fn write_outputs(
             .map(|pass| format!("{:.3}", m.ms(pass).median))
             .to_vec();
         csv += &format!(
-            "{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{}\n",
+            "{},{},{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{},{},{},{},{},{},{},{:.1}\n",
             c.variant(),
             c.lights,
             c.width,
             c.height,
             c.tile,
             c.msaa,
+            c.shadows.name(),
+            c.still,
             m.edge_pixel_share,
             m.frames,
             passes.join(","),
             m.ms(Pass::Lighting).p95,
             m.frame_wall_ms.median,
+            m.record_cpu_ms.median,
             m.lights_per_tile_mean,
             m.lights_per_tile_max,
             m.shaded_per_pixel,
@@ -637,14 +734,21 @@ fn write_outputs(
             m.cluster_list_bytes,
             m.cluster_longest_list,
             m.glass_coverage,
-            m.gpu_objects_created_per_frame
+            m.gpu_objects_created_per_frame,
+            m.shadow_lights,
+            m.shadow_views,
+            m.shadow_views_drawn,
+            m.shadow_draws,
+            m.shadow_unfit,
+            m.shadow_atlas_bytes,
+            m.shadow_texels_per_view
         );
     }
     std::fs::write(out.join("results.csv"), csv).expect("write results.csv");
-    // The plots compare culling at one sample a pixel.
+    // The plots compare culling at one sample a pixel, without shadows.
     let single: Vec<Measurement> = results
         .iter()
-        .filter(|m| m.config.msaa == 1)
+        .filter(|m| m.config.msaa == 1 && m.config.shadows == Shadows::Off)
         .cloned()
         .collect();
     if let Err(e) = plots::draw(out, &single) {

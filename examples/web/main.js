@@ -52,6 +52,10 @@ async function main() {
     document.getElementById('msaa').value = params.get('msaa');
     app.set_msaa(Number(params.get('msaa')));
   }
+  if (params.has('shadows')) {
+    document.getElementById('shadows').value = params.get('shadows');
+    app.set_shadows(params.get('shadows'));
+  }
   if (params.has('markers')) {
     document.getElementById('markers').checked = params.get('markers') !== '0';
     app.set_show_lights(params.get('markers') !== '0');
@@ -61,6 +65,7 @@ async function main() {
   });
   control('lights', (el) => app.set_light_count(Math.max(0, Math.min(max_lights(), Number(el.value) | 0))));
   control('shading', (el) => app.set_shading(el.value));
+  control('shadows', (el) => app.set_shadows(el.value));
   control('view', (el) => app.set_view(el.value));
   control('markers', (el) => app.set_show_lights(el.checked));
   control('msaa', (el) => app.set_msaa(Number(el.value)));
@@ -95,6 +100,7 @@ async function main() {
     try {
       const fresh = await App.create(canvas, Number(document.getElementById('lights').value) | 0, seed);
       fresh.set_shading(document.getElementById('shading').value);
+      fresh.set_shadows(document.getElementById('shadows').value);
       fresh.set_view(document.getElementById('view').value);
       fresh.set_show_lights(document.getElementById('markers').checked);
       fresh.set_msaa(Number(document.getElementById('msaa').value));

@@ -247,10 +247,16 @@ pub enum DebugView {
     /// The lights each transparent surface's froxel lists, on the heatmap's scale (every light
     /// in brute force), over the lit image as it is (no exposure or tonemap).
     Froxels,
+    /// The shadow atlas, each view's tile outlined (nearer the light brighter), beside the
+    /// dimmed lit image.
+    Shadows,
+    /// The shadowed lights each pixel lies in the shadow of (a casting light that reaches it
+    /// and is at least partly blocked), on the heatmap's scale.
+    Shadowed,
 }
 
 impl DebugView {
-    pub const ALL: [Self; 8] = [
+    pub const ALL: [Self; 10] = [
         Self::Lit,
         Self::Heatmap,
         Self::Position,
@@ -259,6 +265,8 @@ impl DebugView {
         Self::Shininess,
         Self::Edges,
         Self::Froxels,
+        Self::Shadows,
+        Self::Shadowed,
     ];
 
     /// The number the shader switches on (`VIEW_*`).
@@ -276,6 +284,8 @@ impl DebugView {
             Self::Shininess => "shininess",
             Self::Edges => "edges",
             Self::Froxels => "froxels",
+            Self::Shadows => "shadows",
+            Self::Shadowed => "shadowed",
         }
     }
 
@@ -458,6 +468,6 @@ mod tests {
         assert_eq!(TileSize::Px8.stats_words(), 2);
         assert_eq!(TileSize::Px16.stats_words(), 5);
         assert_eq!(TileSize::Px32.stats_words(), 17);
-        assert_eq!(DebugView::Froxels.next(), DebugView::Lit);
+        assert_eq!(DebugView::Shadowed.next(), DebugView::Lit);
     }
 }

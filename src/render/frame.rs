@@ -29,11 +29,14 @@ pub struct FramePlan {
     /// The cluster pass fills the froxel lists (clustered culling, or tiled shading of
     /// alpha-blended draws, which shade from them whatever the opaque culling).
     pub lists: bool,
+    /// The frame has shadow views: the lighting pass runs its variant with the shadow lookup.
+    pub shadows: bool,
 }
 
 impl FramePlan {
-    /// The plan of a frame shaded with `options`, of a scene with alpha-blended draws or not.
-    pub fn new(options: &RenderOptions, glass: bool) -> Self {
+    /// The plan of a frame shaded with `options`, of a scene with alpha-blended draws or not,
+    /// with shadow views or not.
+    pub fn new(options: &RenderOptions, glass: bool, shadows: bool) -> Self {
         let tiled = options.mode == ShadingMode::Tiled;
         // The transparent pass shades from froxel lists, which start from the binning masks,
         // whatever the opaque surfaces' culling.
@@ -41,6 +44,7 @@ impl FramePlan {
         Self {
             bins: (tiled && options.culling.needs_binning()) || lists,
             lists,
+            shadows,
         }
     }
 }

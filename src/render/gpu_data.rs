@@ -21,7 +21,8 @@ pub struct FrameUniforms {
     pub ray_y: [f32; 3],
     pub depth_offset: f32,
     pub ray_z: [f32; 3],
-    pub _pad2: u32,
+    /// Views in the shadow atlas this frame (the shadow debug views walk them).
+    pub shadow_views: u32,
     pub camera_position: [f32; 3],
     pub light_count: u32,
     pub ambient: [f32; 3],
@@ -72,7 +73,7 @@ impl FrameUniforms {
             ray_y: (camera_to_world.y_axis / projection.y_axis.y).to_array(),
             depth_offset: depth.1,
             ray_z: (-camera_to_world.z_axis).to_array(),
-            _pad2: 0,
+            shadow_views: 0,
             camera_position: eye.to_array(),
             light_count: lights,
             ambient: ambient.to_array(),
@@ -181,7 +182,8 @@ pub struct GpuShadowView {
     /// A cascade shades up to this view distance (the last cascade's is the shadow's reach;
     /// other views have f32::MAX).
     pub split_far: f32,
-    pub _pad0: f32,
+    /// The light the view belongs to.
+    pub light: u32,
     pub _pad1: f32,
 }
 

@@ -1,6 +1,6 @@
 //! Lighting pass (compute): per-tile light culling and Lambert + Phong shading into HDR.
 
-use crate::render::config::{Culling, ShadingMode, TileSize};
+use crate::render::config::{Culling, Msaa, ShadingMode, TileSize};
 use crate::render::frame::{FrameContext, FramePass};
 use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::shaders::ShaderVariant;
@@ -16,11 +16,18 @@ const TARGETS: &[TargetBinding] = &[
     TargetBinding::TileStats { writable: true },
 ];
 
+/// The pipelines of one shading choice: brute force, then tiled in `Culling::ALL` order.
+type Pipelines = [Option<wgpu::ComputePipeline>; 1 + Culling::ALL.len()];
+
 /// Pipelines and layouts of the lighting pass for one tile size and sample count.
 pub struct LightingPass {
-    /// Tiled shading, one pipeline per culling variant, in `Culling::ALL` order.
-    tiled: Vec<wgpu::ComputePipeline>,
-    brute_force: wgpu::ComputePipeline,
+    /// Without the shadow lookup, made with the pass; with it, each made at the first frame
+    /// with shadow views that shades so.
+    unshadowed: Pipelines,
+    shadowed: Pipelines,
+    layout: wgpu::PipelineLayout,
+    tile: TileSize,
+    msaa: Msaa,
     /// Group 1: the G-buffer, the HDR output and the per-tile counts (group 0 is the view).
     targets: TargetsGroup,
 }
@@ -45,38 +52,75 @@ impl LightingPass {
             "LightingPass::pipeline_layout",
             &[&view.layout, &targets.layout],
         );
-        let pipeline = |mode, culling| {
-            let variant = ShaderVariant::Lighting {
-                tile,
-                msaa,
-                mode,
-                culling,
-            };
-            let module = variant.create_module(device);
-            // One entry point a variant (lighting.wgsl).
-            let entry = match (mode, culling) {
-                (ShadingMode::BruteForce, _) => "brute_force",
-                (ShadingMode::Tiled, Culling::Clustered) => "clustered",
-                (ShadingMode::Tiled, _) => "tiled",
-            };
-            // The tiled variant writes every workgroup variable before reading it; the
-            // others have none.
-            compute_pipeline(
-                device,
-                &variant.label(),
-                &layout,
-                &module,
-                entry,
-                WorkgroupMemory::WrittenFirst,
-            )
-        };
-        Self {
-            tiled: Culling::ALL
-                .map(|culling| pipeline(ShadingMode::Tiled, culling))
-                .to_vec(),
-            brute_force: pipeline(ShadingMode::BruteForce, Culling::Flat),
+        let mut pass = Self {
+            unshadowed: Default::default(),
+            shadowed: Default::default(),
+            layout,
+            tile,
+            msaa,
             targets,
+        };
+        let choices = [(ShadingMode::BruteForce, Culling::Flat)]
+            .into_iter()
+            .chain(Culling::ALL.map(|culling| (ShadingMode::Tiled, culling)));
+        for (mode, culling) in choices {
+            pass.prepare(device, mode, culling, false);
         }
+        pass
+    }
+
+    /// Where a pipeline of `mode` and `culling` goes in a `Pipelines`.
+    fn slot(mode: ShadingMode, culling: Culling) -> usize {
+        match mode {
+            ShadingMode::BruteForce => 0,
+            ShadingMode::Tiled => 1 + culling as usize,
+        }
+    }
+
+    /// Makes the pipeline a frame of `mode`, `culling` and `shadows` needs, unless it exists.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        mode: ShadingMode,
+        culling: Culling,
+        shadows: bool,
+    ) {
+        let pipelines = match shadows {
+            false => &mut self.unshadowed,
+            true => &mut self.shadowed,
+        };
+        let slot = &mut pipelines[Self::slot(mode, culling)];
+        if slot.is_some() {
+            return;
+        }
+        let culling = match mode {
+            ShadingMode::BruteForce => Culling::Flat,
+            ShadingMode::Tiled => culling,
+        };
+        let variant = ShaderVariant::Lighting {
+            tile: self.tile,
+            msaa: self.msaa,
+            mode,
+            culling,
+            shadows,
+        };
+        let module = variant.create_module(device);
+        // One entry point a variant (lighting.wgsl).
+        let entry = match (mode, culling) {
+            (ShadingMode::BruteForce, _) => "brute_force",
+            (ShadingMode::Tiled, Culling::Clustered) => "clustered",
+            (ShadingMode::Tiled, _) => "tiled",
+        };
+        // The tiled variant writes every workgroup variable before reading it; the others
+        // have none.
+        *slot = Some(compute_pipeline(
+            device,
+            &variant.label(),
+            &self.layout,
+            &module,
+            entry,
+            WorkgroupMemory::WrittenFirst,
+        ));
     }
 
     /// Binds a new set of targets (after a resize).
@@ -97,11 +141,15 @@ impl FramePass for LightingPass {
             // The clustered variant raises the statistics to its longest lists.
             encoder.clear_buffer(&frame.targets.tile_stats, 0, None);
         }
+        let pipelines = match frame.plan.shadows {
+            false => &self.unshadowed,
+            true => &self.shadowed,
+        };
+        let Some(pipeline) = &pipelines[Self::slot(options.mode, options.culling)] else {
+            unreachable!("Renderer::render prepares the frame's lighting pipeline");
+        };
         frame.compute_pass(encoder, Pass::Lighting.scope(), |pass| {
-            pass.set_pipeline(match options.mode {
-                ShadingMode::Tiled => &self.tiled[options.culling as usize],
-                ShadingMode::BruteForce => &self.brute_force,
-            });
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, frame.view, &[]);
             pass.set_bind_group(1, self.targets.group(), &[]);
             pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1);

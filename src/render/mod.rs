@@ -54,7 +54,7 @@ pub use limits::{check_light_count, max_lights};
 pub use markers::MarkerPass;
 pub use offscreen::{OffscreenTarget, OFFSCREEN_FORMAT};
 pub use present::PresentPass;
-pub use readback::{GBufferImage, HdrImage, TileStats};
+pub use readback::{GBufferImage, HdrImage, ShadowImage, TileStats};
 pub use shadow_views::ShadowPlan;
 pub use shadows::{ShadowPass, ShadowStats, SHADOW_FORMAT};
 pub use targets::RenderTargets;
@@ -222,17 +222,23 @@ impl Renderer {
         camera.validate().map_err(Error::InvalidCamera)?;
         let (lights, size) = (scene.light_count(), (self.config.width, self.config.height));
         let grid = self.binning_grid(lights);
-        let plan = FramePlan::new(options, !scene.transparent_draws.is_empty());
+        self.transparent.prepare(&self.device, scene, camera, size);
+        self.shadows
+            .prepare(&self.device, queue, scene, camera, options, size)?;
+        let shadowed = !self.shadows.plan().views.is_empty();
+        let plan = FramePlan::new(options, !scene.transparent_draws.is_empty(), shadowed);
+        self.lighting
+            .prepare(&self.device, options.mode, options.culling, shadowed);
         let masks = &mut self.binning.masks;
         if plan.bins {
             masks.prepare(&self.device, &grid, lights)?;
             let lists = plan.lists.then_some((&grid, size));
             self.clusters.lists.prepare(&self.device, lists, masks)?;
         }
-        self.transparent.prepare(&self.device, scene, camera, size);
-        self.shadows
-            .prepare(&self.device, queue, scene, camera, options, size)?;
-        let uniforms = FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid);
+        let uniforms = FrameUniforms {
+            shadow_views: self.shadows.plan().views.len() as u32,
+            ..FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid)
+        };
         queue.write_buffer(&self.view.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let no_atlas = self.view.no_atlas.clone();
         self.view.prepare(
@@ -327,21 +333,14 @@ impl Renderer {
         self.shadows.plan()
     }
 
-    /// Reads back the shadow atlas (None before the first frame that casts): one f32 depth a
-    /// texel, rows top first.
-    pub fn read_shadow_atlas(
+    /// Reads back the last frame's shadow atlas with its views and the lights' words, as the
+    /// CPU reference looks shadows up in them (None before the first frame that casts).
+    pub fn read_shadows(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-    ) -> Result<Option<(u32, Vec<f32>)>> {
-        let Some(texture) = self.shadows.atlas_texture() else {
-            return Ok(None);
-        };
-        let bytes = readback::read_texture(device, queue, texture)?;
-        Ok(Some((
-            texture.width(),
-            bytemuck::pod_collect_to_vec(&bytes),
-        )))
+    ) -> Result<Option<ShadowImage>> {
+        self.shadows.read(device, queue)
     }
 
     /// Reads back how many lights passed culling in each tile of the last frame.

@@ -3,6 +3,7 @@
 use crate::error::{Error, Result};
 use crate::render::config::TileSize;
 use crate::render::constants::{CELL_SIZE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS};
+use crate::render::gpu_data::GpuShadowView;
 
 /// The bytes of mip 0 of a 2D texture, rows tightly packed (the copy's row padding removed).
 pub fn read_texture(
@@ -129,6 +130,18 @@ pub struct GBufferImage {
     pub albedo: Vec<[f32; 4]>,
     /// The view depth of the surface's plane at the pixel centre, for the edge test.
     pub surface_depth: Vec<f32>,
+}
+
+/// The shadows of the last frame as the shaders saw them: the atlas's depth (rows top first),
+/// every view's record, each light's shadow word and the camera's view matrix (which picks a
+/// directional light's cascade).
+#[derive(Debug, Clone)]
+pub struct ShadowImage {
+    pub side: u32,
+    pub depth: Vec<f32>,
+    pub views: Vec<GpuShadowView>,
+    pub light_words: Vec<u32>,
+    pub camera_view: glam::Mat4,
 }
 
 /// The HDR output of the lighting pass, with its raw half-float bits for ULP comparisons.

@@ -22,6 +22,7 @@ const SHADOW_LOOKUP: &str = include_str!("../../shaders/shadow_lookup.wgsl");
 const SHADOW_CASTERS: &str = include_str!("../../shaders/shadow_casters.wgsl");
 const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 const GBUFFER_SAMPLES: &str = include_str!("../../shaders/gbuffer_samples.wgsl");
+const SAMPLE_SURFACE: &str = include_str!("../../shaders/sample_surface.wgsl");
 const GBUFFER_READBACK: &str = include_str!("../../shaders/gbuffer_readback.wgsl");
 const LIGHTING: &str = include_str!("../../shaders/lighting.wgsl");
 const LIGHTING_PIXELS: &str = include_str!("../../shaders/lighting_pixels.wgsl");
@@ -55,12 +56,15 @@ fn number(name: impl Into<String>, value: u32) -> SharedNumber {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShaderVariant {
     GBuffer,
-    /// The lighting pass; `culling` only matters for tiled shading.
+    /// The lighting pass; `culling` only matters for tiled shading, and `shadows` builds the
+    /// shadow lookup in (a frame without shadow views runs the variant without it, whose light
+    /// loops are what they were before shadows).
     Lighting {
         tile: TileSize,
         msaa: Msaa,
         mode: ShadingMode,
         culling: Culling,
+        shadows: bool,
     },
     Binning,
     /// The cluster pass (count, scan and fill).
@@ -104,20 +108,24 @@ impl ShaderVariant {
         for msaa in Msaa::ALL {
             all.extend([Self::Markers { msaa }, Self::GBufferReadback { msaa }]);
             for tile in TileSize::ALL {
-                for culling in Culling::ALL {
+                for shadows in [false, true] {
+                    for culling in Culling::ALL {
+                        all.push(Self::Lighting {
+                            tile,
+                            msaa,
+                            mode: ShadingMode::Tiled,
+                            culling,
+                            shadows,
+                        });
+                    }
                     all.push(Self::Lighting {
                         tile,
                         msaa,
-                        mode: ShadingMode::Tiled,
-                        culling,
+                        mode: ShadingMode::BruteForce,
+                        culling: Culling::Flat,
+                        shadows,
                     });
                 }
-                all.push(Self::Lighting {
-                    tile,
-                    msaa,
-                    mode: ShadingMode::BruteForce,
-                    culling: Culling::Flat,
-                });
                 for encode_srgb in [true, false] {
                     for debug_views in [false, true] {
                         all.push(Self::Present {
@@ -141,14 +149,20 @@ impl ShaderVariant {
                 msaa,
                 mode: ShadingMode::Tiled,
                 culling,
+                shadows,
             } => format!(
-                "LightingPass::shader(tiled, {}, {}px, msaa {})",
+                "LightingPass::shader(tiled, {}, {}px, msaa {}, shadows {shadows})",
                 culling.name(),
                 tile.pixels(),
                 msaa.name()
             ),
-            Self::Lighting { tile, msaa, .. } => format!(
-                "LightingPass::shader(brute, {}px, msaa {})",
+            Self::Lighting {
+                tile,
+                msaa,
+                shadows,
+                ..
+            } => format!(
+                "LightingPass::shader(brute, {}px, msaa {}, shadows {shadows})",
                 tile.pixels(),
                 msaa.name()
             ),
@@ -276,7 +290,10 @@ impl ShaderVariant {
         }
         match *self {
             Self::GBuffer => [&prefix, VIEW, COMMON, SCENE_RECORDS, SURFACE, GBUFFER].concat(),
-            Self::Lighting { culling, .. } => {
+            Self::Lighting {
+                culling, shadows, ..
+            } => {
+                switch(&mut prefix, "SHADOWS", shadows);
                 switch(&mut prefix, "BINNED", culling.tiles_read_masks());
                 switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
                 // The lighting pass writes the HDR image as a storage texture of its format.
@@ -291,6 +308,7 @@ impl ShaderVariant {
                     GBUFFER_SAMPLES,
                     FROXELS,
                     LIGHTING_EQUATIONS,
+                    SAMPLE_SURFACE,
                     SHADOW_LOOKUP,
                     FROXEL_LIGHTS,
                     TILE_STATS,
@@ -305,6 +323,7 @@ impl ShaderVariant {
             Self::Binning => [&prefix, VIEW, COMMON, BINNING].concat(),
             Self::Clusters => [&prefix, VIEW, COMMON, FROXELS, CLUSTERS].concat(),
             Self::Transparent { mode } => {
+                switch(&mut prefix, "SHADOWS", true);
                 switch(&mut prefix, "CULL", mode == ShadingMode::Tiled);
                 [
                     &prefix,
@@ -326,6 +345,7 @@ impl ShaderVariant {
                 debug_views,
                 ..
             } => {
+                switch(&mut prefix, "SHADOWS", true);
                 switch(&mut prefix, "ENCODE_SRGB", encode_srgb);
                 switch(&mut prefix, "DEBUG_VIEWS", debug_views);
                 [
@@ -334,6 +354,9 @@ impl ShaderVariant {
                     COMMON,
                     FULLSCREEN,
                     GBUFFER_SAMPLES,
+                    LIGHTING_EQUATIONS,
+                    SAMPLE_SURFACE,
+                    SHADOW_LOOKUP,
                     TILE_STATS,
                     PRESENT,
                 ]

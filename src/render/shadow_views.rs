@@ -77,6 +77,10 @@ pub struct ShadowPlan {
     pub light_words: Vec<u32>,
     /// Lights asked to cast that reach the screen but did not fit at the smallest tile.
     pub unfit: u32,
+    // Reused space: planning a frame allocates nothing once the plan has grown.
+    casters: Vec<Caster>,
+    order: Vec<usize>,
+    tiles: Vec<[u32; 3]>,
 }
 
 /// What the planner needs of the frame.
@@ -90,11 +94,14 @@ pub struct PlanInput<'a> {
     pub bounds: Option<(Vec3, Vec3)>,
 }
 
+#[derive(Debug, Clone, PartialEq)]
 struct Caster {
     light: u32,
     importance: f32,
     views: u32,
     side: u32,
+    /// Its first tile in `ShadowPlan::tiles`.
+    first_tile: usize,
 }
 
 impl ShadowPlan {
@@ -111,26 +118,31 @@ impl ShadowPlan {
         let view = input.camera.view();
         let view_proj = input.camera.projection(aspect) * view;
         let screen = input.size.0.max(input.size.1) as f32;
+        let planes = frustum_planes(view_proj);
         let asked = |light: &Light| match input.shadows {
             Shadows::Off => false,
             Shadows::Marked => light.casts_shadow,
             Shadows::Brightest(_) | Shadows::All => true,
         };
-        let mut casters: Vec<Caster> = input
-            .lights
-            .iter()
-            .enumerate()
-            .filter(|(_, light)| asked(light))
-            .filter_map(|(i, light)| {
-                let importance = screen_share(light, input.camera, &view, &view_proj, aspect);
-                (importance > 0.0).then(|| Caster {
-                    light: i as u32,
-                    importance,
-                    views: view_count(light),
-                    side: tile_side(light, importance, screen),
-                })
-            })
-            .collect();
+        let casters = &mut self.casters;
+        casters.clear();
+        casters.extend(
+            input
+                .lights
+                .iter()
+                .enumerate()
+                .filter(|(_, light)| asked(light))
+                .filter_map(|(i, light)| {
+                    let importance = screen_share(light, input.camera, &view, &planes, aspect);
+                    (importance > 0.0).then(|| Caster {
+                        light: i as u32,
+                        importance,
+                        views: view_count(light),
+                        side: tile_side(light, importance, screen),
+                        first_tile: 0,
+                    })
+                }),
+        );
         casters.sort_by(|a, b| {
             b.importance
                 .total_cmp(&a.importance)
@@ -154,36 +166,42 @@ impl ShadowPlan {
         let shift = (0..=levels)
             .find(|&s| area(s) <= capacity)
             .unwrap_or(levels);
-        let mut used = 0;
+        let (mut used, mut unfit) = (0, 0);
         casters.retain_mut(|c| {
             c.side = (c.side >> shift).max(SHADOW_TILE_MIN);
             let need = u64::from(c.views) * u64::from(c.side).pow(2);
             let fits = used + need <= capacity;
             used += if fits { need } else { 0 };
-            self.unfit += u32::from(!fits);
+            unfit += u32::from(!fits);
             fits
         });
-        // Tiles largest first (ties in rank order), laid out in Morton order of the smallest
-        // tile's cells.
-        let mut order: Vec<usize> = (0..casters.len()).collect();
-        order.sort_by_key(|&i| std::cmp::Reverse(casters[i].side));
+        self.unfit = unfit;
+        // Tiles largest first (a stable sort: ties in rank order), laid out in Morton order of
+        // the smallest tile's cells.
+        self.order.clear();
+        self.order.extend(0..casters.len());
+        self.order
+            .sort_by_key(|&i| std::cmp::Reverse(casters[i].side));
+        self.tiles.clear();
         let mut cell = 0u64;
-        let mut tiles = vec![Vec::new(); casters.len()];
-        for &i in &order {
+        for &i in &self.order {
             let side = casters[i].side;
             let cells = u64::from(side / SHADOW_TILE_MIN).pow(2);
+            casters[i].first_tile = self.tiles.len();
             for _ in 0..casters[i].views {
                 let (x, y) = morton_decode(cell);
-                tiles[i].push([x * SHADOW_TILE_MIN, y * SHADOW_TILE_MIN, side]);
+                self.tiles
+                    .push([x * SHADOW_TILE_MIN, y * SHADOW_TILE_MIN, side]);
                 cell += cells;
             }
         }
         let cascades = Cascades::new(input.camera, aspect, bounds);
-        for (caster, tiles) in casters.iter().zip(tiles) {
+        for caster in casters.iter() {
             let light = &input.lights[caster.light as usize];
             let first = self.views.len() as u32;
             self.light_words[caster.light as usize] = first | (caster.views << 24);
-            for (k, tile) in tiles.into_iter().enumerate() {
+            let tiles = &self.tiles[caster.first_tile..caster.first_tile + caster.views as usize];
+            for (k, &tile) in tiles.iter().enumerate() {
                 let (view_proj, texel_size, split_far) =
                     view_of(light, k, tile[2], &cascades, bounds);
                 let atlas = input.atlas as f32;
@@ -195,7 +213,7 @@ impl ShadowPlan {
                         rect: [tile[0] as f32 / atlas, tile[1] as f32 / atlas, side, side],
                         texel_size,
                         split_far,
-                        _pad0: 0.0,
+                        light: caster.light,
                         _pad1: 0.0,
                     },
                     tile,
@@ -216,14 +234,16 @@ fn view_count(light: &Light) -> u32 {
     }
 }
 
-/// A view's tile side from what the screen needs of its light: about the side, in pixels, of
-/// the screen rectangle its range covers, as a power of two within the tile limits. A
-/// directional light's cascades get the largest tile.
+/// A view's tile side from what the screen needs of its light: half the side, in pixels, of
+/// the screen rectangle its range covers (a cube face or a spot cone sees about half the
+/// light's reach across), rounded up to a power of two within the tile limits, so that a texel
+/// covers about a pixel where the light falls. A directional light's cascades get the largest
+/// tile.
 fn tile_side(light: &Light, share: f32, screen: f32) -> u32 {
     if matches!(light.kind, LightKind::Directional { .. }) {
         return SHADOW_TILE_MAX;
     }
-    let pixels = (share.sqrt() * screen) as u32;
+    let pixels = (0.5 * share.sqrt() * screen) as u32;
     pixels
         .next_power_of_two()
         .clamp(SHADOW_TILE_MIN, SHADOW_TILE_MAX)
@@ -233,11 +253,16 @@ fn tile_side(light: &Light, share: f32, screen: f32) -> u32 {
 /// sphere's projection, clipped to the screen; all of it for a directional light or an eye
 /// inside the range. Zero only when the sphere lies wholly outside the view frustum (the light
 /// reaches no visible point); a sphere the frustum test keeps gets at least a sliver.
-fn screen_share(light: &Light, camera: &Camera, view: &Mat4, view_proj: &Mat4, aspect: f32) -> f32 {
+fn screen_share(
+    light: &Light,
+    camera: &Camera,
+    view: &Mat4,
+    planes: &[Vec4; 6],
+    aspect: f32,
+) -> f32 {
     let Some((centre, radius)) = light.sphere() else {
         return 1.0;
     };
-    let planes = frustum_planes(*view_proj);
     if planes
         .iter()
         .any(|p| p.truncate().dot(centre) + p.w < -radius * p.truncate().length())
@@ -473,7 +498,10 @@ mod tests {
         let view_proj = camera.projection(aspect) * camera.view();
         let visible = lights
             .iter()
-            .filter(|l| screen_share(l, &camera, &camera.view(), &view_proj, aspect) > 0.0)
+            .filter(|l| {
+                let planes = frustum_planes(view_proj);
+                screen_share(l, &camera, &camera.view(), &planes, aspect) > 0.0
+            })
             .count() as u32;
         assert!(visible > 250, "{visible} lights reach the screen");
         assert_eq!(

@@ -16,6 +16,7 @@ use crate::render::gpu_data::{GpuShadowView, Vertex};
 use crate::render::gpu_scene::GpuScene;
 use crate::render::layout::SceneLayouts;
 use crate::render::pipelines::pipeline_layout;
+use crate::render::readback::{self, ShadowImage};
 use crate::render::shaders::ShaderVariant;
 use crate::render::shadow_views::{PlanInput, ShadowPlan, ViewKey};
 use crate::render::timing::Pass;
@@ -158,9 +159,14 @@ pub struct ShadowPass {
     matrices_group: wgpu::BindGroup,
     slot: u64,
     atlas: Option<Atlas>,
+    /// Whether this frame's pass first clears the whole atlas (it is new): texels no view has
+    /// drawn then read as far, not as zero.
+    clear_atlas: bool,
     views: Records,
     light_words: WordTexture,
     plan: ShadowPlan,
+    /// The camera of the last frame (its view matrix picks the cascades).
+    camera_view: glam::Mat4,
     /// What each tile held after the last frame, in plan order, and of which scene.
     held: Vec<ViewKey>,
     held_scene: Option<u64>,
@@ -170,6 +176,7 @@ pub struct ShadowPass {
     // Reused space: a still frame allocates nothing.
     gpu_views: Vec<GpuShadowView>,
     keys: Vec<ViewKey>,
+    matrix_bytes: Vec<u8>,
 }
 
 impl ShadowPass {
@@ -271,9 +278,11 @@ impl ShadowPass {
             matrices_group,
             slot,
             atlas: None,
+            clear_atlas: false,
             views: Records::new(device, "ShadowPass::views"),
             light_words: WordTexture::new(device, 1),
             plan: ShadowPlan::default(),
+            camera_view: glam::Mat4::IDENTITY,
             held: Vec::new(),
             held_scene: None,
             redraws: Vec::new(),
@@ -281,6 +290,7 @@ impl ShadowPass {
             stats: ShadowStats::default(),
             gpu_views: Vec::new(),
             keys: Vec::new(),
+            matrix_bytes: Vec::new(),
         }
     }
 
@@ -340,10 +350,13 @@ impl ShadowPass {
             atlas: options.shadow_atlas,
             bounds: scene.bounds(),
         });
+        self.camera_view = camera.view();
         self.redraws.clear();
         self.casters.clear();
         let views = &self.plan.views;
-        if !views.is_empty() && self.atlas.as_ref().map(|a| a.side) != Some(options.shadow_atlas) {
+        self.clear_atlas =
+            !views.is_empty() && self.atlas.as_ref().map(|a| a.side) != Some(options.shadow_atlas);
+        if self.clear_atlas {
             self.atlas = Some(Self::make_atlas(device, options.shadow_atlas));
             self.held.clear();
         }
@@ -352,7 +365,8 @@ impl ShadowPass {
         let same_layout = self.held_scene == Some(scene.id())
             && self.held.len() == self.keys.len()
             && self.held.iter().zip(&self.keys).all(|(a, b)| a.1 == b.1);
-        let mut matrices = Vec::new();
+        self.matrix_bytes.clear();
+        let slot = self.slot as usize;
         for (i, view) in views.iter().enumerate() {
             if same_layout && self.held[i] == self.keys[i] {
                 continue;
@@ -370,21 +384,19 @@ impl ShadowPass {
                 tile: view.tile,
                 casters: start..self.casters.len(),
             });
-            matrices.push(view.gpu.view_proj);
+            // Each redrawn view's matrix at the start of its slot.
+            let at = self.matrix_bytes.len();
+            self.matrix_bytes.resize(at + slot, 0);
+            self.matrix_bytes[at..at + 64].copy_from_slice(bytemuck::bytes_of(&view.gpu.view_proj));
         }
-        if !matrices.is_empty() {
-            let needed = matrices.len() as u64 * self.slot;
+        if !self.matrix_bytes.is_empty() {
+            let needed = self.matrix_bytes.len() as u64;
             if needed > self.matrices.size() {
-                let slots = (matrices.len() as u64).next_power_of_two();
+                let slots = (needed / self.slot).next_power_of_two();
                 (self.matrices, self.matrices_group) =
                     Self::matrix_slots(device, &self.view_layout, self.slot, slots);
             }
-            let mut bytes = vec![0u8; needed as usize];
-            for (i, m) in matrices.iter().enumerate() {
-                let at = i * self.slot as usize;
-                bytes[at..at + 64].copy_from_slice(bytemuck::bytes_of(m));
-            }
-            queue.write_buffer(&self.matrices, 0, &bytes);
+            queue.write_buffer(&self.matrices, 0, &self.matrix_bytes);
         }
         std::mem::swap(&mut self.held, &mut self.keys);
         self.held_scene = Some(scene.id());
@@ -449,9 +461,20 @@ impl ShadowPass {
         self.atlas.as_ref().map(|a| &a.view)
     }
 
-    /// The atlas texture, once there is one (for readback).
-    pub fn atlas_texture(&self) -> Option<&wgpu::Texture> {
-        self.atlas.as_ref().map(|a| &a.texture)
+    /// Reads back the last frame's atlas with the records the shaders read it by (None
+    /// before the first frame that casts).
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Option<ShadowImage>> {
+        let Some(atlas) = &self.atlas else {
+            return Ok(None);
+        };
+        let bytes = readback::read_texture(device, queue, &atlas.texture)?;
+        Ok(Some(ShadowImage {
+            side: atlas.side,
+            depth: bytemuck::pod_collect_to_vec(&bytes),
+            views: self.plan.views.iter().map(|v| v.gpu).collect(),
+            light_words: self.plan.light_words.clone(),
+            camera_view: self.camera_view,
+        }))
     }
 
     pub(crate) fn views_buffer(&self) -> &wgpu::Buffer {
@@ -489,7 +512,11 @@ impl FramePass for ShadowPass {
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &atlas.view,
                 depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
+                    load: if self.clear_atlas {
+                        wgpu::LoadOp::Clear(1.0)
+                    } else {
+                        wgpu::LoadOp::Load
+                    },
                     store: wgpu::StoreOp::Store,
                 }),
                 stencil_ops: None,

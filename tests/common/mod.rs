@@ -10,7 +10,7 @@ pub mod xserver;
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     GBufferImage, HdrImage, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
-    ShadingMode, TileSize, TileStats, OFFSCREEN_FORMAT,
+    ShadingMode, ShadowImage, TileSize, TileStats, OFFSCREEN_FORMAT,
 };
 use tilelight::Scene;
 
@@ -31,6 +31,8 @@ pub struct Frame {
     pub image: image::RgbaImage,
     pub tile_stats: TileStats,
     pub tiles_x: u32,
+    /// The shadow atlas and its records, where the frame cast shadows.
+    pub shadows: Option<ShadowImage>,
 }
 
 pub fn render(
@@ -95,6 +97,7 @@ pub fn try_render_at(
         image: output.read(&gpu.device, &gpu.queue)?,
         tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue)?,
         tiles_x: renderer.targets().tiles_x,
+        shadows: renderer.read_shadows(&gpu.device, &gpu.queue)?,
     };
     gpu.finish()?;
     Ok(frame)

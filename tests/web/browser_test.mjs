@@ -102,7 +102,7 @@ try {
   {
     const msaa = await browser.newPage();
     await msaa.setViewport({ width: 400, height: 260 });
-    await msaa.goto(`http://127.0.0.1:${port}/index.html?width=320&height=180&lights=256&seed=3&t=0&markers=0&msaa=4`);
+    await msaa.goto(`http://127.0.0.1:${port}/index.html?width=320&height=180&lights=256&seed=3&t=0&markers=0&msaa=4&shadows=16`);
     await msaa.waitForFunction(() => window.tilelight.error !== null || window.tilelight.frames >= 3, { timeout: 120000, polling: 200 });
     const error = await msaa.evaluate(() => window.tilelight.error);
     if (error) problems.push(`the page failed at 4 samples: ${error}`);

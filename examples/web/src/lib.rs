@@ -8,6 +8,7 @@ use std::sync::{Arc, Mutex};
 
 use tilelight::render::{
     Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, Msaa, RendererConfig,
+    Shadows,
     ShadingMode, TileSize,
 };
 use tilelight::scene::generated;
@@ -276,6 +277,13 @@ impl App {
             self.options.culling = name.parse::<Culling>().map_err(js_error)?;
             self.options.mode = ShadingMode::Tiled;
         }
+        Ok(())
+    }
+
+    /// Which lights cast shadows: `off`, `marked` (a file's own lights and the default rig),
+    /// `all`, or a count (the lights whose range covers the most of the screen).
+    pub fn set_shadows(&mut self, name: &str) -> Result<(), JsValue> {
+        self.options.shadows = name.parse::<Shadows>().map_err(js_error)?;
         Ok(())
     }
 

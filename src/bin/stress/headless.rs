@@ -37,6 +37,23 @@ struct Report {
     light_update_ms: Spread,
     lights_per_tile_mean: f64,
     lights_per_tile_max: u32,
+    shadows: ShadowReport,
+}
+
+/// What the frames' shadows took.
+#[derive(Serialize)]
+struct ShadowReport {
+    /// `--shadows`: off, marked, all or the count.
+    mode: String,
+    /// Casting lights and their views in the last frame.
+    lights: u32,
+    views: u32,
+    /// Views redrawn and caster draws a frame, as the mean over the frames.
+    views_drawn_mean: f64,
+    draws_mean: f64,
+    /// The most lights any frame asked to cast that did not fit the atlas.
+    unfit_max: u32,
+    atlas_bytes: u64,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -68,6 +85,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     );
 
     let (mut pass_times, mut update_ms) = (Vec::new(), Vec::new());
+    let mut shadow_stats = Vec::new();
     // When each frame was seen complete; frame time is the interval between completions,
     // the first measured from the start of the run.
     let mut completions = vec![Instant::now()];
@@ -100,6 +118,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             &mut gpu_scene,
         )?);
         let submission = render_frame(&mut renderer, &gpu_scene, &options, timer.as_mut())?;
+        shadow_stats.push(renderer.shadow_stats());
         if let Some(t) = timer.as_mut() {
             t.after_submit();
             pass_times.extend(t.collect(&gpu.device, false));
@@ -146,6 +165,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             (spread.is_some() || pass.every_frame()).then(|| (format!("{}_ms", pass.key()), spread))
         })
         .collect();
+    let last = shadow_stats.last().copied().unwrap_or_default();
+    let average = |f: fn(&tilelight::render::ShadowStats) -> u32| {
+        shadow_stats.iter().map(|s| f64::from(f(s))).sum::<f64>() / shadow_stats.len().max(1) as f64
+    };
+    let shadows = ShadowReport {
+        mode: options.shadows.name(),
+        lights: last.lights,
+        views: last.views,
+        views_drawn_mean: average(|s| s.views_drawn),
+        draws_mean: average(|s| s.draws),
+        unfit_max: shadow_stats.iter().map(|s| s.unfit).max().unwrap_or(0),
+        atlas_bytes: last.atlas_bytes,
+    };
     let report = Report {
         adapter: gpu.adapter_summary(),
         scene: args.scene.clone(),
@@ -166,6 +198,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         light_update_ms: Spread::of(update_ms),
         lights_per_tile_mean: mean,
         lights_per_tile_max: max,
+        shadows,
     };
     print_table(&report);
     if let Some(path) = &args.json {
@@ -204,5 +237,17 @@ fn print_table(r: &Report) {
     println!(
         "lights per tile: mean {:.1}, max {}",
         r.lights_per_tile_mean, r.lights_per_tile_max
+    );
+    let s = &r.shadows;
+    println!(
+        "shadows ({}): {} lights, {} views; a frame redrew {:.1} views in {:.1} draws; {} unfit \
+         at most; atlas {:.1} MiB",
+        s.mode,
+        s.lights,
+        s.views,
+        s.views_drawn_mean,
+        s.draws_mean,
+        s.unfit_max,
+        s.atlas_bytes as f64 / (1024.0 * 1024.0)
     );
 }

@@ -1,5 +1,5 @@
 //! The stress window's control panel (egui, drawn onto the surface after the present pass):
-//! light count, shading and culling, tonemap and exposure, debug view and markers, a rolling
+//! light count, shading and culling, shadows, tonemap and exposure, debug view and markers, a rolling
 //! plot of each pass's GPU time and the frame time, the lights-per-tile statistics, and the
 //! heatmap's colour scale.
 
@@ -10,7 +10,8 @@ use anyhow::{anyhow, bail};
 use egui::{Color32, Pos2, Rect, Rgba, Sense, Stroke, Vec2};
 use tilelight::render::constants::heat_colour;
 use tilelight::render::{
-    Culling, DebugView, Msaa, Pass, PassTimes, RenderOptions, ShadingMode, Tonemap,
+    Culling, DebugView, Msaa, Pass, PassTimes, RenderOptions, ShadingMode, ShadowStats, Shadows,
+    Tonemap,
 };
 use tilelight::scene::stage::Stage;
 use winit::window::Window;
@@ -22,6 +23,7 @@ pub enum Action {
     Lights(usize),
     Mode(ShadingMode),
     Culling(Culling),
+    Shadows(Shadows),
     Msaa(Msaa),
     Tonemap(Tonemap),
     Exposure(f32),
@@ -32,8 +34,8 @@ pub enum Action {
 impl FromStr for Action {
     type Err = anyhow::Error;
 
-    /// `lights=1024`, `mode=brute`, `culling=flat`, `msaa=4`, `tonemap=reinhard`,
-    /// `exposure=2`, `view=heatmap`, `markers=false`.
+    /// `lights=1024`, `mode=brute`, `culling=flat`, `shadows=64`, `msaa=4`,
+    /// `tonemap=reinhard`, `exposure=2`, `view=heatmap`, `markers=false`.
     fn from_str(text: &str) -> anyhow::Result<Self> {
         let (name, value) = text
             .split_once('=')
@@ -48,6 +50,7 @@ impl FromStr for Action {
             "lights" => Self::Lights(value.parse()?),
             "mode" => Self::Mode(ShadingMode::ALL[by_name(&ShadingMode::ALL.map(|m| m.name()))?]),
             "culling" => Self::Culling(value.parse().map_err(|e: String| anyhow!(e))?),
+            "shadows" => Self::Shadows(value.parse().map_err(|e: String| anyhow!(e))?),
             "msaa" => Self::Msaa(value.parse().map_err(|e: String| anyhow!(e))?),
             "tonemap" => Self::Tonemap(Tonemap::ALL[by_name(&Tonemap::ALL.map(|t| t.name()))?]),
             "exposure" => Self::Exposure(value.parse()?),
@@ -77,7 +80,19 @@ pub struct Readout {
     pub recoveries: u32,
     /// The renderer's samples a pixel.
     pub msaa: Msaa,
+    /// What the last frame's shadows took.
+    pub shadows: ShadowStats,
 }
+
+/// The panel's shadow choices: none, the marked lights, the most important 16, 64 or 256, all.
+const SHADOW_CHOICES: [Shadows; 6] = [
+    Shadows::Off,
+    Shadows::Marked,
+    Shadows::Brightest(16),
+    Shadows::Brightest(64),
+    Shadows::Brightest(256),
+    Shadows::All,
+];
 
 /// The panel: egui's context and window input, shown or hidden, and the plot's history. What
 /// draws it lives with the device (`egui_wgpu::Renderer`), made again when the device is.
@@ -241,6 +256,8 @@ fn controls(
         }
     });
     choice(ui, "culling", &mut culling, &Culling::ALL, Culling::name);
+    let mut shadows = options.shadows;
+    choice(ui, "shadows", &mut shadows, &SHADOW_CHOICES, Shadows::name);
     let mut msaa = readout.msaa;
     choice(ui, "msaa", &mut msaa, &Msaa::ALL, Msaa::name);
     let mut tonemap = options.tonemap;
@@ -259,6 +276,7 @@ fn controls(
     for (changed, action) in [
         (mode != options.mode, Action::Mode(mode)),
         (culling != options.culling, Action::Culling(culling)),
+        (shadows != options.shadows, Action::Shadows(shadows)),
         (msaa != readout.msaa, Action::Msaa(msaa)),
         (tonemap != options.tonemap, Action::Tonemap(tonemap)),
         (view != options.debug_view, Action::View(view)),
@@ -275,6 +293,11 @@ fn controls(
         Some((mean, max)) => ui.label(format!("lights per tile: mean {mean:.1}, most {max}")),
         None => ui.label("lights per tile: (brute force shades every light)"),
     };
+    let s = readout.shadows;
+    ui.label(format!(
+        "shadows: {} lights, {} views ({} redrawn), {} unfit",
+        s.lights, s.views, s.views_drawn, s.unfit
+    ));
     if options.debug_view == DebugView::Heatmap {
         // The scale's top: the options' own, or (0) the scene's light count, as the shader.
         let top = match options.heatmap_max {
@@ -293,12 +316,12 @@ fn controls(
 }
 
 /// A drop-down of `all`, each by its name, setting `value`.
-fn choice<T: Copy + PartialEq>(
+fn choice<T: Copy + PartialEq, S: Into<egui::WidgetText>>(
     ui: &mut egui::Ui,
     label: &str,
     value: &mut T,
     all: &[T],
-    name: fn(T) -> &'static str,
+    name: fn(T) -> S,
 ) {
     egui::ComboBox::from_label(label)
         .selected_text(name(*value))

@@ -201,6 +201,7 @@ impl WindowState {
             Action::Lights(count) => self.set_light_count(count),
             Action::Mode(mode) => options.mode = mode,
             Action::Culling(culling) => options.culling = culling,
+            Action::Shadows(shadows) => options.shadows = shadows,
             Action::Msaa(msaa) => {
                 if let Err(e) = self.graphics.set_msaa(msaa, &self.stage) {
                     eprintln!("error: switching to {} samples: {e:#}", msaa.name());
@@ -311,9 +312,10 @@ impl WindowState {
             g.timer.as_mut(),
         )?;
         let drawn = format!(
-            "{} lights, {}",
+            "{} lights, {}, shadows {}",
             self.stage.light_count(),
-            cli::shading_name(&self.options)
+            cli::shading_name(&self.options),
+            self.options.shadows.name()
         );
         let actions = if self.panel.visible {
             let panel_view = texture.create_view(&wgpu::TextureViewDescriptor {
@@ -326,6 +328,7 @@ impl WindowState {
                 lights_per_tile: self.lights_per_tile,
                 recoveries: self.recoveries,
                 msaa: g.renderer.config().msaa,
+                shadows: g.renderer.shadow_stats(),
             };
             self.panel.draw(
                 &self.window,
