@@ -8,7 +8,7 @@
 mod common;
 
 use common::culling::{compare, seeded_scene, WIDTH};
-use common::{config, gpu, Frame};
+use common::{config, gpu, swiftshader, Frame};
 use glam::{Mat4, Vec3};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
@@ -545,44 +545,19 @@ fn tiled_equals_brute_with_shadows(gpu: &GpuContext, seeds: &[u64]) {
     }
 }
 
-/// SwiftShader's Vulkan driver manifest, from Debian's `chromium-common`.
-const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
-
-/// The shadow rays and tiled against brute force on the second driver. The Vulkan loader picks
-/// its drivers when a process starts, so the test runs itself again in a child process with
-/// `VK_ICD_FILENAMES` naming SwiftShader, and the child renders (one seeded scene: SwiftShader
-/// is several times slower than lavapipe).
+/// The shadow rays and tiled against brute force on the second driver, in a child process
+/// (`common::swiftshader`), on one seeded scene: SwiftShader is several times slower than
+/// lavapipe.
 #[test]
 fn shadows_hold_on_swiftshader() {
-    if std::env::var_os("VK_ICD_FILENAMES").is_some_and(|v| v == SWIFTSHADER_ICD) {
-        let gpu = gpu();
-        println!("adapter: {}", gpu.adapter_summary());
-        assert!(gpu.adapter_summary().starts_with("SwiftShader"));
-        shadow_rays_agree(&gpu);
-        tiled_equals_brute_with_shadows(&gpu, &[5]);
-        return;
+    if !swiftshader::in_child() {
+        return swiftshader::run_in_child("shadows_hold_on_swiftshader");
     }
-    assert!(
-        std::path::Path::new(SWIFTSHADER_ICD).exists(),
-        "SwiftShader is missing: {SWIFTSHADER_ICD} (on Debian: apt-get install -y chromium-common)"
-    );
-    let output = std::process::Command::new(std::env::current_exe().expect("the test binary"))
-        .args([
-            "--exact",
-            "shadows_hold_on_swiftshader",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD)
-        .output()
-        .expect("run the test again on SwiftShader");
-    let log = String::from_utf8_lossy(&output.stdout) + String::from_utf8_lossy(&output.stderr);
-    println!("{log}");
-    assert!(output.status.success(), "on SwiftShader:\n{log}");
-    assert!(
-        log.contains("adapter: SwiftShader"),
-        "the child did not run on SwiftShader:\n{log}"
-    );
+    let gpu = gpu();
+    println!("adapter: {}", gpu.adapter_summary());
+    assert!(gpu.adapter_summary().starts_with("SwiftShader"));
+    shadow_rays_agree(&gpu);
+    tiled_equals_brute_with_shadows(&gpu, &[5]);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -1,42 +1,22 @@
 //! The culling variants on the second software driver, SwiftShader: every variant equals brute
 //! force and repeats itself exactly, as on lavapipe (`tiled_vs_brute.rs`), with and without
-//! alpha-blended panes (`transparency.rs`). The Vulkan loader
-//! picks its drivers when a process starts, so the test runs itself again in a child process
-//! with `VK_ICD_FILENAMES` naming SwiftShader, and the child does the rendering.
+//! alpha-blended panes (`transparency.rs`), in a child process on SwiftShader
+//! (`common::swiftshader`).
 
 mod common;
 
-use std::process::Command;
-
 use common::culling::{brute, edge_case_scene, every_variant_equals, seeded_scene, tiled};
-use common::glass;
+use common::{glass, swiftshader};
 use tilelight::render::{Culling, Msaa, TileSize};
 
-/// SwiftShader's Vulkan driver manifest, from Debian's `chromium-common`.
-const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
 const TEST: &str = "every_culling_variant_equals_brute_force_on_swiftshader";
 
 #[test]
 fn every_culling_variant_equals_brute_force_on_swiftshader() {
-    if std::env::var_os("VK_ICD_FILENAMES").is_some_and(|v| v == SWIFTSHADER_ICD) {
-        return on_swiftshader();
+    if !swiftshader::in_child() {
+        return swiftshader::run_in_child(TEST);
     }
-    assert!(
-        std::path::Path::new(SWIFTSHADER_ICD).exists(),
-        "SwiftShader is missing: {SWIFTSHADER_ICD} (on Debian: apt-get install -y chromium-common)"
-    );
-    let output = Command::new(std::env::current_exe().expect("the test binary"))
-        .args(["--exact", TEST, "--nocapture", "--test-threads=1"])
-        .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD)
-        .output()
-        .expect("run the test again on SwiftShader");
-    let log = String::from_utf8_lossy(&output.stdout) + String::from_utf8_lossy(&output.stderr);
-    println!("{log}");
-    assert!(output.status.success(), "on SwiftShader:\n{log}");
-    assert!(
-        log.contains("adapter: SwiftShader"),
-        "the child did not run on SwiftShader:\n{log}"
-    );
+    on_swiftshader();
 }
 
 fn on_swiftshader() {
