@@ -391,7 +391,7 @@ fn shadow_rays_agree(gpu: &GpuContext) {
             worst.0,
             (worst.1, worst.2)
         );
-        if share < 0.995 || std::env::var_os("SHADOW_DEBUG").is_some_and(|v| v == name) {
+        if share < 0.995 {
             let path = common::save_for_review(&format!("shadow-rays-{name}"), &frame.image);
             panic!(
                 "{name}: {agree} of {compared} pixels agree with the shadow rays ({:.2}%); \
