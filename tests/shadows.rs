@@ -8,7 +8,7 @@
 mod common;
 
 use common::culling::{compare, seeded_scene, WIDTH};
-use common::{config, gpu, swiftshader, Frame};
+use common::{config, gpu, read_frame, swiftshader, Frame};
 use glam::{Mat4, Vec3};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
@@ -60,15 +60,7 @@ impl Bench {
             None,
         )?;
         gpu.queue.submit([encoder.finish()]);
-        let (device, queue) = (&gpu.device, &gpu.queue);
-        let frame = Frame {
-            hdr: self.renderer.read_hdr(device, queue)?,
-            gbuffer: self.renderer.read_gbuffer(device, queue)?,
-            image: self.output.read(device, queue)?,
-            tile_stats: self.renderer.read_tile_stats(device, queue)?,
-            tiles_x: self.renderer.targets().tiles_x,
-            shadows: self.renderer.read_shadows(device, queue)?,
-        };
+        let frame = read_frame(gpu, &self.renderer, &self.output)?;
         gpu.finish()?;
         Ok((frame, self.renderer.shadow_stats()))
     }

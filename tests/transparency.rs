@@ -8,7 +8,7 @@ mod common;
 
 use common::culling::{brute, compare, tiled, unproject, HEIGHT, WIDTH};
 use common::glass::{self, add_pane};
-use common::{config, draw, golden, gpu, render_at, Frame};
+use common::{config, draw, golden, gpu, read_frame, render_at, Frame};
 use glam::{DVec3, Vec3};
 use tilelight::gpu::GpuContext;
 use tilelight::reference::{self, ShadingInputs, Surface};
@@ -115,14 +115,7 @@ fn lights_beyond_any_cap_on_every_froxel_equal_brute_force() {
             Renderer::new(&gpu.device, config(WIDTH, HEIGHT, TileSize::Px16, msaa)).unwrap();
         for frame_index in 0..2 {
             let output = draw(&gpu, &mut renderer, &scene, &options).unwrap();
-            let frame = Frame {
-                hdr: renderer.read_hdr(&gpu.device, &gpu.queue).unwrap(),
-                gbuffer: renderer.read_gbuffer(&gpu.device, &gpu.queue).unwrap(),
-                image: output.read(&gpu.device, &gpu.queue).unwrap(),
-                tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue).unwrap(),
-                tiles_x: renderer.targets().tiles_x,
-                shadows: renderer.read_shadows(&gpu.device, &gpu.queue).unwrap(),
-            };
+            let frame = read_frame(&gpu, &renderer, &output).unwrap();
             let lists = renderer
                 .read_cluster_lists(&gpu.device, &gpu.queue)
                 .unwrap()

@@ -7,11 +7,24 @@ pub(crate) fn texture_entry(
     visibility: wgpu::ShaderStages,
     filterable: bool,
 ) -> wgpu::BindGroupLayoutEntry {
+    texture_entry_of(
+        binding,
+        visibility,
+        wgpu::TextureSampleType::Float { filterable },
+    )
+}
+
+/// A layout entry for a single-sampled 2D texture of `sample_type`.
+pub(crate) fn texture_entry_of(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    sample_type: wgpu::TextureSampleType,
+) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility,
         ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable },
+            sample_type,
             view_dimension: wgpu::TextureViewDimension::D2,
             multisampled: false,
         },

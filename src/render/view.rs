@@ -4,7 +4,7 @@
 //! are each pass's own.
 
 use crate::render::gpu_data::FrameUniforms;
-use crate::render::layout::storage_entry;
+use crate::render::layout::{storage_entry, texture_entry_of};
 
 /// The group index every pass binds the view group at.
 pub const VIEW_GROUP: u32 = 0;
@@ -82,26 +82,8 @@ impl ViewBinding {
             Self::CoarseMasks | Self::ClusterOffsets | Self::ClusterIndices | Self::ShadowViews => {
                 storage_entry(binding, stages, true)
             }
-            Self::LightShadows => wgpu::BindGroupLayoutEntry {
-                binding,
-                visibility: stages,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Uint,
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            },
-            Self::ShadowAtlas => wgpu::BindGroupLayoutEntry {
-                binding,
-                visibility: stages,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Depth,
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            },
+            Self::LightShadows => texture_entry_of(binding, stages, wgpu::TextureSampleType::Uint),
+            Self::ShadowAtlas => texture_entry_of(binding, stages, wgpu::TextureSampleType::Depth),
             Self::ShadowSampler => wgpu::BindGroupLayoutEntry {
                 binding,
                 visibility: stages,

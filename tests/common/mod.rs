@@ -92,16 +92,26 @@ pub fn try_render_at(
 ) -> tilelight::Result<Frame> {
     let mut renderer = Renderer::new(&gpu.device, config)?;
     let output = draw(gpu, &mut renderer, scene, options)?;
-    let frame = Frame {
-        hdr: renderer.read_hdr(&gpu.device, &gpu.queue)?,
-        gbuffer: renderer.read_gbuffer(&gpu.device, &gpu.queue)?,
-        image: output.read(&gpu.device, &gpu.queue)?,
-        tile_stats: renderer.read_tile_stats(&gpu.device, &gpu.queue)?,
-        tiles_x: renderer.targets().tiles_x,
-        shadows: renderer.read_shadows(&gpu.device, &gpu.queue)?,
-    };
+    let frame = read_frame(gpu, &renderer, &output)?;
     gpu.finish()?;
     Ok(frame)
+}
+
+/// Everything of the last frame `renderer` drew into `output`, read back.
+pub fn read_frame(
+    gpu: &GpuContext,
+    renderer: &Renderer,
+    output: &OffscreenTarget,
+) -> tilelight::Result<Frame> {
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    Ok(Frame {
+        hdr: renderer.read_hdr(device, queue)?,
+        gbuffer: renderer.read_gbuffer(device, queue)?,
+        image: output.read(device, queue)?,
+        tile_stats: renderer.read_tile_stats(device, queue)?,
+        tiles_x: renderer.targets().tiles_x,
+        shadows: renderer.read_shadows(device, queue)?,
+    })
 }
 
 /// Uploads `scene` to `renderer`, renders one frame of the renderer's size into a new offscreen
