@@ -1,7 +1,9 @@
 //! GPU timing benchmarks: brute force and the four culling variants of tiled shading (flat,
 //! binned, binned-depth, clustered) across light counts, resolutions, tile sizes and sample
 //! counts on the fixed benchmark scene, side by side in one run, with culling tightness, memory
-//! figures and plots.
+//! figures and plots. The configurations of one light count take their frames in turn, one
+//! frame each a round, each with a renderer of its own, so their ratios hold on a host whose
+//! speed drifts.
 //!
 //! `cargo bench --bench lighting` runs the default sweep, sized for a 2-core machine with
 //! software Vulkan (configurations predicted to take too long are skipped and listed);
@@ -62,10 +64,23 @@ struct Config {
     still: bool,
 }
 
+/// A configuration but its light count: resolution, tile, samples, variant and shadows.
+type ConfigKey = (u32, u32, u32, u32, &'static str, String);
+
 impl Config {
     /// brute, flat, binned or binned-depth.
     fn variant(&self) -> &'static str {
         self.culling.map_or(self.mode.name(), Culling::name)
+    }
+
+    fn key(&self) -> ConfigKey {
+        let shadows = format!(
+            "{}{}",
+            self.shadows.name(),
+            if self.still { "" } else { "~" }
+        );
+        let (w, h) = (self.width, self.height);
+        (w, h, self.tile, self.msaa, self.variant(), shadows)
     }
 }
 
@@ -236,10 +251,9 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
     let (lo, hi) = base.bounds().expect("the benchmark scene has geometry");
     let field = LightField::for_bounds(lo, hi);
     let mut results: Vec<Measurement> = Vec::new();
-    // Lighting ms per (resolution, tile, mode) at the last light count measured, to predict
-    // the next: lighting cost grows about linearly with the light count.
-    type Key<'a> = (u32, u32, u32, u32, &'a str, String);
-    let mut last: HashMap<Key, (usize, f64)> = HashMap::new();
+    // Lighting ms per configuration but its light count at the last light count measured, to
+    // predict the next: lighting cost grows about linearly with the light count.
+    let mut last: HashMap<ConfigKey, (usize, f64)> = HashMap::new();
     // Per pixel: lights truly reaching it, and lights truly reaching its cell.
     let mut reaching: HashMap<(usize, u32), (Vec<u32>, Vec<u32>)> = HashMap::new();
     let mut skipped = Vec::new();
@@ -250,137 +264,111 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
             .flat_map(move |&tile| options.msaa.iter().map(move |&msaa| (res, tile, msaa)))
     });
     for ((width, height), tile, msaa) in axes {
-        {
-            let config = RendererConfig {
-                width,
-                height,
-                output_format: OFFSCREEN_FORMAT,
-                tile_size: tile,
-                msaa,
-            };
-            let mut renderer = Renderer::new(&gpu.device, config).expect("renderer");
-            let mut scene = base.clone();
-            generated::add_glass_panes(
-                &mut scene,
-                options.glass as f32,
-                width as f32 / height as f32,
-            );
-            let mut gpu_scene = renderer
-                .upload_scene(&gpu.device, &gpu.queue, &scene)
-                .expect("upload");
-            let output = OffscreenTarget::new(&gpu.device, width, height).expect("output");
-            for &lights in &options.lights {
-                scene.lights = field.generate(lights, SEED);
-                gpu_scene
-                    .set_lights(&gpu.device, &gpu.queue, &scene.lights)
-                    .expect("lights");
-                let variants = options.modes.iter().flat_map(|&mode| match mode {
-                    ShadingMode::BruteForce => vec![(mode, None)],
-                    ShadingMode::Tiled => {
-                        options.cullings.iter().map(|&c| (mode, Some(c))).collect()
-                    }
-                });
-                let shadows = options.shadows.iter().flat_map(|&shadows| match shadows {
-                    Shadows::Off => vec![(shadows, true)],
-                    _ => vec![(shadows, false), (shadows, true)],
-                });
-                let variants: Vec<_> = variants
-                    .flat_map(|v| shadows.clone().map(move |s| (v, s)))
-                    .collect();
-                for ((mode, culling), (shadows, still)) in variants {
-                    let c = Config {
-                        lights,
-                        width,
-                        height,
-                        mode,
-                        culling,
-                        tile: tile.pixels(),
-                        msaa: msaa.samples(),
-                        shadows,
-                        still,
-                    };
-                    // Brute force does the same work at every tile size: once is enough; and at
-                    // 1920x1080 it takes minutes a frame here, with no target to check.
-                    if mode == ShadingMode::BruteForce
-                        && (tile != options.tiles[0] || width > 1280)
-                        && !options.full
-                    {
-                        continue;
-                    }
-                    let shadow_name = format!("{}{}", shadows.name(), if still { "" } else { "~" });
-                    let key = (
-                        width,
-                        height,
-                        tile.pixels(),
-                        c.msaa,
-                        c.variant(),
-                        shadow_name,
-                    );
-                    let predicted = last.get(&key).map(|&(n, ms)| ms * lights as f64 / n as f64);
-                    let cap = match mode {
-                        ShadingMode::Tiled => TILED_CAP_MS,
-                        ShadingMode::BruteForce => BRUTE_CAP_MS,
-                    };
-                    let target = TARGETS.contains(&(lights, width, height))
-                        || (mode == ShadingMode::Tiled
-                            && TILED_TARGETS.contains(&(lights, width, height)));
-                    if !options.full && !target && predicted.is_some_and(|p| p > cap) {
-                        skipped.push(c);
-                        continue;
-                    }
-                    let frames = match (options.full, predicted) {
-                        (true, _) => 20,
-                        // Brute force at tens of seconds a frame: one frame says enough.
-                        (false, Some(p)) if p > 10000.0 => 1,
-                        (false, Some(p)) => ((6000.0 / p) as usize).clamp(2, 10),
-                        (false, None) => 5,
-                    };
-                    let mut m = measure(
-                        gpu,
-                        &mut renderer,
-                        &mut gpu_scene,
-                        &scene,
-                        &output,
-                        c,
-                        frames,
-                    );
-                    m.glass_coverage = options.glass.clamp(0.0, 0.5);
-                    last.insert(key, (lights, m.ms(Pass::Lighting).median));
-                    // Culling tightness: shaded lights per pixel over the lights that truly
-                    // reach it (from the CPU reference on the read-back G-buffer); culling
-                    // is the same at every sample count.
-                    if mode == ShadingMode::Tiled && msaa == Msaa::X1 {
-                        let gbuffer = renderer
-                            .read_gbuffer(&gpu.device, &gpu.queue)
-                            .expect("gbuffer");
-                        let (counts, per_cell) =
-                            reaching.entry((lights, width)).or_insert_with(|| {
-                                (
-                                    reference::count_reaching_lights(&gbuffer, &scene.lights),
-                                    reference::count_reaching_per_block(
-                                        &gbuffer,
-                                        &scene.lights,
-                                        CELL_SIZE,
-                                    ),
-                                )
-                            });
-                        let covered = (0..counts.len())
-                            .filter(|&i| gbuffer.surface(i).is_some())
-                            .count() as f64;
-                        let mean = |c: &[u32]| {
-                            c.iter().map(|&c| f64::from(c)).sum::<f64>() / covered.max(1.0)
-                        };
-                        let reach = mean(counts);
-                        m.reaching_per_pixel = Some(reach);
-                        // Undefined where no light reaches anything (a run without lights).
-                        if reach > 0.0 {
-                            m.culling_tightness = Some(m.shaded_per_pixel / reach);
-                            m.cell_limit_tightness = Some(mean(per_cell) / reach);
-                        }
-                    }
-                    print_row(&m);
-                    results.push(m);
+        let config = RendererConfig {
+            width,
+            height,
+            output_format: OFFSCREEN_FORMAT,
+            tile_size: tile,
+            msaa,
+        };
+        let mut scene = base.clone();
+        generated::add_glass_panes(
+            &mut scene,
+            options.glass as f32,
+            width as f32 / height as f32,
+        );
+        let output = OffscreenTarget::new(&gpu.device, width, height).expect("output");
+        for &lights in &options.lights {
+            scene.lights = field.generate(lights, SEED);
+            let variants = options.modes.iter().flat_map(|&mode| match mode {
+                ShadingMode::BruteForce => vec![(mode, None)],
+                ShadingMode::Tiled => options.cullings.iter().map(|&c| (mode, Some(c))).collect(),
+            });
+            let shadows = options.shadows.iter().flat_map(|&shadows| match shadows {
+                Shadows::Off => vec![(shadows, true)],
+                _ => vec![(shadows, false), (shadows, true)],
+            });
+            let variants: Vec<_> = variants
+                .flat_map(|v| shadows.clone().map(move |s| (v, s)))
+                .collect();
+            let mut runs = Vec::new();
+            for ((mode, culling), (shadows, still)) in variants {
+                let c = Config {
+                    lights,
+                    width,
+                    height,
+                    mode,
+                    culling,
+                    tile: tile.pixels(),
+                    msaa: msaa.samples(),
+                    shadows,
+                    still,
+                };
+                // Brute force does the same work at every tile size: once is enough; and at
+                // 1920x1080 it takes minutes a frame here, with no target to check.
+                if mode == ShadingMode::BruteForce
+                    && (tile != options.tiles[0] || width > 1280)
+                    && !options.full
+                {
+                    continue;
                 }
+                let predicted = last
+                    .get(&c.key())
+                    .map(|&(n, ms)| ms * lights as f64 / n as f64);
+                let cap = match mode {
+                    ShadingMode::Tiled => TILED_CAP_MS,
+                    ShadingMode::BruteForce => BRUTE_CAP_MS,
+                };
+                let target = TARGETS.contains(&(lights, width, height))
+                    || (mode == ShadingMode::Tiled
+                        && TILED_TARGETS.contains(&(lights, width, height)));
+                if !options.full && !target && predicted.is_some_and(|p| p > cap) {
+                    skipped.push(c);
+                    continue;
+                }
+                let frames = match (options.full, predicted) {
+                    (true, _) => 20,
+                    // Brute force at tens of seconds a frame: one frame says enough.
+                    (false, Some(p)) if p > 10000.0 => 1,
+                    (false, Some(p)) => ((6000.0 / p) as usize).clamp(2, 10),
+                    (false, None) => 5,
+                };
+                runs.push(Run::new(gpu, config, &scene, c, frames));
+            }
+            measure_in_turn(gpu, &mut runs, &scene, &output);
+            for run in runs {
+                let mut m = run.measurement(gpu);
+                m.glass_coverage = options.glass.clamp(0.0, 0.5);
+                last.insert(m.config.key(), (lights, m.ms(Pass::Lighting).median));
+                // Culling tightness: shaded lights per pixel over the lights that truly
+                // reach it (from the CPU reference on the read-back G-buffer); culling is
+                // the same at every sample count.
+                if m.config.mode == ShadingMode::Tiled && msaa == Msaa::X1 {
+                    let gbuffer = run
+                        .renderer
+                        .read_gbuffer(&gpu.device, &gpu.queue)
+                        .expect("gbuffer");
+                    let (counts, per_cell) = reaching.entry((lights, width)).or_insert_with(|| {
+                        (
+                            reference::count_reaching_lights(&gbuffer, &scene.lights),
+                            reference::count_reaching_per_block(&gbuffer, &scene.lights, CELL_SIZE),
+                        )
+                    });
+                    let covered = (0..counts.len())
+                        .filter(|&i| gbuffer.surface(i).is_some())
+                        .count() as f64;
+                    let mean =
+                        |c: &[u32]| c.iter().map(|&c| f64::from(c)).sum::<f64>() / covered.max(1.0);
+                    let reach = mean(counts);
+                    m.reaching_per_pixel = Some(reach);
+                    // Undefined where no light reaches anything (a run without lights).
+                    if reach > 0.0 {
+                        m.culling_tightness = Some(m.shaded_per_pixel / reach);
+                        m.cell_limit_tightness = Some(mean(per_cell) / reach);
+                    }
+                }
+                print_row(&m);
+                results.push(m);
             }
         }
     }
@@ -432,33 +420,70 @@ fn gpu_objects(gpu: &GpuContext) -> usize {
     })
 }
 
-fn measure(
-    gpu: &GpuContext,
-    renderer: &mut Renderer,
-    gpu_scene: &mut tilelight::GpuScene,
-    scene: &tilelight::Scene,
-    output: &OffscreenTarget,
+/// One configuration under measurement, with a renderer and a scene upload of its own, so
+/// that the configurations of a light count can take their frames in turn and each keep its
+/// state (a still shadowed frame its shadow tiles).
+struct Run {
     config: Config,
     frames: usize,
-) -> Measurement {
-    let mut timer = GpuTimer::new(&gpu.device, &gpu.queue).expect("timestamps");
-    let options = RenderOptions {
-        mode: config.mode,
-        culling: config.culling.unwrap_or(Culling::Flat),
-        shadows: config.shadows,
-        ..Default::default()
-    };
-    let binned = config.culling.is_some_and(Culling::needs_binning);
-    let grid = renderer.binning_grid(config.lights as u32);
-    // Moving lights: every frame each light moves by a hair (1e-4 units, back and forth), so
-    // every shadow view is redrawn while the image stays the same.
-    let mut moved = scene.lights.clone();
-    let mut count = 0u32;
-    let mut frame = |timer: &mut GpuTimer| -> (PassTimes, f64, f64) {
-        if !config.still {
-            count += 1;
-            let nudge = if count % 2 == 0 { 1e-4 } else { 0.0 };
-            for (light, original) in moved.iter_mut().zip(&scene.lights) {
+    renderer: Renderer,
+    gpu_scene: tilelight::GpuScene,
+    timer: GpuTimer,
+    options: RenderOptions,
+    /// The lights of a moving configuration's frame.
+    moved: Vec<tilelight::Light>,
+    count: u32,
+    /// Per timed frame: the GPU times, the wall and the CPU recording milliseconds.
+    samples: Vec<(PassTimes, f64, f64)>,
+    /// GPU objects the timed frames created.
+    objects: usize,
+}
+
+impl Run {
+    fn new(
+        gpu: &GpuContext,
+        renderer_config: RendererConfig,
+        scene: &tilelight::Scene,
+        config: Config,
+        frames: usize,
+    ) -> Self {
+        let renderer = Renderer::new(&gpu.device, renderer_config).expect("renderer");
+        let gpu_scene = renderer
+            .upload_scene(&gpu.device, &gpu.queue, scene)
+            .expect("upload");
+        Self {
+            config,
+            frames,
+            renderer,
+            gpu_scene,
+            timer: GpuTimer::new(&gpu.device, &gpu.queue).expect("timestamps"),
+            options: RenderOptions {
+                mode: config.mode,
+                culling: config.culling.unwrap_or(Culling::Flat),
+                shadows: config.shadows,
+                ..Default::default()
+            },
+            moved: scene.lights.clone(),
+            count: 0,
+            samples: Vec::new(),
+            objects: 0,
+        }
+    }
+
+    /// Renders one frame; when `timed`, keeps its times and the GPU objects it made.
+    fn frame(
+        &mut self,
+        gpu: &GpuContext,
+        scene: &tilelight::Scene,
+        output: &OffscreenTarget,
+        timed: bool,
+    ) {
+        // Moving lights: every frame each light moves by a hair (1e-4 units, back and
+        // forth), so every shadow view is redrawn while the image stays the same.
+        if !self.config.still {
+            self.count += 1;
+            let nudge = if self.count % 2 == 0 { 1e-4 } else { 0.0 };
+            for (light, original) in self.moved.iter_mut().zip(&scene.lights) {
                 if let (
                     LightKind::Point { position, .. } | LightKind::Spot { position, .. },
                     LightKind::Point { position: from, .. }
@@ -468,116 +493,137 @@ fn measure(
                     *position = from + glam::Vec3::X * nudge;
                 }
             }
-            gpu_scene
-                .set_lights(&gpu.device, &gpu.queue, &moved)
+            self.gpu_scene
+                .set_lights(&gpu.device, &gpu.queue, &self.moved)
                 .expect("lights");
         }
+        let objects_before = gpu_objects(gpu);
         let start = Instant::now();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        renderer
+        self.renderer
             .render(
                 &gpu.queue,
                 &mut encoder,
-                gpu_scene,
+                &self.gpu_scene,
                 &scene.camera,
-                &options,
+                &self.options,
                 &output.view,
-                Some(timer),
+                Some(&mut self.timer),
             )
             .expect("render");
         let record = start.elapsed().as_secs_f64() * 1e3;
         gpu.queue.submit([encoder.finish()]);
-        timer.after_submit();
-        let times = timer.collect(&gpu.device, true);
+        self.timer.after_submit();
+        let times = self.timer.collect(&gpu.device, true);
         let wall = start.elapsed().as_secs_f64() * 1e3;
-        (times.last().copied().expect("frame timing"), wall, record)
-    };
-    // One warm-up frame (pipeline and driver caches), then the timed ones; none before a
-    // single frame of many seconds, where it would double the run for nothing.
-    if frames > 1 {
-        frame(&mut timer);
-    }
-    let objects_before = gpu_objects(gpu);
-    let samples: Vec<(PassTimes, f64, f64)> = (0..frames).map(|_| frame(&mut timer)).collect();
-    let objects_after = gpu_objects(gpu);
-    gpu.finish().expect("no validation errors");
-    let shadows: ShadowStats = renderer.shadow_stats();
-    if !config.still {
-        gpu_scene
-            .set_lights(&gpu.device, &gpu.queue, &scene.lights)
-            .expect("lights");
-    }
-
-    let counts = renderer
-        .read_tile_stats(&gpu.device, &gpu.queue)
-        .expect("counts");
-    let (mean, max) = counts.mean_max();
-    let gbuffer = renderer
-        .read_gbuffer(&gpu.device, &gpu.queue)
-        .expect("gbuffer");
-    let (mut shaded, mut covered) = (0u64, 0u64);
-    for y in 0..config.height {
-        for x in 0..config.width {
-            if gbuffer.surface((y * config.width + x) as usize).is_some() {
-                shaded += u64::from(counts.at_pixel(x, y));
-                covered += 1;
-            }
+        if timed {
+            self.objects += gpu_objects(gpu).saturating_sub(objects_before);
+            self.samples
+                .push((times.last().copied().expect("frame timing"), wall, record));
         }
     }
-    let (cluster_list_bytes, cluster_longest_list) = match config.culling {
-        Some(Culling::Clustered) => renderer
-            .read_cluster_lists(&gpu.device, &gpu.queue)
-            .expect("cluster lists")
-            .map_or((0, 0), |lists| lists.bytes_and_longest()),
-        _ => (0, 0),
-    };
-    let hdr = renderer.read_hdr(&gpu.device, &gpu.queue).expect("hdr");
-    let edges = hdr.pixels().filter(|p| p[3] > 1.0).count();
-    let passes = Pass::ALL
-        .into_iter()
-        .map(|pass| {
-            let ms = samples.iter().map(|(t, _, _)| t.ms(pass)).collect();
-            (pass_column(pass), Spread::of(ms))
-        })
-        .collect();
-    Measurement {
-        config,
-        frames,
-        passes,
-        glass_coverage: 0.0,
-        frame_wall_ms: Spread::of(samples.iter().map(|(_, w, _)| *w).collect()),
-        record_cpu_ms: Spread::of(samples.iter().map(|(_, _, r)| *r).collect()),
-        lights_per_tile_mean: mean,
-        lights_per_tile_max: max,
-        shaded_per_pixel: shaded as f64 / covered.max(1) as f64,
-        reaching_per_pixel: None,
-        culling_tightness: None,
-        cell_limit_tightness: None,
-        speedup_vs_brute: None,
-        // The caller's output texture (RGBA8) counts as a target too.
-        render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel(renderer.config().msaa) + 4,
-        edge_pixel_share: edges as f64 / f64::from(config.width * config.height),
-        tile_stats_bytes_per_pixel: f64::from(renderer.config().tile_size.stats_words() * 4)
-            / f64::from(config.tile * config.tile),
-        light_bytes_per_light: LIGHT_BYTES,
-        binning_mask_bytes: if binned { grid.bytes() } else { 0 },
-        binning_mask_bytes_per_light: if binned {
-            grid.bytes() as f64 / config.lights.max(1) as f64
-        } else {
-            0.0
-        },
-        coarse_tile: if binned { grid.coarse_size } else { 0 },
-        cluster_list_bytes,
-        cluster_longest_list,
-        gpu_objects_created_per_frame: (objects_after.saturating_sub(objects_before)) as f64
-            / frames as f64,
-        shadow_lights: shadows.lights,
-        shadow_views: shadows.views,
-        shadow_views_drawn: shadows.views_drawn,
-        shadow_draws: shadows.draws,
-        shadow_unfit: shadows.unfit,
-        shadow_atlas_bytes: shadows.atlas_bytes,
-        shadow_texels_per_view: shadows.texels as f64 / f64::from(shadows.views.max(1)),
+
+    /// What the timed frames measured, with the statistics read back after the last.
+    fn measurement(&self, gpu: &GpuContext) -> Measurement {
+        let (config, renderer, samples) = (self.config, &self.renderer, &self.samples);
+        let frames = samples.len();
+        let binned = config.culling.is_some_and(Culling::needs_binning);
+        let grid = renderer.binning_grid(config.lights as u32);
+        gpu.finish().expect("no validation errors");
+        let shadows: ShadowStats = renderer.shadow_stats();
+        let counts = renderer
+            .read_tile_stats(&gpu.device, &gpu.queue)
+            .expect("counts");
+        let (mean, max) = counts.mean_max();
+        let gbuffer = renderer
+            .read_gbuffer(&gpu.device, &gpu.queue)
+            .expect("gbuffer");
+        let (mut shaded, mut covered) = (0u64, 0u64);
+        for y in 0..config.height {
+            for x in 0..config.width {
+                if gbuffer.surface((y * config.width + x) as usize).is_some() {
+                    shaded += u64::from(counts.at_pixel(x, y));
+                    covered += 1;
+                }
+            }
+        }
+        let (cluster_list_bytes, cluster_longest_list) = match config.culling {
+            Some(Culling::Clustered) => renderer
+                .read_cluster_lists(&gpu.device, &gpu.queue)
+                .expect("cluster lists")
+                .map_or((0, 0), |lists| lists.bytes_and_longest()),
+            _ => (0, 0),
+        };
+        let hdr = renderer.read_hdr(&gpu.device, &gpu.queue).expect("hdr");
+        let edges = hdr.pixels().filter(|p| p[3] > 1.0).count();
+        let passes = Pass::ALL
+            .into_iter()
+            .map(|pass| {
+                let ms = samples.iter().map(|(t, _, _)| t.ms(pass)).collect();
+                (pass_column(pass), Spread::of(ms))
+            })
+            .collect();
+        Measurement {
+            config,
+            frames,
+            passes,
+            glass_coverage: 0.0,
+            frame_wall_ms: Spread::of(samples.iter().map(|(_, w, _)| *w).collect()),
+            record_cpu_ms: Spread::of(samples.iter().map(|(_, _, r)| *r).collect()),
+            lights_per_tile_mean: mean,
+            lights_per_tile_max: max,
+            shaded_per_pixel: shaded as f64 / covered.max(1) as f64,
+            reaching_per_pixel: None,
+            culling_tightness: None,
+            cell_limit_tightness: None,
+            speedup_vs_brute: None,
+            // The caller's output texture (RGBA8) counts as a target too.
+            render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel(renderer.config().msaa)
+                + 4,
+            edge_pixel_share: edges as f64 / f64::from(config.width * config.height),
+            tile_stats_bytes_per_pixel: f64::from(renderer.config().tile_size.stats_words() * 4)
+                / f64::from(config.tile * config.tile),
+            light_bytes_per_light: LIGHT_BYTES,
+            binning_mask_bytes: if binned { grid.bytes() } else { 0 },
+            binning_mask_bytes_per_light: if binned {
+                grid.bytes() as f64 / config.lights.max(1) as f64
+            } else {
+                0.0
+            },
+            coarse_tile: if binned { grid.coarse_size } else { 0 },
+            cluster_list_bytes,
+            cluster_longest_list,
+            gpu_objects_created_per_frame: self.objects as f64 / frames.max(1) as f64,
+            shadow_lights: shadows.lights,
+            shadow_views: shadows.views,
+            shadow_views_drawn: shadows.views_drawn,
+            shadow_draws: shadows.draws,
+            shadow_unfit: shadows.unfit,
+            shadow_atlas_bytes: shadows.atlas_bytes,
+            shadow_texels_per_view: shadows.texels as f64 / f64::from(shadows.views.max(1)),
+        }
+    }
+}
+
+/// Runs every configuration's frames in turn, one frame of each a round, so that a machine
+/// whose speed drifts (a shared 2-core host) slows every configuration alike and the ratios
+/// between them hold: first one warm-up frame each (pipeline and driver caches; none before a
+/// single frame of many seconds, where it would double the run for nothing), then the timed
+/// rounds.
+fn measure_in_turn(
+    gpu: &GpuContext,
+    runs: &mut [Run],
+    scene: &tilelight::Scene,
+    output: &OffscreenTarget,
+) {
+    for run in runs.iter_mut().filter(|r| r.frames > 1) {
+        run.frame(gpu, scene, output, false);
+    }
+    let rounds = runs.iter().map(|r| r.frames).max().unwrap_or(0);
+    for round in 0..rounds {
+        for run in runs.iter_mut().filter(|r| round < r.frames) {
+            run.frame(gpu, scene, output, true);
+        }
     }
 }
 
