@@ -41,6 +41,13 @@ fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool 
     return distance_to_cone > radius || along > radius + light.range || along < -radius;
 }
 
+// The bits of mask word `word` (items word * 32 ..) whose items come before item `end`.
+fn bits_below(word: u32, end: u32) -> u32 {
+    let base = word * 32u;
+    let partial = (1u << ((end - base) & 31u)) - 1u;
+    return select(select(partial, 0u, end <= base), 0xffffffffu, end >= base + 32u);
+}
+
 // The heatmap's colour scale (HEAT_STOPS, emitted by the loader): dark blue, blue, green,
 // yellow, red from 0 to 1; white above the scale.
 fn heat(t: f32) -> vec3<f32> {

@@ -1,14 +1,14 @@
 // lighting.wgsl — the lighting pass: every G-buffer sample a pixel needs shaded with ambient +
 // Lambert + Phong (lighting_equations.wgsl) into the HDR image, one 8x8 workgroup per screen
 // tile, in three variants, one entry point each over the shared pixels of lighting_pixels.wgsl:
-// - `brute_force`, the reference: every sample visits every light, in index order;
+// - `brute_force`, the reference: every sample visits every light, in the lighting order;
 // - `tiled`: per tile, bound (tiled_bounds.wgsl), cull the lights that may reach each 8x8 cell
 //   into an ordered list in workgroup memory and shade each pixel from its cell's entries
 //   (tiled_culling.wgsl, tiled_shading.wgsl);
 // - `clustered`: each pixel shades its froxel's list from the cluster pass (froxels.wgsl,
 //   froxel_lights.wgsl): no culling, no workgroup memory, no barriers.
-// Every variant sums the same lights in the same ascending order with the same functions, so
-// their images are identical bit for bit.
+// Every variant sums the same lights in the same order (ascending index in the lighting order
+// of shadow_lookup.wgsl) with the same functions, so their images are identical bit for bit.
 //
 // The loader prefixes the numbers shared with Rust (TILE_SIZE, GROUP_SIZE: invocations per
 // workgroup side, TILE_SIZE / GROUP_SIZE pixels per invocation per axis; CELL_SIZE,
@@ -33,15 +33,11 @@
 fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32) -> vec3<f32> {
     let specular_tint = frame.specular_tint != 0u;
     let texel = load_surface(coord, size, s);
-    var total = vec3<f32>(0.0);
     let count = select(0u, frame.light_count, texel.valid);
-    for (var i = 0u; i < count; i++) {
-        total += shadowed_contribution(i, texel.surface, specular_tint);
-    }
-    return sample_color(texel, total);
+    return sample_color(texel, add_lights(0u, count, texel.surface, specular_tint));
 }
 
-// The reference: every sample shaded visits every light, in index order, with the same
+// The reference: every sample shaded visits every light, in order, with the same
 // shading code, the same edge test and the same resolve. No barriers.
 @compute @workgroup_size(GROUP_SIZE, GROUP_SIZE, 1)
 fn brute_force(

@@ -132,12 +132,11 @@ fn shadowed_lights(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
     let s = sample_surface(coord, 0u, point);
     var count = 0u;
     for (var v = 0u; v < frame.shadow_views; v++) {
-        let index = shadow_views[v].light;
-        if (shadow_word(index) & 0xffffffu) != v {
+        let light = lights[shadow_views[v].light];
+        if (light.shadow & 0xffffffu) != v {
             continue;
         }
-        let light = lights[index];
-        if any(light_contribution(light, s, false) > vec3<f32>(0.0)) && shadow_visibility(index, light, s) < 1.0 {
+        if any(light_contribution(light, s, false) > vec3<f32>(0.0)) && shadow_visibility(light, s) < 1.0 {
             count += 1u;
         }
     }

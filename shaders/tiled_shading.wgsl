@@ -30,17 +30,44 @@ fn listed_sample(group: vec3<u32>, entry: u32) -> ListedSample {
     return ListedSample(pixel_coord(group, lo, countTrailingZeros(bits)), 1u + entry % ENTRIES_PER_EDGE);
 }
 
-// Adds the listed lights of `cell` (entries of the tile list below `length`) to `total`.
-fn add_cell_lights(texel: Texel, cell: u32, length: u32, total: vec3<f32>, specular_tint: bool) -> vec3<f32> {
-    // Off-screen and background samples shade nothing: their loop is empty.
-    let words = select(0u, (length + 31u) / 32u, texel.valid);
+// The first entry of the tile list (entries below `length`, ascending) whose light has shadow
+// views; `length` without SHADOWS.
+fn first_shadowed_entry(length: u32) -> u32 {
+    var lo = 0u;
+    var hi = select(0u, length, SHADOWS);
+    while lo < hi {
+        let mid = (lo + hi) / 2u;
+        if tile_list[mid] < frame.first_shadowed {
+            lo = mid + 1u;
+        } else {
+            hi = mid;
+        }
+    }
+    return select(length, lo, SHADOWS);
+}
+
+// Adds the listed lights of `cell` (entries of the tile list below `length`) to `total`: the
+// entries below `split` without a shadow lookup, the rest with one, each in a loop of its own.
+fn add_cell_lights(texel: Texel, cell: u32, length: u32, split: u32, total: vec3<f32>, specular_tint: bool) -> vec3<f32> {
+    // Off-screen and background samples shade nothing: their loops are empty.
+    let end = select(0u, length, texel.valid);
     var sum = total;
-    for (var word = 0u; word < words; word++) {
-        var bits = atomicLoad(&cell_masks[cell][word]);
+    for (var word = 0u; word < (min(split, end) + 31u) / 32u; word++) {
+        var bits = atomicLoad(&cell_masks[cell][word]) & bits_below(word, split);
         while bits != 0u {
             let entry = word * 32u + countTrailingZeros(bits);
             bits &= bits - 1u;
-            sum += shadowed_contribution(tile_list[entry], texel.surface, specular_tint);
+            sum += light_contribution(lights[tile_list[entry]], texel.surface, specular_tint);
+        }
+    }
+    if SHADOWS {
+        for (var word = split / 32u; word < (end + 31u) / 32u; word++) {
+            var bits = atomicLoad(&cell_masks[cell][word]) & ~bits_below(word, split);
+            while bits != 0u {
+                let entry = word * 32u + countTrailingZeros(bits);
+                bits &= bits - 1u;
+                sum += shadowed_contribution(tile_list[entry], texel.surface, specular_tint);
+            }
         }
     }
     return sum;
@@ -55,10 +82,11 @@ fn add_cell_lights(texel: Texel, cell: u32, length: u32, total: vec3<f32>, specu
 fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, entries: u32, totals: ptr<function, array<vec3<f32>, PIXELS>>, sample_totals: ptr<function, array<vec3<f32>, ENTRY_SLOTS>>, last: bool) {
     let specular_tint = frame.specular_tint != 0u;
     let edges = edge_bits[index];
+    let split = first_shadowed_entry(length);
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
         let texel = load_surface(coord, size, 0u);
-        let total = add_cell_lights(texel, cell_of(coord), length, (*totals)[k], specular_tint);
+        let total = add_cell_lights(texel, cell_of(coord), length, split, (*totals)[k], specular_tint);
         if last {
             let color = sample_color(texel, total);
             (*totals)[k] = color;
@@ -69,11 +97,15 @@ fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, entri
             (*totals)[k] = total;
         }
     }
-    for (var t = 0u; index + t * INVOCATIONS < entries; t++) {
-        let listed = listed_sample(group, index + t * INVOCATIONS);
-        let texel = load_surface(listed.coord, size, listed.sample);
-        let total = add_cell_lights(texel, cell_of(listed.coord), length, (*sample_totals)[t], specular_tint);
-        (*sample_totals)[t] = select(total, sample_color(texel, total), last);
+    // At one sample the list is empty; the constant keeps its loop out of the variant, since
+    // a device that runs a loop's body once before its test (lavapipe) would pay for it.
+    if EXTRA_SAMPLES > 0u {
+        for (var t = 0u; index + t * INVOCATIONS < entries; t++) {
+            let listed = listed_sample(group, index + t * INVOCATIONS);
+            let texel = load_surface(listed.coord, size, listed.sample);
+            let total = add_cell_lights(texel, cell_of(listed.coord), length, split, (*sample_totals)[t], specular_tint);
+            (*sample_totals)[t] = select(total, sample_color(texel, total), last);
+        }
     }
 }
 

@@ -27,9 +27,7 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @loca
         let distance = -(frame.view * vec4<f32>(p, 1.0)).z;
         sum = froxel_lights(froxel_of(vec2<u32>(in.clip.xy), distance), s, specular_tint);
     } else {
-        for (var i = 0u; i < frame.light_count; i++) {
-            sum.total += shadowed_contribution(i, s, specular_tint);
-        }
+        sum.total = add_lights(0u, frame.light_count, s, specular_tint);
     }
     if frame.debug_view == VIEW_FROXELS {
         // The lights this fragment visits, opaque, on the heatmap's scale.

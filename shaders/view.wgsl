@@ -48,6 +48,12 @@ struct FrameUniforms {
     // Cluster slices per doubling of view distance (froxels.wgsl), and the far plane.
     cluster_depth_scale: f32,
     far: f32,
+    // The lighting order (shadow_lookup.wgsl): lights[first_shadowed ..] have shadow views
+    // this frame, the lights before them none.
+    first_shadowed: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct GpuLight {
@@ -61,7 +67,9 @@ struct GpuLight {
     cos_outer: f32,
     cos_inner: f32,
     sin_outer: f32,
-    _pad0: f32,
+    // SHADOW_NONE, or the light's first shadow view in the low 24 bits and its view count
+    // above (shadow_views).
+    shadow: u32,
     _pad1: f32,
 }
 
@@ -82,6 +90,7 @@ struct ShadowView {
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
+// In the lighting order: the frame's shadow-casting lights last (shadow_lookup.wgsl).
 @group(0) @binding(1) var<storage, read> lights: array<GpuLight>;
 // Written by binning.wgsl: per coarse tile, summary words then mask words (see FrameUniforms).
 @group(0) @binding(2) var<storage, read> coarse_masks: array<u32>;
@@ -93,7 +102,3 @@ struct ShadowView {
 @group(0) @binding(5) var shadow_atlas: texture_depth_2d;
 @group(0) @binding(6) var shadow_sampler: sampler_comparison;
 @group(0) @binding(7) var<storage, read> shadow_views: array<ShadowView>;
-// Per light, texel (i % SHADOW_WORDS_ROW, i / SHADOW_WORDS_ROW): SHADOW_NONE, or its first
-// view in the low 24 bits and its view count above. A texture, so that the view group's
-// storage buffers leave room for each pass's own within WebGPU's 8 a stage.
-@group(0) @binding(8) var light_shadows: texture_2d<u32>;

@@ -133,9 +133,10 @@ pub fn shade(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
 }
 
 /// How far a GPU may stray from [`shade`] because of its shadow filtering: 1/16 of the
-/// unshadowed contribution of every light whose lookup at `s` is partly lit. A sampler's
-/// bilinear weights are quantised (Vulkan lets it keep as few as 4 bits of the sub-texel
-/// position; lavapipe keeps 8), so a partly lit lookup is exact only to about that.
+/// unshadowed contribution of every light whose lookup at `s` is partly lit. The GPU finds the
+/// point's place among the texels in f32 and the reference in f64, so the kernel's weights
+/// (continuous in that place) differ slightly, and a texel whose depth is the point's to
+/// rounding may compare the other way.
 pub fn shadow_slack(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
     let Some(shadows) = inputs.shadows else {
         return DVec3::ZERO;
@@ -165,8 +166,9 @@ const SHADOW_NORMAL_OFFSET: f64 = 1.5;
 
 /// The share (0 to 1) of light `index` that reaches `s` past the casters, as the shadow lookup
 /// finds it: the light's view that holds the point (cube face, cascade or spot view), the point
-/// moved off its surface by the normal offset, and percentage-closer filtering over 3x3 taps
-/// one texel apart, each a bilinear 2x2 comparison, kept inside the view's tile.
+/// moved off its surface by the normal offset, and percentage-closer filtering with the kernel
+/// of 3x3 bilinear taps one texel apart (the 4x4 texels around the point, weighted 1 - f, 1,
+/// 1, f a column and a row), read as four 2x2 quads kept inside the view's tile.
 pub fn shadow_visibility(shadows: &ShadowImage, index: usize, light: &Light, s: &Surface) -> f64 {
     let word = shadows
         .light_words
@@ -213,32 +215,33 @@ pub fn shadow_visibility(shadows: &ShadowImage, index: usize, light: &Light, s: 
     let ndc = clip.truncate() / clip.w;
     let rect = view.rect.map(f64::from);
     let (origin, size) = (DVec2::new(rect[0], rect[1]), DVec2::new(rect[2], rect[3]));
-    let uv = origin + (ndc.truncate() * DVec2::new(0.5, -0.5) + 0.5) * size;
     let side = f64::from(shadows.side);
-    let texel = 1.0 / side;
-    let (lo, hi) = (origin + texel, origin + size - texel);
+    let t = (origin + (ndc.truncate() * DVec2::new(0.5, -0.5) + 0.5) * size) * side - 0.5;
+    let base = t.floor();
+    let f = t - base;
+    let (lo, hi) = (origin * side + 1.0, (origin + size) * side - 1.0);
     let depth = ndc.z.min(1.0);
-    let stored = |x: i64, y: i64| {
+    let pass = |x: f64, y: f64| {
         let last = i64::from(shadows.side) - 1;
-        let (x, y) = (x.clamp(0, last), y.clamp(0, last));
-        f64::from(shadows.depth[(y * (last + 1) + x) as usize])
+        let (x, y) = ((x as i64).clamp(0, last), (y as i64).clamp(0, last));
+        let stored = f64::from(shadows.depth[(y * (last + 1) + x) as usize]);
+        f64::from(u8::from(depth <= stored))
     };
-    // A bilinear comparison (LessEqual, clamp to edge) at `at`.
-    let compare = |at: DVec2| {
-        let t = at * side - 0.5;
-        let base = t.floor();
-        let f = t - base;
-        let (x, y) = (base.x as i64, base.y as i64);
-        let pass = |x, y| f64::from(u8::from(depth <= stored(x, y)));
-        let top = pass(x, y) * (1.0 - f.x) + pass(x + 1, y) * f.x;
-        let bottom = pass(x, y + 1) * (1.0 - f.x) + pass(x + 1, y + 1) * f.x;
-        top * (1.0 - f.y) + bottom * f.y
-    };
+    // Four 2x2 quads of comparisons (LessEqual): the quad left of and above corner `base`
+    // (columns and rows base - 1, base: weights 1 - f, 1) and so on to corner base + 2
+    // (base + 1, base + 2: weights 1, f), each corner kept a texel inside the tile.
     let mut lit = 0.0;
-    for dy in -1..=1 {
-        for dx in -1..=1 {
-            let at = (uv + DVec2::new(f64::from(dx), f64::from(dy)) * texel).clamp(lo, hi);
-            lit += compare(at);
+    for (upper_x, upper_y) in [(false, false), (true, false), (false, true), (true, true)] {
+        let step = DVec2::new(f64::from(u8::from(upper_x)), f64::from(u8::from(upper_y))) * 2.0;
+        let corner = (base + step).clamp(lo, hi);
+        let weights = |upper: bool, f: f64| if upper { [1.0, f] } else { [1.0 - f, 1.0] };
+        let (wx, wy) = (weights(upper_x, f.x), weights(upper_y, f.y));
+        for (j, wy) in wy.iter().enumerate() {
+            for (i, wx) in wx.iter().enumerate() {
+                let x = corner.x - 1.0 + i as f64;
+                let y = corner.y - 1.0 + j as f64;
+                lit += pass(x, y) * wx * wy;
+            }
         }
     }
     lit / 9.0

@@ -116,6 +116,10 @@ fn rust_structs_match_wgsl_layouts() {
             mask_words,
             cluster_depth_scale,
             far,
+            first_shadowed,
+            _pad0,
+            _pad1,
+            _pad2,
         ]
     );
     for module in [&gbuffer, &lighting, &present] {
@@ -126,7 +130,7 @@ fn rust_structs_match_wgsl_layouts() {
         rust_layout!(
             GpuLight,
             [
-                position, range, color, kind, direction, cos_outer, cos_inner, sin_outer, _pad0,
+                position, range, color, kind, direction, cos_outer, cos_inner, sin_outer, shadow,
                 _pad1,
             ]
         ),
@@ -284,7 +288,7 @@ fn every_user_of_a_shared_number_moves_with_it() {
             .filter(|v| matches!(v, ShaderVariant::Transparent { .. }))
     };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 12] = [
+    let users: [(&str, Users); 11] = [
         // The statistics the lighting pass writes and the heatmap reads.
         ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),
         (
@@ -301,14 +305,10 @@ fn every_user_of_a_shared_number_moves_with_it() {
         ("CLUSTER_GROUP_SIZE", Box::new(clusters())),
         ("READBACK_GROUP_SIZE", Box::new(readback())),
         ("READBACK_VEC4S_PER_SAMPLE", Box::new(readback())),
-        // The shadow lookup's word for a light without views, and the words' texture rows:
-        // every pass that looks shadows up.
+        // The shadow lookup's word for a light without views: every pass that looks shadows
+        // up.
         (
             "SHADOW_NONE",
-            Box::new(lighting().chain(transparent()).chain(present())),
-        ),
-        (
-            "SHADOW_WORDS_ROW",
             Box::new(lighting().chain(transparent()).chain(present())),
         ),
     ];

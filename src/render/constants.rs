@@ -64,11 +64,6 @@ pub const SHADOW_CASCADES: u32 = 3;
 /// first view in the low 24 bits and its view count above them.
 pub const SHADOW_NONE: u32 = u32::MAX;
 
-/// Lights a row of the light-shadow texture holds (`SHADOW_WORDS_ROW`): light i's word is
-/// texel (i % row, i / row). A texture, not a storage buffer, because the view group's
-/// storage buffers and the cluster pass's own would pass WebGPU's 8 a stage.
-pub const SHADOW_WORDS_ROW: u32 = 1024;
-
 /// The heatmap's colour scale in linear RGB, from no lights to its top, at five even stops;
 /// above the top it is white. The shaders get these as `HEAT_STOPS`, and [`heat_colour`] is
 /// the same scale for a legend drawn elsewhere (the stress window's panel).

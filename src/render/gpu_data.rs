@@ -5,7 +5,9 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
 use crate::render::config::RenderOptions;
-use crate::render::constants::{CLUSTER_SLICES, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use crate::render::constants::{
+    CLUSTER_SLICES, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, SHADOW_NONE,
+};
 use crate::render::grids::BinningGrid;
 use crate::scene::{AlphaMode, Camera, Instance, Light, LightKind, Material, UvTransform};
 
@@ -44,6 +46,12 @@ pub struct FrameUniforms {
     /// near * 2^(k / cluster_depth_scale).
     pub cluster_depth_scale: f32,
     pub far: f32,
+    /// The lighting order: lights from this index on have shadow views this frame, those
+    /// before it none (the light count in a frame without shadow views).
+    pub first_shadowed: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 impl FrameUniforms {
@@ -97,12 +105,16 @@ impl FrameUniforms {
             mask_words: grid.mask_words,
             cluster_depth_scale: CLUSTER_SLICES as f32 / (camera.far / camera.near).log2(),
             far: camera.far,
+            first_shadowed: lights,
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
         }
     }
 }
 
 // The sizes the shaders and the memory budget expect; tests/shaders.rs checks every offset.
-const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 272);
+const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 288);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<GpuShadowView>() == 96);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
@@ -124,16 +136,19 @@ pub struct GpuLight {
     pub cos_outer: f32,
     pub cos_inner: f32,
     pub sin_outer: f32,
-    pub _pad0: f32,
+    /// `SHADOW_NONE`, or the light's first shadow view in the low 24 bits and its view
+    /// count above (the renderer sets it in the frames where the light casts).
+    pub shadow: u32,
     pub _pad1: f32,
 }
 
 impl From<&Light> for GpuLight {
-    /// Expects a validated light (finite, non-zero direction).
+    /// Expects a validated light (finite, non-zero direction). It casts no shadow.
     fn from(light: &Light) -> Self {
         let color = (light.color * light.intensity).to_array();
         let zero = Self {
             color,
+            shadow: SHADOW_NONE,
             ..Self::zeroed()
         };
         match light.kind {
@@ -182,7 +197,8 @@ pub struct GpuShadowView {
     /// A cascade shades up to this view distance (the last cascade's is the shadow's reach;
     /// other views have f32::MAX).
     pub split_far: f32,
-    /// The light the view belongs to.
+    /// The light the view belongs to: its index in the scene in a plan
+    /// (`ShadowPlan::views`), its index in the lighting order in the records the shaders read.
     pub light: u32,
     pub _pad1: f32,
 }

@@ -189,6 +189,12 @@ impl GpuScene {
         self.id
     }
 
+    /// How many times the lights were set: the shadow pass rewrites its ordered copy of them
+    /// when this changes.
+    pub(crate) fn lights_version(&self) -> u64 {
+        self.lights.version
+    }
+
     /// Replaces the lights (validated first: a bad light is an error naming it, and nothing
     /// changes). Grows the GPU buffer when needed; otherwise allocates nothing.
     pub fn set_lights(
@@ -262,6 +268,8 @@ struct LightBuffer {
     count: u32,
     /// The lights as set (the shadow planning reads them on the CPU).
     lights: Vec<Light>,
+    /// Raised by every `set`.
+    version: u64,
     // Reused conversion space: updating lights every frame allocates nothing.
     staging: Vec<GpuLight>,
 }
@@ -281,6 +289,7 @@ impl LightBuffer {
             capacity,
             count: 0,
             lights: Vec::new(),
+            version: 0,
             staging: Vec::new(),
         }
     }
@@ -295,7 +304,10 @@ impl LightBuffer {
                 .len()
                 .next_power_of_two()
                 .min(max_lights(device) as usize);
-            *self = Self::new(device, grown);
+            *self = Self {
+                version: self.version,
+                ..Self::new(device, grown)
+            };
         }
         self.staging.clear();
         self.staging.extend(lights.iter().map(GpuLight::from));
@@ -305,6 +317,7 @@ impl LightBuffer {
         self.count = lights.len() as u32;
         self.lights.clear();
         self.lights.extend_from_slice(lights);
+        self.version += 1;
         Ok(())
     }
 }

@@ -237,6 +237,7 @@ impl Renderer {
         }
         let uniforms = FrameUniforms {
             shadow_views: self.shadows.plan().views.len() as u32,
+            first_shadowed: self.shadows.first_shadowed(lights),
             ..FrameUniforms::new(camera, size, lights, scene.ambient(), options, &grid)
         };
         queue.write_buffer(&self.view.uniforms, 0, bytemuck::bytes_of(&uniforms));
@@ -244,13 +245,15 @@ impl Renderer {
         self.view.prepare(
             &self.device,
             ViewBuffers {
-                lights: scene.lights_buffer(),
+                lights: self
+                    .shadows
+                    .ordered_lights()
+                    .unwrap_or(scene.lights_buffer()),
                 coarse_masks: &masks.buffer,
                 cluster_offsets: &self.clusters.lists.offsets,
                 cluster_indices: &self.clusters.lists.indices,
                 shadow_atlas: self.shadows.atlas_view().unwrap_or(&no_atlas),
                 shadow_views: self.shadows.views_buffer(),
-                light_shadows: self.shadows.light_words_view(),
             },
         );
         let frame = FrameContext {
@@ -304,7 +307,9 @@ impl Renderer {
         Ok(HdrImage::from_bytes(t.width, t.height, &bytes))
     }
 
-    /// Reads back the light-binning masks of the last binned frame (None before one).
+    /// Reads back the light-binning masks of the last binned frame (None before one). They,
+    /// and the cluster lists, name lights by their index in the lighting order: the scene's,
+    /// but in a frame with shadow views the lights that have views come after the rest.
     pub fn read_binning_masks(
         &self,
         device: &wgpu::Device,

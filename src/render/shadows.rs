@@ -10,9 +10,9 @@
 
 use crate::error::{Error, Result};
 use crate::render::config::RenderOptions;
-use crate::render::constants::{SHADOW_NONE, SHADOW_WORDS_ROW};
+use crate::render::constants::SHADOW_NONE;
 use crate::render::frame::{FrameContext, FramePass};
-use crate::render::gpu_data::{GpuShadowView, Vertex};
+use crate::render::gpu_data::{GpuLight, GpuShadowView, Vertex};
 use crate::render::gpu_scene::GpuScene;
 use crate::render::layout::SceneLayouts;
 use crate::render::pipelines::pipeline_layout;
@@ -88,58 +88,70 @@ impl Records {
     }
 }
 
-/// The light-shadow words as an R32Uint texture, `SHADOW_WORDS_ROW` lights a row, that grows
-/// by doubling its rows.
-struct WordTexture {
-    texture: wgpu::Texture,
-    view: wgpu::TextureView,
+/// The lights in the lighting order, which the view group binds in frames with shadow views:
+/// the lights without views first, then those with, each part in the scene's order, each with
+/// its shadow word. So every light loop of the lighting pass can split into a loop without the
+/// lookup and one with it. Rewritten only when the scene, its lights or the words change.
+struct OrderedLights {
+    records: Records,
+    /// The scene and its lights' version the records were made from, and the words.
+    made_from: Option<(u64, u64)>,
+    words: Vec<u32>,
+    /// Per scene light, its index in the lighting order.
+    slots: Vec<u32>,
+    /// The first light with shadow views in the lighting order.
+    first_shadowed: u32,
+    staging: Vec<GpuLight>,
 }
 
-impl WordTexture {
-    fn new(device: &wgpu::Device, rows: u32) -> Self {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("ShadowPass::light_words"),
-            size: wgpu::Extent3d {
-                width: SHADOW_WORDS_ROW,
-                height: rows,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::R32Uint,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&Default::default());
-        Self { texture, view }
+impl OrderedLights {
+    fn new(device: &wgpu::Device) -> Self {
+        Self {
+            records: Records::new(device, "ShadowPass::ordered_lights"),
+            made_from: None,
+            words: Vec::new(),
+            slots: Vec::new(),
+            first_shadowed: 0,
+            staging: Vec::new(),
+        }
     }
 
-    /// Writes `words` from the first texel on, into a texture of more rows first if needed;
-    /// the padding of the last row is SHADOW_NONE.
-    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, words: &mut Vec<u32>) {
-        let row = SHADOW_WORDS_ROW as usize;
-        let rows = words.len().div_ceil(row).max(1) as u32;
-        if rows > self.texture.height() {
-            *self = Self::new(device, rows.next_power_of_two());
+    /// Orders `scene`'s lights by `words` (one a light, `SHADOW_NONE` for a light without
+    /// views), unless they are ordered so already.
+    fn update(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &GpuScene,
+        words: &[u32],
+    ) {
+        let from = (scene.id(), scene.lights_version());
+        if self.made_from == Some(from) && self.words == words {
+            return;
         }
-        let lights = words.len();
-        words.resize(rows as usize * row, SHADOW_NONE);
-        queue.write_texture(
-            self.texture.as_image_copy(),
-            bytemuck::cast_slice(words),
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(SHADOW_WORDS_ROW * 4),
-                rows_per_image: None,
-            },
-            wgpu::Extent3d {
-                width: SHADOW_WORDS_ROW,
-                height: rows,
-                depth_or_array_layers: 1,
-            },
-        );
-        words.truncate(lights);
+        let lights = scene.lights();
+        self.staging.clear();
+        self.slots.clear();
+        self.slots.resize(lights.len(), 0);
+        for casting in [false, true] {
+            if casting {
+                self.first_shadowed = self.staging.len() as u32;
+            }
+            for (i, (light, &shadow)) in lights.iter().zip(words).enumerate() {
+                if (shadow != SHADOW_NONE) == casting {
+                    self.slots[i] = self.staging.len() as u32;
+                    self.staging.push(GpuLight {
+                        shadow,
+                        ..GpuLight::from(light)
+                    });
+                }
+            }
+        }
+        self.records
+            .write(device, queue, bytemuck::cast_slice(&self.staging));
+        self.made_from = Some(from);
+        self.words.clear();
+        self.words.extend_from_slice(words);
     }
 }
 
@@ -163,7 +175,7 @@ pub struct ShadowPass {
     /// drawn then read as far, not as zero.
     clear_atlas: bool,
     views: Records,
-    light_words: WordTexture,
+    ordered: OrderedLights,
     plan: ShadowPlan,
     /// The camera of the last frame (its view matrix picks the cascades).
     camera_view: glam::Mat4,
@@ -280,7 +292,7 @@ impl ShadowPass {
             atlas: None,
             clear_atlas: false,
             views: Records::new(device, "ShadowPass::views"),
-            light_words: WordTexture::new(device, 1),
+            ordered: OrderedLights::new(device),
             plan: ShadowPlan::default(),
             camera_view: glam::Mat4::IDENTITY,
             held: Vec::new(),
@@ -400,12 +412,19 @@ impl ShadowPass {
         }
         std::mem::swap(&mut self.held, &mut self.keys);
         self.held_scene = Some(scene.id());
+        if !views.is_empty() {
+            self.ordered
+                .update(device, queue, scene, &self.plan.light_words);
+        }
+        // The records name each view's light by its index in the lighting order.
+        let slots = &self.ordered.slots;
         self.gpu_views.clear();
-        self.gpu_views.extend(views.iter().map(|v| v.gpu));
+        self.gpu_views.extend(views.iter().map(|v| GpuShadowView {
+            light: slots[v.gpu.light as usize],
+            ..v.gpu
+        }));
         self.views
             .write(device, queue, bytemuck::cast_slice(&self.gpu_views));
-        self.light_words
-            .write(device, queue, &mut self.plan.light_words);
         self.stats = ShadowStats {
             lights: self
                 .plan
@@ -471,7 +490,7 @@ impl ShadowPass {
         Ok(Some(ShadowImage {
             side: atlas.side,
             depth: bytemuck::pod_collect_to_vec(&bytes),
-            views: self.plan.views.iter().map(|v| v.gpu).collect(),
+            views: self.gpu_views.clone(),
             light_words: self.plan.light_words.clone(),
             camera_view: self.camera_view,
         }))
@@ -481,8 +500,20 @@ impl ShadowPass {
         &self.views.buffer
     }
 
-    pub(crate) fn light_words_view(&self) -> &wgpu::TextureView {
-        &self.light_words.view
+    /// The lights the view group binds in the lighting order, when the last frame had shadow
+    /// views (the scene's own records are in that order otherwise).
+    pub(crate) fn ordered_lights(&self) -> Option<&wgpu::Buffer> {
+        (!self.plan.views.is_empty()).then_some(&self.ordered.records.buffer)
+    }
+
+    /// Where the lights with shadow views start in the last frame's lighting order: `lights`,
+    /// the light count, in a frame without shadow views.
+    pub fn first_shadowed(&self, lights: u32) -> u32 {
+        if self.plan.views.is_empty() {
+            lights
+        } else {
+            self.ordered.first_shadowed
+        }
     }
 
     /// The last frame's plan: its views and the lights' words.

@@ -1,7 +1,7 @@
 //! The view group: group 0 of every pass that draws, culls or shades. It holds the frame
-//! uniforms, the scene's lights, the light-binning masks, the cluster lists and the shadow
-//! atlas with its views, declared once here and once in `shaders/view.wgsl`; groups after it
-//! are each pass's own.
+//! uniforms, the lights (in the lighting order), the light-binning masks, the cluster lists
+//! and the shadow atlas with its views, declared once here and once in `shaders/view.wgsl`;
+//! groups after it are each pass's own.
 
 use crate::render::gpu_data::FrameUniforms;
 use crate::render::layout::{storage_entry, texture_entry_of};
@@ -14,7 +14,8 @@ pub const VIEW_GROUP: u32 = 0;
 pub enum ViewBinding {
     /// `frame`: the per-frame uniforms.
     Frame,
-    /// `lights`: the scene's light records.
+    /// `lights`: the light records, in the lighting order (the scene's, or the shadow pass's
+    /// with the frame's shadow-casting lights last).
     Lights,
     /// `coarse_masks`: the light-binning masks (written by the binning pass).
     CoarseMasks,
@@ -28,12 +29,10 @@ pub enum ViewBinding {
     ShadowSampler,
     /// `shadow_views`: each shadow view's matrix and tile.
     ShadowViews,
-    /// `light_shadows`: per light, its first shadow view and view count (a texture).
-    LightShadows,
 }
 
 impl ViewBinding {
-    pub const ALL: [Self; 9] = [
+    pub const ALL: [Self; 8] = [
         Self::Frame,
         Self::Lights,
         Self::CoarseMasks,
@@ -42,7 +41,6 @@ impl ViewBinding {
         Self::ShadowAtlas,
         Self::ShadowSampler,
         Self::ShadowViews,
-        Self::LightShadows,
     ];
 
     /// The binding's name in WGSL.
@@ -56,7 +54,6 @@ impl ViewBinding {
             Self::ShadowAtlas => "shadow_atlas",
             Self::ShadowSampler => "shadow_sampler",
             Self::ShadowViews => "shadow_views",
-            Self::LightShadows => "light_shadows",
         }
     }
 
@@ -82,7 +79,6 @@ impl ViewBinding {
             Self::CoarseMasks | Self::ClusterOffsets | Self::ClusterIndices | Self::ShadowViews => {
                 storage_entry(binding, stages, true)
             }
-            Self::LightShadows => texture_entry_of(binding, stages, wgpu::TextureSampleType::Uint),
             Self::ShadowAtlas => texture_entry_of(binding, stages, wgpu::TextureSampleType::Depth),
             Self::ShadowSampler => wgpu::BindGroupLayoutEntry {
                 binding,
@@ -103,7 +99,6 @@ pub(crate) struct ViewBuffers<'a> {
     pub cluster_indices: &'a wgpu::Buffer,
     pub shadow_atlas: &'a wgpu::TextureView,
     pub shadow_views: &'a wgpu::Buffer,
-    pub light_shadows: &'a wgpu::TextureView,
 }
 
 impl<'a> ViewBuffers<'a> {
@@ -117,15 +112,8 @@ impl<'a> ViewBuffers<'a> {
         ]
     }
 
-    fn textures(self) -> [&'a wgpu::TextureView; 2] {
-        [self.shadow_atlas, self.light_shadows]
-    }
-
-    fn cloned(self) -> ([wgpu::Buffer; 5], [wgpu::TextureView; 2]) {
-        (
-            self.as_array().map(Clone::clone),
-            self.textures().map(Clone::clone),
-        )
+    fn cloned(self) -> ([wgpu::Buffer; 5], wgpu::TextureView) {
+        (self.as_array().map(Clone::clone), self.shadow_atlas.clone())
     }
 }
 
@@ -142,8 +130,8 @@ pub struct ViewBindings {
     pub(crate) no_atlas: wgpu::TextureView,
     shadow_sampler: wgpu::Sampler,
     /// What the groups bind now: lights, masks, offsets, indices, shadow views; the shadow
-    /// atlas and the light-shadow words.
-    bound: ([wgpu::Buffer; 5], [wgpu::TextureView; 2]),
+    /// atlas.
+    bound: ([wgpu::Buffer; 5], wgpu::TextureView),
     shading: wgpu::BindGroup,
     culling: wgpu::BindGroup,
 }
@@ -167,34 +155,29 @@ impl ViewBindings {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
-        // Bilinear comparisons: each tap of the lookup's kernel is itself a 2x2 filter.
+        // The lookup gathers 2x2 comparisons with it and weighs them itself (a gather does
+        // not filter).
         let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("ViewBindings::shadow_sampler"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
             compare: Some(wgpu::CompareFunction::LessEqual),
             ..Default::default()
         });
-        let texel = |label, format| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width: 1,
-                        height: 1,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
-        let no_atlas = texel("ViewBindings::no_atlas", wgpu::TextureFormat::Depth32Float);
-        let no_words = texel("ViewBindings::no_words", wgpu::TextureFormat::R32Uint);
+        let no_atlas = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("ViewBindings::no_atlas"),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Depth32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
         let unbound = ViewBuffers {
             lights: &placeholder,
             coarse_masks: &placeholder,
@@ -202,7 +185,6 @@ impl ViewBindings {
             cluster_indices: &placeholder,
             shadow_atlas: &no_atlas,
             shadow_views: &placeholder,
-            light_shadows: &no_words,
         };
         let (shading, culling) = Self::bind(
             device,
@@ -233,11 +215,7 @@ impl ViewBindings {
             .iter()
             .zip(&self.bound.0)
             .all(|(a, b)| *a == b)
-            && buffers
-                .textures()
-                .iter()
-                .zip(&self.bound.1)
-                .all(|(a, b)| *a == b);
+            && *buffers.shadow_atlas == self.bound.1;
         if !same {
             (self.shading, self.culling) = Self::bind(
                 device,
@@ -283,9 +261,6 @@ impl ViewBindings {
                 ViewBinding::ShadowAtlas => wgpu::BindingResource::TextureView(bound.shadow_atlas),
                 ViewBinding::ShadowSampler => wgpu::BindingResource::Sampler(shadow_sampler),
                 ViewBinding::ShadowViews => bound.shadow_views.as_entire_binding(),
-                ViewBinding::LightShadows => {
-                    wgpu::BindingResource::TextureView(bound.light_shadows)
-                }
             };
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(label),
