@@ -7,7 +7,7 @@ use common::golden::{self, check};
 use common::{config, gpu, render, render_at, Frame};
 use glam::{Mat4, Vec3};
 use tilelight::render::{DebugView, Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
-use tilelight::scene::{generated, Camera, Material, Mesh};
+use tilelight::scene::{generated, Camera, LightKind, Material, Mesh};
 use tilelight::{Light, Scene};
 
 const W: u32 = 160;
@@ -265,6 +265,41 @@ fn comparison_catches_a_light_moved_by_a_few_pixels() {
             .0
             .passes()
     );
+}
+
+/// One light lost from 2000: the light nearest the point the camera looks at, whose reach the
+/// frame shows.
+#[test]
+fn comparison_catches_a_lost_light() {
+    let scene = generated::builtin("grid", 2000, 42).unwrap();
+    let options = RenderOptions {
+        mode: ShadingMode::Tiled,
+        ..Default::default()
+    };
+    let expected = image::open(golden::golden_path("random_2000"))
+        .expect("golden")
+        .to_rgba8();
+    let target = scene.camera.target;
+    let nearest = (0..scene.lights.len())
+        .filter_map(|i| match scene.lights[i].kind {
+            LightKind::Point { position, .. } | LightKind::Spot { position, .. } => {
+                Some((i, position.distance(target)))
+            }
+            LightKind::Directional { .. } => None,
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("a point or spot light")
+        .0;
+    let mut lost = scene.clone();
+    lost.lights.remove(nearest);
+    let (comparison, _) = golden::compare(&expected, &shoot(&lost, &options).image);
+    assert!(
+        !comparison.passes(),
+        "losing light {nearest} went unnoticed: {comparison:?}"
+    );
+    assert!(golden::compare(&expected, &shoot(&scene, &options).image)
+        .0
+        .passes());
 }
 
 #[test]

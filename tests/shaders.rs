@@ -239,7 +239,8 @@ fn fingerprint(module: &Module) -> String {
 
 /// Whether `variant` computes something else when the prefix gives `name` another value:
 /// twice its own, or half where twice overflows or leaves no valid module (a tile of more
-/// cells than invocations); powers of two stay powers of two, as the shaders need.
+/// cells than invocations), so that powers of two stay powers of two, as the shaders need; one
+/// more for a zero (a light kind).
 fn moves_with(variant: &ShaderVariant, name: &str) -> bool {
     let numbers = variant.numbers();
     let value = numbers
@@ -253,9 +254,10 @@ fn moves_with(variant: &ShaderVariant, name: &str) -> bool {
         changed
     };
     let before = fingerprint(&parse(variant).unwrap());
-    let after = [value.checked_mul(2), Some(value / 2)]
+    let after = [value.checked_mul(2), Some(value / 2), value.checked_add(1)]
         .into_iter()
         .flatten()
+        .filter(|&v| v != value)
         .find_map(|v| parse_source(&variant.source_with(&with(v))).ok())
         .unwrap_or_else(|| {
             panic!(
@@ -287,8 +289,12 @@ fn every_user_of_a_shared_number_moves_with_it() {
         all.iter()
             .filter(|v| matches!(v, ShaderVariant::Transparent { .. }))
     };
+    let markers = || {
+        all.iter()
+            .filter(|v| matches!(v, ShaderVariant::Markers { .. }))
+    };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 11] = [
+    let users: [(&str, Users); 15] = [
         // The statistics the lighting pass writes and the heatmap reads.
         ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),
         (
@@ -310,6 +316,38 @@ fn every_user_of_a_shared_number_moves_with_it() {
         (
             "SHADOW_NONE",
             Box::new(lighting().chain(transparent()).chain(present())),
+        ),
+        // The froxel grid: the cluster pass builds it, the clustered lighting variant and the
+        // transparent pass read it (every lighting variant carries the froxel functions).
+        (
+            "CLUSTER_SLICES",
+            Box::new(clusters().chain(lighting()).chain(transparent())),
+        ),
+        (
+            "CLUSTER_TILE",
+            Box::new(clusters().chain(lighting()).chain(transparent())),
+        ),
+        // The light kinds the shaders test (a point light is the kind that is neither).
+        (
+            "LIGHT_DIRECTIONAL",
+            Box::new(
+                binning()
+                    .chain(clusters())
+                    .chain(lighting())
+                    .chain(transparent())
+                    .chain(present())
+                    .chain(markers()),
+            ),
+        ),
+        (
+            "LIGHT_SPOT",
+            Box::new(
+                binning()
+                    .chain(clusters())
+                    .chain(lighting())
+                    .chain(transparent())
+                    .chain(present()),
+            ),
         ),
     ];
     let mut still = Vec::new();

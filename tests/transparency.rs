@@ -120,8 +120,15 @@ fn lights_beyond_any_cap_on_every_froxel_equal_brute_force() {
                 .read_cluster_lists(&gpu.device, &gpu.queue)
                 .unwrap()
                 .expect("the panes' cluster lists");
-            if frame_index == 1 {
-                let froxels = lists.offsets.len() - 1;
+            let froxels = lists.offsets.len() - 1;
+            if frame_index == 0 {
+                // The fallback ran: lists that do not fit are shaded from the binning masks.
+                let overflowing = (0..froxels).filter(|&f| lists.list(f).is_none()).count();
+                assert!(
+                    overflowing > 0,
+                    "every froxel's list fitted the first frame"
+                );
+            } else {
                 for f in 0..froxels {
                     let list = lists.list(f).expect("the grown lists fit");
                     assert_eq!(list.len(), lights, "froxel {f}");

@@ -1,8 +1,8 @@
 //! Golden-image comparison: one place for the limits, blessing and failure artefacts.
 //!
 //! `TILELIGHT_BLESS=1` (or `all`) rewrites every golden a test run renders;
-//! `TILELIGHT_BLESS=name,name` only those. Without it a missing golden is a failure, never
-//! written silently.
+//! `TILELIGHT_BLESS=name,name` only those; under CI (`CI` set) it is refused. Without it a
+//! missing golden is a failure, never written silently.
 
 use std::path::{Path, PathBuf};
 
@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 /// lavapipe too, where the output is reproducible bit for bit; another GPU rounds floats and
 /// rasterises edges a little differently, which moves isolated edge pixels by a few steps and
 /// the FLIP mean by well under 0.001. A real change to the lighting (a moved light, a doubled
-/// shininess, a lost light) moves hundreds of pixels by far more: see the perturbation tests.
+/// shininess, a lost light) moves hundreds of pixels by far more: see the perturbation tests
+/// (`tests/golden.rs`, `comparison_catches_*`).
 pub const FLIP_MEAN_LIMIT: f32 = 0.005;
 /// Pixels whose largest channel difference exceeds this many 8-bit steps count as different...
 pub const STEP_TOLERANCE: u8 = 4;
@@ -71,8 +72,15 @@ pub fn compare(
     )
 }
 
+/// Whether this run rewrites golden `name`. Refused under CI (the `CI` variable set), where a
+/// blessing would make every golden pass.
 fn blessing(name: &str) -> bool {
-    match std::env::var("TILELIGHT_BLESS") {
+    let bless = std::env::var("TILELIGHT_BLESS");
+    assert!(
+        bless.is_err() || std::env::var_os("CI").is_none(),
+        "TILELIGHT_BLESS is set under CI: goldens are blessed on a developer's machine, never in CI"
+    );
+    match bless {
         Ok(v) if v == "1" || v == "all" => true,
         Ok(v) => v.split(',').any(|n| n.trim() == name),
         Err(_) => false,
