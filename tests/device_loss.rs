@@ -25,6 +25,15 @@ fn config() -> RendererConfig {
 fn after_a_lost_device_the_renderer_says_so_and_a_new_device_renders() {
     let scene = generated::builtin("cubes", 64, 1).unwrap();
     let gpu = common::gpu();
+    // What the first device draws, for the new one to match.
+    let before = common::render(
+        &gpu,
+        &scene,
+        64,
+        48,
+        TileSize::Px16,
+        &RenderOptions::default(),
+    );
     let mut renderer = Renderer::new(&gpu.device, config()).unwrap();
     let gpu_scene = renderer
         .upload_scene(&gpu.device, &gpu.queue, &scene)
@@ -66,7 +75,7 @@ fn after_a_lost_device_the_renderer_says_so_and_a_new_device_renders() {
     // Readback fails with an error too, not a panic.
     assert!(renderer.read_hdr(&gpu.device, &gpu.queue).is_err());
 
-    // Recovery: a new device, renderer and scene draw what the first one did.
+    // Recovery: a new device, renderer and scene draw what the first one did, bit for bit.
     let again = common::gpu();
     let fresh = common::render(
         &again,
@@ -77,6 +86,10 @@ fn after_a_lost_device_the_renderer_says_so_and_a_new_device_renders() {
         &RenderOptions::default(),
     );
     assert!(fresh.image.pixels().any(|p| p.0[..3] != [0, 0, 0]));
+    assert!(
+        fresh.image == before.image && fresh.hdr.pixels().eq(before.hdr.pixels()),
+        "the new device's frame differs from the first device's"
+    );
 }
 
 #[test]

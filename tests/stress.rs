@@ -302,21 +302,22 @@ fn a_window_destroyed_from_outside_ends_the_process() {
 
 #[test]
 fn a_short_soak_changes_everything_and_memory_holds() {
-    // Three cycles of the schedule: every light count from 0 to 65,536, sizes from 1x1 to
-    // 1920x1080, every shading, the built-in scene and a glTF file, two frames a step.
-    let out = stress(&["--headless", "--soak", "3", "--frames", "2"], None);
+    // Four cycles of the schedule: every light count from 0 to 65,536, sizes from 1x1 to
+    // 1920x1080, every shading, the built-in scene and a glTF file, two frames a step; the
+    // third and fourth are each held to the second.
+    let out = stress(&["--headless", "--soak", "4", "--frames", "2"], None);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
     );
     assert!(out.status.success(), "{stdout}\n{stderr}");
-    for cycle in 1..=3 {
+    for cycle in 1..=4 {
         assert!(
-            stdout.contains(&format!("cycle {cycle}/3: 16 frames")),
+            stdout.contains(&format!("cycle {cycle}/4: 16 frames")),
             "{stdout}"
         );
     }
-    assert!(stdout.contains("soak passed: 3 cycles"), "{stdout}");
+    assert!(stdout.contains("soak passed: 4 cycles"), "{stdout}");
 }
 
 #[test]

@@ -2,7 +2,8 @@
 //! 65,536), the frame size (1x1 to 1920x1080), the shading, the debug view and the scene (a
 //! built-in one and a glTF file) every few dozen frames. After each cycle it reports the
 //! process's resident memory, wgpu's allocator report where the backend has one, and the
-//! validation errors; it fails on any error, or when memory grows after the first cycle.
+//! validation errors; it fails on any error, or when memory after a cycle from the third on
+//! is above memory after the second (the first warms up).
 
 use std::time::Instant;
 
@@ -139,26 +140,28 @@ pub fn run(args: &Args, cycles: u64) -> anyhow::Result<()> {
         ends.push(end);
     }
     // The first cycle warms up (buffers grow to the largest need, caches fill); from the
-    // second on nothing may grow.
-    if let (Some(first), Some(last)) = (ends.get(1), ends.last()) {
-        if let (Some(a), Some(b)) = (first.rss_bytes, last.rss_bytes) {
-            if b as f64 > a as f64 * (1.0 + RSS_TOLERANCE) {
-                bail!(
-                    "resident memory grew from {} after cycle 2 to {} after cycle {}",
-                    mib(Some(a)),
-                    mib(Some(b)),
-                    ends.len()
-                );
+    // second on nothing may grow: every later cycle is held to the second, so memory that
+    // grows and falls back between cycles is caught too, not only a last cycle above it.
+    if let Some(second) = ends.get(1) {
+        for (index, end) in ends.iter().enumerate().skip(2) {
+            let cycle = index + 1;
+            if let (Some(a), Some(b)) = (second.rss_bytes, end.rss_bytes) {
+                if b as f64 > a as f64 * (1.0 + RSS_TOLERANCE) {
+                    bail!(
+                        "resident memory grew from {} after cycle 2 to {} after cycle {cycle}",
+                        mib(Some(a)),
+                        mib(Some(b)),
+                    );
+                }
             }
-        }
-        if let (Some(a), Some(b)) = (first.gpu_reserved_bytes, last.gpu_reserved_bytes) {
-            if b > a {
-                bail!(
-                    "GPU memory reserved grew from {} after cycle 2 to {} after cycle {}",
-                    mib(Some(a)),
-                    mib(Some(b)),
-                    ends.len()
-                );
+            if let (Some(a), Some(b)) = (second.gpu_reserved_bytes, end.gpu_reserved_bytes) {
+                if b > a {
+                    bail!(
+                        "GPU memory reserved grew from {} after cycle 2 to {} after cycle {cycle}",
+                        mib(Some(a)),
+                        mib(Some(b)),
+                    );
+                }
             }
         }
     }
