@@ -7,7 +7,8 @@
 //!
 //! `cargo bench --bench lighting` runs the default sweep, sized for a 2-core machine with
 //! software Vulkan (configurations predicted to take too long are skipped and listed);
-//! `cargo bench --bench lighting -- --full` runs every configuration (for a real GPU).
+//! `cargo bench --bench lighting -- --full` runs every configuration (for a real GPU);
+//! `cargo test` runs one tiny sweep of it (`smoke_run`), so a change that breaks it fails there.
 //! `--lights 1024,4096 --res 1280x720 --tile 16 --mode tiled --culling flat,binned` restrict
 //! the sweep (quick A/B runs), `--msaa 1,4` adds four samples a pixel (the default is 1); `--out DIR` writes elsewhere than target/bench (one folder per
 //! driver); `--help` lists the options. Results: results.json (with the command and the
@@ -205,16 +206,29 @@ struct Options {
 }
 
 fn main() {
+    // `cargo test` runs this target too, without `--bench` and with the test runner's own
+    // arguments: then it measures one tiny sweep and checks what it wrote, so that a change
+    // that breaks the bench fails the tests.
+    if !std::env::args().any(|a| a == "--bench") {
+        smoke_run();
+        return;
+    }
     let options = <Options as clap::Parser>::parse();
-    let out = options
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench"));
     // What wrote the results, as a person would type it.
     let command = std::iter::once("cargo bench --bench lighting --".to_string())
         .chain(std::env::args().skip(1).filter(|a| a != "--bench"))
         .collect::<Vec<_>>()
         .join(" ");
+    run(&options, &command, 65536);
+}
+
+/// Measures the sweep `options` asks for and writes its results; the light update is timed at
+/// `update_lights` lights.
+fn run(options: &Options, command: &str, update_lights: usize) -> Vec<Measurement> {
+    let out = options
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench"));
     let gpu = GpuContext::new_headless().unwrap_or_else(|e| {
         eprintln!("error: {e}");
         std::process::exit(1)
@@ -226,20 +240,62 @@ fn main() {
         std::process::exit(1);
     }
     let started = Instant::now();
-    let update = light_update_cost(&gpu);
+    let update = light_update_cost(&gpu, update_lights);
     println!(
         "light update at {} lights (animate, validate, convert, upload): median {:.2} ms, p95 {:.2} ms",
         update.lights, update.ms.median, update.ms.p95
     );
-    let results = sweep(&gpu, &options);
+    let results = sweep(&gpu, options);
     std::fs::create_dir_all(&out).expect("create the output folder");
-    write_outputs(&out, &adapter, &command, &update, &results);
+    write_outputs(&out, &adapter, command, &update, &results);
     println!(
         "{} configurations in {:.0} s; wrote {}",
         results.len(),
         started.elapsed().as_secs_f64(),
         out.display()
     );
+    results
+}
+
+/// The run `cargo test` makes: 16 lights at 64x36, brute force and two culling variants, each
+/// without shadows and with four lights casting, moving and still; every configuration must be
+/// measured and every file written.
+fn smoke_run() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bench-smoke");
+    let _ = std::fs::remove_dir_all(&out);
+    let out_arg = out.to_str().expect("a UTF-8 path");
+    let options = <Options as clap::Parser>::parse_from([
+        "lighting",
+        "--lights",
+        "16",
+        "--res",
+        "64x36",
+        "--mode",
+        "brute,tiled",
+        "--culling",
+        "binned,clustered",
+        "--shadows",
+        "off,4",
+        "--out",
+        out_arg,
+    ]);
+    let results = run(&options, "cargo test (the bench's smoke run)", 1024);
+    assert_eq!(results.len(), 9, "configurations measured");
+    assert!(results.iter().all(|m| m.frames > 0));
+    let csv = std::fs::read_to_string(out.join("results.csv")).expect("results.csv");
+    assert_eq!(
+        csv.lines().count(),
+        1 + results.len(),
+        "rows of results.csv"
+    );
+    for file in [
+        "results.json",
+        "ms_vs_lights.png",
+        "speedup_vs_lights.png",
+        "tightness_vs_lights.png",
+    ] {
+        assert!(out.join(file).is_file(), "{file} written");
+    }
 }
 
 /// Predicted frame time above which the default sweep skips a configuration.
@@ -676,9 +732,8 @@ struct UpdateCost {
 
 /// CPU cost of the per-frame light update of the stress test at 65,536 lights, alone: move
 /// every light, validate, convert and upload.
-fn light_update_cost(gpu: &GpuContext) -> UpdateCost {
+fn light_update_cost(gpu: &GpuContext, lights: usize) -> UpdateCost {
     use tilelight::scene::animation::LightAnimation;
-    let lights = 65536;
     let scene = generated::builtin("boxes", lights, SEED).expect("scene");
     let config = RendererConfig {
         width: 64,

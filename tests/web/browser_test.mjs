@@ -55,7 +55,10 @@ try {
   const pace = await page.evaluate(() => ({ frameMs: window.tilelight.frameMs, gpuMs: window.tilelight.gpuMs }));
   console.log(`frame time ${pace.frameMs.toFixed(1)} ms, GPU time ${pace.gpuMs?.toFixed(1)} ms`);
   if (!(pace.frameMs > 0)) problems.push(`no frame time after 13 frames: ${JSON.stringify(pace)}`);
-  if (pace.gpuMs !== null && pace.frameMs < 0.9 * pace.gpuMs) {
+  // SwiftShader's WebGPU has timestamp queries: without GPU times there is nothing to hold the
+  // frame time to, and the check must not pass by skipping.
+  if (pace.gpuMs === null) problems.push('no GPU time after 13 frames: the frame time is held to nothing');
+  else if (pace.frameMs < 0.9 * pace.gpuMs) {
     problems.push(`the frame time ${pace.frameMs} ms is shorter than the GPU time ${pace.gpuMs} ms`);
   }
   await writeFile(out, Buffer.from(dataUrl.split(',')[1], 'base64'));
