@@ -1,6 +1,6 @@
 // gbuffer_readback.wgsl — copies every sample of the G-buffer into a buffer, with the world
-// position rebuilt from depth exactly as the lighting pass rebuilds it: how tests and the CPU
-// reference read the G-buffer (multisampled textures cannot be copied to a buffer).
+// position rebuilt from depth exactly as the lighting pass rebuilds an edge sample's: how tests
+// and the CPU reference read the G-buffer (multisampled textures cannot be copied to a buffer).
 //
 // One band of rows a dispatch (`band`: its first row and its rows), so that no binding
 // outgrows the device's storage limit. Per sample, four vec4s: world position and 1 (0 for

@@ -1,6 +1,7 @@
 // gbuffer_samples.wgsl — the G-buffer as its readers see it (lighting, present, markers,
 // readback): read one sample at a time, with each sample's world position rebuilt from its
-// depth and the test of whether a pixel's samples hold one surface or an edge.
+// depth, the pixel centre's from the surface depth, and the test of whether a pixel's samples
+// hold one surface or an edge.
 //
 // The loader prefixes the G-buffer's bindings (group 1: gbuffer_depth, gbuffer_normal,
 // gbuffer_albedo, gbuffer_surface, from `targets::GBUFFER_PLANES`), SAMPLES (1 or 4), SAMPLE_OFFSETS
@@ -28,9 +29,9 @@ fn sample_offset(s: u32) -> vec2<f32> {
     return offsets[min(s, SAMPLES - 1u)];
 }
 
-// Sample s of pixel `coord` (on screen) in world and view space: `valid` is false for
-// background, whose depth is the clear value 1.0 (the depth test is `less`, so no geometry is
-// drawn at 1.0).
+// A point of pixel `coord` (on screen) in world and view space: `valid` is false for
+// background, whose depth keeps the clear value 1.0 (the depth test is `less`, so no geometry
+// is drawn at 1.0) and its surface depth the clear value 0.
 struct GBufferPoint {
     world: vec3<f32>,
     view: vec3<f32>,
@@ -42,13 +43,36 @@ struct GBufferPoint {
 // two nearly cancel), and its view position without the view matrix.
 fn load_gbuffer_point(coord: vec2<u32>, s: u32) -> GBufferPoint {
     let depth = textureLoad(gbuffer_depth, coord, s);
-    let size = vec2<f32>(f32(frame.viewport_width), f32(frame.viewport_height));
-    let uv = (vec2<f32>(coord) + sample_offset(s)) / size;
-    let ndc = vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
     let distance = frame.depth_scale / (depth + frame.depth_offset);
+    return point_on_ray(coord, sample_offset(s), distance, depth < 1.0);
+}
+
+// The centre of pixel `coord` on the surface its first sample holds: the point a pixel whose
+// samples hold one surface is shaded at, at every sample count. The surface plane's view depth
+// at the centre is what the G-buffer keeps there, in f32 (more precise than the depth buffer,
+// whose 0..1 range spends its bits near the near plane).
+fn load_centre_point(coord: vec2<u32>) -> GBufferPoint {
+    let distance = textureLoad(gbuffer_surface, coord, 0u).r;
+    return point_on_ray(coord, vec2<f32>(0.5), distance, distance > 0.0);
+}
+
+// Point s of those pixel `coord` is shaded at: its centre where its samples hold one surface
+// (s is 0), sample s of an edge pixel.
+fn load_shading_point(coord: vec2<u32>, s: u32, edge: bool) -> GBufferPoint {
+    if edge {
+        return load_gbuffer_point(coord, s);
+    }
+    return load_centre_point(coord);
+}
+
+// The point at `offset` in pixel `coord` at view depth `distance`, on the ray from the eye.
+fn point_on_ray(coord: vec2<u32>, offset: vec2<f32>, distance: f32, valid: bool) -> GBufferPoint {
+    let size = vec2<f32>(f32(frame.viewport_width), f32(frame.viewport_height));
+    let uv = (vec2<f32>(coord) + offset) / size;
+    let ndc = vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
     let ray = frame.ray_x * ndc.x + frame.ray_y * ndc.y + frame.ray_z;
     let view = vec3<f32>(ndc / frame.projection_scale * distance, -distance);
-    return GBufferPoint(frame.camera_position + ray * distance, view, depth < 1.0);
+    return GBufferPoint(frame.camera_position + ray * distance, view, valid);
 }
 
 // Whether the samples of pixel `coord` (on screen) hold different surfaces: one is background

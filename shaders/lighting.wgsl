@@ -16,23 +16,24 @@
 // candidates are the lights binning.wgsl set in its coarse tile's bitmask, not every light)
 // and DEPTH_SLICES (cells also cull by 32 depth slices).
 //
-// Multisampled (SAMPLES = 4, the G-buffer in gbuffer_samples.wgsl), a pixel whose samples hold
-// one surface is shaded once, at its first sample; an edge pixel (samples of different
-// surfaces) is shaded at every sample. The tiled variant's bounds read every sample, so each
-// cell's bounds and depth slices hold all of them; its edge pixels' extra samples form one
-// list per tile, which the whole workgroup shades, an even share each. An edge pixel resolves
-// as the tonemap-aware mean of its samples, each weighted 1 / (1 + luminance), so a bright
-// sample cannot outweigh the rest and alias again after the tonemap; its alpha holds the
-// samples shaded (1 or SAMPLES).
+// A pixel whose samples hold one surface is shaded once, at its centre on that surface (so a
+// four-sample frame shades such a pixel where a one-sample frame does, with the same values);
+// multisampled (SAMPLES = 4, the G-buffer in gbuffer_samples.wgsl), an edge pixel (samples of
+// different surfaces) is shaded at every sample. The tiled variant's bounds read the points
+// each pixel is shaded at, so each cell's bounds and depth slices hold all of them; its edge
+// pixels' extra samples form one list per tile, which the whole workgroup shades, an even
+// share each. An edge pixel resolves as the tonemap-aware mean of its samples, each weighted
+// 1 / (1 + luminance), so a bright sample cannot outweigh the rest and alias again after the
+// tonemap; its alpha holds the samples shaded (1 or SAMPLES).
 //
 // Written for GPUs that branch and for lavapipe, which does not: it runs both sides of every
 // `if` under a lane mask, and only loops end early. So work that most lights or pixels skip
 // is not put behind an `if` but into loops over just the items that need it, and rounds of
 // culling are few and large.
 
-fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32) -> vec3<f32> {
+fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> vec3<f32> {
     let specular_tint = frame.specular_tint != 0u;
-    let texel = load_surface(coord, size, s);
+    let texel = load_surface(coord, size, s, edge);
     let count = select(0u, frame.light_count, texel.valid);
     return sample_color(texel, add_lights(0u, count, texel.surface, specular_tint));
 }
@@ -49,11 +50,12 @@ fn brute_force(
     let tile_index = group.y * groups.x + group.x;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
-        let color = shade_every_light(coord, size, 0u);
-        if is_edge(coord, size) {
+        let edge = is_edge(coord, size);
+        let color = shade_every_light(coord, size, 0u, edge);
+        if edge {
             var sum = resolve_add(vec4<f32>(0.0), color);
             for (var s = 1u; s < SAMPLES; s++) {
-                sum = resolve_add(sum, shade_every_light(coord, size, s));
+                sum = resolve_add(sum, shade_every_light(coord, size, s, true));
             }
             write_pixel(coord, size, sum.rgb / sum.w, SAMPLES);
         } else {
@@ -95,8 +97,8 @@ struct ListedShade {
     valid: bool,
 }
 
-fn shade_from_froxel(coord: vec2<u32>, size: vec2<u32>, s: u32) -> ListedShade {
-    let texel = load_surface(coord, size, s);
+fn shade_from_froxel(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> ListedShade {
+    let texel = load_surface(coord, size, s, edge);
     var sum = FroxelLights(vec3<f32>(0.0), 0u);
     if texel.valid {
         sum = froxel_lights(froxel_of(coord, texel.distance), texel.surface, frame.specular_tint != 0u);
@@ -118,13 +120,14 @@ fn clustered(
     var geometry = false;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
-        let first = shade_from_froxel(coord, size, 0u);
+        let edge = is_edge(coord, size);
+        let first = shade_from_froxel(coord, size, 0u, edge);
         var most = first.lights;
         geometry = geometry || first.valid;
-        if is_edge(coord, size) {
+        if edge {
             var sum = resolve_add(vec4<f32>(0.0), first.color);
             for (var s = 1u; s < SAMPLES; s++) {
-                let other = shade_from_froxel(coord, size, s);
+                let other = shade_from_froxel(coord, size, s, true);
                 sum = resolve_add(sum, other.color);
                 most = max(most, other.lights);
                 geometry = geometry || other.valid;

@@ -25,8 +25,9 @@ const BLOCKS_PER_CELL_SIDE: u32 = CELL_SIZE / SPAN;
 // the clustered variant, whose invocations take the maximum of their lists without a barrier.
 @group(1) @binding(5) var<storage, read_write> tile_stats: array<atomic<u32>>;
 
-// Sample s of the G-buffer at `coord` as a surface; `valid` is false off screen and for
-// background (which is neither bounded nor shaded).
+// Shading point s of pixel `coord` as a surface (the centre unless the pixel is an edge, whose
+// samples are shaded one by one); `valid` is false off screen and for background (which is
+// neither bounded nor shaded).
 struct Texel {
     surface: Surface,
     // The view distance (the clustered entry point finds the froxel by it).
@@ -34,27 +35,28 @@ struct Texel {
     valid: bool,
 }
 
-// The G-buffer point of sample s at `coord` in world and view space, for the bounds.
+// Shading point s of pixel `coord` (load_shading_point: the centre unless `edge`) in world and
+// view space, for the bounds.
 struct Point {
     world: vec3<f32>,
     view: vec3<f32>,
     valid: bool,
 }
 
-fn load_point(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Point {
+fn load_point(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> Point {
     var point = Point(vec3<f32>(0.0), vec3<f32>(0.0), false);
     if all(coord < size) {
-        let p = load_gbuffer_point(coord, s);
+        let p = load_shading_point(coord, s, edge);
         point = Point(p.world, p.view, p.valid);
     }
     return point;
 }
 
-fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32) -> Texel {
+fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> Texel {
     var texel: Texel;
     texel.valid = false;
     if all(coord < size) {
-        let point = load_gbuffer_point(coord, s);
+        let point = load_shading_point(coord, s, edge);
         texel.valid = point.valid;
         texel.distance = -point.view.z;
         if texel.valid {

@@ -11,8 +11,8 @@
 // The largest finite half float: the HDR image cannot hold more.
 const MAX_HDR: f32 = 65504.0;
 
-// The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl); the debug views show its
-// first sample.
+// The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl); the debug views show the
+// surface at each pixel's centre, where the lighting pass shades a pixel of one surface.
 @group(1) @binding(4) var hdr_image: texture_2d<f32>;
 @group(1) @binding(5) var<storage, read> tile_stats: array<u32>;
 
@@ -144,7 +144,7 @@ fn shadowed_lights(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
 }
 
 fn debug_color(coord: vec2<u32>) -> vec3<f32> {
-    let point = load_gbuffer_point(coord, 0u);
+    let point = load_centre_point(coord);
     if frame.debug_view == VIEW_SHADOWS {
         return atlas_view(coord);
     }

@@ -1,8 +1,9 @@
 // tiled_bounds.wgsl — the tiled variant's workgroup memory and its first phase, bound: the
-// world and view bounds of each 8x8 cell's G-buffer points (every sample), their depth slices
-// (DEPTH_SLICES), and the tile's list of edge pixels. Every workgroup variable is written
-// before it is read, so the pipeline is built without the implicit zeroing of workgroup
-// memory, which some devices (SwiftShader) pay for in every workgroup.
+// world and view bounds of the points each 8x8 cell is shaded at (pixel centres, every sample
+// of an edge pixel), their depth slices (DEPTH_SLICES), and the tile's list of edge pixels.
+// Every workgroup variable is written before it is read, so the pipeline is built without the
+// implicit zeroing of workgroup memory, which some devices (SwiftShader) pay for in every
+// workgroup.
 
 // A round of culling tests LIGHTS_PER_ROUND consecutive light indices, the lights a summary
 // bit of the binning masks stands for.
@@ -141,8 +142,9 @@ fn bound_cells(group: vec3<u32>, index: u32, size: vec2<u32>) {
     var edges = 0u;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
-        for (var s = 0u; s < SAMPLES; s++) {
-            let point = load_point(coord, size, s);
+        let edge = is_edge(coord, size);
+        for (var s = 0u; s < select(1u, SAMPLES, edge); s++) {
+            let point = load_point(coord, size, s, edge);
             if point.valid {
                 world_lo = min(world_lo, point.world);
                 world_hi = max(world_hi, point.world);
@@ -151,7 +153,7 @@ fn bound_cells(group: vec3<u32>, index: u32, size: vec2<u32>) {
                 occupied = true;
             }
         }
-        edges |= u32(is_edge(coord, size)) << k;
+        edges |= u32(edge) << k;
     }
     edge_bits[index] = edges;
     let cell = cell_of(pixel_coord(group, index, 0u));
@@ -189,9 +191,11 @@ fn bound_cells(group: vec3<u32>, index: u32, size: vec2<u32>) {
     if DEPTH_SLICES {
         let box = boxes[1u + cell];
         var slices = 0u;
+        let edges = edge_bits[index];
         for (var k = 0u; k < PIXELS; k++) {
-            for (var s = 0u; s < SAMPLES; s++) {
-                let point = load_point(pixel_coord(group, index, k), size, s);
+            let edge = (edges & (1u << k)) != 0u;
+            for (var s = 0u; s < select(1u, SAMPLES, edge); s++) {
+                let point = load_point(pixel_coord(group, index, k), size, s, edge);
                 if point.valid {
                     slices |= 1u << depth_slice(point.view.z, box);
                 }

@@ -73,9 +73,9 @@ fn add_cell_lights(texel: Texel, cell: u32, length: u32, split: u32, total: vec3
     return sum;
 }
 
-// Adds the listed lights of each pixel's cell, in list order, to its first sample, and of
-// this invocation's share of the sample list (entries index, index + INVOCATIONS, ...) to
-// theirs. When `last`, simple pixels are written and the totals become colours, for the
+// Adds the listed lights of each pixel's cell, in list order, to its first shading point (its
+// centre, or an edge pixel's first sample), and of this invocation's share of the sample list
+// (entries index, index + INVOCATIONS, ...) to theirs. When `last`, simple pixels are written and the totals become colours, for the
 // resolve. The surfaces are read again here rather than kept from before the barriers: values
 // held across a barrier are spilled on some devices (lavapipe), which made shading twice as
 // slow.
@@ -85,7 +85,7 @@ fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, entri
     let split = first_shadowed_entry(length);
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
-        let texel = load_surface(coord, size, 0u);
+        let texel = load_surface(coord, size, 0u, (edges & (1u << k)) != 0u);
         let total = add_cell_lights(texel, cell_of(coord), length, split, (*totals)[k], specular_tint);
         if last {
             let color = sample_color(texel, total);
@@ -102,7 +102,7 @@ fn shade_cells(group: vec3<u32>, index: u32, size: vec2<u32>, length: u32, entri
     if EXTRA_SAMPLES > 0u {
         for (var t = 0u; index + t * INVOCATIONS < entries; t++) {
             let listed = listed_sample(group, index + t * INVOCATIONS);
-            let texel = load_surface(listed.coord, size, listed.sample);
+            let texel = load_surface(listed.coord, size, listed.sample, true);
             let total = add_cell_lights(texel, cell_of(listed.coord), length, split, (*sample_totals)[t], specular_tint);
             (*sample_totals)[t] = select(total, sample_color(texel, total), last);
         }

@@ -7,7 +7,7 @@ use glam::{DVec2, DVec3, DVec4};
 use crate::render::config::Tonemap;
 use crate::render::constants::SHADOW_NONE;
 use crate::render::readback::{GBufferImage, ShadowImage};
-use crate::scene::{Light, LightKind};
+use crate::scene::{Camera, Light, LightKind};
 
 /// One G-buffer texel as the lighting pass sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,7 +24,8 @@ pub struct Surface {
 pub struct ShadingInputs<'a> {
     pub lights: &'a [Light],
     pub ambient: DVec3,
-    pub eye: DVec3,
+    /// The camera that drew the frame: the eye, and the rays through pixel centres.
+    pub camera: &'a Camera,
     pub specular_tint: bool,
     /// The frame's shadows, read back; None shades every light unshadowed.
     pub shadows: Option<&'a ShadowImage>,
@@ -121,7 +122,7 @@ pub fn shade(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
             .iter()
             .enumerate()
             .map(|(i, light)| {
-                let c = light_contribution(light, s, inputs.eye, inputs.specular_tint);
+                let c = light_contribution(light, s, inputs.eye(), inputs.specular_tint);
                 match inputs.shadows {
                     Some(shadows) if c != DVec3::ZERO => {
                         c * shadow_visibility(shadows, i, light, s)
@@ -146,7 +147,7 @@ pub fn shadow_slack(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
         .iter()
         .enumerate()
         .map(|(i, light)| {
-            let c = light_contribution(light, s, inputs.eye, inputs.specular_tint);
+            let c = light_contribution(light, s, inputs.eye(), inputs.specular_tint);
             let v = if c == DVec3::ZERO {
                 1.0
             } else {
@@ -247,6 +248,34 @@ pub fn shadow_visibility(shadows: &ShadowImage, index: usize, light: &Light, s: 
     lit / 9.0
 }
 
+impl ShadingInputs<'_> {
+    pub fn eye(&self) -> DVec3 {
+        self.camera.eye.as_dvec3()
+    }
+}
+
+/// The centre of pixel (`x`, `y`) of a `width` x `height` frame of `camera` at view depth
+/// `depth`, in f64 from the camera's own basis and field of view (not the shaders' ray
+/// uniforms): the eye plus `depth` times the ray through the centre scaled to unit view depth.
+pub fn pixel_centre_at_depth(
+    camera: &Camera,
+    (width, height): (u32, u32),
+    (x, y): (u32, u32),
+    depth: f64,
+) -> DVec3 {
+    let eye = camera.eye.as_dvec3();
+    let forward = (camera.target.as_dvec3() - eye).normalize();
+    let right = forward.cross(camera.up.as_dvec3()).normalize();
+    let up = right.cross(forward);
+    let (w, h) = (f64::from(width), f64::from(height));
+    let ndc = DVec2::new(
+        2.0 * (f64::from(x) + 0.5) / w - 1.0,
+        1.0 - 2.0 * (f64::from(y) + 0.5) / h,
+    );
+    let tan = (0.5 * f64::from(camera.fov_y)).tan();
+    eye + (right * (ndc.x * tan * w / h) + up * (ndc.y * tan) + forward) * depth
+}
+
 impl GBufferImage {
     /// The surface at record `index` (sample-major, then row-major: `index < width * height`
     /// is a pixel's first sample), `None` for background.
@@ -266,17 +295,31 @@ impl GBufferImage {
             specular: n[3].into(),
         })
     }
+
+    /// Pixel `pixel`'s surface at its centre, where the lighting pass shades a pixel whose
+    /// samples hold one surface: the centre placed by [`pixel_centre_at_depth`] at the surface
+    /// depth the G-buffer keeps there, with the first sample's normal and material. `None` for
+    /// background.
+    pub fn centre_surface(&self, pixel: usize, camera: &Camera) -> Option<Surface> {
+        let depth = self.surface_depth[pixel];
+        let sample = self.surface(pixel).filter(|_| depth > 0.0)?;
+        let (x, y) = (pixel as u32 % self.width, pixel as u32 / self.width);
+        Some(Surface {
+            position: pixel_centre_at_depth(
+                camera,
+                (self.width, self.height),
+                (x, y),
+                depth.into(),
+            ),
+            ..sample
+        })
+    }
 }
 
-/// The expected HDR colour of every pixel of a G-buffer (black for background).
+/// The expected HDR colour of every pixel of a G-buffer whose pixels each hold one surface (a
+/// one-sample frame): its surface shaded at its centre (black for background).
 pub fn shade_gbuffer(gbuffer: &GBufferImage, inputs: &ShadingInputs) -> Vec<DVec3> {
-    (0..gbuffer.position.len())
-        .map(|i| {
-            gbuffer
-                .surface(i)
-                .map_or(DVec3::ZERO, |s| shade(&s, inputs))
-        })
-        .collect()
+    shade_resolved(gbuffer, inputs, |_| false)
 }
 
 /// The weight of a sample's colour in an edge pixel's resolve, the lighting pass's
@@ -285,26 +328,23 @@ pub fn resolve_weight(c: DVec3) -> f64 {
     1.0 / (1.0 + c.dot(DVec3::new(0.2126, 0.7152, 0.0722)))
 }
 
-/// The expected HDR colour of every pixel of a multisampled G-buffer: its first sample's
-/// colour, or where `edge(pixel)` the weighted mean ([`resolve_weight`]) of all its samples'.
+/// The expected HDR colour of every pixel of a G-buffer: its surface shaded at its centre, or
+/// where `edge(pixel)` the weighted mean ([`resolve_weight`]) of all its samples' colours,
+/// each at the sample's own position.
 pub fn shade_resolved(
     gbuffer: &GBufferImage,
     inputs: &ShadingInputs,
     edge: impl Fn(usize) -> bool,
 ) -> Vec<DVec3> {
     let pixels = (gbuffer.width * gbuffer.height) as usize;
-    let colour = |i: usize| {
-        gbuffer
-            .surface(i)
-            .map_or(DVec3::ZERO, |s| shade(&s, inputs))
-    };
+    let colour = |s: Option<Surface>| s.map_or(DVec3::ZERO, |s| shade(&s, inputs));
     (0..pixels)
         .map(|p| {
             if !edge(p) {
-                return colour(p);
+                return colour(gbuffer.centre_surface(p, inputs.camera));
             }
             let (sum, weights) = (0..gbuffer.samples as usize)
-                .map(|s| colour(s * pixels + p))
+                .map(|s| colour(gbuffer.surface(s * pixels + p)))
                 .fold((DVec3::ZERO, 0.0), |(sum, weights), c| {
                     let w = resolve_weight(c);
                     (sum + c * w, weights + w)

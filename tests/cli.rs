@@ -60,14 +60,16 @@ fn ci_runs_the_readme_test_command() {
         .expect("the section opens with a sh block")
         .trim();
     let ci = std::fs::read_to_string(root.join(".ci/run")).unwrap();
-    let last = ci
+    // Its commands, without comments: the README's is the only one that runs cargo (the rest
+    // set up the environment and check what the tests left behind).
+    let runs: Vec<&str> = ci
         .lines()
-        .rev()
-        .find(|l| !l.trim().is_empty())
-        .unwrap()
-        .trim();
+        .map(str::trim)
+        .filter(|l| !l.starts_with('#') && l.contains("cargo"))
+        .collect();
     assert_eq!(
-        last, command,
-        ".ci/run ends with '{last}', the README says '{command}'"
+        runs,
+        [command],
+        ".ci/run runs {runs:?}, the README says '{command}'"
     );
 }

@@ -381,7 +381,7 @@ fn an_imported_scene_agrees_with_the_cpu_reference() {
     let inputs = ShadingInputs {
         lights: &scene.lights,
         ambient: scene.ambient.as_dvec3(),
-        eye: scene.camera.eye.as_dvec3(),
+        camera: &scene.camera,
         specular_tint: false,
         shadows: frame.shadows.as_ref(),
     };
@@ -391,7 +391,7 @@ fn an_imported_scene_agrees_with_the_cpu_reference() {
         // The file's lights cast shadows: partly lit lookups add their filter's slack.
         let slack = frame
             .gbuffer
-            .surface(i)
+            .centre_surface(i, &scene.camera)
             .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
         let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
         let error = ((got - *want).abs() / bound).max_element();

@@ -144,7 +144,7 @@ fn the_fixture_lights_as_the_cpu_says_and_alike_tiled_and_brute_force() {
         let inputs = ShadingInputs {
             lights: &scene.lights,
             ambient: scene.ambient.as_dvec3(),
-            eye: scene.camera.eye.as_dvec3(),
+            camera: &scene.camera,
             specular_tint: false,
             shadows: tiled.shadows.as_ref(),
         };
@@ -154,7 +154,7 @@ fn the_fixture_lights_as_the_cpu_says_and_alike_tiled_and_brute_force() {
             // The fixture's lamp casts shadows: partly lit lookups add their filter's slack.
             let slack = tiled
                 .gbuffer
-                .surface(i)
+                .centre_surface(i, &scene.camera)
                 .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
             let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
             let error = ((got - *want).abs() / bound).max_element();

@@ -7,7 +7,7 @@ use std::f32::consts::FRAC_PI_2;
 
 use common::{config, gpu, linear_to_srgb, render_at, save_for_review, srgb_to_linear};
 use glam::{DVec3, Mat4, Quat, Vec3};
-use tilelight::render::{DebugView, Msaa, RenderOptions, TileSize};
+use tilelight::render::{Culling, DebugView, Msaa, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::{Material, Mesh};
 use tilelight::{Camera, Light, Scene};
 
@@ -86,9 +86,17 @@ fn triangles(scene: &Scene) -> Vec<([DVec3; 3], SurfaceId)> {
     out
 }
 
-/// The surface the ray from `origin` along `dir` meets first (Möller–Trumbore), if any.
-fn cast(tris: &[([DVec3; 3], SurfaceId)], origin: DVec3, dir: DVec3) -> Option<SurfaceId> {
-    let mut best: Option<(f64, SurfaceId)> = None;
+/// Where a ray meets the scene first: its distance along the (unit) ray, the surface, and the
+/// face's normal turned to the ray's origin.
+struct Hit {
+    t: f64,
+    surface: SurfaceId,
+    normal: DVec3,
+}
+
+/// The first surface the ray from `origin` along `dir` meets (Möller–Trumbore), if any.
+fn cast(tris: &[([DVec3; 3], SurfaceId)], origin: DVec3, dir: DVec3) -> Option<Hit> {
+    let mut best: Option<Hit> = None;
     for (v, id) in tris {
         let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
         let p = dir.cross(e2);
@@ -104,11 +112,35 @@ fn cast(tris: &[([DVec3; 3], SurfaceId)], origin: DVec3, dir: DVec3) -> Option<S
         if u < 0.0 || w < 0.0 || u + w > 1.0 || t <= 0.0 {
             continue;
         }
-        if best.is_none_or(|(bt, _)| t < bt) {
-            best = Some((t, *id));
+        if best.as_ref().is_none_or(|b| t < b.t) {
+            let normal = e1.cross(e2).normalize();
+            let normal = if normal.dot(dir) > 0.0 {
+                -normal
+            } else {
+                normal
+            };
+            best = Some(Hit {
+                t,
+                surface: *id,
+                normal,
+            });
         }
     }
-    best.map(|(_, id)| id)
+    best
+}
+
+/// The unit ray from the eye through point (`px`, `py`) of the frame, in pixels.
+fn ray_through(camera: &Camera, (width, height): (u32, u32), px: f64, py: f64) -> DVec3 {
+    let inverse = (camera.projection(width as f32 / height as f32) * camera.view())
+        .as_dmat4()
+        .inverse();
+    let ndc = DVec3::new(
+        2.0 * px / f64::from(width) - 1.0,
+        1.0 - 2.0 * py / f64::from(height),
+        0.5,
+    );
+    let eye = camera.eye.as_dvec3();
+    (inverse.project_point3(ndc) - eye).normalize()
 }
 
 #[test]
@@ -122,9 +154,6 @@ fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
         &RenderOptions::default(),
     );
     let camera = scene.camera;
-    let inverse = (camera.projection(WIDTH as f32 / HEIGHT as f32) * camera.view())
-        .as_dmat4()
-        .inverse();
     let tris = triangles(&scene);
     let eye = camera.eye.as_dvec3();
     // The surfaces under a pixel's samples, each shifted by (dx, dy) pixels.
@@ -135,12 +164,8 @@ fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
             .map(|&[ox, oy]| {
                 let px = f64::from(x) + f64::from(ox) + shift.0;
                 let py = f64::from(y) + f64::from(oy) + shift.1;
-                let ndc = DVec3::new(
-                    2.0 * px / f64::from(WIDTH) - 1.0,
-                    1.0 - 2.0 * py / f64::from(HEIGHT),
-                    0.5,
-                );
-                cast(&tris, eye, (inverse.project_point3(ndc) - eye).normalize())
+                cast(&tris, eye, ray_through(&camera, (WIDTH, HEIGHT), px, py))
+                    .map(|hit| hit.surface)
             })
             .collect()
     };
@@ -210,6 +235,234 @@ fn edge_pixels_are_exactly_those_whose_samples_see_different_surfaces() {
         &mismatched[..mismatched.len().min(8)],
         save_for_review("msaa-edges", &picture).display()
     );
+}
+
+/// The G-buffer against rays cast on the CPU through each sample's point of the pixel (not the
+/// readback shader's rebuild): the world position rebuilt from depth, the normal, and the
+/// surface depth (the view depth of the hit face's plane at the pixel centre), at one sample and
+/// four. Samples within 1/16 pixel of a silhouette are left out, and each bound holds the
+/// footprint of a 1/16-pixel shift on the surface: a conformant Vulkan rasteriser snaps vertices
+/// to at least 1/16 pixel (subPixelPrecisionBits >= 4). The rebuilt position also carries the
+/// depth buffer's rounding, 4 steps of 2^-24 near depth 1, mapped to view depth by the
+/// projection's slope z^2 (far - near) / (far near); the normal the half float's, under 1e-3.
+#[test]
+fn the_gbuffer_holds_what_rays_cast_on_the_cpu_meet() {
+    let gpu = gpu();
+    let scene = edge_scene();
+    let camera = scene.camera;
+    let tris = triangles(&scene);
+    let eye = camera.eye.as_dvec3();
+    let forward = (camera.target - camera.eye).normalize().as_dvec3();
+    let (near, far) = (f64::from(camera.near), f64::from(camera.far));
+    let size = (WIDTH, HEIGHT);
+    for msaa in Msaa::ALL {
+        let frame = render_at(
+            &gpu,
+            &scene,
+            config(WIDTH, HEIGHT, TileSize::Px16, msaa),
+            &RenderOptions::default(),
+        );
+        let g = &frame.gbuffer;
+        let pixels = (WIDTH * HEIGHT) as usize;
+        let (mut checked, mut worst) = (0usize, [0.0f64; 3]);
+        for (s, &[ox, oy]) in msaa.sample_offsets().iter().enumerate() {
+            for y in 0..HEIGHT {
+                for x in 0..WIDTH {
+                    let (px, py) = (f64::from(x) + f64::from(ox), f64::from(y) + f64::from(oy));
+                    let hit_at = |dx: f64, dy: f64| {
+                        let dir = ray_through(&camera, size, px + dx, py + dy);
+                        cast(&tris, eye, dir).map(|hit| (eye + dir * hit.t, hit))
+                    };
+                    let here = hit_at(0.0, 0.0);
+                    let shifts = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)]
+                        .map(|(dx, dy)| hit_at(dx / 16.0, dy / 16.0));
+                    let surface = |h: &Option<(DVec3, Hit)>| h.as_ref().map(|(_, hit)| hit.surface);
+                    if shifts.iter().any(|h| surface(h) != surface(&here)) {
+                        continue;
+                    }
+                    let record = s * pixels + (y * WIDTH + x) as usize;
+                    let got = g.position[record];
+                    let Some((point, hit)) = here else {
+                        assert!(
+                            got[3] == 0.0,
+                            "sample {s} of ({x}, {y}) sees nothing on the CPU, {got:?} on the GPU"
+                        );
+                        continue;
+                    };
+                    assert!(
+                        got[3] > 0.0,
+                        "sample {s} of ({x}, {y}): background on the GPU, {point} on the CPU"
+                    );
+                    let footprint = shifts
+                        .iter()
+                        .flatten()
+                        .map(|(p, _)| p.distance(point))
+                        .fold(0.0, f64::max);
+                    // Position: the depth buffer's rounding as a distance along the ray.
+                    let z = (point - eye).dot(forward);
+                    let along = (point - eye).length() / z;
+                    let rounding =
+                        4.0 * 2f64.powi(-24) * z * z * (far - near) / (far * near) * along;
+                    let rebuilt = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+                    let position_error =
+                        rebuilt.distance(point) / (footprint + rounding + 1e-6 * z);
+                    // Surface depth: the hit face's plane at the centre ray.
+                    let centre = ray_through(&camera, size, f64::from(x) + 0.5, f64::from(y) + 0.5);
+                    let t_centre = hit.normal.dot(point - eye) / hit.normal.dot(centre);
+                    let centre_depth = t_centre * centre.dot(forward);
+                    let depth_error = (f64::from(g.surface_depth[record]) - centre_depth).abs()
+                        / (footprint + 1e-6 * centre_depth);
+                    let n = g.normal[record];
+                    let normal_error = DVec3::new(n[0].into(), n[1].into(), n[2].into())
+                        .distance(hit.normal)
+                        / 1e-3;
+                    for (w, e) in worst
+                        .iter_mut()
+                        .zip([position_error, depth_error, normal_error])
+                    {
+                        *w = w.max(e);
+                    }
+                    assert!(
+                        position_error <= 1.0 && depth_error <= 1.0 && normal_error <= 1.0,
+                        "msaa {}, sample {s} of ({x}, {y}): position {rebuilt} against {point} \
+                         ({position_error:.2} of its bound), surface depth {} against \
+                         {centre_depth} ({depth_error:.2}), normal {n:?} against {} \
+                         ({normal_error:.2})",
+                        msaa.name(),
+                        g.surface_depth[record],
+                        hit.normal
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        println!(
+            "msaa {}: {checked} samples; worst share of the bound: position {:.3}, surface depth \
+             {:.3}, normal {:.3}",
+            msaa.name(),
+            worst[0],
+            worst[1],
+            worst[2]
+        );
+        assert!(checked > (WIDTH * HEIGHT) as usize * msaa.samples() as usize * 9 / 10);
+    }
+}
+
+/// The edge scene with lighting that changes fast across the floor, the wall and the box (small
+/// point lights close to them, a narrow spot and a shadow-casting point light), where a shading
+/// point off the pixel centre shows.
+fn lit_edge_scene() -> Scene {
+    let mut scene = edge_scene();
+    for (i, x) in [-6.0f32, -3.0, 0.0, 3.0, 6.0].into_iter().enumerate() {
+        let colour = Vec3::new(1.0, 0.4 + 0.1 * i as f32, 0.2);
+        scene
+            .lights
+            .push(Light::point(Vec3::new(x, 0.15, 2.0), 1.5, colour, 3.0));
+        scene.lights.push(Light::point(
+            Vec3::new(x, 1.5 + 0.3 * i as f32, -29.7),
+            2.0,
+            Vec3::new(colour.z, colour.y, colour.x),
+            3.0,
+        ));
+    }
+    scene.lights.push(Light::spot(
+        Vec3::new(0.0, 5.0, 4.0),
+        Vec3::new(0.0, -1.0, -0.2),
+        12.0,
+        4f32.to_radians(),
+        6f32.to_radians(),
+        Vec3::ONE,
+        4.0,
+    ));
+    let mut caster = Light::point(
+        Vec3::new(-1.0, 4.0, 2.5),
+        14.0,
+        Vec3::new(0.6, 0.7, 1.0),
+        2.0,
+    );
+    caster.casts_shadow = true;
+    scene.lights.push(caster);
+    scene
+}
+
+/// A pixel whose samples hold one surface is shaded at its centre, as at one sample. Wherever
+/// the four-sample G-buffer keeps what the one-sample G-buffer holds at a pixel (the same
+/// triangle drawn at its centre: surface depth, normal and material equal bit for bit), its
+/// lighting is equal bit for bit, in brute force, tiled and clustered. Elsewhere the two
+/// rasterisations interpolate the surface depth a few f32 steps apart (lavapipe's multisampled
+/// path sets up its planes differently), or draw another triangle of the plane at the centre:
+/// the colours are held within two steps of the half-float HDR image (2e-3 relative, as each
+/// image rounds on its own; 1e-4 absolute below 0.05), far more than such steps move a light's
+/// term. (Shaded at a sample, 0.39 pixel from the
+/// centre, these pixels differed by up to 10 8-bit steps where the light changes fast.)
+#[test]
+fn simple_pixels_at_four_samples_are_shaded_as_at_one() {
+    let gpu = gpu();
+    let scene = lit_edge_scene();
+    // The variants that read the G-buffer each their own way (tiled_vs_brute holds the other
+    // culling variants to brute force at four samples).
+    for (mode, culling) in [
+        (ShadingMode::BruteForce, Culling::Binned),
+        (ShadingMode::Tiled, Culling::Binned),
+        (ShadingMode::Tiled, Culling::Clustered),
+    ] {
+        let options = RenderOptions {
+            mode,
+            culling,
+            ..Default::default()
+        };
+        let at = |msaa| {
+            render_at(
+                &gpu,
+                &scene,
+                config(WIDTH, HEIGHT, TileSize::Px16, msaa),
+                &options,
+            )
+        };
+        let (one, four) = (at(Msaa::X1), at(Msaa::X4));
+        let (a, b) = (&one.gbuffer, &four.gbuffer);
+        let (mut same, mut near, mut lit) = (0usize, 0usize, 0usize);
+        let (mut worst, mut depth_apart) = (0.0f64, 0.0f64);
+        for p in 0..(WIDTH * HEIGHT) as usize {
+            let (x, y) = (p as u32 % WIDTH, p as u32 / WIDTH);
+            if four.hdr.pixel(x, y)[3] != 1.0 || b.surface_depth[p] <= 0.0 {
+                continue;
+            }
+            let material = a.normal[p].map(f32::to_bits) == b.normal[p].map(f32::to_bits)
+                && a.albedo[p].map(f32::to_bits) == b.albedo[p].map(f32::to_bits);
+            let (d1, d4) = (a.surface_depth[p], b.surface_depth[p]);
+            lit += usize::from(one.hdr.pixel(x, y)[0] > 0.05);
+            if material && d1.to_bits() == d4.to_bits() {
+                same += 1;
+                assert_eq!(
+                    four.hdr.bits[p][..3],
+                    one.hdr.bits[p][..3],
+                    "{mode:?} {culling:?}: pixel ({x}, {y}) at four samples differs from one sample"
+                );
+                continue;
+            }
+            near += 1;
+            depth_apart = depth_apart.max(f64::from((d1 - d4).abs() / d1));
+            let (c1, c4) = (one.hdr.pixel(x, y), four.hdr.pixel(x, y));
+            for (u, v) in c1[..3].iter().zip(&c4[..3]) {
+                let (u, v) = (f64::from(*u), f64::from(*v));
+                worst = worst.max((u - v).abs() / (2e-3 * u.abs()).max(1e-4));
+            }
+        }
+        println!(
+            "{mode:?} {culling:?}: simple pixels holding the one-sample frame's G-buffer \
+             values: {same}, all equal bit for bit; others: {near}, surface depths up to \
+             {depth_apart:.1e} apart, worst {worst:.3} of the bound; {lit} lit"
+        );
+        assert!(
+            worst <= 1.0,
+            "{mode:?} {culling:?}: {worst:.3} times the bound"
+        );
+        assert!(
+            same > 10_000 && near > 1000 && lit > 20_000,
+            "{same} and {near} pixels compared, {lit} lit"
+        );
+    }
 }
 
 /// Thin geometry: bars and fins at several angles in front of a lit wall, the edges that

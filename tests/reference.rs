@@ -76,7 +76,7 @@ fn lighting_pass_matches_cpu_reference() {
             let inputs = ShadingInputs {
                 lights: &scene.lights,
                 ambient: scene.ambient.as_dvec3(),
-                eye: scene.camera.eye.as_dvec3(),
+                camera: &scene.camera,
                 specular_tint,
                 shadows: frame.shadows.as_ref(),
             };
@@ -114,9 +114,9 @@ fn lighting_pass_matches_cpu_reference() {
     }
 }
 
-/// At four samples: every sample the GPU shaded (the first of a simple pixel, all four of an
-/// edge pixel, as its alpha says), shaded on the CPU from the read-back samples and resolved
-/// with the same weight.
+/// At four samples: every point the GPU shaded (the centre of a simple pixel, placed on the
+/// CPU from its surface depth; all four samples of an edge pixel, as its alpha says), shaded
+/// on the CPU and resolved with the same weight.
 #[test]
 fn lighting_pass_at_four_samples_matches_cpu_reference() {
     let gpu = gpu();
@@ -137,7 +137,7 @@ fn lighting_pass_at_four_samples_matches_cpu_reference() {
         let inputs = ShadingInputs {
             lights: &scene.lights,
             ambient: scene.ambient.as_dvec3(),
-            eye: scene.camera.eye.as_dvec3(),
+            camera: &scene.camera,
             specular_tint: false,
             shadows: frame.shadows.as_ref(),
         };
@@ -259,7 +259,7 @@ fn shadowed_lights_match_the_cpu_reference_lookup() {
         let inputs = ShadingInputs {
             lights: &scene.lights,
             ambient: scene.ambient.as_dvec3(),
-            eye: scene.camera.eye.as_dvec3(),
+            camera: &scene.camera,
             specular_tint: false,
             shadows: Some(shadows),
         };
@@ -269,15 +269,20 @@ fn shadowed_lights_match_the_cpu_reference_lookup() {
         let pixels = (width * height) as usize;
         for i in 0..pixels {
             let got = frame.hdr.pixel(i as u32 % width, i as u32 / width);
-            // Pixels the lighting pass shaded once (at four samples, edges resolve several).
-            let Some(s) = frame.gbuffer.surface(i).filter(|_| got[3] == 1.0) else {
+            // Pixels the lighting pass shaded once, at their centre (at four samples, edges
+            // resolve several).
+            let Some(s) = frame
+                .gbuffer
+                .centre_surface(i, &scene.camera)
+                .filter(|_| got[3] == 1.0)
+            else {
                 continue;
             };
             let want = reference::shade(&s, &inputs);
             let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
             let slack = reference::shadow_slack(&s, &inputs);
             for (k, light) in scene.lights.iter().enumerate().take(5) {
-                let c = reference::light_contribution(light, &s, inputs.eye, false);
+                let c = reference::light_contribution(light, &s, inputs.eye(), false);
                 let v = reference::shadow_visibility(shadows, k, light, &s);
                 blocked += usize::from(c != DVec3::ZERO && v == 0.0);
             }

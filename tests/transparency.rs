@@ -147,7 +147,7 @@ fn composite_reference(frame: &Frame, scene: &Scene, panes: &[(f32, usize)]) -> 
     let inputs = ShadingInputs {
         lights: &scene.lights,
         ambient: scene.ambient.as_dvec3(),
-        eye: scene.camera.eye.as_dvec3(),
+        camera: &scene.camera,
         specular_tint: RenderOptions::default().specular_tint,
         shadows: frame.shadows.as_ref(),
     };

@@ -1,6 +1,6 @@
 //! G-buffer readback (compute): every sample of the G-buffer into a buffer, with world
-//! positions rebuilt from depth as the lighting pass rebuilds them, for tests and the CPU
-//! reference. Not part of a frame; multisampled textures cannot be copied out directly.
+//! positions rebuilt from depth as the lighting pass rebuilds an edge sample's, for tests and
+//! the CPU reference. Not part of a frame; multisampled textures cannot be copied out directly.
 
 use wgpu::util::DeviceExt;
 

@@ -294,7 +294,7 @@ impl Renderer {
     }
 
     /// Reads back every sample of the G-buffer of the last frame rendered, with world
-    /// positions rebuilt from depth as the lighting pass rebuilt them.
+    /// positions rebuilt from depth as the lighting pass rebuilds an edge sample's.
     pub fn read_gbuffer(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<GBufferImage> {
         self.gbuffer_readback
             .read(device, queue, self.view.shading(), &self.targets)

@@ -128,7 +128,8 @@ pub struct GBufferImage {
     pub normal: Vec<[f32; 4]>,
     /// Linear albedo and shininess.
     pub albedo: Vec<[f32; 4]>,
-    /// The view depth of the surface's plane at the pixel centre, for the edge test.
+    /// The view depth of the surface's plane at the pixel centre: where a pixel of one surface
+    /// is shaded, and what the edge test compares.
     pub surface_depth: Vec<f32>,
 }
 

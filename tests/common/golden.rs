@@ -121,6 +121,11 @@ pub fn check(name: &str, actual: &image::RgbaImage) {
         }
     };
     let (comparison, map) = compare(&expected, actual);
+    println!(
+        "golden {name}: FLIP mean {:.5}, {:.3}% of pixels more than {STEP_TOLERANCE} steps apart",
+        comparison.flip_mean,
+        comparison.differing_fraction * 100.0
+    );
     if !comparison.passes() {
         let dir = failure_dir();
         let actual_path = dir.join(format!("{name}.actual.png"));
