@@ -8,7 +8,9 @@ use std::process::Command;
 
 use tilelight::error::Error;
 use tilelight::render::OFFSCREEN_FORMAT;
-use tilelight::render::{Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
+use tilelight::render::{
+    GpuTimer, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize,
+};
 use tilelight::scene::generated;
 
 fn config() -> RendererConfig {
@@ -90,6 +92,51 @@ fn after_a_lost_device_the_renderer_says_so_and_a_new_device_renders() {
         fresh.image == before.image && fresh.hdr.pixels().eq(before.hdr.pixels()),
         "the new device's frame differs from the first device's"
     );
+}
+
+/// A loss after a frame's timestamps have been read back and mapped, before the timer
+/// processes them: collecting answers without that frame instead of panicking (wgpu-profiler
+/// reads a finished frame's mapped range with an `expect`, which fails on a destroyed device).
+#[test]
+fn a_loss_while_timestamps_are_mapped_does_not_panic() {
+    let scene = generated::builtin("cubes", 16, 1).unwrap();
+    let gpu = common::gpu();
+    let mut renderer = Renderer::new(&gpu.device, config()).unwrap();
+    let gpu_scene = renderer
+        .upload_scene(&gpu.device, &gpu.queue, &scene)
+        .unwrap();
+    let output = OffscreenTarget::new(&gpu.device, 64, 48).unwrap();
+    let mut timer = GpuTimer::new(&gpu.device, &gpu.queue)
+        .expect("the test adapter (lavapipe) has timestamp queries");
+    let mut frame = |timer: &mut GpuTimer| {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        renderer
+            .render(
+                &gpu.queue,
+                &mut encoder,
+                &gpu_scene,
+                &scene.camera,
+                &RenderOptions::default(),
+                &output.view,
+                Some(timer),
+            )
+            .unwrap();
+        gpu.queue.submit([encoder.finish()]);
+        timer.after_submit();
+    };
+    // A frame timed end to end first: the timer works on this device.
+    frame(&mut timer);
+    assert_eq!(timer.collect(&gpu.device, true).len(), 1);
+    // The next frame's readback is mapped by the wait; then the device goes.
+    frame(&mut timer);
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .unwrap();
+    gpu.device.destroy();
+    let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    assert!(renderer.device_lost().is_some());
+    assert!(timer.collect(&gpu.device, false).is_empty());
+    assert!(timer.collect(&gpu.device, true).is_empty());
 }
 
 #[test]

@@ -1,12 +1,22 @@
-//! Property-based exactness: random scenes (one with alpha-blended glass), cameras, light
-//! shapes (a quarter of the lights casting shadows) and frame sizes, each
-//! rendered tiled (at a random tile size and culling variant) and brute force on one device.
-//! The frames must be equal bit for bit with no validation error, and a light with a NaN or a
-//! negative range must be refused with the typed error, never rendered.
+//! Property-based exactness: random scenes (one with alpha-blended glass), cameras (near and
+//! far planes too), ambient, shininess and specular, light shapes (a quarter of the lights
+//! casting shadows), frame sizes and sample counts, each rendered tiled (at a random tile size
+//! and culling variant) and brute force on one device. One case in 32 has 1025 to 2100 lights
+//! (unshadowed) on a frame of at most 48x32, so that tiles refill their lists and cull a second
+//! round of 1024. The frames must be equal bit for bit with no validation error, and a light with a NaN
+//! or a negative range must be refused with the typed error, never rendered.
+//!
+//! Renderers are kept by tile size and sample count, resized to each case, and grow their
+//! binning masks and cluster lists as cases need: a case draws on a fresh renderer (`fresh`,
+//! one case in 16, as each costs its pipelines' compilation) or on one that earlier cases grew, which decides whether its first frame
+//! takes the cluster fallback.
 //!
 //! `cargo test` runs a fixed seed: 200 cases of up to 300 lights and 160x90 pixels. The long
 //! run is `TILELIGHT_PROPTEST_LONG=1 cargo test --release --test properties`: up to 3000
-//! lights and 700x400, `TILELIGHT_PROPTEST_CASES` cases (10,000 unless set), a random seed.
+//! lights and 700x400, `TILELIGHT_PROPTEST_CASES` cases (10,000 unless set), the seed
+//! `TILELIGHT_PROPTEST_SEED` (64 hex digits) or a random one, printed first. A failing case's
+//! seed goes to `tests/properties.proptest-regressions`, which every run, short or long,
+//! replays first: commit it with the fix.
 
 mod common;
 
@@ -16,7 +26,7 @@ use std::f32::consts::FRAC_PI_2;
 
 use glam::Vec3;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use proptest::test_runner::{Config, FileFailurePersistence, RngAlgorithm, TestRng, TestRunner};
 use tilelight::error::{Error, LightError};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
@@ -104,6 +114,16 @@ struct Case {
     height: u32,
     tile: TileSize,
     culling: Culling,
+    msaa: Msaa,
+    /// The near plane, and the far plane as a multiple of it.
+    near: f32,
+    far_ratio: f32,
+    ambient: Vec3,
+    /// Every material's shininess, and its specular intensity.
+    shininess: f32,
+    specular: f32,
+    /// Drawn on a renderer of its own rather than one that earlier cases grew.
+    fresh: bool,
     lights: Vec<LightCase>,
 }
 
@@ -162,28 +182,77 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
         4 => (unit(std::f32::consts::TAU), unit(std::f32::consts::PI)).prop_map(Some),
         1 => Just(None),
     ];
+    // Lights: most cases up to the size's count; one in 32 past a culling round of 1024,
+    // casting no shadows (hundreds of shadowed lights would spend the case in the shadow pass).
+    let lights = prop_oneof![
+        31 => prop::collection::vec(light_case(), 0..=sizes.lights),
+        1 => prop::collection::vec(light_case(), 1025..=2100).prop_map(|mut lights| {
+            for light in &mut lights {
+                light.casts_shadow = false;
+            }
+            lights
+        }),
+    ];
+    let camera = (
+        look,
+        0.2..=2.5f32,
+        prop_oneof![Just(0.1f32), 0.01..=1.0f32],
+        prop_oneof![Just(5000.0f32), 20.0..=5000.0f32],
+    );
+    let surfaces = (
+        fraction3().prop_map(|a| a * 0.3),
+        prop_oneof![Just(32.0f32), 1.0..=512.0f32],
+        unit(1.0),
+    );
     (
         prop_oneof![Just("grid"), Just("boxes"), Just("cubes"), Just("glass")],
         fraction3(),
-        look,
-        0.2..=2.5f32,
-        size(sizes.width),
-        size(sizes.height),
+        camera,
+        (size(sizes.width), size(sizes.height)),
         prop::sample::select(TileSize::ALL.to_vec()),
         prop::sample::select(Culling::ALL.to_vec()),
-        prop::collection::vec(light_case(), 0..=sizes.lights),
+        prop::sample::select(Msaa::ALL.to_vec()),
+        surfaces,
+        prop::bool::weighted(1.0 / 16.0),
+        lights,
     )
         .prop_map(
-            |(scene, eye, look, fov_y, width, height, tile, culling, lights)| Case {
+            |(
                 scene,
                 eye,
-                look,
-                fov_y,
-                width,
-                height,
+                (look, fov_y, near, far_ratio),
+                (width, height),
                 tile,
                 culling,
+                msaa,
+                (ambient, shininess, specular),
+                fresh,
                 lights,
+            )| {
+                // Past 1024 lights the frame is tiny, to keep the case cheap.
+                let (width, height) = if lights.len() > 1024 {
+                    (width.min(48), height.min(32))
+                } else {
+                    (width, height)
+                };
+                Case {
+                    scene,
+                    eye,
+                    look,
+                    fov_y,
+                    width,
+                    height,
+                    tile,
+                    culling,
+                    msaa,
+                    near,
+                    far_ratio,
+                    ambient,
+                    shininess,
+                    specular,
+                    fresh,
+                    lights,
+                }
             },
         )
 }
@@ -211,11 +280,18 @@ impl Case {
             },
         };
         camera.fov_y = self.fov_y;
+        camera.near = self.near;
+        camera.far = self.near * self.far_ratio;
         // A direction almost along `up` is refused by the camera; such a case looks another way.
         if camera.validate().is_err() {
             camera.up = Vec3::X;
         }
         scene.camera = camera;
+        scene.ambient = self.ambient;
+        for material in &mut scene.materials {
+            material.shininess = self.shininess;
+            material.specular = self.specular;
+        }
         let forward = (camera.target - camera.eye).normalize();
         let aspect = self.width as f32 / self.height as f32;
         let inverse = (camera.projection(aspect) * camera.view()).inverse();
@@ -258,10 +334,11 @@ impl Case {
     }
 }
 
-/// Renderers by tile size, resized to each case (building one per case would dominate).
+/// Renderers by tile size and sample count, resized to each case (building one for every case
+/// would dominate).
 struct Bench {
     gpu: GpuContext,
-    renderers: HashMap<TileSize, Renderer>,
+    renderers: HashMap<(TileSize, Msaa), Renderer>,
 }
 
 impl Bench {
@@ -272,27 +349,33 @@ impl Bench {
         }
     }
 
-    /// The frame's HDR bits for `options`, or the renderer's error.
+    /// The frame's HDR bits for `options`, or the renderer's error: on a new renderer where
+    /// `fresh`, else on the kept one of the case's tile size and sample count.
     fn render(
         &mut self,
         scene: &Scene,
-        (width, height): (u32, u32),
-        tile: TileSize,
+        case: &Case,
         options: &RenderOptions,
+        fresh: bool,
     ) -> tilelight::Result<Vec<[u16; 4]>> {
         let gpu = &self.gpu;
-        let renderer = match self.renderers.entry(tile) {
+        let (width, height) = (case.width, case.height);
+        let config = RendererConfig {
+            width,
+            height,
+            output_format: OFFSCREEN_FORMAT,
+            tile_size: case.tile,
+            msaa: case.msaa,
+        };
+        let key = (case.tile, case.msaa);
+        if fresh {
+            self.renderers.remove(&key);
+        }
+        let renderer = match self.renderers.entry(key) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-            std::collections::hash_map::Entry::Vacant(e) => e.insert(Renderer::new(
-                &gpu.device,
-                RendererConfig {
-                    width,
-                    height,
-                    output_format: OFFSCREEN_FORMAT,
-                    tile_size: tile,
-                    msaa: Msaa::X1,
-                },
-            )?),
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert(Renderer::new(&gpu.device, config)?)
+            }
         };
         renderer.resize(&gpu.device, width, height)?;
         common::draw(gpu, renderer, scene, options)?;
@@ -304,7 +387,6 @@ impl Bench {
     /// Tiled against brute force: equal bits, or what differs and where.
     fn check(&mut self, case: &Case) -> Result<(), TestCaseError> {
         let scene = case.scene();
-        let size = (case.width, case.height);
         let brute = RenderOptions {
             mode: ShadingMode::BruteForce,
             ..Default::default()
@@ -314,16 +396,20 @@ impl Bench {
             ..Default::default()
         };
         let fail = |e: Error| TestCaseError::fail(format!("the renderer refused the case: {e}"));
-        let want = self.render(&scene, size, case.tile, &brute).map_err(fail)?;
-        let got = self.render(&scene, size, case.tile, &tiled).map_err(fail)?;
+        // The tiled frame is the one whose lists the renderer's state decides.
+        let want = self.render(&scene, case, &brute, false).map_err(fail)?;
+        let got = self
+            .render(&scene, case, &tiled, case.fresh)
+            .map_err(fail)?;
         if let Some(i) = (0..want.len()).find(|&i| want[i] != got[i]) {
             let (x, y) = (i as u32 % case.width, i as u32 / case.width);
             let differing = want.iter().zip(&got).filter(|(a, b)| a != b).count();
             return Err(TestCaseError::fail(format!(
-                "tiled ({:?}, {}) differs from brute force at pixel ({x}, {y}): {:?} against \
-                 {:?}; {differing} pixels differ",
+                "tiled ({:?}, {}, {} samples) differs from brute force at pixel ({x}, {y}): {:?} \
+                 against {:?}; {differing} pixels differ",
                 case.tile,
                 case.culling.name(),
+                case.msaa.samples(),
                 got[i],
                 want[i]
             )));
@@ -332,20 +418,57 @@ impl Bench {
     }
 }
 
-fn runner(cases: u32, seed_from_env: bool) -> TestRunner {
+/// Where failing cases' seeds are kept, and replayed first by every run.
+const REGRESSIONS: &str = "tests/properties.proptest-regressions";
+
+/// A runner of `cases` cases: with `random_seed`, from `TILELIGHT_PROPTEST_SEED` (64 hex digits)
+/// or a random seed, printed first so that a run can be repeated; else from a fixed seed, the
+/// same cases on every run and every machine. Failures persist to [`REGRESSIONS`].
+fn runner(cases: u32, random_seed: bool) -> TestRunner {
     let config = Config {
         cases,
         // Shrinking a failure renders each candidate twice: keep it bounded.
         max_shrink_iters: 2000,
-        failure_persistence: None,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(REGRESSIONS))),
         ..Config::default()
     };
-    if seed_from_env {
-        TestRunner::new(config)
+    let seed: [u8; 32] = if random_seed {
+        let seed = std::env::var("TILELIGHT_PROPTEST_SEED").ok().map(|hex| {
+            let bytes: Vec<u8> = (0..hex.len())
+                .step_by(2)
+                .filter_map(|i| {
+                    hex.get(i..i + 2)
+                        .and_then(|b| u8::from_str_radix(b, 16).ok())
+                })
+                .collect();
+            bytes
+                .try_into()
+                .expect("TILELIGHT_PROPTEST_SEED is 64 hex digits")
+        });
+        let seed = seed.unwrap_or_else(new_seed);
+        let hex: String = seed.iter().map(|b| format!("{b:02x}")).collect();
+        eprintln!("seed: TILELIGHT_PROPTEST_SEED={hex}");
+        seed
     } else {
-        // A fixed seed: the same cases on every run and every machine.
-        TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]))
+        [7; 32]
+    };
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed))
+}
+
+/// A random seed: the standard library's per-process random hash keys, with the time.
+fn new_seed() -> [u8; 32] {
+    use std::hash::{BuildHasher, Hasher};
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let mut seed = [0u8; 32];
+    for (i, chunk) in seed.chunks_exact_mut(8).enumerate() {
+        let mut hasher = std::collections::hash_map::RandomState::new().build_hasher();
+        hasher.write_u128(now);
+        hasher.write_usize(i);
+        chunk.copy_from_slice(&hasher.finish().to_le_bytes());
     }
+    seed
 }
 
 #[test]
@@ -421,6 +544,13 @@ fn invalid_lights_are_refused_with_the_typed_error() {
             height: sizes.height,
             tile: TileSize::Px16,
             culling: Culling::Binned,
+            msaa: Msaa::X1,
+            near: 0.1,
+            far_ratio: 5000.0,
+            ambient: Vec3::splat(0.05),
+            shininess: 32.0,
+            specular: 0.5,
+            fresh: false,
             lights,
         };
         let mut scene = case.scene();
@@ -447,7 +577,7 @@ fn invalid_lights_are_refused_with_the_typed_error() {
             Flaw::NegativeRange(r) => set_range(light, r),
         }
         let mut bench = bench.borrow_mut();
-        match bench.render(&scene, (32, 32), TileSize::Px16, &RenderOptions::default()) {
+        match bench.render(&scene, &case, &RenderOptions::default(), false) {
             Err(Error::InvalidLight {
                 index: refused,
                 reason,

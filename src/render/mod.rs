@@ -63,6 +63,7 @@ pub use transparent::TransparentPass;
 pub use view::{ViewBinding, ViewBindings, VIEW_GROUP};
 
 use gpu_data::FrameUniforms;
+use timing::LossRecord;
 use view::ViewBuffers;
 
 /// The passes (each owning what it alone writes), the frame's targets and the view group.
@@ -85,7 +86,7 @@ pub struct Renderer {
     gbuffer_readback: GBufferReadback,
     targets: RenderTargets,
     /// Why the device was lost, once wgpu's device-lost callback has said so.
-    lost: Arc<Mutex<Option<String>>>,
+    lost: LossRecord,
 }
 
 impl Renderer {
@@ -272,7 +273,7 @@ impl Renderer {
             }
         }
         if let Some(timer) = timer {
-            timer.end_frame(encoder);
+            timer.end_frame(encoder, &self.lost);
         }
         Ok(())
     }

@@ -4,6 +4,7 @@
 
 use std::fmt;
 use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 use wgpu_profiler::{GpuProfiler, GpuProfilerQuery, GpuProfilerSettings, GpuTimerQueryResult};
 
@@ -187,6 +188,10 @@ impl Spread {
     }
 }
 
+/// Why a device was lost, once its lost callback has said so: the renderer's record, which the
+/// timer reads too.
+pub(crate) type LossRecord = Arc<Mutex<Option<String>>>;
+
 /// Timestamp scopes around the passes. Create with [`GpuTimer::new`] (None where the
 /// device lacks `TIMESTAMP_QUERY`), pass to `Renderer::render`, call [`GpuTimer::after_submit`]
 /// after each submit and [`GpuTimer::collect`] whenever results are wanted.
@@ -195,6 +200,10 @@ pub struct GpuTimer {
     queue: wgpu::Queue,
     /// Every frame's scopes since [`GpuTimer::keep_trace`], for [`GpuTimer::write_trace`].
     trace: Option<Vec<GpuTimerQueryResult>>,
+    /// The loss record of the renderer that last recorded into this timer. Once it holds a
+    /// reason no frame is read: wgpu-profiler reads a finished frame's mapped range with an
+    /// `expect`, and on a destroyed device that range is gone.
+    lost: Option<LossRecord>,
 }
 
 impl GpuTimer {
@@ -212,6 +221,7 @@ impl GpuTimer {
             profiler,
             queue: queue.clone(),
             trace: None,
+            lost: None,
         })
     }
 
@@ -234,9 +244,13 @@ impl GpuTimer {
         self.profiler.end_query(encoder, query);
     }
 
-    /// Resolves this frame's queries (after the last timed pass of the frame).
-    pub(crate) fn end_frame(&mut self, encoder: &mut wgpu::CommandEncoder) {
+    /// Resolves this frame's queries (after the last timed pass of the frame), and keeps the
+    /// recording renderer's loss record.
+    pub(crate) fn end_frame(&mut self, encoder: &mut wgpu::CommandEncoder, lost: &LossRecord) {
         self.profiler.resolve_queries(encoder);
+        if !self.lost.as_ref().is_some_and(|l| Arc::ptr_eq(l, lost)) {
+            self.lost = Some(lost.clone());
+        }
     }
 
     /// Closes the frame just submitted. A frame the GPU is too far behind to time is dropped
@@ -253,15 +267,23 @@ impl GpuTimer {
     }
 
     /// The frames whose timings have arrived, oldest first; `wait` blocks until every
-    /// submitted frame has arrived.
+    /// submitted frame has arrived. None once the device is lost.
     pub fn collect(&mut self, device: &wgpu::Device, wait: bool) -> Vec<PassTimes> {
         let poll = if wait {
             wgpu::PollType::wait_indefinitely()
         } else {
             wgpu::PollType::Poll
         };
-        // A failed poll (device lost) leaves frames pending; a later call reports them.
+        // A failed poll leaves frames pending; a later call reports them. The poll also
+        // delivers a loss to the recording renderer's callback.
         let _ = device.poll(poll);
+        let lost = self
+            .lost
+            .as_ref()
+            .map(|l| l.lock().unwrap_or_else(|e| e.into_inner()).is_some());
+        if lost == Some(true) {
+            return Vec::new();
+        }
         let mut frames = Vec::new();
         while let Some(scopes) = self
             .profiler
