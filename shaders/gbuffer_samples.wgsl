@@ -56,8 +56,8 @@ fn load_centre_point(coord: vec2<u32>) -> GBufferPoint {
     return point_on_ray(coord, vec2<f32>(0.5), distance, distance > 0.0);
 }
 
-// Point s of those pixel `coord` is shaded at: its centre where its samples hold one surface
-// (s is 0), sample s of an edge pixel.
+// Shading point s of pixel `coord`: its centre where its samples hold one surface (s is 0),
+// sample s of an edge pixel.
 fn load_shading_point(coord: vec2<u32>, s: u32, edge: bool) -> GBufferPoint {
     if edge {
         return load_gbuffer_point(coord, s);
