@@ -7,11 +7,14 @@ mod common;
 use std::process::Command;
 
 use tilelight::error::Error;
+use tilelight::gpu::GpuContext;
+use tilelight::render::GpuScene;
 use tilelight::render::OFFSCREEN_FORMAT;
 use tilelight::render::{
     GpuTimer, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize,
 };
 use tilelight::scene::generated;
+use tilelight::Scene;
 
 fn config() -> RendererConfig {
     RendererConfig {
@@ -21,6 +24,29 @@ fn config() -> RendererConfig {
         tile_size: TileSize::Px16,
         msaa: Msaa::X1,
     }
+}
+
+/// Records one frame of `scene` into `output` and submits it.
+fn submit_frame(
+    gpu: &GpuContext,
+    renderer: &mut Renderer,
+    gpu_scene: &GpuScene,
+    scene: &Scene,
+    output: &OffscreenTarget,
+    timer: Option<&mut GpuTimer>,
+) -> tilelight::Result<()> {
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    let result = renderer.render(
+        &gpu.queue,
+        &mut encoder,
+        gpu_scene,
+        &scene.camera,
+        &RenderOptions::default(),
+        &output.view,
+        timer,
+    );
+    gpu.queue.submit([encoder.finish()]);
+    result
 }
 
 #[test]
@@ -41,20 +67,8 @@ fn after_a_lost_device_the_renderer_says_so_and_a_new_device_renders() {
         .upload_scene(&gpu.device, &gpu.queue, &scene)
         .unwrap();
     let output = OffscreenTarget::new(&gpu.device, 64, 48).unwrap();
-    let frame = |renderer: &mut Renderer| {
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        let result = renderer.render(
-            &gpu.queue,
-            &mut encoder,
-            &gpu_scene,
-            &scene.camera,
-            &RenderOptions::default(),
-            &output.view,
-            None,
-        );
-        gpu.queue.submit([encoder.finish()]);
-        result
-    };
+    let frame =
+        |renderer: &mut Renderer| submit_frame(&gpu, renderer, &gpu_scene, &scene, &output, None);
     frame(&mut renderer).unwrap();
     gpu.finish().unwrap();
     assert_eq!(renderer.device_lost(), None);
@@ -109,19 +123,15 @@ fn a_loss_while_timestamps_are_mapped_does_not_panic() {
     let mut timer = GpuTimer::new(&gpu.device, &gpu.queue)
         .expect("the test adapter (lavapipe) has timestamp queries");
     let mut frame = |timer: &mut GpuTimer| {
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        renderer
-            .render(
-                &gpu.queue,
-                &mut encoder,
-                &gpu_scene,
-                &scene.camera,
-                &RenderOptions::default(),
-                &output.view,
-                Some(timer),
-            )
-            .unwrap();
-        gpu.queue.submit([encoder.finish()]);
+        submit_frame(
+            &gpu,
+            &mut renderer,
+            &gpu_scene,
+            &scene,
+            &output,
+            Some(&mut *timer),
+        )
+        .unwrap();
         timer.after_submit();
     };
     // A frame timed end to end first: the timer works on this device.

@@ -277,11 +277,8 @@ impl GpuTimer {
         // A failed poll leaves frames pending; a later call reports them. The poll also
         // delivers a loss to the recording renderer's callback.
         let _ = device.poll(poll);
-        let lost = self
-            .lost
-            .as_ref()
-            .map(|l| l.lock().unwrap_or_else(|e| e.into_inner()).is_some());
-        if lost == Some(true) {
+        let lost = |l: &LossRecord| l.lock().unwrap_or_else(|e| e.into_inner()).is_some();
+        if self.lost.as_ref().is_some_and(lost) {
             return Vec::new();
         }
         let mut frames = Vec::new();
