@@ -1,6 +1,7 @@
 //! Writes the bundled glTF scenes of assets/ (`cargo run --example make_assets`): a colonnade
-//! for many-light work and a showcase of the three light types. They are generated from the
-//! library's own meshes so that they are reproducible and free of third-party licences.
+//! for many-light work and a showcase of the three light types on a metal and two dielectrics,
+//! lit in KHR_lights_punctual's units (candela, lux). They are generated from the library's own
+//! meshes so that they are reproducible and free of third-party licences.
 
 use std::path::Path;
 
@@ -241,14 +242,14 @@ fn colonnade(dir: &Path) {
         let at = Vec3::new(-10.0 + 4.0 * i as f32, 2.5, 0.0);
         roots.push(d.light(
             &format!("lamp_{i}"),
-            json!({"type": "point", "color": [1.0, 0.75, 0.45], "intensity": 1.6, "range": 6.5}),
+            json!({"type": "point", "color": [1.0, 0.75, 0.45], "intensity": 32.0, "range": 6.5}),
             at,
             at - Vec3::Y,
         ));
     }
     roots.push(d.light(
         "spot_west",
-        json!({"type": "spot", "color": [0.5, 0.7, 1.0], "intensity": 3.0, "range": 12.0,
+        json!({"type": "spot", "color": [0.5, 0.7, 1.0], "intensity": 200.0, "range": 12.0,
         "spot": {"innerConeAngle": 0.25, "outerConeAngle": 0.5}}),
         Vec3::new(-6.0, 4.0, -3.0),
         Vec3::new(-4.0, 0.0, 1.0),
@@ -256,7 +257,7 @@ fn colonnade(dir: &Path) {
     // No range: the importer derives one from the intensity.
     roots.push(d.light(
         "spot_east",
-        json!({"type": "spot", "color": [0.5, 0.7, 1.0], "intensity": 0.5,
+        json!({"type": "spot", "color": [0.5, 0.7, 1.0], "intensity": 30.0,
         "spot": {"innerConeAngle": 0.25, "outerConeAngle": 0.5}}),
         Vec3::new(6.0, 4.0, -3.0),
         Vec3::new(4.0, 0.0, 1.0),
@@ -268,10 +269,11 @@ fn colonnade(dir: &Path) {
 /// The three light types on three spheres: a low sun, a warm point light and a cool spot.
 fn showcase(dir: &Path) {
     let mut d = Document::default();
-    let grey = d.material(json!({"name": "floor", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1.0], "roughnessFactor": 0.8}}));
-    let pedestal = d.material(json!({"name": "pedestal", "pbrMetallicRoughness": {"baseColorFactor": [0.7, 0.7, 0.72, 1.0], "roughnessFactor": 0.6}}));
-    let spheres = [[0.9, 0.9, 0.9], [0.9, 0.25, 0.2], [0.2, 0.45, 0.9]].map(|c| {
-        d.material(json!({"name": "sphere", "pbrMetallicRoughness": {"baseColorFactor": [c[0], c[1], c[2], 1.0], "roughnessFactor": 0.35},
+    let grey = d.material(json!({"name": "floor", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1.0], "roughnessFactor": 0.8, "metallicFactor": 0.0}}));
+    let pedestal = d.material(json!({"name": "pedestal", "pbrMetallicRoughness": {"baseColorFactor": [0.7, 0.7, 0.72, 1.0], "roughnessFactor": 0.6, "metallicFactor": 0.0}}));
+    // A gold metal beside two dielectrics.
+    let spheres = [([1.0, 0.77, 0.33], 1.0, 0.3), ([0.9, 0.25, 0.2], 0.0, 0.35), ([0.2, 0.45, 0.9], 0.0, 0.35)].map(|(c, metallic, roughness)| {
+        d.material(json!({"name": "sphere", "pbrMetallicRoughness": {"baseColorFactor": [c[0], c[1], c[2], 1.0], "roughnessFactor": roughness, "metallicFactor": metallic},
             "extras": {"shininess": 64.0}}))
     });
     let floor = d.mesh("floor", &Mesh::plane(1.0), grey, 1.0);
@@ -292,19 +294,19 @@ fn showcase(dir: &Path) {
     }
     roots.push(d.light(
         "sun",
-        json!({"type": "directional", "color": [1.0, 0.95, 0.85], "intensity": 0.35}),
+        json!({"type": "directional", "color": [1.0, 0.95, 0.85], "intensity": 1.1}),
         Vec3::new(0.0, 10.0, 0.0),
         Vec3::new(-5.0, 0.0, -3.0),
     ));
     roots.push(d.light(
         "lamp",
-        json!({"type": "point", "color": [1.0, 0.6, 0.3], "intensity": 2.0, "range": 5.0}),
+        json!({"type": "point", "color": [1.0, 0.6, 0.3], "intensity": 24.0, "range": 5.0}),
         Vec3::new(-3.0, 2.8, 1.6),
         Vec3::new(-3.0, 0.0, 1.6),
     ));
     roots.push(d.light(
         "spot",
-        json!({"type": "spot", "color": [0.4, 0.8, 1.0], "intensity": 4.0, "range": 10.0,
+        json!({"type": "spot", "color": [0.4, 0.8, 1.0], "intensity": 190.0, "range": 10.0,
         "spot": {"innerConeAngle": 0.26, "outerConeAngle": 0.5}}),
         Vec3::new(3.0, 4.5, 2.5),
         Vec3::new(3.0, 1.0, 0.0),

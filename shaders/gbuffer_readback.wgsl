@@ -3,8 +3,9 @@
 // and the CPU reference read the G-buffer (multisampled textures cannot be copied to a buffer).
 //
 // One band of rows a dispatch (`band`: its first row and its rows), so that no binding
-// outgrows the device's storage limit. Per sample, four vec4s: world position and 1 (0 for
-// background), normal and specular intensity, albedo and shininess, the surface depth.
+// outgrows the device's storage limit. Per sample, five vec4s: world position and 1 (0 for
+// background), normal and specular intensity, albedo and shininess (the metallic-roughness
+// model's metalness and roughness there), the surface depth, emission and occlusion.
 // Sample-major within the band: sample s of pixel (x, first + y) is record
 // (s * rows + y) * width + x.
 
@@ -26,5 +27,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         samples_out[record + 1u] = textureLoad(gbuffer_normal, coord, s);
         samples_out[record + 2u] = textureLoad(gbuffer_albedo, coord, s);
         samples_out[record + 3u] = vec4<f32>(textureLoad(gbuffer_surface, coord, s).r, 0.0, 0.0, 0.0);
+        samples_out[record + 4u] = textureLoad(gbuffer_emission, coord, s);
     }
 }

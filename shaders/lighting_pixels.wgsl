@@ -17,13 +17,13 @@ const INVOCATIONS_PER_CELL: u32 = INVOCATIONS / CELLS;
 
 const BLOCKS_PER_CELL_SIDE: u32 = CELL_SIZE / SPAN;
 
-// The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl). HdrOutput, the HDR image's
+// The G-buffer is group 1, bindings 0-4 (gbuffer_samples.wgsl). HdrOutput, the HDR image's
 // storage-texture type, comes from the prefix (the format is the renderer's HDR format).
-@group(1) @binding(4) var hdr_output: HdrOutput;
+@group(1) @binding(5) var hdr_output: HdrOutput;
 
 // Per-tile culling statistics (tile_stats.wgsl), for benchmarks and the heatmap. Atomic for
 // the clustered variant, whose invocations take the maximum of their lists without a barrier.
-@group(1) @binding(5) var<storage, read_write> tile_stats: array<atomic<u32>>;
+@group(1) @binding(6) var<storage, read_write> tile_stats: array<atomic<u32>>;
 
 // Shading point s of pixel `coord` as a surface (the centre unless the pixel is an edge, whose
 // samples are shaded one by one); `valid` is false off screen and for background (which is
@@ -71,9 +71,11 @@ fn is_edge(coord: vec2<u32>, size: vec2<u32>) -> bool {
     return all(coord < size) && is_edge_pixel(coord);
 }
 
-// The radiance of a shaded sample: ambient plus the lights' sum; none for background.
+// The radiance of a shaded sample: ambient plus the lights' sum, then the emission; none for
+// background.
 fn sample_color(texel: Texel, total: vec3<f32>) -> vec3<f32> {
-    return select(vec3<f32>(0.0), ambient_term(frame.ambient, texel.surface) + total, texel.valid);
+    let color = ambient_term(frame.ambient, texel.surface) + total + texel.surface.emissive;
+    return select(vec3<f32>(0.0), color, texel.valid);
 }
 
 // Adds a sample's colour to an edge pixel's resolve: rgb the weighted sum, w the weights.

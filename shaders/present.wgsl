@@ -13,8 +13,8 @@ const MAX_HDR: f32 = 65504.0;
 
 // The G-buffer is group 1, bindings 0-3 (gbuffer_samples.wgsl); the debug views show the
 // surface at each pixel's centre, where the lighting pass shades a pixel of one surface.
-@group(1) @binding(4) var hdr_image: texture_2d<f32>;
-@group(1) @binding(5) var<storage, read> tile_stats: array<u32>;
+@group(1) @binding(5) var hdr_image: texture_2d<f32>;
+@group(1) @binding(6) var<storage, read> tile_stats: array<u32>;
 
 // Mirrored by reference::tonemap.
 fn tonemap(c: vec3<f32>, curve: u32) -> vec3<f32> {

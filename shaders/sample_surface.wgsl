@@ -5,6 +5,9 @@
 fn sample_surface(coord: vec2<u32>, s: u32, point: GBufferPoint) -> Surface {
     let normal = textureLoad(gbuffer_normal, coord, s);
     let albedo = textureLoad(gbuffer_albedo, coord, s);
+    let emission = textureLoad(gbuffer_emission, coord, s);
     let p = point.world;
-    return Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb, albedo.a, normal.w);
+    // The material channels hold the frame's model's two numbers (gbuffer.wgsl).
+    return Surface(p, normalize(normal.xyz), normalize(frame.camera_position - p), albedo.rgb,
+        albedo.a, normal.w, albedo.a, normal.w, emission.a, emission.rgb);
 }

@@ -31,8 +31,22 @@ struct MaterialData {
     normal_uv_row1: vec4<f32>,
     base_alpha: f32,
     has_normal_map: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // glTF's metallic and perceptual roughness factors (the metallic-roughness map's B and G
+    // multiply them).
+    metallic: f32,
+    roughness: f32,
+    // Emitted radiance (the emissive map multiplies it), added after lighting.
+    emissive: vec3<f32>,
+    // occlusion = 1 + strength * (R - 1) of the occlusion map.
+    occlusion_strength: f32,
+    // The UV transforms of the metallic-roughness, occlusion and emissive maps (read with the
+    // base colour's UV set).
+    metallic_roughness_uv_row0: vec4<f32>,
+    metallic_roughness_uv_row1: vec4<f32>,
+    occlusion_uv_row0: vec4<f32>,
+    occlusion_uv_row1: vec4<f32>,
+    emissive_uv_row0: vec4<f32>,
+    emissive_uv_row1: vec4<f32>,
 }
 
 @group(1) @binding(0) var<storage, read> instances: array<InstanceData>;
@@ -41,6 +55,12 @@ struct MaterialData {
 @group(2) @binding(1) var base_color_sampler: sampler;
 @group(2) @binding(2) var normal_texture: texture_2d<f32>;
 @group(2) @binding(3) var normal_sampler: sampler;
+@group(2) @binding(4) var metallic_roughness_texture: texture_2d<f32>;
+@group(2) @binding(5) var metallic_roughness_sampler: sampler;
+@group(2) @binding(6) var occlusion_texture: texture_2d<f32>;
+@group(2) @binding(7) var occlusion_sampler: sampler;
+@group(2) @binding(8) var emissive_texture: texture_2d<f32>;
+@group(2) @binding(9) var emissive_sampler: sampler;
 
 struct VertexInput {
     @location(0) position: vec3<f32>,

@@ -15,6 +15,9 @@ struct VertexOutput {
     // triangle: what the transparent pass shades (at four samples the pixel centre can lie
     // outside it, where extrapolation can leave the pixel's froxel).
     @location(7) @interpolate(perspective, centroid) world_centroid: vec3<f32>,
+    // The mesh's UV, for the maps whose transforms apply per fragment (metallic-roughness,
+    // occlusion, emission: an affine map of an interpolated UV is the interpolated map).
+    @location(8) mesh_uv: vec2<f32>,
 }
 
 @vertex
@@ -34,6 +37,7 @@ fn vs_main(v: VertexInput, @builtin(instance_index) instance: u32) -> VertexOutp
     let material = materials[data.material];
     out.uv = transform_uv(material.uv_row0, material.uv_row1, v.uv);
     out.normal_uv = transform_uv(material.normal_uv_row0, material.normal_uv_row1, v.uv);
+    out.mesh_uv = v.uv;
     out.instance = instance;
     return out;
 }
@@ -47,8 +51,18 @@ struct MaterialSample {
     alpha: f32,
     shininess: f32,
     specular: f32,
+    // Metallic-roughness (roughness at MIN_ROUGHNESS at least), the ambient occlusion and the
+    // emitted radiance.
+    metallic: f32,
+    roughness: f32,
+    occlusion: f32,
+    emissive: vec3<f32>,
     visible: bool,
 }
+
+// Below this perceptual roughness the GGX lobe is narrower than the G-buffer's half-float
+// normal resolves (Filament's bound; scene::MIN_ROUGHNESS).
+const MIN_ROUGHNESS: f32 = 0.045;
 
 // Called first in a fragment shader: its derivatives and implicit-LOD samples need uniform
 // control flow.
@@ -58,6 +72,13 @@ fn sample_material(in: VertexOutput, front_facing: bool) -> MaterialSample {
     let normal_texel = textureSample(normal_texture, normal_sampler, in.normal_uv);
     let data = instances[in.instance];
     let material = materials[data.material];
+    let uv = in.mesh_uv;
+    let metallic_roughness = textureSample(metallic_roughness_texture, metallic_roughness_sampler,
+        transform_uv(material.metallic_roughness_uv_row0, material.metallic_roughness_uv_row1, uv));
+    let occlusion = textureSample(occlusion_texture, occlusion_sampler,
+        transform_uv(material.occlusion_uv_row0, material.occlusion_uv_row1, uv)).r;
+    let emissive = textureSample(emissive_texture, emissive_sampler,
+        transform_uv(material.emissive_uv_row0, material.emissive_uv_row1, uv)).rgb;
     var out: MaterialSample;
     out.alpha = material.base_alpha * texel.a * in.color.a;
     // One pipeline draws single- and double-sided materials: back faces of single-sided ones
@@ -81,6 +102,10 @@ fn sample_material(in: VertexOutput, front_facing: bool) -> MaterialSample {
     out.albedo = material.base_color * texel.rgb * in.color.rgb;
     out.shininess = material.shininess;
     out.specular = material.specular;
+    out.metallic = saturate(material.metallic * metallic_roughness.b);
+    out.roughness = clamp(material.roughness * metallic_roughness.g, MIN_ROUGHNESS, 1.0);
+    out.occlusion = 1.0 + material.occlusion_strength * (occlusion - 1.0);
+    out.emissive = material.emissive * emissive;
     return out;
 }
 

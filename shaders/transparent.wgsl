@@ -20,7 +20,8 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @loca
     }
     let alpha = saturate(m.alpha);
     let p = in.world_centroid;
-    let s = Surface(p, m.normal, normalize(frame.camera_position - p), m.albedo, m.shininess, m.specular);
+    let s = Surface(p, m.normal, normalize(frame.camera_position - p), m.albedo, m.shininess,
+        m.specular, m.roughness, m.metallic, m.occlusion, m.emissive);
     let specular_tint = frame.specular_tint != 0u;
     var sum = FroxelLights(vec3<f32>(0.0), frame.light_count);
     if CULL {
@@ -33,7 +34,7 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @loca
         // The lights this fragment visits, opaque, on the heatmap's scale.
         return vec4<f32>(heat(f32(sum.listed) / f32(max(frame.heatmap_max, 1u))), 1.0);
     }
-    let color = ambient_term(frame.ambient, s) + sum.total;
+    let color = ambient_term(frame.ambient, s) + sum.total + s.emissive;
     return vec4<f32>(color * alpha, alpha);
 }
 

@@ -51,7 +51,9 @@ struct FrameUniforms {
     // The lighting order (shadow_lookup.wgsl): lights[first_shadowed ..] have shadow views
     // this frame, the lights before them none.
     first_shadowed: u32,
-    _pad0: u32,
+    // The shading model (BRDF_PHONG or BRDF_PBR, lighting_equations.wgsl): what the G-buffer's
+    // material channels hold and how a light's colour falls off.
+    brdf: u32,
     _pad1: u32,
     _pad2: u32,
 }

@@ -13,8 +13,8 @@ use anyhow::{bail, Context};
 
 use crate::render::readback::round_scale;
 use crate::render::{
-    Culling, DebugView, GpuTimer, Msaa, RenderOptions, Renderer, ShadingMode, ShadowStats, Shadows,
-    TileSize,
+    Brdf, Culling, DebugView, GpuTimer, Msaa, RenderOptions, Renderer, ShadingMode, ShadowStats,
+    Shadows, TileSize,
 };
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
@@ -62,12 +62,18 @@ pub struct FrameArgs {
     /// device's largest texture.
     #[arg(long, default_value_t = 4096, allow_hyphen_values = true)]
     pub shadow_atlas: u32,
+    /// The shading model: pbr (glTF's metallic-roughness, lights in candela and lux; the
+    /// default for a glTF file) or phong (the default for a built-in scene).
+    #[arg(long)]
+    pub brdf: Option<Brdf>,
 }
 
 impl FrameArgs {
-    /// The render options these arguments choose, the rest at their defaults.
-    pub fn render_options(&self) -> RenderOptions {
+    /// The render options these arguments choose for the scene `spec` names, the rest at
+    /// their defaults.
+    pub fn render_options(&self, spec: &str) -> RenderOptions {
         RenderOptions {
+            brdf: self.brdf_for(spec),
             mode: self.mode,
             culling: self.culling,
             debug_view: self.view,
@@ -75,6 +81,18 @@ impl FrameArgs {
             shadow_atlas: self.shadow_atlas,
             ..Default::default()
         }
+    }
+}
+
+impl FrameArgs {
+    /// The shading model for the scene `spec` names: `--brdf`, else pbr for a glTF file (its
+    /// materials and lights are written for it) and phong for a built-in scene.
+    pub fn brdf_for(&self, spec: &str) -> Brdf {
+        self.brdf.unwrap_or(if spec.starts_with("builtin:") {
+            Brdf::Phong
+        } else {
+            Brdf::Pbr
+        })
     }
 }
 
@@ -110,13 +128,16 @@ pub fn parse_positive(s: &str) -> Result<f32, String> {
 
 /// `builtin:NAME` or a glTF file. A built-in scene gets `extra_lights` seeded random lights
 /// of ranges 2 to 6; a file gets them sized to its bounds. The count is checked against the
-/// device first (`max_lights`), so a huge one costs nothing.
+/// device first (`max_lights`), so a huge one costs nothing. Under [`Brdf::Pbr`] the lights
+/// made here (a built-in scene's own and the seeded ones) are in its units; a file's own lights
+/// are in them already.
 pub fn load_scene(
     spec: &str,
     extra_lights: usize,
     seed: u64,
     import: &ImportOptions,
     max_lights: u64,
+    brdf: Brdf,
 ) -> anyhow::Result<Scene> {
     let check = |own: usize| -> anyhow::Result<()> {
         let total = own.checked_add(extra_lights);
@@ -133,14 +154,22 @@ pub fn load_scene(
         None => gltf_import::load(Path::new(spec), import)?,
     };
     check(scene.lights.len())?;
-    add_lights(spec, &mut scene, extra_lights, seed);
+    if brdf == Brdf::Pbr && spec.starts_with("builtin:") {
+        scene.lights = scene
+            .lights
+            .iter()
+            .map(|light| light.photometric_from_phong())
+            .collect();
+    }
+    add_lights(spec, &mut scene, extra_lights, seed, brdf);
     Ok(scene)
 }
 
 /// Adds `count` seeded random lights to the scene `spec` names: ranges of 2 to 6 units for a
-/// built-in scene (what the benchmarks measure), sized to the bounds for a file.
-pub fn add_lights(spec: &str, scene: &mut Scene, count: usize, seed: u64) {
-    spread_for(spec).add(scene, count, seed);
+/// built-in scene (what the benchmarks measure), sized to the bounds for a file; in the units
+/// of `brdf`'s lights.
+pub fn add_lights(spec: &str, scene: &mut Scene, count: usize, seed: u64, brdf: Brdf) {
+    spread_for(spec).add(scene, count, seed, brdf);
 }
 
 /// How random lights spread over the scene `spec` names.

@@ -65,6 +65,12 @@ pub enum MaterialError {
     UvTransform,
     #[error("its alpha or alpha cutoff is not finite and non-negative")]
     Alpha,
+    #[error("{name} {value} must lie in 0..1")]
+    OutOfUnitRange { name: &'static str, value: f32 },
+    #[error("emission {0} must be finite and non-negative")]
+    Emissive(Vec3),
+    #[error("its occlusion strength {0} must lie in 0..1, or its occlusion map's transform is not finite")]
+    Occlusion(f32),
 }
 
 /// Why a camera was rejected.

@@ -1,10 +1,10 @@
 //! CPU reference shading in f64: the oracle the GPU passes are tested against. It mirrors
-//! shaders/lighting_equations.wgsl, the shadow lookup of shaders/shadow_lookup.wgsl (against a
+//! shaders/lighting_equations.wgsl (both shading models), the shadow lookup of shaders/shadow_lookup.wgsl (against a
 //! read-back atlas) and the tonemap of shaders/present.wgsl formula for formula.
 
 use glam::{DVec2, DVec3, DVec4};
 
-use crate::render::config::Tonemap;
+use crate::render::config::{Brdf, Tonemap};
 use crate::render::constants::SHADOW_NONE;
 use crate::render::readback::{GBufferImage, ShadowImage};
 use crate::scene::{Camera, Light, LightKind};
@@ -14,9 +14,16 @@ use crate::scene::{Camera, Light, LightKind};
 pub struct Surface {
     pub position: DVec3,
     pub normal: DVec3,
+    /// Phong's albedo, the metallic-roughness base colour.
     pub albedo: DVec3,
+    /// Phong's exponent and specular intensity, or under [`Brdf::Pbr`] the perceptual
+    /// roughness and the metalness (the G-buffer keeps either pair in the same channels).
     pub shininess: f64,
     pub specular: f64,
+    /// The ambient light that reaches the surface (0..1), multiplying the ambient term.
+    pub occlusion: f64,
+    /// Emitted radiance, added after lighting.
+    pub emissive: DVec3,
 }
 
 /// Everything but the surface that shading needs.
@@ -27,6 +34,8 @@ pub struct ShadingInputs<'a> {
     /// The camera that drew the frame: the eye, and the rays through pixel centres.
     pub camera: &'a Camera,
     pub specular_tint: bool,
+    /// The shading model.
+    pub brdf: Brdf,
     /// The frame's shadows, read back; None shades every light unshadowed.
     pub shadows: Option<&'a ShadowImage>,
 }
@@ -54,14 +63,42 @@ fn reflect(i: DVec3, n: DVec3) -> DVec3 {
     i - 2.0 * n.dot(i) * n
 }
 
-/// Direction to the light and attenuation at `position`; `None` where the light adds nothing.
-fn incidence(light: &Light, position: DVec3) -> Option<(DVec3, f64)> {
+/// KHR_lights_punctual's falloff `max(min(1 - (d/r)^4, 1), 0) / d^2`, zero at and beyond the
+/// range.
+pub fn punctual_falloff(distance_sq: f64, range: f64) -> f64 {
+    let range_sq = range * range;
+    if distance_sq >= range_sq {
+        return 0.0;
+    }
+    let x = distance_sq / range_sq;
+    (1.0 - x * x) / distance_sq
+}
+
+/// KHR_lights_punctual's spot cone `t^2`, zero at and outside the outer cone.
+pub fn punctual_cone(cos_angle: f64, cos_outer: f64, cos_inner: f64) -> f64 {
+    if cos_angle <= cos_outer {
+        return 0.0;
+    }
+    let t = ((cos_angle - cos_outer) / (cos_inner - cos_outer).max(1e-6)).clamp(0.0, 1.0);
+    t * t
+}
+
+/// Direction to the light and attenuation at `position` under `brdf`'s falloff and cone;
+/// `None` where the light adds nothing.
+fn incidence(light: &Light, position: DVec3, brdf: Brdf) -> Option<(DVec3, f64)> {
+    let (falloff, cone): (fn(f64, f64) -> f64, fn(f64, f64, f64) -> f64) = match brdf {
+        Brdf::Phong => (distance_attenuation, cone_attenuation),
+        Brdf::Pbr => (punctual_falloff, punctual_cone),
+    };
     match light.kind {
         LightKind::Directional { direction } => Some((-direction.as_dvec3().normalize(), 1.0)),
         LightKind::Point { position: q, range } => {
             let d = q.as_dvec3() - position;
-            let attenuation = distance_attenuation(d.length_squared(), f64::from(range));
-            (attenuation > 0.0 && d.length_squared() > 0.0).then(|| (d.normalize(), attenuation))
+            if d.length_squared() <= 0.0 {
+                return None;
+            }
+            let attenuation = falloff(d.length_squared(), f64::from(range));
+            (attenuation > 0.0).then(|| (d.normalize(), attenuation))
         }
         LightKind::Spot {
             position: q,
@@ -71,21 +108,65 @@ fn incidence(light: &Light, position: DVec3) -> Option<(DVec3, f64)> {
             outer_angle,
         } => {
             let d = q.as_dvec3() - position;
+            if d.length_squared() <= 0.0 {
+                return None;
+            }
             let l = d.normalize();
-            let attenuation = distance_attenuation(d.length_squared(), f64::from(range))
-                * cone_attenuation(
+            let attenuation = falloff(d.length_squared(), f64::from(range))
+                * cone(
                     (-l).dot(direction.as_dvec3().normalize()),
                     f64::from(outer_angle).cos(),
                     f64::from(inner_angle).cos(),
                 );
-            (attenuation > 0.0 && d.length_squared() > 0.0).then_some((l, attenuation))
+            (attenuation > 0.0).then_some((l, attenuation))
         }
     }
 }
 
+/// One light's reflected radiance on a surface seen from `eye` under the inputs' model.
+pub fn light_contribution(light: &Light, s: &Surface, inputs: &ShadingInputs) -> DVec3 {
+    match inputs.brdf {
+        Brdf::Phong => phong_light(light, s, inputs.eye(), inputs.specular_tint),
+        Brdf::Pbr => metallic_roughness_light(light, s, inputs.eye()),
+    }
+}
+
+/// glTF 2.0's metallic-roughness BRDF (Appendix B) for one light, `s.shininess` the perceptual
+/// roughness and `s.specular` the metalness: `(diffuse + specular) * radiance * n.l`.
+pub fn metallic_roughness_light(light: &Light, s: &Surface, eye: DVec3) -> DVec3 {
+    let Some((l, attenuation)) = incidence(light, s.position, Brdf::Pbr) else {
+        return DVec3::ZERO;
+    };
+    let n = s.normal;
+    let n_dot_l = n.dot(l);
+    if n_dot_l <= 0.0 {
+        return DVec3::ZERO;
+    }
+    let (roughness, metallic) = (s.shininess, s.specular);
+    let v = (eye - s.position).normalize();
+    let h = (l + v).normalize();
+    let n_dot_v = n.dot(v).clamp(0.0, 1.0);
+    let n_dot_h = n.dot(h).clamp(0.0, 1.0);
+    let v_dot_h = v.dot(h).clamp(0.0, 1.0);
+    let n_dot_l = n_dot_l.min(1.0);
+    let a = roughness * roughness;
+    let a2 = a * a;
+    let f0 = DVec3::splat(0.04).lerp(s.albedo, metallic);
+    let fresnel = f0 + (DVec3::ONE - f0) * (1.0 - v_dot_h).powi(5);
+    let ggx_v = n_dot_l * (n_dot_v * n_dot_v * (1.0 - a2) + a2).sqrt();
+    let ggx_l = n_dot_v * (n_dot_l * n_dot_l * (1.0 - a2) + a2).sqrt();
+    let visibility = 0.5 / (ggx_v + ggx_l);
+    let f = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+    let distribution = a2 / (std::f64::consts::PI * f * f);
+    let diffuse = (DVec3::ONE - fresnel) * s.albedo * (1.0 - metallic) / std::f64::consts::PI;
+    let specular = fresnel * (distribution * visibility);
+    let radiance = light.color.as_dvec3() * f64::from(light.intensity) * attenuation;
+    (diffuse + specular) * radiance * n_dot_l
+}
+
 /// Lambert diffuse + Phong specular of one light on a surface seen from `eye`.
-pub fn light_contribution(light: &Light, s: &Surface, eye: DVec3, specular_tint: bool) -> DVec3 {
-    let Some((l, attenuation)) = incidence(light, s.position) else {
+pub fn phong_light(light: &Light, s: &Surface, eye: DVec3, specular_tint: bool) -> DVec3 {
+    let Some((l, attenuation)) = incidence(light, s.position, Brdf::Phong) else {
         return DVec3::ZERO;
     };
     let n_dot_l = s.normal.dot(l);
@@ -109,20 +190,33 @@ pub fn light_contribution(light: &Light, s: &Surface, eye: DVec3, specular_tint:
 }
 
 /// Whether a light adds anything at all to this surface point (the "truly reaches" count of
-/// the culling-tightness measure).
+/// the culling-tightness measure). Both models reach the same points: inside the range and, for
+/// a spot, its outer cone.
 pub fn light_reaches(light: &Light, position: DVec3) -> bool {
-    incidence(light, position).is_some()
+    incidence(light, position, Brdf::Phong).is_some()
 }
 
-/// Linear HDR colour of a surface: ambient plus every light, each past its shadow.
+/// The ambient light a surface reflects: `ambient * albedo` (Phong) or
+/// `ambient * mix(base, 0, metallic)` (metallic-roughness), times the occlusion.
+pub fn ambient_term(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
+    let reflected = match inputs.brdf {
+        Brdf::Phong => s.albedo,
+        Brdf::Pbr => s.albedo * (1.0 - s.specular),
+    };
+    inputs.ambient * reflected * s.occlusion
+}
+
+/// Linear HDR colour of a surface: ambient plus every light, each past its shadow, plus the
+/// emission.
 pub fn shade(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
-    inputs.ambient * s.albedo
+    ambient_term(s, inputs)
+        + s.emissive
         + inputs
             .lights
             .iter()
             .enumerate()
             .map(|(i, light)| {
-                let c = light_contribution(light, s, inputs.eye(), inputs.specular_tint);
+                let c = light_contribution(light, s, inputs);
                 match inputs.shadows {
                     Some(shadows) if c != DVec3::ZERO => {
                         c * shadow_visibility(shadows, i, light, s)
@@ -147,7 +241,7 @@ pub fn shadow_slack(s: &Surface, inputs: &ShadingInputs) -> DVec3 {
         .iter()
         .enumerate()
         .map(|(i, light)| {
-            let c = light_contribution(light, s, inputs.eye(), inputs.specular_tint);
+            let c = light_contribution(light, s, inputs);
             let v = if c == DVec3::ZERO {
                 1.0
             } else {
@@ -286,6 +380,7 @@ impl GBufferImage {
         }
         let n = self.normal[index];
         let a = self.albedo[index];
+        let e = self.emission[index];
         let v = |c: [f32; 4]| DVec3::new(c[0].into(), c[1].into(), c[2].into());
         Some(Surface {
             position: v(p),
@@ -293,6 +388,8 @@ impl GBufferImage {
             albedo: v(a),
             shininess: a[3].into(),
             specular: n[3].into(),
+            occlusion: e[3].into(),
+            emissive: v(e),
         })
     }
 

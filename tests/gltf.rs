@@ -7,12 +7,13 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{f16_ulps, gpu, mode, render};
+use common::{f16_ulps, gpu, render};
 use glam::{DVec3, Vec3};
 use tilelight::error::{GltfError, MeshError};
 use tilelight::reference::{self, ShadingInputs};
-use tilelight::render::{RenderOptions, ShadingMode, TileSize};
+use tilelight::render::{Brdf, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
+use tilelight::scene::stage::LightSpread;
 use tilelight::scene::{generated, LightKind};
 use tilelight::{Error, Light};
 
@@ -370,38 +371,48 @@ fn khr_lights_match_the_same_lights_built_through_the_api() {
 fn an_imported_scene_agrees_with_the_cpu_reference() {
     let scene = load(&asset("showcase.glb")).unwrap();
     assert_eq!(scene.lights.len(), 3);
-    let frame = render(
-        &gpu(),
-        &scene,
-        200,
-        120,
-        TileSize::Px16,
-        &RenderOptions::default(),
-    );
-    let inputs = ShadingInputs {
-        lights: &scene.lights,
-        ambient: scene.ambient.as_dvec3(),
-        camera: &scene.camera,
-        specular_tint: false,
-        shadows: frame.shadows.as_ref(),
-    };
-    let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
-    for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
-        let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
-        // The file's lights cast shadows: partly lit lookups add their filter's slack.
-        let slack = frame
-            .gbuffer
-            .centre_surface(i, &scene.camera)
-            .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
-        let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
-        let error = ((got - *want).abs() / bound).max_element();
-        assert!(
-            error <= 1.0,
-            "pixel {i}: GPU {got}, CPU {want} ({error:.2} times the bound)"
-        );
+    for brdf in Brdf::ALL {
+        let options = RenderOptions {
+            brdf,
+            ..Default::default()
+        };
+        let frame = render(&gpu(), &scene, 200, 120, TileSize::Px16, &options);
+        let inputs = ShadingInputs {
+            lights: &scene.lights,
+            ambient: scene.ambient.as_dvec3(),
+            camera: &scene.camera,
+            specular_tint: false,
+            brdf,
+            shadows: frame.shadows.as_ref(),
+        };
+        let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
+        for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
+            let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+            // The file's lights cast shadows: partly lit lookups add their filter's slack.
+            let slack = frame
+                .gbuffer
+                .centre_surface(i, &scene.camera)
+                .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
+            let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
+            let error = ((got - *want).abs() / bound).max_element();
+            assert!(
+                error <= 1.0,
+                "{}: pixel {i}: GPU {got}, CPU {want} ({error:.2} times the bound)",
+                brdf.name()
+            );
+        }
+        // The material channels: the spheres' extras set shininess 64 under Phong; the gold
+        // sphere is a metal of roughness 0.3 under metallic-roughness.
+        match brdf {
+            Brdf::Phong => assert!(frame.gbuffer.albedo.iter().any(|a| a[3] == 64.0)),
+            Brdf::Pbr => assert!(frame
+                .gbuffer
+                .normal
+                .iter()
+                .zip(&frame.gbuffer.albedo)
+                .any(|(n, a)| n[3] == 1.0 && (a[3] - 0.3).abs() < 1e-3)),
+        }
     }
-    // The spheres' extras set shininess 64.
-    assert!(frame.gbuffer.albedo.iter().any(|a| a[3] == 64.0));
 }
 
 #[test]
@@ -409,15 +420,21 @@ fn bundled_assets_render_alike_tiled_and_brute_force() {
     let gpu = gpu();
     for name in ["colonnade.gltf", "showcase.glb"] {
         let mut scene = load(&asset(name)).unwrap();
-        // Many-light work: random lights inside the bounds on top of the file's own.
-        generated::add_random_lights(&mut scene, 300, 7);
+        // Many-light work: random lights inside the bounds on top of the file's own, shaded
+        // with the files' own model.
+        LightSpread::Benchmark.add(&mut scene, 300, 7, Brdf::Pbr);
+        let shade = |mode| RenderOptions {
+            mode,
+            brdf: Brdf::Pbr,
+            ..Default::default()
+        };
         let tiled = render(
             &gpu,
             &scene,
             197,
             111,
             TileSize::Px16,
-            &mode(ShadingMode::Tiled),
+            &shade(ShadingMode::Tiled),
         );
         let brute = render(
             &gpu,
@@ -425,7 +442,7 @@ fn bundled_assets_render_alike_tiled_and_brute_force() {
             197,
             111,
             TileSize::Px16,
-            &mode(ShadingMode::BruteForce),
+            &shade(ShadingMode::BruteForce),
         );
         assert!(
             tiled.hdr.bits == brute.hdr.bits,

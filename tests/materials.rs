@@ -13,11 +13,10 @@ use common::golden::check;
 use common::{gpu, render};
 use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 use tilelight::reference::{self, ShadingInputs};
-use tilelight::render::{RenderOptions, ShadingMode, TileSize};
+use tilelight::render::{Brdf, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
 use tilelight::scene::{
-    AlphaMode, BaseColorTexture, LightKind, Material, Mesh, NormalTexture, SamplerDesc,
-    TextureImage,
+    AlphaMode, LightKind, Material, MaterialTexture, Mesh, NormalTexture, SamplerDesc, TextureImage,
 };
 use tilelight::{Camera, Light, Scene};
 
@@ -146,6 +145,7 @@ fn the_fixture_lights_as_the_cpu_says_and_alike_tiled_and_brute_force() {
             ambient: scene.ambient.as_dvec3(),
             camera: &scene.camera,
             specular_tint: false,
+            brdf: Brdf::Phong,
             shadows: tiled.shadows.as_ref(),
         };
         let expected = reference::shade_gbuffer(&tiled.gbuffer, &inputs);
@@ -387,7 +387,7 @@ fn the_alpha_cutoff_drops_fragments_just_below_it_and_keeps_those_just_above() {
                     [255, 255, 255, (alpha * 255.0).round() as u8],
                     true,
                 ));
-                BaseColorTexture {
+                MaterialTexture {
                     texture: scene.textures.len() - 1,
                     sampler: SamplerDesc::default(),
                     texcoord: 0,

@@ -7,7 +7,7 @@ use std::f32::consts::FRAC_PI_2;
 
 use common::{config, gpu, linear_to_srgb, render_at, save_for_review, srgb_to_linear};
 use glam::{DVec3, Mat4, Quat, Vec3};
-use tilelight::render::{Culling, DebugView, Msaa, RenderOptions, ShadingMode, TileSize};
+use tilelight::render::{Brdf, Culling, DebugView, Msaa, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::{Material, Mesh};
 use tilelight::{Camera, Light, Scene};
 
@@ -554,8 +554,14 @@ fn four_samples_halve_the_edge_error_against_a_supersampled_reference() {
     )
     .expect("the bundled colonnade");
     let (w, h, scale) = (200, 112, 4);
-    for (name, scene) in [("colonnade", colonnade), ("thin bars", thin_bars())] {
-        let options = RenderOptions::default();
+    for (name, scene, brdf) in [
+        ("colonnade", colonnade, Brdf::Pbr),
+        ("thin bars", thin_bars(), Brdf::Phong),
+    ] {
+        let options = RenderOptions {
+            brdf,
+            ..Default::default()
+        };
         let at = |w, h, msaa| render_at(&gpu, &scene, config(w, h, TileSize::Px16, msaa), &options);
         let big = at(w * scale, h * scale, Msaa::X1);
         let (one, edges) = edge_error(&at(w, h, Msaa::X1).image, &big, scale);
@@ -595,7 +601,8 @@ fn a_gbuffer_larger_than_one_binding_reads_back_whole() {
         &RenderOptions::default(),
     );
     let g = &frame.gbuffer;
-    let bytes = g.position.len() as u64 * 64;
+    // Five vec4s a sample (gbuffer_readback.wgsl).
+    let bytes = g.position.len() as u64 * 80;
     assert!(
         bytes > gpu.device.limits().max_storage_buffer_binding_size,
         "{bytes} bytes fit one binding"

@@ -6,7 +6,7 @@ mod common;
 use common::{config, gpu, render, render_at, save_for_review};
 use glam::{DVec3, Vec3};
 use tilelight::reference::{self, ShadingInputs};
-use tilelight::render::{Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
+use tilelight::render::{Brdf, Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
 use tilelight::scene::generated;
 use tilelight::{Light, Scene};
 
@@ -78,6 +78,7 @@ fn lighting_pass_matches_cpu_reference() {
                 ambient: scene.ambient.as_dvec3(),
                 camera: &scene.camera,
                 specular_tint,
+                brdf: Brdf::Phong,
                 shadows: frame.shadows.as_ref(),
             };
             let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
@@ -139,6 +140,7 @@ fn lighting_pass_at_four_samples_matches_cpu_reference() {
             ambient: scene.ambient.as_dvec3(),
             camera: &scene.camera,
             specular_tint: false,
+            brdf: Brdf::Phong,
             shadows: frame.shadows.as_ref(),
         };
         let edges: Vec<bool> = frame.hdr.pixels().map(|p| p[3] == 4.0).collect();
@@ -261,6 +263,7 @@ fn shadowed_lights_match_the_cpu_reference_lookup() {
             ambient: scene.ambient.as_dvec3(),
             camera: &scene.camera,
             specular_tint: false,
+            brdf: Brdf::Phong,
             shadows: Some(shadows),
         };
         let (mut hard, mut soft, mut blocked) = (0, 0, 0);
@@ -282,7 +285,7 @@ fn shadowed_lights_match_the_cpu_reference_lookup() {
             let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
             let slack = reference::shadow_slack(&s, &inputs);
             for (k, light) in scene.lights.iter().enumerate().take(5) {
-                let c = reference::light_contribution(light, &s, inputs.eye(), false);
+                let c = reference::light_contribution(light, &s, &inputs);
                 let v = reference::shadow_visibility(shadows, k, light, &s);
                 blocked += usize::from(c != DVec3::ZERO && v == 0.0);
             }

@@ -117,7 +117,7 @@ fn rust_structs_match_wgsl_layouts() {
             cluster_depth_scale,
             far,
             first_shadowed,
-            _pad0,
+            brdf,
             _pad1,
             _pad2,
         ]
@@ -169,8 +169,16 @@ fn rust_structs_match_wgsl_layouts() {
                 normal_uv_row1,
                 base_alpha,
                 has_normal_map,
-                _pad0,
-                _pad1,
+                metallic,
+                roughness,
+                emissive,
+                occlusion_strength,
+                metallic_roughness_uv_row0,
+                metallic_roughness_uv_row1,
+                occlusion_uv_row0,
+                occlusion_uv_row1,
+                emissive_uv_row0,
+                emissive_uv_row1,
             ]
         ),
         "MaterialData"

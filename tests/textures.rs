@@ -11,7 +11,7 @@ use tilelight::gpu::GpuContext;
 use tilelight::render::mipmaps::level_count;
 use tilelight::render::readback::read_texture_level;
 use tilelight::render::{Msaa, RenderOptions, RendererConfig, TileSize, OFFSCREEN_FORMAT};
-use tilelight::scene::{BaseColorTexture, Material, Mesh, MipFilter, SamplerDesc, TextureImage};
+use tilelight::scene::{Material, MaterialTexture, Mesh, MipFilter, SamplerDesc, TextureImage};
 use tilelight::{Camera, GpuScene, Renderer, Scene};
 
 /// The next level of an RGBA8 sRGB image: each texel the linear-space mean of the 2x2 above.
@@ -58,7 +58,7 @@ fn textured_scene(image: TextureImage, sampler: SamplerDesc) -> Scene {
     let floor = scene.add_mesh(floor);
     let material = scene.add_material(Material {
         base_color: Vec3::ONE,
-        base_color_texture: Some(BaseColorTexture {
+        base_color_texture: Some(MaterialTexture {
             texture: 0,
             sampler,
             texcoord: 0,

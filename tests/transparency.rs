@@ -14,7 +14,9 @@ use tilelight::gpu::GpuContext;
 use tilelight::reference::{self, ShadingInputs, Surface};
 use tilelight::render::constants::heat_colour;
 use tilelight::render::constants::{CLUSTER_SLICES, CLUSTER_TILE};
-use tilelight::render::{Culling, DebugView, Msaa, RenderOptions, Renderer, ShadingMode, TileSize};
+use tilelight::render::{
+    Brdf, Culling, DebugView, Msaa, RenderOptions, Renderer, ShadingMode, TileSize,
+};
 use tilelight::scene::generated;
 use tilelight::scene::gltf_import::{self, ImportOptions};
 use tilelight::scene::{AlphaMode, Material};
@@ -149,6 +151,7 @@ fn composite_reference(frame: &Frame, scene: &Scene, panes: &[(f32, usize)]) -> 
         ambient: scene.ambient.as_dvec3(),
         camera: &scene.camera,
         specular_tint: RenderOptions::default().specular_tint,
+        brdf: Brdf::Phong,
         shadows: frame.shadows.as_ref(),
     };
     let behind = reference::shade_gbuffer(&frame.gbuffer, &inputs);
@@ -170,6 +173,8 @@ fn composite_reference(frame: &Frame, scene: &Scene, panes: &[(f32, usize)]) -> 
                     albedo: m.base_color.as_dvec3(),
                     shininess: m.shininess.into(),
                     specular: m.specular.into(),
+                    occlusion: 1.0,
+                    emissive: DVec3::ZERO,
                 };
                 let alpha = f64::from(m.base_alpha);
                 colour = reference::shade(&surface, &inputs) * alpha + colour * (1.0 - alpha);

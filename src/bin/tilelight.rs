@@ -10,7 +10,8 @@ use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    max_lights, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap, OFFSCREEN_FORMAT,
+    max_lights, Brdf, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
+    OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
 use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
@@ -170,7 +171,16 @@ fn main() -> ExitCode {
     }
 }
 
+/// What the arguments name: the glTF file, or the built-in scene (`builtin:grid` by default).
+fn scene_spec(args: &RenderArgs) -> String {
+    match &args.file {
+        Some(file) => file.to_string_lossy().into_owned(),
+        None => args.scene.clone().unwrap_or_else(|| "builtin:grid".into()),
+    }
+}
+
 fn scene_for(args: &RenderArgs, max_lights: u64) -> anyhow::Result<Scene> {
+    let brdf = args.frame.brdf_for(&scene_spec(args));
     if let Some(file) = &args.file {
         let import = ImportOptions {
             camera: args.camera,
@@ -184,10 +194,14 @@ fn scene_for(args: &RenderArgs, max_lights: u64) -> anyhow::Result<Scene> {
             args.frame.seed,
             &import,
             max_lights,
+            brdf,
         )?;
         if scene.lights.is_empty() && !args.no_default_lights {
             if let Some((lights, ambient)) = generated::default_rig(&scene) {
-                scene.lights = lights;
+                scene.lights = match brdf {
+                    Brdf::Phong => lights,
+                    Brdf::Pbr => lights.iter().map(|l| l.photometric_from_phong()).collect(),
+                };
                 scene.ambient = ambient;
                 eprintln!(
                     "note: {} has no lights: added a key and a fill light and an ambient of \
@@ -219,6 +233,7 @@ fn scene_for(args: &RenderArgs, max_lights: u64) -> anyhow::Result<Scene> {
         args.frame.seed,
         &ImportOptions::default(),
         max_lights,
+        brdf,
     )
 }
 
@@ -256,7 +271,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         exposure: args.exposure,
         specular_tint: args.specular_tint,
         show_lights: args.show_lights,
-        ..args.frame.render_options()
+        ..args.frame.render_options(&scene_spec(args))
     };
     let mut timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
 

@@ -225,6 +225,35 @@ impl Tonemap {
     }
 }
 
+/// The shading model: how a surface reflects a light and what a light's intensity means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Brdf {
+    /// Lambert diffuse + Phong specular (shininess, specular intensity), lights as multipliers
+    /// windowed by `(1 - d^2/r^2)^2`: the model the built-in scenes and benchmarks are made for.
+    #[default]
+    Phong,
+    /// glTF 2.0's metallic-roughness BRDF (its Appendix B: GGX, height-correlated Smith,
+    /// Schlick Fresnel), lights in KHR_lights_punctual's units (candela, lux) with its
+    /// inverse-square falloff: what glTF files are made for.
+    Pbr,
+}
+
+impl Brdf {
+    pub const ALL: [Self; 2] = [Self::Phong, Self::Pbr];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Phong => "phong",
+            Self::Pbr => "pbr",
+        }
+    }
+
+    /// The number the shaders switch on (`BRDF_*`).
+    pub fn shader_id(self) -> u32 {
+        self as u32
+    }
+}
+
 /// What the present pass shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DebugView {
@@ -355,7 +384,7 @@ macro_rules! from_name {
         }
     )*};
 }
-from_name!(ShadingMode: "mode", Culling: "culling", Tonemap: "tonemap", DebugView: "view", Msaa: "msaa");
+from_name!(ShadingMode: "mode", Culling: "culling", Tonemap: "tonemap", DebugView: "view", Msaa: "msaa", Brdf: "brdf");
 
 /// Per-frame choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -380,6 +409,9 @@ pub struct RenderOptions {
     /// [`crate::Error::ExceedsDevice`]). The atlas (4 bytes a texel) is made at the first
     /// frame that casts a shadow.
     pub shadow_atlas: u32,
+    /// The shading model. Phong by default; a glTF file's materials and lights are written
+    /// for [`Brdf::Pbr`].
+    pub brdf: Brdf,
 }
 
 impl RenderOptions {
@@ -415,6 +447,7 @@ impl Default for RenderOptions {
             show_lights: false,
             shadows: Shadows::Marked,
             shadow_atlas: 4096,
+            brdf: Brdf::Phong,
         }
     }
 }
@@ -439,6 +472,9 @@ mod tests {
         }
         for msaa in Msaa::ALL {
             assert_eq!(msaa.name().parse(), Ok(msaa));
+        }
+        for brdf in Brdf::ALL {
+            assert_eq!(brdf.name().parse(), Ok(brdf));
         }
         assert_eq!("32".parse(), Ok(TileSize::Px32));
         assert_eq!(

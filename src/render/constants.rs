@@ -39,8 +39,8 @@ pub const BINNING_GROUP_SIZE: u32 = 64;
 pub const READBACK_GROUP_SIZE: u32 = 8;
 
 /// The vec4s a G-buffer sample takes in the readback's copy (`READBACK_VEC4S_PER_SAMPLE`):
-/// world position, normal, albedo, surface depth.
-pub const READBACK_VEC4S_PER_SAMPLE: u32 = 4;
+/// world position, normal, albedo, surface depth, emission.
+pub const READBACK_VEC4S_PER_SAMPLE: u32 = 5;
 
 /// Words at the head of a tile's statistics, before its per-cell counts
 /// (`TILE_STATS_HEADER_WORDS`): the length of the tile's list, bit 31 set when the tile has

@@ -111,6 +111,7 @@ impl GBufferReadback {
             position: vec![[0.0; 4]; records],
             normal: vec![[0.0; 4]; records],
             albedo: vec![[0.0; 4]; records],
+            emission: vec![[0.0; 4]; records],
             surface_depth: vec![0.0; records],
         };
         for first in (0..height).step_by(band_rows) {
@@ -128,6 +129,7 @@ impl GBufferReadback {
                 image.normal[to] = record[1];
                 image.albedo[to] = record[2];
                 image.surface_depth[to] = record[3][0];
+                image.emission[to] = record[4];
             }
         }
         Ok(image)

@@ -49,7 +49,8 @@ pub struct FrameUniforms {
     /// The lighting order: lights from this index on have shadow views this frame, those
     /// before it none (the light count in a frame without shadow views).
     pub first_shadowed: u32,
-    pub _pad0: u32,
+    /// The shading model's `BRDF_*` number.
+    pub brdf: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
@@ -106,7 +107,7 @@ impl FrameUniforms {
             cluster_depth_scale: CLUSTER_SLICES as f32 / (camera.far / camera.near).log2(),
             far: camera.far,
             first_shadowed: lights,
-            _pad0: 0,
+            brdf: options.brdf.shader_id(),
             _pad1: 0,
             _pad2: 0,
         }
@@ -118,7 +119,7 @@ const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 288);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<GpuShadowView>() == 96);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
-const _: () = assert!(std::mem::size_of::<MaterialData>() == 112);
+const _: () = assert!(std::mem::size_of::<MaterialData>() == 224);
 const _: () = assert!(std::mem::size_of::<Vertex>() == 64);
 
 /// Bytes of light data per light on the GPU.
@@ -250,8 +251,18 @@ pub struct MaterialData {
     pub normal_uv_row1: [f32; 4],
     pub base_alpha: f32,
     pub has_normal_map: u32,
-    pub _pad0: u32,
-    pub _pad1: u32,
+    pub metallic: f32,
+    pub roughness: f32,
+    /// Emitted radiance (the texture multiplies it).
+    pub emissive: [f32; 3],
+    pub occlusion_strength: f32,
+    /// The UV transforms of the metallic-roughness, occlusion and emissive maps.
+    pub metallic_roughness_uv_row0: [f32; 4],
+    pub metallic_roughness_uv_row1: [f32; 4],
+    pub occlusion_uv_row0: [f32; 4],
+    pub occlusion_uv_row1: [f32; 4],
+    pub emissive_uv_row0: [f32; 4],
+    pub emissive_uv_row1: [f32; 4],
 }
 
 impl From<&Material> for MaterialData {
@@ -263,6 +274,12 @@ impl From<&Material> for MaterialData {
         let [uv_row0, uv_row1] = rows(material.base_color_texture.as_ref().map(|t| t.transform));
         let [normal_uv_row0, normal_uv_row1] =
             rows(material.normal_texture.as_ref().map(|t| t.transform));
+        let map_rows = |t: Option<&crate::scene::MaterialTexture>| rows(t.map(|t| t.transform));
+        let [metallic_roughness_uv_row0, metallic_roughness_uv_row1] =
+            map_rows(material.metallic_roughness_texture.as_ref());
+        let occlusion = material.occlusion_texture.as_ref();
+        let [occlusion_uv_row0, occlusion_uv_row1] = map_rows(occlusion.map(|t| &t.texture));
+        let [emissive_uv_row0, emissive_uv_row1] = map_rows(material.emissive_texture.as_ref());
         Self {
             base_color: material.base_color.to_array(),
             shininess: material.shininess,
@@ -279,8 +296,17 @@ impl From<&Material> for MaterialData {
             normal_uv_row1,
             base_alpha: material.base_alpha,
             has_normal_map: u32::from(material.normal_texture.is_some()),
-            _pad0: 0,
-            _pad1: 0,
+            metallic: material.metallic,
+            roughness: material.roughness,
+            emissive: material.emissive.to_array(),
+            // Without a map the stand-in reads 1, which no strength changes.
+            occlusion_strength: occlusion.map_or(0.0, |t| t.strength),
+            metallic_roughness_uv_row0,
+            metallic_roughness_uv_row1,
+            occlusion_uv_row0,
+            occlusion_uv_row1,
+            emissive_uv_row0,
+            emissive_uv_row1,
         }
     }
 }

@@ -116,15 +116,25 @@ impl GpuScene {
             .iter()
             .map(|material| {
                 let bound = textures.for_material(device, material);
+                let entries: Vec<wgpu::BindGroupEntry> = bound
+                    .maps
+                    .iter()
+                    .flat_map(|(view, sampler)| {
+                        [
+                            wgpu::BindingResource::TextureView(view),
+                            wgpu::BindingResource::Sampler(sampler),
+                        ]
+                    })
+                    .enumerate()
+                    .map(|(binding, resource)| wgpu::BindGroupEntry {
+                        binding: binding as u32,
+                        resource,
+                    })
+                    .collect();
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("GpuScene::material"),
                     layout: &layouts.material,
-                    entries: &entries([
-                        wgpu::BindingResource::TextureView(bound.base_color.0),
-                        wgpu::BindingResource::Sampler(&bound.base_color.1),
-                        wgpu::BindingResource::TextureView(bound.normal.0),
-                        wgpu::BindingResource::Sampler(&bound.normal.1),
-                    ]),
+                    entries: &entries,
                 })
             })
             .collect();

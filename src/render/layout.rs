@@ -74,13 +74,17 @@ pub(crate) fn entries<'a, const N: usize>(
     })
 }
 
+/// The maps a material binds, each a texture and its sampler (bindings 2k and 2k + 1 of the
+/// material group): base colour, normal, metallic-roughness, occlusion and emission.
+pub(crate) const MATERIAL_MAPS: usize = 5;
+
 /// The layouts of what an uploaded scene binds: the passes' pipelines are built on them, and
 /// a `GpuScene` makes its bind groups from them.
 pub struct SceneLayouts {
     /// G-buffer and transparent group 1: instance and material records.
     pub(crate) instances: wgpu::BindGroupLayout,
-    /// G-buffer and transparent group 2: a material's base-colour texture and normal map,
-    /// with their samplers.
+    /// G-buffer and transparent group 2: a material's base-colour texture, normal map,
+    /// metallic-roughness, occlusion and emissive maps, each with its sampler.
     pub(crate) material: wgpu::BindGroupLayout,
 }
 
@@ -94,12 +98,14 @@ impl SceneLayouts {
             }),
             material: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("SceneLayouts::material"),
-                entries: &[
-                    texture_entry(0, wgpu::ShaderStages::FRAGMENT, true),
-                    sampler_entry(1),
-                    texture_entry(2, wgpu::ShaderStages::FRAGMENT, true),
-                    sampler_entry(3),
-                ],
+                entries: &std::array::from_fn::<_, { 2 * MATERIAL_MAPS }, _>(|binding| {
+                    let binding = binding as u32;
+                    if binding % 2 == 0 {
+                        texture_entry(binding, wgpu::ShaderStages::FRAGMENT, true)
+                    } else {
+                        sampler_entry(binding)
+                    }
+                }),
             }),
         }
     }

@@ -38,7 +38,7 @@ use crate::scene::{Camera, Scene};
 pub use binning::{BinningMasks, BinningPass, CoarseMasks};
 pub use clusters::{ClusterData, ClusterLists, ClusterPass};
 pub use config::{
-    Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows, TileSize,
+    Brdf, Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows, TileSize,
     Tonemap,
 };
 pub use constants::CELL_SIZE;

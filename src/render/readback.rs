@@ -124,10 +124,12 @@ pub struct GBufferImage {
     pub samples: u32,
     /// World position rebuilt from depth, and a geometry flag (w > 0 where there is geometry).
     pub position: Vec<[f32; 4]>,
-    /// Normal and specular intensity.
+    /// Normal and specular intensity (metalness under the metallic-roughness model).
     pub normal: Vec<[f32; 4]>,
-    /// Linear albedo and shininess.
+    /// Linear albedo and shininess (perceptual roughness under the metallic-roughness model).
     pub albedo: Vec<[f32; 4]>,
+    /// Emitted radiance and ambient occlusion.
+    pub emission: Vec<[f32; 4]>,
     /// The view depth of the surface's plane at the pixel centre: where a pixel of one surface
     /// is shaded, and what the edge test compares.
     pub surface_depth: Vec<f32>,

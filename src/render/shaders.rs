@@ -2,7 +2,7 @@
 //! `constants.rs` and the enums' shader ids), its variant's switches and the shared files it
 //! needs. WGSL has no includes, so modules are assembled by concatenation.
 
-use crate::render::config::{Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
+use crate::render::config::{Brdf, Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
 use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_GROUP_SIZE, CLUSTER_SLICES, CLUSTER_TILE, HEAT_STOPS,
     LIGHTING_GROUP_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
@@ -401,6 +401,10 @@ fn shared_numbers() -> Vec<SharedNumber> {
     for tonemap in Tonemap::ALL {
         let name = format!("TONEMAP_{}", tonemap.name().to_uppercase());
         numbers.push(number(name, tonemap.shader_id()));
+    }
+    for brdf in Brdf::ALL {
+        let name = format!("BRDF_{}", brdf.name().to_uppercase());
+        numbers.push(number(name, brdf.shader_id()));
     }
     for view in DebugView::ALL {
         let name = format!("VIEW_{}", view.name().to_uppercase());

@@ -18,7 +18,7 @@ pub struct GBufferPlane {
 /// order) and the WGSL declarations (emitted by the shader prefix) are made from. Depth comes
 /// first (the depth attachment); the colour planes follow at locations 0, 1, ... of the
 /// G-buffer pass's output (`GBufferOutput` in gbuffer.wgsl).
-pub const GBUFFER_PLANES: [GBufferPlane; 4] = [
+pub const GBUFFER_PLANES: [GBufferPlane; 5] = [
     // Depth, from which the shaders reconstruct each sample's world position (the inverse
     // view-projection of the sample's point in the pixel at that depth); 1.0, the clear
     // value, marks background. 32-bit float: positions need more than 16 or 24 bits give.
@@ -26,12 +26,13 @@ pub const GBUFFER_PLANES: [GBufferPlane; 4] = [
         name: "depth",
         format: wgpu::TextureFormat::Depth32Float,
     },
-    // Unit normal (xyz) and specular intensity (w).
+    // Unit normal (xyz) and Phong's specular intensity or the metallic-roughness metalness (w).
     GBufferPlane {
         name: "normal",
         format: wgpu::TextureFormat::Rgba16Float,
     },
-    // Linear albedo (rgb) and Phong shininess (a); 16-bit floats hold shininess up to 65504.
+    // Linear albedo or base colour (rgb), and Phong's shininess or the perceptual roughness (a);
+    // 16-bit floats hold shininess up to 65504 and roughness to 2^-11 near 1.
     GBufferPlane {
         name: "albedo",
         format: wgpu::TextureFormat::Rgba16Float,
@@ -41,6 +42,13 @@ pub const GBUFFER_PLANES: [GBufferPlane; 4] = [
     GBufferPlane {
         name: "surface",
         format: wgpu::TextureFormat::R32Float,
+    },
+    // Emitted radiance (rgb, HDR: a float format, and WebGPU renders no 4-byte float RGB
+    // format without an optional feature) and ambient occlusion (a). With the planes above,
+    // 28 of the 32 bytes a sample WebGPU allows its colour attachments.
+    GBufferPlane {
+        name: "emission",
+        format: wgpu::TextureFormat::Rgba16Float,
     },
 ];
 

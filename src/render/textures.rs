@@ -2,27 +2,29 @@
 //! the mipmap pass), the 1x1 stand-ins of materials without a texture, and the samplers glTF's
 //! sampler descriptions ask for.
 
+use crate::render::layout::MATERIAL_MAPS;
 use crate::render::mipmaps::{self, MipmapPass};
-use crate::scene::{Material, MipFilter, SamplerDesc, Scene, TextureImage, Wrap};
+use crate::scene::{Material, MaterialTexture, MipFilter, SamplerDesc, Scene, TextureImage, Wrap};
 
-/// The uploaded textures of a scene, then the white texel and the flat-normal texel.
+/// The uploaded textures of a scene, then the stand-ins: the white colour texel, the
+/// flat-normal texel and the white data texel.
 pub(crate) struct SceneTextures {
     textures: Vec<wgpu::Texture>,
     views: Vec<wgpu::TextureView>,
 }
 
-/// What a material's bind group samples: its base colour and its normal map, each a view
-/// and a sampler.
+/// What a material's bind group samples, in binding order (`layout::MATERIAL_MAPS`): its base
+/// colour, normal, metallic-roughness, occlusion and emissive maps, each a view and a sampler.
 pub(crate) struct MaterialTextures<'a> {
-    pub base_color: (&'a wgpu::TextureView, wgpu::Sampler),
-    pub normal: (&'a wgpu::TextureView, wgpu::Sampler),
+    pub maps: [(&'a wgpu::TextureView, wgpu::Sampler); MATERIAL_MAPS],
 }
 
 impl SceneTextures {
     /// Uploads every texture of `scene`, with its mip chain, and the two stand-ins.
     pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) -> Self {
-        // Materials without a texture sample a 1x1 white texel, and without a normal map a
-        // flat one (which the shader does not apply): one shader path for all.
+        // Materials without a texture sample a 1x1 white texel (colour or data: factors times
+        // 1, occlusion 1), and without a normal map a flat one (which the shader does not
+        // apply): one shader path for all.
         let texel = |name: &str, rgba8: [u8; 4], srgb| TextureImage {
             name: name.into(),
             width: 1,
@@ -32,6 +34,7 @@ impl SceneTextures {
         };
         let white = texel("white", [255; 4], true);
         let flat = texel("flat normal", [128, 128, 255, 255], false);
+        let white_data = texel("white data", [255; 4], false);
         // Every texture gets its full mip chain, drawn level by level on the GPU.
         let mipmaps = [true, false].map(|srgb| MipmapPass::new(device, texture_format(srgb)));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -44,6 +47,7 @@ impl SceneTextures {
             .chain([
                 (&white, "SceneTextures::white"),
                 (&flat, "SceneTextures::flat_normal"),
+                (&white_data, "SceneTextures::white_data"),
             ])
             .map(|(image, label)| {
                 let texture = upload_texture(device, queue, image, label);
@@ -61,32 +65,54 @@ impl SceneTextures {
 
     /// The scene's own textures, in `Scene::textures` order.
     pub fn scene_textures(&self) -> &[wgpu::Texture] {
-        &self.textures[..self.textures.len() - 2]
+        &self.textures[..self.textures.len() - STAND_INS]
     }
 
     /// The views and samplers `material` binds: its textures, or the stand-ins.
     pub fn for_material(&self, device: &wgpu::Device, material: &Material) -> MaterialTextures<'_> {
-        let (white, flat) = (self.views.len() - 2, self.views.len() - 1);
-        let (view, sampler) = match &material.base_color_texture {
-            Some(t) => (&self.views[t.texture], t.sampler),
-            None => (&self.views[white], TEXEL_SAMPLER),
+        let first = self.views.len() - STAND_INS;
+        let (white, flat, white_data) = (first, first + 1, first + 2);
+        let map = |texture: Option<&MaterialTexture>, stand_in: usize| match texture {
+            Some(t) => (t.texture, t.sampler),
+            None => (stand_in, TEXEL_SAMPLER),
         };
-        let (normal_view, normal_sampler) = match &material.normal_texture {
-            Some(t) => (&self.views[t.texture], t.sampler),
-            None => (&self.views[flat], TEXEL_SAMPLER),
-        };
+        let normal = material.normal_texture.as_ref();
+        let bound = [
+            (
+                "base_color",
+                map(material.base_color_texture.as_ref(), white),
+            ),
+            (
+                "normal",
+                normal.map_or((flat, TEXEL_SAMPLER), |t| (t.texture, t.sampler)),
+            ),
+            (
+                "metallic_roughness",
+                map(material.metallic_roughness_texture.as_ref(), white_data),
+            ),
+            (
+                "occlusion",
+                map(
+                    material.occlusion_texture.as_ref().map(|t| &t.texture),
+                    white_data,
+                ),
+            ),
+            ("emissive", map(material.emissive_texture.as_ref(), white)),
+        ];
         MaterialTextures {
-            base_color: (
-                view,
-                create_sampler(device, &sampler, "SceneTextures::base_color_sampler"),
-            ),
-            normal: (
-                normal_view,
-                create_sampler(device, &normal_sampler, "SceneTextures::normal_sampler"),
-            ),
+            maps: bound.map(|(name, (texture, sampler))| {
+                let label = format!("SceneTextures::{name}_sampler");
+                (
+                    &self.views[texture],
+                    create_sampler(device, &sampler, &label),
+                )
+            }),
         }
     }
 }
+
+/// The 1x1 textures after the scene's own.
+const STAND_INS: usize = 3;
 
 /// How the 1x1 stand-in textures are read: a single texel needs no filtering, and anisotropic
 /// sampling costs some devices (lavapipe) dearly even then.

@@ -84,6 +84,24 @@ impl Light {
         }
     }
 
+    /// This light in KHR_lights_punctual's units (candela, lux), lighting a surface about as
+    /// this light does under Phong, for the metallic-roughness model: a point or spot light
+    /// matches Phong's diffuse at half its range, where Phong's window is (1 - 1/4)^2 and the
+    /// metallic-roughness diffuse is albedo / pi times (1 - 1/16) / (r/2)^2, so its candela
+    /// are `0.15 pi r^2` times its intensity; a directional light's lux are `pi` times it (the
+    /// Lambertian 1/pi). Range, colour and shape are kept.
+    pub fn photometric_from_phong(self) -> Self {
+        use std::f32::consts::PI;
+        let scale = match self.sphere() {
+            Some((_, range)) => 0.15 * PI * range * range,
+            None => PI,
+        };
+        Self {
+            intensity: self.intensity * scale,
+            ..self
+        }
+    }
+
     /// Position and range of a point or spot light; `None` for a directional light.
     pub fn sphere(&self) -> Option<(Vec3, f32)> {
         match self.kind {

@@ -1,10 +1,13 @@
-//! Surface materials: linear colour tint, Phong shininess and specular intensity.
+//! Surface materials: linear colour tint, Phong shininess and specular intensity, and glTF's
+//! metallic-roughness, occlusion and emission, with the textures that vary each.
 
 use glam::{Vec2, Vec3};
 
 use crate::error::MaterialError;
 
-/// An RGBA8 image: a base-colour texture (sRGB-encoded colour) or a normal map (linear).
+/// An RGBA8 image: a colour texture (base colour, emission: sRGB-encoded) or data (normal,
+/// metallic-roughness and occlusion maps: linear). Grey or RGB files are expanded to RGBA as
+/// their decoders define (grey into R, G and B), so any channel count reads.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextureImage {
     /// What the texture is called in messages (a glTF image's index and name).
@@ -62,9 +65,11 @@ pub enum Wrap {
     ClampToEdge,
 }
 
-/// A base-colour texture with its sampler, texture-coordinate set and UV transform.
+/// A material's texture with its sampler, texture-coordinate set and UV transform. Only the
+/// base colour's UV set is read: a mesh carries one, and every other texture of the material
+/// reads it through its own transform.
 #[derive(Debug, Clone, PartialEq)]
-pub struct BaseColorTexture {
+pub struct MaterialTexture {
     /// Index into `Scene::textures`.
     pub texture: usize,
     pub sampler: SamplerDesc,
@@ -141,7 +146,20 @@ impl UvTransform {
     }
 }
 
-/// Phong material. Colours are linear.
+/// glTF's `occlusionTexture`: R holds how much ambient light reaches the surface.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OcclusionTexture {
+    pub texture: MaterialTexture,
+    /// `occlusion = 1 + strength * (R - 1)`: 0 ignores the map, 1 applies it fully.
+    pub strength: f32,
+}
+
+/// The perceptual roughness a surface is shaded with at least: below it the GGX lobe is
+/// narrower than a half float's normal resolves, and highlights alias (Filament's bound).
+pub const MIN_ROUGHNESS: f32 = 0.045;
+
+/// A material: base colour and alpha for both shading models, Phong's shininess and specular
+/// intensity, and glTF's metallic-roughness, occlusion and emission. Colours are linear.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     pub name: String,
@@ -149,7 +167,7 @@ pub struct Material {
     pub base_color: Vec3,
     /// The alpha of `baseColorFactor`, multiplied by the texture's and the vertices' alpha.
     pub base_alpha: f32,
-    pub base_color_texture: Option<BaseColorTexture>,
+    pub base_color_texture: Option<MaterialTexture>,
     pub normal_texture: Option<NormalTexture>,
     pub alpha_mode: AlphaMode,
     /// Phong exponent, > 0.
@@ -158,6 +176,19 @@ pub struct Material {
     pub specular: f32,
     /// Back faces are drawn (with flipped normals) instead of culled.
     pub double_sided: bool,
+    /// glTF `metallicFactor`, 0..1: 0 a dielectric, 1 a metal (multiplied by the texture's B).
+    pub metallic: f32,
+    /// glTF `roughnessFactor`, perceptual roughness 0..1 (multiplied by the texture's G), shaded
+    /// at [`MIN_ROUGHNESS`] at least.
+    pub roughness: f32,
+    /// glTF `metallicRoughnessTexture`: B metallic, G roughness (linear).
+    pub metallic_roughness_texture: Option<MaterialTexture>,
+    pub occlusion_texture: Option<OcclusionTexture>,
+    /// Emitted radiance: glTF `emissiveFactor` times KHR_materials_emissive_strength, >= 0;
+    /// multiplied by the emissive texture and added after lighting, in both shading models.
+    pub emissive: Vec3,
+    /// glTF `emissiveTexture` (sRGB colour).
+    pub emissive_texture: Option<MaterialTexture>,
 }
 
 impl Default for Material {
@@ -172,8 +203,23 @@ impl Default for Material {
             shininess: 32.0,
             specular: 1.0,
             double_sided: false,
+            metallic: 0.0,
+            roughness: roughness_from_shininess(32.0),
+            metallic_roughness_texture: None,
+            occlusion_texture: None,
+            emissive: Vec3::ZERO,
+            emissive_texture: None,
         }
     }
+}
+
+/// The perceptual roughness whose Phong lobe has `shininess`: the inverse of the importer's
+/// `shininess = 2 / r^4 - 2` (the Blinn-Phong / GGX correspondence), within 0..1. How a Phong
+/// material is shaded under the metallic-roughness model (as a dielectric).
+pub fn roughness_from_shininess(shininess: f32) -> f32 {
+    (2.0 / (shininess.max(0.0) + 2.0))
+        .powf(0.25)
+        .clamp(0.0, 1.0)
 }
 
 impl Material {
@@ -182,6 +228,7 @@ impl Material {
             base_color,
             shininess,
             specular,
+            roughness: roughness_from_shininess(shininess),
             ..Default::default()
         }
     }
@@ -204,6 +251,27 @@ impl Material {
         if let Some(t) = &self.normal_texture {
             if !(t.transform.is_finite() && t.scale.is_finite()) {
                 return Err(MaterialError::UvTransform);
+            }
+        }
+        for (name, value) in [("metallic", self.metallic), ("roughness", self.roughness)] {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(MaterialError::OutOfUnitRange { name, value });
+            }
+        }
+        if !(self.emissive.is_finite() && self.emissive.min_element() >= 0.0) {
+            return Err(MaterialError::Emissive(self.emissive));
+        }
+        let transforms = [&self.metallic_roughness_texture, &self.emissive_texture];
+        if transforms
+            .iter()
+            .flat_map(|t| t.iter())
+            .any(|t| !t.transform.is_finite())
+        {
+            return Err(MaterialError::UvTransform);
+        }
+        if let Some(t) = &self.occlusion_texture {
+            if !(t.texture.transform.is_finite() && (0.0..=1.0).contains(&t.strength)) {
+                return Err(MaterialError::Occlusion(t.strength));
             }
         }
         let alpha_ok = match self.alpha_mode {

@@ -13,8 +13,8 @@ pub mod stage;
 pub use camera::Camera;
 pub use light::{validate_lights, Light, LightKind};
 pub use material::{
-    AlphaMode, BaseColorTexture, Material, MipFilter, NormalTexture, SamplerDesc, TextureImage,
-    UvTransform, Wrap,
+    roughness_from_shininess, AlphaMode, Material, MaterialTexture, MipFilter, NormalTexture,
+    OcclusionTexture, SamplerDesc, TextureImage, UvTransform, Wrap, MIN_ROUGHNESS,
 };
 pub use mesh::Mesh;
 pub use model::{validate_ambient, Instance, Scene};

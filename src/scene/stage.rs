@@ -1,6 +1,7 @@
 //! A stage for animated frames: a scene whose own lights stay still, with a field of random
 //! lights that move over it. The stress binary and the web page both draw one.
 
+use crate::render::config::Brdf;
 use crate::scene::animation::AnimatedLights;
 use crate::scene::generated;
 use crate::scene::light::Light;
@@ -16,11 +17,18 @@ pub enum LightSpread {
 }
 
 impl LightSpread {
-    /// Adds `count` seeded random lights to `scene`.
-    pub fn add(self, scene: &mut Scene, count: usize, seed: u64) {
+    /// Adds `count` seeded random lights to `scene`, in the units of `brdf`'s lights
+    /// ([`Light::photometric_from_phong`] under the metallic-roughness model).
+    pub fn add(self, scene: &mut Scene, count: usize, seed: u64, brdf: Brdf) {
+        let first = scene.lights.len();
         match self {
             Self::Benchmark => generated::add_random_lights(scene, count, seed),
             Self::Scaled => generated::add_scaled_lights(scene, count, seed),
+        }
+        if brdf == Brdf::Pbr {
+            for light in &mut scene.lights[first..] {
+                *light = light.photometric_from_phong();
+            }
         }
     }
 }
@@ -32,6 +40,7 @@ pub struct Stage {
     pub lights: AnimatedLights,
     spread: LightSpread,
     seed: u64,
+    brdf: Brdf,
 }
 
 impl Stage {
@@ -39,14 +48,16 @@ impl Stage {
     /// stress window's Up key); a stage itself takes any count the device holds.
     pub const MAX_MOVING_LIGHTS: usize = 65_536;
 
-    /// `scene`'s own lights stay still; `count` random lights spread by `spread` move.
-    pub fn new(mut scene: Scene, count: usize, spread: LightSpread, seed: u64) -> Self {
+    /// `scene`'s own lights stay still; `count` random lights spread by `spread` move, in
+    /// the units of `brdf`'s lights.
+    pub fn new(mut scene: Scene, count: usize, spread: LightSpread, seed: u64, brdf: Brdf) -> Self {
         let fixed = std::mem::take(&mut scene.lights);
         let mut stage = Self {
             lights: AnimatedLights::new(fixed, Vec::new(), seed),
             scene,
             spread,
             seed,
+            brdf,
         };
         stage.set_moving_count(count);
         stage
@@ -55,7 +66,7 @@ impl Stage {
     /// Replaces the moving lights with `count` new ones.
     pub fn set_moving_count(&mut self, count: usize) {
         let mut field = self.scene.clone();
-        self.spread.add(&mut field, count, self.seed);
+        self.spread.add(&mut field, count, self.seed, self.brdf);
         self.lights.set_moving(field.lights, self.seed);
     }
 
@@ -78,7 +89,7 @@ mod tests {
     fn the_scene_lights_stay_still_and_the_field_moves() {
         let mut scene = generated::boxes();
         generated::add_random_lights(&mut scene, 3, 1);
-        let mut stage = Stage::new(scene, 10, LightSpread::Benchmark, 7);
+        let mut stage = Stage::new(scene, 10, LightSpread::Benchmark, 7, Brdf::Phong);
         assert!(stage.scene.lights.is_empty());
         assert_eq!(stage.light_count(), 13);
         let at_start: Vec<Light> = stage.lights_at(0.0).to_vec();

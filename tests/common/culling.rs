@@ -3,7 +3,7 @@
 
 use glam::{Quat, Vec3};
 use tilelight::gpu::GpuContext;
-use tilelight::render::{Culling, Msaa, RenderOptions, ShadingMode, TileSize};
+use tilelight::render::{Brdf, Culling, Msaa, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::generated;
 use tilelight::{Light, Scene};
 
@@ -47,8 +47,14 @@ pub fn compare(name: &str, tiled: &Frame, brute: &Frame) -> usize {
 }
 
 pub fn brute(gpu: &GpuContext, scene: &Scene, msaa: Msaa) -> Frame {
+    brute_under(gpu, scene, msaa, Brdf::Phong)
+}
+
+/// The brute-force frame under shading model `brdf`.
+pub fn brute_under(gpu: &GpuContext, scene: &Scene, msaa: Msaa, brdf: Brdf) -> Frame {
     let options = RenderOptions {
         mode: ShadingMode::BruteForce,
+        brdf,
         ..Default::default()
     };
     render_at(
@@ -66,8 +72,19 @@ pub fn tiled(
     culling: Culling,
     msaa: Msaa,
 ) -> Frame {
+    tiled_under(gpu, scene, (tile, culling, msaa), Brdf::Phong)
+}
+
+/// The tiled frame of one culling variant under shading model `brdf`.
+pub fn tiled_under(
+    gpu: &GpuContext,
+    scene: &Scene,
+    (tile, culling, msaa): (TileSize, Culling, Msaa),
+    brdf: Brdf,
+) -> Frame {
     let options = RenderOptions {
         culling,
+        brdf,
         ..Default::default()
     };
     render_at(gpu, scene, config(WIDTH, HEIGHT, tile, msaa), &options)
@@ -83,9 +100,26 @@ pub fn every_variant_equals(
     msaa: Msaa,
     brute: &Frame,
 ) {
+    every_variant_equals_under(gpu, name, scene, (tile, msaa), Brdf::Phong, brute);
+}
+
+/// [`every_variant_equals`] under shading model `brdf` (`brute` shaded under it too).
+pub fn every_variant_equals_under(
+    gpu: &GpuContext,
+    name: &str,
+    scene: &Scene,
+    (tile, msaa): (TileSize, Msaa),
+    brdf: Brdf,
+    brute: &Frame,
+) {
     for culling in Culling::ALL {
-        let frame = tiled(gpu, scene, tile, culling, msaa);
-        let name = format!("{name}-{}-msaa{}", culling.name(), msaa.name());
+        let frame = tiled_under(gpu, scene, (tile, culling, msaa), brdf);
+        let name = format!(
+            "{name}-{}-{}-msaa{}",
+            brdf.name(),
+            culling.name(),
+            msaa.name()
+        );
         let channels = compare(&name, &frame, brute);
         println!("{name}, {}px: {channels} channels identical", tile.pixels());
     }

@@ -5,6 +5,7 @@
 pub mod culling;
 pub mod glass;
 pub mod golden;
+pub mod pbr;
 pub mod swiftshader;
 pub mod xserver;
 

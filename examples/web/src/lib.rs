@@ -7,7 +7,7 @@
 use std::sync::{Arc, Mutex};
 
 use tilelight::render::{
-    Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, Msaa, RendererConfig,
+    Brdf, Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, Msaa, RendererConfig,
     Shadows,
     ShadingMode, TileSize,
 };
@@ -131,7 +131,7 @@ impl App {
             config,
             renderer,
             gpu_scene,
-            stage: Stage::new(scene, 0, LightSpread::Benchmark, u64::from(seed)),
+            stage: Stage::new(scene, 0, LightSpread::Benchmark, u64::from(seed), Brdf::Phong),
             options: RenderOptions {
                 show_lights: true,
                 ..Default::default()
@@ -324,7 +324,7 @@ impl App {
             gltf_import::load_slice(bytes, None, &ImportOptions::default()).map_err(js_error)?;
         if scene.lights.is_empty() {
             if let Some((lights, ambient)) = generated::default_rig(&scene) {
-                scene.lights = lights;
+                scene.lights = lights.iter().map(|l| l.photometric_from_phong()).collect();
                 scene.ambient = ambient;
             }
         }
@@ -333,7 +333,9 @@ impl App {
             .upload_scene(&self.device, &self.queue, &scene)
             .map_err(js_error)?;
         let count = self.light_count as usize;
-        self.stage = Stage::new(scene, count, LightSpread::Scaled, self.seed);
+        // A file's materials and lights are written for glTF's metallic-roughness model.
+        self.options.brdf = Brdf::Pbr;
+        self.stage = Stage::new(scene, count, LightSpread::Scaled, self.seed, Brdf::Pbr);
         self.gpu_scene = gpu_scene;
         Ok(())
     }

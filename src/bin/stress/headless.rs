@@ -73,7 +73,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut timer = cli::gpu_timer(&gpu.device, &gpu.queue, args.trace.as_deref());
     let mut options = RenderOptions {
         show_lights: args.show_lights(),
-        ..args.frame.render_options()
+        ..args.frame.render_options(&args.scene)
     };
     let frames = args.frames.unwrap_or(120);
     let progress = indicatif::ProgressBar::new(frames);

@@ -144,10 +144,12 @@ pub fn stage(args: &Args, count: usize, device: &wgpu::Device) -> anyhow::Result
         args.frame.seed,
         &ImportOptions::default(),
         max_lights(device),
+        args.frame.brdf_for(&args.scene),
     )?;
     check_light_count(device, scene.lights.len().saturating_add(count))?;
     let spread = cli::spread_for(&args.scene);
-    Ok(Stage::new(scene, count, spread, args.frame.seed))
+    let brdf = args.frame.brdf_for(&args.scene);
+    Ok(Stage::new(scene, count, spread, args.frame.seed, brdf))
 }
 
 /// Moves the stage's lights to time `t` and uploads them; returns the CPU milliseconds it

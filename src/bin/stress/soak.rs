@@ -77,8 +77,15 @@ pub fn run(args: &Args, cycles: u64) -> anyhow::Result<()> {
                 args.frame.seed,
                 &ImportOptions::default(),
                 max_lights(&gpu.device),
+                args.frame.brdf_for(spec),
             )?;
-            let mut stage = Stage::new(scene, 0, cli::spread_for(spec), args.frame.seed);
+            let mut stage = Stage::new(
+                scene,
+                0,
+                cli::spread_for(spec),
+                args.frame.seed,
+                args.frame.brdf_for(spec),
+            );
             let mut gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
             for &(lights, width, height, shading) in &STEPS[half * 4..half * 4 + 4] {
                 check_light_count(&gpu.device, stage.light_count() + lights)?;
@@ -94,7 +101,7 @@ pub fn run(args: &Args, cycles: u64) -> anyhow::Result<()> {
                     culling,
                     debug_view: DebugView::ALL[step_index % DebugView::ALL.len()],
                     show_lights: step_index % 2 == 0,
-                    ..args.frame.render_options()
+                    ..args.frame.render_options(spec)
                 };
                 step_index += 1;
                 for frame in 0..frames_per_step {

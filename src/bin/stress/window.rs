@@ -173,7 +173,7 @@ impl WindowState {
             fly: FlyCamera::new(stage.scene.camera, size_of_scene),
             options: RenderOptions {
                 show_lights: args.show_lights(),
-                ..args.frame.render_options()
+                ..args.frame.render_options(&args.scene)
             },
             window,
             graphics,

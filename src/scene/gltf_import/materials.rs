@@ -1,5 +1,5 @@
-//! Materials (Phong from metallic-roughness, with `extras` overrides) and their base-colour
-//! textures, decoded within the pixel budget.
+//! Materials (glTF's metallic-roughness, occlusion and emission as they are, and Phong from
+//! them, with `extras` overrides) and their textures, decoded within the pixel budget.
 
 use glam::Vec3;
 
@@ -7,8 +7,8 @@ use crate::error::GltfError;
 use crate::scene::gltf_import::importer::{display_name, Importer};
 use crate::scene::gltf_import::sources;
 use crate::scene::material::{
-    AlphaMode, BaseColorTexture, Material, MipFilter, NormalTexture, SamplerDesc, TextureImage,
-    UvTransform, Wrap,
+    AlphaMode, Material, MaterialTexture, MipFilter, NormalTexture, OcclusionTexture, SamplerDesc,
+    TextureImage, UvTransform, Wrap,
 };
 
 /// Phong shininess and specular intensity for a glTF roughness (clamped to 0..1):
@@ -39,6 +39,7 @@ impl Importer<'_> {
             }
             gltf::material::AlphaMode::Blend => AlphaMode::Blend,
         };
+        let strength = material.emissive_strength().unwrap_or(1.0);
         let mut converted = Material {
             base_color: Vec3::new(r, g, b),
             base_alpha: a,
@@ -48,10 +49,15 @@ impl Importer<'_> {
             shininess: extra_number(&material, &name, "shininess")?.unwrap_or(shininess),
             specular: extra_number(&material, &name, "specular")?.unwrap_or(specular),
             double_sided: material.double_sided(),
+            metallic: pbr.metallic_factor(),
+            roughness: pbr.roughness_factor(),
+            metallic_roughness_texture: None,
+            occlusion_texture: None,
+            emissive: Vec3::from(material.emissive_factor()) * strength,
+            emissive_texture: None,
             name,
         };
         if let Some(info) = pbr.base_color_texture() {
-            let texture = info.texture();
             // KHR_texture_transform: an affine UV map, and maybe another UV set.
             let (transform, texcoord) = match info.texture_transform() {
                 Some(t) => (
@@ -64,35 +70,75 @@ impl Importer<'_> {
                 ),
                 None => (UvTransform::default(), info.tex_coord()),
             };
-            converted.base_color_texture = Some(BaseColorTexture {
+            let texture = info.texture();
+            converted.base_color_texture = Some(MaterialTexture {
                 texture: self.texture(&texture, true)?,
                 sampler: sampler(&texture.sampler()),
                 texcoord,
                 transform,
             });
         }
+        // The other maps read the base colour's UV set (a mesh carries one), each through its
+        // own transform.
+        let uv_set = converted
+            .base_color_texture
+            .as_ref()
+            .map_or(None, |t| Some(t.texcoord));
         if let Some(info) = material.normal_texture() {
-            let texture = info.texture();
-            let (transform, texcoord) =
-                texture_transform(info.extension_value("KHR_texture_transform"));
-            let texcoord = texcoord.unwrap_or(info.tex_coord());
-            let uv_set = converted
-                .base_color_texture
-                .as_ref()
-                .map_or(texcoord, |t| t.texcoord);
-            if texcoord != uv_set {
-                log::warn!(
-                    "material '{}': the normal map reads UV set {texcoord} and the base colour \
-                     set {uv_set}; both read set {uv_set}",
-                    converted.name
-                );
-            }
+            let (texture, transform) = self.map(
+                &converted.name,
+                "normal map",
+                info.texture(),
+                info.tex_coord(),
+                info.extension_value("KHR_texture_transform"),
+                uv_set,
+                false,
+            )?;
             converted.normal_texture = Some(NormalTexture {
-                texture: self.texture(&texture, false)?,
-                sampler: sampler(&texture.sampler()),
+                texture: texture.texture,
+                sampler: texture.sampler,
                 scale: info.scale(),
                 transform,
             });
+        }
+        if let Some(info) = pbr.metallic_roughness_texture() {
+            let (texture, _) = self.map(
+                &converted.name,
+                "metallic-roughness map",
+                info.texture(),
+                info.tex_coord(),
+                info.extension_value("KHR_texture_transform"),
+                uv_set,
+                false,
+            )?;
+            converted.metallic_roughness_texture = Some(texture);
+        }
+        if let Some(info) = material.occlusion_texture() {
+            let (texture, _) = self.map(
+                &converted.name,
+                "occlusion map",
+                info.texture(),
+                info.tex_coord(),
+                info.extension_value("KHR_texture_transform"),
+                uv_set,
+                false,
+            )?;
+            converted.occlusion_texture = Some(OcclusionTexture {
+                texture,
+                strength: info.strength(),
+            });
+        }
+        if let Some(info) = material.emissive_texture() {
+            let (texture, _) = self.map(
+                &converted.name,
+                "emissive map",
+                info.texture(),
+                info.tex_coord(),
+                info.extension_value("KHR_texture_transform"),
+                uv_set,
+                true,
+            )?;
+            converted.emissive_texture = Some(texture);
         }
         converted
             .validate()
@@ -103,6 +149,38 @@ impl Importer<'_> {
         let index = self.scene.add_material(converted);
         self.materials.insert(material.index(), index);
         Ok(index)
+    }
+
+    /// A map of material `name` other than the base colour: its texture (sRGB colour or
+    /// linear data), sampler and transform, read with UV set `uv_set` (the base colour's, where
+    /// it has one; a map that names another is warned about).
+    #[allow(clippy::too_many_arguments)]
+    fn map(
+        &mut self,
+        name: &str,
+        what: &str,
+        texture: gltf::Texture,
+        tex_coord: u32,
+        transform_json: Option<&serde_json::Value>,
+        uv_set: Option<u32>,
+        srgb: bool,
+    ) -> Result<(MaterialTexture, UvTransform), GltfError> {
+        let (transform, texcoord) = texture_transform(transform_json);
+        let texcoord = texcoord.unwrap_or(tex_coord);
+        let uv_set = uv_set.unwrap_or(texcoord);
+        if texcoord != uv_set {
+            log::warn!(
+                "material '{name}': the {what} reads UV set {texcoord} and the base colour set \
+                 {uv_set}; both read set {uv_set}"
+            );
+        }
+        let texture = MaterialTexture {
+            texture: self.texture(&texture, srgb)?,
+            sampler: sampler(&texture.sampler()),
+            texcoord: uv_set,
+            transform,
+        };
+        Ok((texture, transform))
     }
 
     /// Our texture for a glTF texture's image, as sRGB colour or as linear data, decoded once.

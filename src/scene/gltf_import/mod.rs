@@ -43,7 +43,11 @@ use importer::Importer;
 
 /// Extensions this importer implements; any other one in `extensionsUsed` gets a warning,
 /// and in `extensionsRequired` it is an error.
-const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual", "KHR_texture_transform"];
+const SUPPORTED_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_texture_transform",
+    "KHR_materials_emissive_strength",
+];
 
 /// Loads a .gltf (external or embedded buffers) or .glb file as a [`Scene`]. External files
 /// are read only from the file's own folder.
