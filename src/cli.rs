@@ -110,12 +110,14 @@ pub fn shadow_line(stats: &ShadowStats) -> String {
     )
 }
 
-/// How a frame is shaded, for reports: `brute`, or `tiled` with its culling (`tiled/binned`).
+/// How a frame is shaded, for reports: `brute`, or `tiled` with its culling, then the shading
+/// model (`tiled/binned pbr`).
 pub fn shading_name(options: &RenderOptions) -> String {
-    match options.mode {
+    let mode = match options.mode {
         ShadingMode::Tiled => format!("tiled/{}", options.culling.name()),
         ShadingMode::BruteForce => options.mode.name().into(),
-    }
+    };
+    format!("{mode} {}", options.brdf.name())
 }
 
 /// A finite number above 0.

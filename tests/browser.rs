@@ -1,9 +1,11 @@
 //! The web build in a real browser: headless Chromium (Debian's) with WebGPU on SwiftShader
 //! loads examples/web, renders the stress scene at a fixed size, light count, seed and time,
 //! and its canvas matches the native renderer's frame of the same configuration on the same
-//! driver, at one sample a pixel and at four (with 16 shadowed lights), and with a dropped glTF
-//! file of alpha-blended glass at four (shadowed too). The page must log no error, throw nothing, and show the importer's message
-//! for each broken glTF file while it keeps rendering (tests/web/browser_test.mjs drives it).
+//! driver, at one sample a pixel and at four (with 16 shadowed lights), both with Phong, and with
+//! a dropped glTF file of alpha-blended glass at four (shadowed too), which both shade with the
+//! metallic-roughness model (a file's default). The page must log no error, throw nothing, and
+//! show the importer's message for each broken glTF file while it keeps rendering
+//! (tests/web/browser_test.mjs drives it).
 
 mod common;
 

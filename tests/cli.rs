@@ -1,5 +1,6 @@
 //! The `tilelight` CLI's render command: a PNG of the asked size, and the adapter and pass
-//! times on stdout; and the README's test command is the one CI runs.
+//! times on stdout; the shading model each scene gets; and the README's test command is the
+//! one CI runs.
 
 fn cli(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_tilelight"))
@@ -41,6 +42,47 @@ fn cli_renders_a_png() {
     );
     let image = image::open(&out_path).unwrap();
     assert_eq!((image.width(), image.height()), (100, 60));
+}
+
+/// A built-in scene is shaded with Phong and a glTF file with metallic-roughness unless
+/// `--brdf` says otherwise; an unknown model is refused by name.
+#[test]
+fn the_shading_model_follows_the_scene_unless_asked() {
+    let out_path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-brdf.png");
+    let out = out_path.to_str().unwrap();
+    let showcase = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/showcase.glb");
+    let small = ["--width", "48", "--height", "32", "--out", out];
+    for (scene, brdf, want) in [
+        (&["--lights", "8"][..], None, "tiled/binned phong"),
+        (&["--lights", "8"][..], Some("pbr"), "tiled/binned pbr"),
+        (&[showcase][..], None, "tiled/binned pbr"),
+        (&[showcase][..], Some("phong"), "tiled/binned phong"),
+    ] {
+        let mut args = vec!["render"];
+        args.extend(scene);
+        args.extend(small);
+        if let Some(brdf) = brdf {
+            args.extend(["--brdf", brdf]);
+        }
+        let run = cli(&args);
+        let stdout = String::from_utf8_lossy(&run.stdout);
+        assert!(
+            run.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert!(
+            stdout.contains(want),
+            "{args:?}: expected '{want}' in {stdout}"
+        );
+    }
+    let run = cli(&["render", "--brdf", "lambert", "--out", out]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(
+        stderr.contains("brdf must be one of phong, pbr"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -6,7 +6,7 @@ mod common;
 use common::golden::{self, check};
 use common::{config, gpu, render, render_at, Frame};
 use glam::{Mat4, Vec3};
-use tilelight::render::{DebugView, Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
+use tilelight::render::{Brdf, DebugView, Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
 use tilelight::scene::{generated, Camera, LightKind, Material, Mesh};
 use tilelight::{Light, Scene};
 
@@ -324,8 +324,27 @@ fn each_bundled_asset() {
             .join(name);
         let scene = tilelight::scene::gltf_import::load(&path, &Default::default()).unwrap();
         let golden_name = format!("asset_{}", name.split('.').next().unwrap());
-        check(&golden_name, &lit(&scene));
+        // A file's own model, as the command line renders it.
+        let options = RenderOptions {
+            brdf: Brdf::Pbr,
+            ..Default::default()
+        };
+        check(&golden_name, &shoot(&scene, &options).image);
     }
+}
+
+/// The metallic-roughness model on flat boxes: a gold metal, a smooth and a rough dielectric
+/// on a rough floor, under point lights, a spot and a low sun.
+#[test]
+fn metal_and_dielectrics() {
+    let options = RenderOptions {
+        brdf: Brdf::Pbr,
+        ..Default::default()
+    };
+    check(
+        "pbr_metal_and_dielectrics",
+        &shoot(&common::pbr::metal_and_dielectrics(), &options).image,
+    );
 }
 
 #[test]

@@ -1,13 +1,16 @@
 //! The culling variants on the second software driver, SwiftShader: every variant equals brute
 //! force and repeats itself exactly, as on lavapipe (`tiled_vs_brute.rs`), with and without
-//! alpha-blended panes (`transparency.rs`), in a child process on SwiftShader
-//! (`common::swiftshader`).
+//! alpha-blended panes (`transparency.rs`), under both shading models (`pbr.rs`), in a child
+//! process on SwiftShader (`common::swiftshader`).
 
 mod common;
 
-use common::culling::{brute, edge_case_scene, every_variant_equals, seeded_scene, tiled};
-use common::{glass, swiftshader};
-use tilelight::render::{Culling, Msaa, TileSize};
+use common::culling::{
+    brute, brute_under, edge_case_scene, every_variant_equals, every_variant_equals_under,
+    seeded_scene, tiled,
+};
+use common::{glass, pbr, swiftshader};
+use tilelight::render::{Brdf, Culling, Msaa, TileSize};
 
 const TEST: &str = "every_culling_variant_equals_brute_force_on_swiftshader";
 
@@ -64,6 +67,23 @@ fn on_swiftshader() {
         for msaa in Msaa::ALL {
             let reference = brute(&gpu, &scene, msaa);
             every_variant_equals(&gpu, name, &scene, TileSize::Px16, msaa, &reference);
+        }
+    }
+    // The metallic-roughness model: a seeded scene with metals, and panes of glass.
+    for (name, scene) in [
+        ("seeded pbr", pbr::photometric(seeded_scene(4, 1200))),
+        ("panes pbr", pbr::photometric(glass::panes(300, 7))),
+    ] {
+        for msaa in Msaa::ALL {
+            let reference = brute_under(&gpu, &scene, msaa, Brdf::Pbr);
+            every_variant_equals_under(
+                &gpu,
+                name,
+                &scene,
+                (TileSize::Px16, msaa),
+                Brdf::Pbr,
+                &reference,
+            );
         }
     }
 }

@@ -20,7 +20,8 @@
 //! the frame, for the transparent pass. `--shadows off,16,64,256,all` makes the seeded lights
 //! cast (the N whose range covers the most of the screen, or all): each shadowed setting is
 //! measured twice, with the lights moving by a hair every frame (every shadow view redrawn)
-//! and still (none redrawn).
+//! and still (none redrawn). `--brdf phong,pbr` measures both shading models (pbr's seeded
+//! lights in candela, `Light::photometric_from_phong`).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -30,7 +31,7 @@ use serde::Serialize;
 use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
-    Culling, GpuTimer, Msaa, OffscreenTarget, Pass, PassTimes, RenderOptions, RenderTargets,
+    Brdf, Culling, GpuTimer, Msaa, OffscreenTarget, Pass, PassTimes, RenderOptions, RenderTargets,
     Renderer, RendererConfig, ShadingMode, ShadowStats, Shadows, Spread, TileSize, CELL_SIZE,
     LIGHT_BYTES, OFFSCREEN_FORMAT,
 };
@@ -63,6 +64,9 @@ struct Config {
     /// Whether the lights stand still (the shadow views are kept) or move by a hair every
     /// frame (every view is redrawn).
     still: bool,
+    /// The shading model.
+    #[serde(serialize_with = "brdf_name")]
+    brdf: Brdf,
 }
 
 /// A configuration but its light count: resolution, tile, samples, variant and shadows.
@@ -76,9 +80,10 @@ impl Config {
 
     fn key(&self) -> ConfigKey {
         let shadows = format!(
-            "{}{}",
+            "{}{}/{}",
             self.shadows.name(),
-            if self.still { "" } else { "~" }
+            if self.still { "" } else { "~" },
+            self.brdf.name()
         );
         let (w, h) = (self.width, self.height);
         (w, h, self.tile, self.msaa, self.variant(), shadows)
@@ -87,6 +92,10 @@ impl Config {
 
 fn mode_name<S: serde::Serializer>(mode: &ShadingMode, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(mode.name())
+}
+
+fn brdf_name<S: serde::Serializer>(brdf: &Brdf, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(brdf.name())
 }
 
 fn shadows_name<S: serde::Serializer>(shadows: &Shadows, s: S) -> Result<S::Ok, S::Error> {
@@ -197,6 +206,9 @@ struct Options {
     /// screen) or all; each setting but off is measured moving and still.
     #[arg(long, value_delimiter = ',', default_values = ["off"])]
     shadows: Vec<Shadows>,
+    /// Shading models: phong, pbr.
+    #[arg(long = "brdf", value_delimiter = ',', default_values = ["phong"])]
+    brdfs: Vec<Brdf>,
     /// The folder for results.{json,csv} and the plots [default: target/bench].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -258,8 +270,8 @@ fn run(options: &Options, command: &str, update_lights: usize) -> Vec<Measuremen
 }
 
 /// The run `cargo test` makes: 16 lights at 64x36, brute force and two culling variants, each
-/// without shadows and with four lights casting, moving and still; every configuration must be
-/// measured and every file written.
+/// without shadows and with four lights casting, moving and still, under both shading models;
+/// every configuration must be measured and every file written.
 fn smoke_run() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bench-smoke");
     let _ = std::fs::remove_dir_all(&out);
@@ -276,11 +288,13 @@ fn smoke_run() {
         "binned,clustered",
         "--shadows",
         "off,4",
+        "--brdf",
+        "phong,pbr",
         "--out",
         out_arg,
     ]);
     let results = run(&options, "cargo test (the bench's smoke run)", 1024);
-    assert_eq!(results.len(), 9, "configurations measured");
+    assert_eq!(results.len(), 18, "configurations measured");
     assert!(results.iter().all(|m| m.frames > 0));
     let csv = std::fs::read_to_string(out.join("results.csv")).expect("results.csv");
     assert_eq!(
@@ -346,9 +360,10 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
             });
             let variants: Vec<_> = variants
                 .flat_map(|v| shadows.clone().map(move |s| (v, s)))
+                .flat_map(|v| options.brdfs.iter().map(move |&b| (v, b)))
                 .collect();
             let mut runs = Vec::new();
-            for ((mode, culling), (shadows, still)) in variants {
+            for (((mode, culling), (shadows, still)), brdf) in variants {
                 let c = Config {
                     lights,
                     width,
@@ -359,6 +374,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                     msaa: msaa.samples(),
                     shadows,
                     still,
+                    brdf,
                 };
                 // Brute force does the same work at every tile size: once is enough; and at
                 // 1920x1080 it takes minutes a frame here, with no target to check.
@@ -429,7 +445,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         }
     }
     // Speedups against the brute-force run of the same resolution and light count.
-    let same = |c: &Config| (c.lights, c.width, c.msaa, c.shadows, c.still);
+    let same = |c: &Config| (c.lights, c.width, c.msaa, c.shadows, c.still, c.brdf);
     let brute: HashMap<_, f64> = results
         .iter()
         .filter(|m| m.config.mode == ShadingMode::BruteForce)
@@ -504,8 +520,14 @@ impl Run {
         frames: usize,
     ) -> Self {
         let renderer = Renderer::new(&gpu.device, renderer_config).expect("renderer");
+        let mut scene = scene.clone();
+        if config.brdf == Brdf::Pbr {
+            for light in &mut scene.lights {
+                *light = light.photometric_from_phong();
+            }
+        }
         let gpu_scene = renderer
-            .upload_scene(&gpu.device, &gpu.queue, scene)
+            .upload_scene(&gpu.device, &gpu.queue, &scene)
             .expect("upload");
         Self {
             config,
@@ -517,6 +539,7 @@ impl Run {
                 mode: config.mode,
                 culling: config.culling.unwrap_or(Culling::Flat),
                 shadows: config.shadows,
+                brdf: config.brdf,
                 ..Default::default()
             },
             moved: scene.lights.clone(),
@@ -698,13 +721,14 @@ impl Measurement {
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {} shadows {}{}: lighting p95 {:>9.2} ms; {}; {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames; shadow views {} ({} drawn, {} draws, {} unfit)",
+        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {} {} shadows {}{}: lighting p95 {:>9.2} ms; {}; {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames; shadow views {} ({} drawn, {} draws, {} unfit)",
         c.variant(),
         c.lights,
         c.width,
         c.height,
         c.tile,
         c.msaa,
+        c.brdf.name(),
         c.shadows.name(),
         if c.still { "" } else { " moving" },
         m.ms(Pass::Lighting).p95,
@@ -795,7 +819,7 @@ fn write_outputs(
 
     let pass_columns: Vec<String> = Pass::ALL.map(pass_column).to_vec();
     let mut csv = format!(
-        "variant,lights,width,height,tile,msaa,shadows,still,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,record_cpu_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame,shadow_lights,shadow_views,shadow_views_drawn,shadow_draws,shadow_unfit,shadow_atlas_bytes,shadow_texels_per_view\n",
+        "variant,lights,width,height,tile,msaa,shadows,still,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,record_cpu_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame,shadow_lights,shadow_views,shadow_views_drawn,shadow_draws,shadow_unfit,shadow_atlas_bytes,shadow_texels_per_view,brdf\n",
         pass_columns.join(",")
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
@@ -805,7 +829,7 @@ fn write_outputs(
             .map(|pass| format!("{:.3}", m.ms(pass).median))
             .to_vec();
         csv += &format!(
-            "{},{},{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{},{},{},{},{},{},{},{:.1}\n",
+            "{},{},{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{},{},{},{},{},{},{},{:.1},{}\n",
             c.variant(),
             c.lights,
             c.width,
@@ -842,7 +866,8 @@ fn write_outputs(
             m.shadow_draws,
             m.shadow_unfit,
             m.shadow_atlas_bytes,
-            m.shadow_texels_per_view
+            m.shadow_texels_per_view,
+            c.brdf.name()
         );
     }
     std::fs::write(out.join("results.csv"), csv).expect("write results.csv");

@@ -52,6 +52,10 @@ async function main() {
     document.getElementById('msaa').value = params.get('msaa');
     app.set_msaa(Number(params.get('msaa')));
   }
+  if (params.has('brdf')) {
+    document.getElementById('brdf').value = params.get('brdf');
+    app.set_brdf(params.get('brdf'));
+  }
   if (params.has('shadows')) {
     document.getElementById('shadows').value = params.get('shadows');
     app.set_shadows(params.get('shadows'));
@@ -69,6 +73,7 @@ async function main() {
   control('view', (el) => app.set_view(el.value));
   control('markers', (el) => app.set_show_lights(el.checked));
   control('msaa', (el) => app.set_msaa(Number(el.value)));
+  control('brdf', (el) => app.set_brdf(el.value));
 
   window.addEventListener('resize', () => {
     if (params.has('width')) return;
@@ -84,6 +89,8 @@ async function main() {
   window.tilelight.loadFile = (name, bytes) => {
     try {
       app.load_gltf(bytes);
+      // A file is shaded with its own model, metallic-roughness.
+      document.getElementById('brdf').value = 'pbr';
       errorLine.textContent = '';
       status.dataset.scene = name;
     } catch (e) {
@@ -104,6 +111,7 @@ async function main() {
       fresh.set_view(document.getElementById('view').value);
       fresh.set_show_lights(document.getElementById('markers').checked);
       fresh.set_msaa(Number(document.getElementById('msaa').value));
+      fresh.set_brdf(document.getElementById('brdf').value);
       app = fresh;
       window.tilelight.recoveries += 1;
       errorLine.textContent = `recovered from a lost device (${why})`;

@@ -97,6 +97,13 @@ impl AnimatedLights {
         }
     }
 
+    /// Applies `f` to every still light.
+    pub fn map_fixed(&mut self, f: impl Fn(Light) -> Light) {
+        for light in &mut self.fixed {
+            *light = f(*light);
+        }
+    }
+
     /// Replaces the moving lights (the still ones stay).
     pub fn set_moving(&mut self, moving: Vec<Light>, seed: u64) {
         self.moving = LightAnimation::new(moving, seed);

@@ -102,6 +102,20 @@ impl Light {
         }
     }
 
+    /// The inverse of [`Light::photometric_from_phong`]: a light in candela or lux as the Phong
+    /// light that lights about as brightly.
+    pub fn phong_from_photometric(self) -> Self {
+        use std::f32::consts::PI;
+        let scale = match self.sphere() {
+            Some((_, range)) => 0.15 * PI * range * range,
+            None => PI,
+        };
+        Self {
+            intensity: self.intensity / scale,
+            ..self
+        }
+    }
+
     /// Position and range of a point or spot light; `None` for a directional light.
     pub fn sphere(&self) -> Option<(Vec3, f32)> {
         match self.kind {

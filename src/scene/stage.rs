@@ -70,6 +70,21 @@ impl Stage {
         self.lights.set_moving(field.lights, self.seed);
     }
 
+    /// The units of the stage's lights: on a change of shading model the still lights are
+    /// converted ([`Light::photometric_from_phong`] and its inverse), so they light about as
+    /// brightly as before, and the moving field is drawn again in the new units.
+    pub fn set_brdf(&mut self, brdf: Brdf) {
+        if brdf == self.brdf {
+            return;
+        }
+        self.lights.map_fixed(match brdf {
+            Brdf::Pbr => Light::photometric_from_phong,
+            Brdf::Phong => Light::phong_from_photometric,
+        });
+        self.brdf = brdf;
+        self.set_moving_count(self.lights.moving_len());
+    }
+
     /// Every light, still and moving.
     pub fn light_count(&self) -> usize {
         self.lights.len()
@@ -98,5 +113,24 @@ mod tests {
         assert_ne!(&later[..10], &at_start[..10], "the field moves");
         stage.set_moving_count(70_000);
         assert_eq!(stage.light_count(), 70_003);
+    }
+
+    #[test]
+    fn a_change_of_model_converts_every_light_and_back() {
+        let mut scene = generated::boxes();
+        generated::add_random_lights(&mut scene, 3, 1);
+        let mut stage = Stage::new(scene, 10, LightSpread::Benchmark, 7, Brdf::Phong);
+        let phong: Vec<Light> = stage.lights_at(0.0).to_vec();
+        stage.set_brdf(Brdf::Pbr);
+        let pbr: Vec<Light> = stage.lights_at(0.0).to_vec();
+        assert_eq!(pbr.len(), phong.len());
+        for (a, b) in phong.iter().zip(&pbr) {
+            let want = a.photometric_from_phong().intensity;
+            assert!((b.intensity - want).abs() <= want * 1e-6, "{b:?} for {a:?}");
+        }
+        stage.set_brdf(Brdf::Phong);
+        for (a, b) in phong.iter().zip(stage.lights_at(0.0)) {
+            assert!((a.intensity - b.intensity).abs() <= a.intensity * 1e-5);
+        }
     }
 }

@@ -312,6 +312,15 @@ impl App {
         Ok(())
     }
 
+    /// The shading model by name: `phong` or `pbr` (glTF's metallic-roughness; a dropped
+    /// file's default). The lights are converted to the model's units.
+    pub fn set_brdf(&mut self, name: &str) -> Result<(), JsValue> {
+        let brdf = name.parse::<Brdf>().map_err(js_error)?;
+        self.options.brdf = brdf;
+        self.stage.set_brdf(brdf);
+        Ok(())
+    }
+
     pub fn set_show_lights(&mut self, show: bool) {
         self.options.show_lights = show;
     }

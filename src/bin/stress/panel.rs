@@ -10,8 +10,8 @@ use anyhow::{anyhow, bail};
 use egui::{Color32, Pos2, Rect, Rgba, Sense, Stroke, Vec2};
 use tilelight::render::constants::heat_colour;
 use tilelight::render::{
-    Culling, DebugView, Msaa, Pass, PassTimes, RenderOptions, ShadingMode, ShadowStats, Shadows,
-    Tonemap,
+    Brdf, Culling, DebugView, Msaa, Pass, PassTimes, RenderOptions, ShadingMode, ShadowStats,
+    Shadows, Tonemap,
 };
 use tilelight::scene::stage::Stage;
 use winit::window::Window;
@@ -23,6 +23,7 @@ pub enum Action {
     Lights(usize),
     Mode(ShadingMode),
     Culling(Culling),
+    Brdf(Brdf),
     Shadows(Shadows),
     Msaa(Msaa),
     Tonemap(Tonemap),
@@ -34,7 +35,7 @@ pub enum Action {
 impl FromStr for Action {
     type Err = anyhow::Error;
 
-    /// `lights=1024`, `mode=brute`, `culling=flat`, `shadows=64`, `msaa=4`,
+    /// `lights=1024`, `mode=brute`, `culling=flat`, `brdf=pbr`, `shadows=64`, `msaa=4`,
     /// `tonemap=reinhard`, `exposure=2`, `view=heatmap`, `markers=false`.
     fn from_str(text: &str) -> anyhow::Result<Self> {
         let (name, value) = text
@@ -50,6 +51,7 @@ impl FromStr for Action {
             "lights" => Self::Lights(value.parse()?),
             "mode" => Self::Mode(ShadingMode::ALL[by_name(&ShadingMode::ALL.map(|m| m.name()))?]),
             "culling" => Self::Culling(value.parse().map_err(|e: String| anyhow!(e))?),
+            "brdf" => Self::Brdf(value.parse().map_err(|e: String| anyhow!(e))?),
             "shadows" => Self::Shadows(value.parse().map_err(|e: String| anyhow!(e))?),
             "msaa" => Self::Msaa(value.parse().map_err(|e: String| anyhow!(e))?),
             "tonemap" => Self::Tonemap(Tonemap::ALL[by_name(&Tonemap::ALL.map(|t| t.name()))?]),
@@ -256,6 +258,8 @@ fn controls(
         }
     });
     choice(ui, "culling", &mut culling, &Culling::ALL, Culling::name);
+    let mut brdf = options.brdf;
+    choice(ui, "shading model", &mut brdf, &Brdf::ALL, Brdf::name);
     let mut shadows = options.shadows;
     choice(ui, "shadows", &mut shadows, &SHADOW_CHOICES, Shadows::name);
     let mut msaa = readout.msaa;
@@ -276,6 +280,7 @@ fn controls(
     for (changed, action) in [
         (mode != options.mode, Action::Mode(mode)),
         (culling != options.culling, Action::Culling(culling)),
+        (brdf != options.brdf, Action::Brdf(brdf)),
         (shadows != options.shadows, Action::Shadows(shadows)),
         (msaa != readout.msaa, Action::Msaa(msaa)),
         (tonemap != options.tonemap, Action::Tonemap(tonemap)),

@@ -201,6 +201,10 @@ impl WindowState {
             Action::Lights(count) => self.set_light_count(count),
             Action::Mode(mode) => options.mode = mode,
             Action::Culling(culling) => options.culling = culling,
+            Action::Brdf(brdf) => {
+                options.brdf = brdf;
+                self.stage.set_brdf(brdf);
+            }
             Action::Shadows(shadows) => options.shadows = shadows,
             Action::Msaa(msaa) => {
                 if let Err(e) = self.graphics.set_msaa(msaa, &self.stage) {
