@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use tilelight::gpu::GpuContext;
-use tilelight::render::{GpuScene, Msaa, RenderOptions, Renderer, RendererConfig, TileSize};
+use tilelight::render::{Brdf, GpuScene, Msaa, RenderOptions, Renderer, RendererConfig, TileSize};
 use tilelight::scene::{generated, gltf_import};
 use tilelight::Scene;
 use winit::application::ApplicationHandler;
@@ -84,7 +84,11 @@ impl Viewer {
             &mut encoder,
             &self.gpu_scene,
             &scene.camera,
-            &RenderOptions::default(),
+            // A glTF file's materials and lights are written for the metallic-roughness model.
+            &RenderOptions {
+                brdf: Brdf::Pbr,
+                ..Default::default()
+            },
             &view,
             None,
         )?;
@@ -158,7 +162,7 @@ fn run() -> Result<(), Failure> {
     let mut scene = gltf_import::load(path.as_ref(), &Default::default())?;
     // A file without lights of its own gets a key light, a fill and some ambient.
     if scene.lights.is_empty() {
-        if let Some((lights, ambient)) = generated::default_rig(&scene) {
+        if let Some((lights, ambient)) = generated::default_rig(&scene, Brdf::Pbr) {
             scene.lights = lights;
             scene.ambient = ambient;
         }

@@ -597,3 +597,32 @@ fn photometric_lights_match_phong_at_half_their_range() {
         "{phong_diffuse} vs {pbr_diffuse}"
     );
 }
+
+/// A perceptual roughness below `MIN_ROUGHNESS` (a mirror's 0) is shaded at the bound: the
+/// G-buffer holds 0.045, and the frame stays finite.
+#[test]
+fn roughness_below_the_bound_is_shaded_at_it() {
+    let mut scene = pbr::metal_and_dielectrics();
+    for m in &mut scene.materials {
+        m.roughness = 0.0;
+    }
+    let frame = render(
+        &gpu(),
+        &scene,
+        64,
+        40,
+        TileSize::Px16,
+        &pbr_options(ShadingMode::Tiled),
+    );
+    let bound = f64::from(tilelight::scene::MIN_ROUGHNESS);
+    let mut covered = 0;
+    for i in 0..64 * 40 {
+        let Some(s) = frame.gbuffer.surface(i) else {
+            continue;
+        };
+        covered += 1;
+        assert!((s.shininess - bound).abs() < 1e-4, "roughness {}", s.shininess);
+    }
+    assert!(covered > 1000, "{covered} pixels with geometry");
+    assert!(frame.hdr.pixels().all(|p| p.iter().all(|c| c.is_finite())));
+}

@@ -30,9 +30,10 @@ use proptest::test_runner::{Config, FileFailurePersistence, RngAlgorithm, TestRn
 use tilelight::error::{Error, LightError};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    Culling, Msaa, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize, OFFSCREEN_FORMAT,
+    Brdf, Culling, Msaa, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize,
+    OFFSCREEN_FORMAT,
 };
-use tilelight::scene::generated;
+use tilelight::scene::{generated, roughness_from_shininess};
 use tilelight::{Camera, Light, Scene};
 
 /// How big the cases get, and how many there are.
@@ -119,9 +120,11 @@ struct Case {
     near: f32,
     far_ratio: f32,
     ambient: Vec3,
-    /// Every material's shininess, and its specular intensity.
+    /// Every material's shininess, and its specular intensity (under the metallic-roughness
+    /// model: the roughness the shininess corresponds to, and the metalness).
     shininess: f32,
     specular: f32,
+    brdf: Brdf,
     /// Drawn on a renderer of its own rather than one that earlier cases grew.
     fresh: bool,
     lights: Vec<LightCase>,
@@ -213,7 +216,10 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
         prop::sample::select(Culling::ALL.to_vec()),
         prop::sample::select(Msaa::ALL.to_vec()),
         surfaces,
-        prop::bool::weighted(1.0 / 16.0),
+        (
+            prop::bool::weighted(1.0 / 16.0),
+            prop::sample::select(Brdf::ALL.to_vec()),
+        ),
         lights,
     )
         .prop_map(
@@ -226,7 +232,7 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
                 culling,
                 msaa,
                 (ambient, shininess, specular),
-                fresh,
+                (fresh, brdf),
                 lights,
             )| {
                 // Past 1024 lights the frame is tiny, to keep the case cheap.
@@ -250,6 +256,7 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
                     ambient,
                     shininess,
                     specular,
+                    brdf,
                     fresh,
                     lights,
                 }
@@ -291,6 +298,8 @@ impl Case {
         for material in &mut scene.materials {
             material.shininess = self.shininess;
             material.specular = self.specular;
+            material.roughness = roughness_from_shininess(self.shininess);
+            material.metallic = self.specular;
         }
         let forward = (camera.target - camera.eye).normalize();
         let aspect = self.width as f32 / self.height as f32;
@@ -389,10 +398,12 @@ impl Bench {
         let scene = case.scene();
         let brute = RenderOptions {
             mode: ShadingMode::BruteForce,
+            brdf: case.brdf,
             ..Default::default()
         };
         let tiled = RenderOptions {
             culling: case.culling,
+            brdf: case.brdf,
             ..Default::default()
         };
         let fail = |e: Error| TestCaseError::fail(format!("the renderer refused the case: {e}"));
@@ -550,6 +561,7 @@ fn invalid_lights_are_refused_with_the_typed_error() {
             ambient: Vec3::splat(0.05),
             shininess: 32.0,
             specular: 0.5,
+            brdf: Brdf::Phong,
             fresh: false,
             lights,
         };

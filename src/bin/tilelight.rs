@@ -10,8 +10,7 @@ use glam::Vec3;
 use tilelight::cli::{self, check_output, load_scene, parse_positive, write_image, FrameArgs};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    max_lights, Brdf, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap,
-    OFFSCREEN_FORMAT,
+    max_lights, OffscreenTarget, RenderOptions, Renderer, RendererConfig, Tonemap, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, BUILTIN_SCENES};
 use tilelight::scene::gltf_import::{ImportBudget, ImportOptions};
@@ -197,11 +196,8 @@ fn scene_for(args: &RenderArgs, max_lights: u64) -> anyhow::Result<Scene> {
             brdf,
         )?;
         if scene.lights.is_empty() && !args.no_default_lights {
-            if let Some((lights, ambient)) = generated::default_rig(&scene) {
-                scene.lights = match brdf {
-                    Brdf::Phong => lights,
-                    Brdf::Pbr => lights.iter().map(|l| l.photometric_from_phong()).collect(),
-                };
+            if let Some((lights, ambient)) = generated::default_rig(&scene, brdf) {
+                scene.lights = lights;
                 scene.ambient = ambient;
                 eprintln!(
                     "note: {} has no lights: added a key and a fill light and an ambient of \

@@ -5,6 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 
 use crate::error::{Error, Result};
+use crate::render::config::Brdf;
 use crate::scene::camera::Camera;
 use crate::scene::light::Light;
 use crate::scene::material::{AlphaMode, Material};
@@ -72,9 +73,9 @@ pub fn add_scaled_lights(scene: &mut Scene, count: usize, seed: u64) {
 
 /// A key light, a fill light and an ambient that make any model readable at first look,
 /// placed from its bounds and the camera: the key above and to the left of the viewer, the
-/// fill low on the other side. Both reach past the whole model and cast shadows. None for an
-/// empty scene.
-pub fn default_rig(scene: &Scene) -> Option<(Vec<Light>, Vec3)> {
+/// fill low on the other side. Both reach past the whole model and cast shadows, in the units
+/// of `brdf`'s lights. None for an empty scene.
+pub fn default_rig(scene: &Scene, brdf: Brdf) -> Option<(Vec<Light>, Vec3)> {
     let (lo, hi) = scene.bounds()?;
     let center = 0.5 * (lo + hi);
     let radius = (0.5 * lo.distance(hi)).max(1e-3);
@@ -85,13 +86,15 @@ pub fn default_rig(scene: &Scene) -> Option<(Vec<Light>, Vec3)> {
     let fill = place(toward_eye - left * 1.2 + Vec3::Y * 0.2);
     // Ranges of 6 radii: the far side of the model still gets most of the light.
     let range = radius * 6.0;
-    Some((
-        vec![
-            Light::point(key, range, Vec3::ONE, 1.6).casting_shadow(),
-            Light::point(fill, range, Vec3::new(0.85, 0.9, 1.0), 0.5).casting_shadow(),
-        ],
-        Vec3::splat(0.08),
-    ))
+    let lights = [
+        Light::point(key, range, Vec3::ONE, 1.6).casting_shadow(),
+        Light::point(fill, range, Vec3::new(0.85, 0.9, 1.0), 0.5).casting_shadow(),
+    ];
+    let lights = match brdf {
+        Brdf::Phong => lights.to_vec(),
+        Brdf::Pbr => lights.map(Light::photometric_from_phong).to_vec(),
+    };
+    Some((lights, Vec3::splat(0.08)))
 }
 
 /// Twelve alpha-blended square panes facing the camera, one in each cell of a 4x3 grid over
@@ -461,7 +464,7 @@ mod tests {
     #[test]
     fn the_default_rig_surrounds_the_model() {
         let scene = colour_cubes();
-        let (lights, ambient) = default_rig(&scene).expect("a rig");
+        let (lights, ambient) = default_rig(&scene, Brdf::Phong).expect("a rig");
         assert_eq!(lights.len(), 2);
         assert!(ambient.min_element() > 0.0);
         let (lo, hi) = scene.bounds().unwrap();
@@ -471,6 +474,6 @@ mod tests {
             };
             assert!(position.distance(hi) < range && position.distance(lo) < range);
         }
-        assert!(default_rig(&Scene::new(scene.camera)).is_none());
+        assert!(default_rig(&Scene::new(scene.camera), Brdf::Phong).is_none());
     }
 }

@@ -332,8 +332,8 @@ impl App {
         let mut scene =
             gltf_import::load_slice(bytes, None, &ImportOptions::default()).map_err(js_error)?;
         if scene.lights.is_empty() {
-            if let Some((lights, ambient)) = generated::default_rig(&scene) {
-                scene.lights = lights.iter().map(|l| l.photometric_from_phong()).collect();
+            if let Some((lights, ambient)) = generated::default_rig(&scene, Brdf::Pbr) {
+                scene.lights = lights;
                 scene.ambient = ambient;
             }
         }
