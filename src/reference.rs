@@ -86,9 +86,13 @@ pub fn punctual_cone(cos_angle: f64, cos_outer: f64, cos_inner: f64) -> f64 {
 /// Direction to the light and attenuation at `position` under `brdf`'s falloff and cone;
 /// `None` where the light adds nothing.
 fn incidence(light: &Light, position: DVec3, brdf: Brdf) -> Option<(DVec3, f64)> {
-    let (falloff, cone): (fn(f64, f64) -> f64, fn(f64, f64, f64) -> f64) = match brdf {
-        Brdf::Phong => (distance_attenuation, cone_attenuation),
-        Brdf::Pbr => (punctual_falloff, punctual_cone),
+    let falloff = match brdf {
+        Brdf::Phong => distance_attenuation,
+        Brdf::Pbr => punctual_falloff,
+    };
+    let cone = match brdf {
+        Brdf::Phong => cone_attenuation,
+        Brdf::Pbr => punctual_cone,
     };
     match light.kind {
         LightKind::Directional { direction } => Some((-direction.as_dvec3().normalize(), 1.0)),

@@ -8,9 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{f16_ulps, gpu, render};
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use tilelight::error::{GltfError, MeshError};
-use tilelight::reference::{self, ShadingInputs};
 use tilelight::render::{Brdf, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
 use tilelight::scene::stage::LightSpread;
@@ -377,30 +376,9 @@ fn an_imported_scene_agrees_with_the_cpu_reference() {
             ..Default::default()
         };
         let frame = render(&gpu(), &scene, 200, 120, TileSize::Px16, &options);
-        let inputs = ShadingInputs {
-            lights: &scene.lights,
-            ambient: scene.ambient.as_dvec3(),
-            camera: &scene.camera,
-            specular_tint: false,
-            brdf,
-            shadows: frame.shadows.as_ref(),
-        };
-        let expected = reference::shade_gbuffer(&frame.gbuffer, &inputs);
-        for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
-            let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
-            // The file's lights cast shadows: partly lit lookups add their filter's slack.
-            let slack = frame
-                .gbuffer
-                .centre_surface(i, &scene.camera)
-                .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
-            let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
-            let error = ((got - *want).abs() / bound).max_element();
-            assert!(
-                error <= 1.0,
-                "{}: pixel {i}: GPU {got}, CPU {want} ({error:.2} times the bound)",
-                brdf.name()
-            );
-        }
+        // The file's lights cast shadows: partly lit lookups add their filter's slack.
+        let inputs = common::shading_inputs(&scene, &frame, brdf);
+        common::assert_matches_reference(&frame, &scene, &inputs, brdf.name());
         // The material channels: the spheres' extras set shininess 64 under Phong; the gold
         // sphere is a metal of roughness 0.3 under metallic-roughness.
         match brdf {
@@ -460,7 +438,8 @@ fn the_colonnade_floor_is_textured_and_the_camera_is_the_files() {
     let scene = load(&asset("colonnade.gltf")).unwrap();
     assert_eq!(scene.textures.len(), 1);
     assert!(scene.camera.eye.distance(Vec3::new(0.0, 2.4, 12.5)) < 1e-4);
-    // One spot has no range in the file: derived as 16 * sqrt(intensity).
+    // One spot (30 cd) has no range in the file: derived as 16 * sqrt(intensity), where
+    // I / d^2 falls to 1/256.
     let derived = scene.lights.iter().filter_map(|l| match l.kind {
         LightKind::Spot { range, .. } => Some(range),
         _ => None,
@@ -468,7 +447,7 @@ fn the_colonnade_floor_is_textured_and_the_camera_is_the_files() {
     assert!(
         derived
             .clone()
-            .any(|r| (r - 16.0 * 0.5f32.sqrt()).abs() < 1e-4),
+            .any(|r| (r - 16.0 * 30f32.sqrt()).abs() < 1e-3),
         "{:?}",
         derived.collect::<Vec<_>>()
     );

@@ -11,8 +11,7 @@ use std::process::Command;
 
 use common::golden::check;
 use common::{gpu, render};
-use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
-use tilelight::reference::{self, ShadingInputs};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use tilelight::render::{Brdf, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
 use tilelight::scene::{
@@ -140,29 +139,9 @@ fn the_fixture_lights_as_the_cpu_says_and_alike_tiled_and_brute_force() {
             tiled.hdr.bits, brute.hdr.bits,
             "lamp at x = {x}: tiled differs from brute force"
         );
-        let inputs = ShadingInputs {
-            lights: &scene.lights,
-            ambient: scene.ambient.as_dvec3(),
-            camera: &scene.camera,
-            specular_tint: false,
-            brdf: Brdf::Phong,
-            shadows: tiled.shadows.as_ref(),
-        };
-        let expected = reference::shade_gbuffer(&tiled.gbuffer, &inputs);
-        for (i, (want, got)) in expected.iter().zip(tiled.hdr.pixels()).enumerate() {
-            let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
-            // The fixture's lamp casts shadows: partly lit lookups add their filter's slack.
-            let slack = tiled
-                .gbuffer
-                .centre_surface(i, &scene.camera)
-                .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, &inputs));
-            let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
-            let error = ((got - *want).abs() / bound).max_element();
-            assert!(
-                error <= 1.0,
-                "lamp at x = {x}, pixel {i}: GPU {got}, CPU {want} ({error:.2} times the bound)"
-            );
-        }
+        // The fixture's lamp casts shadows: partly lit lookups add their filter's slack.
+        let inputs = common::shading_inputs(&scene, &tiled, Brdf::Phong);
+        common::assert_matches_reference(&tiled, &scene, &inputs, &format!("lamp at x = {x}"));
         if x == 1.5 {
             // Cut-outs show the backdrop (at z = -1) through the panel.
             let through = tiled

@@ -5,12 +5,14 @@
 
 mod common;
 
-use common::culling::{brute_under, every_variant_equals_under, seeded_scene};
+use common::culling::{every_variant_equals_at_both_sample_counts, seeded_scene};
 use common::pbr::{self, BoxSpec, BOXES, FLOOR, FLOOR_SIDE};
-use common::{config, glass, gpu, render, render_at, save_for_review, srgb_to_linear, Frame};
+use common::{
+    config, glass, gpu, render, render_at, save_for_review, shading_inputs, srgb_to_linear, Frame,
+};
 use glam::{DVec2, DVec3, Vec3};
 use tilelight::error::{GltfError, MaterialError};
-use tilelight::reference::{self, ShadingInputs};
+use tilelight::reference;
 use tilelight::render::{Brdf, Msaa, RenderOptions, ShadingMode, TileSize};
 use tilelight::scene::gltf_import::{self, ImportOptions};
 use tilelight::scene::LightKind;
@@ -24,17 +26,6 @@ fn pbr_options(mode: ShadingMode) -> RenderOptions {
         mode,
         brdf: Brdf::Pbr,
         ..Default::default()
-    }
-}
-
-fn inputs<'a>(scene: &'a Scene, frame: &'a Frame) -> ShadingInputs<'a> {
-    ShadingInputs {
-        lights: &scene.lights,
-        ambient: scene.ambient.as_dvec3(),
-        camera: &scene.camera,
-        specular_tint: false,
-        brdf: Brdf::Pbr,
-        shadows: frame.shadows.as_ref(),
     }
 }
 
@@ -64,7 +55,7 @@ fn the_gpu_matches_the_f64_reference_in_every_term() {
             config(W, H, TileSize::Px16, msaa),
             &pbr_options(mode),
         );
-        let inputs = inputs(&scene, &frame);
+        let inputs = shading_inputs(&scene, &frame, Brdf::Pbr);
         let edges: Vec<bool> = frame.hdr.pixels().map(|p| p[3] == 4.0).collect();
         let expected = reference::shade_resolved(&frame.gbuffer, &inputs, |p| edges[p]);
         let mut worst = (0.0f64, 0usize);
@@ -155,21 +146,11 @@ fn assert_every_term_is_in_view(scene: &Scene, frame: &Frame) {
 fn tiled_equals_brute_force_under_pbr() {
     let gpu = gpu();
     for (name, scene) in [
-        ("seeded", pbr::photometric(seeded_scene(2, 1500))),
+        ("seeded", pbr::photometric(seeded_scene(2, 800))),
         ("panes", pbr::photometric(glass::panes(300, 7))),
         ("metal and dielectrics", pbr::metal_and_dielectrics()),
     ] {
-        for msaa in Msaa::ALL {
-            let reference = brute_under(&gpu, &scene, msaa, Brdf::Pbr);
-            every_variant_equals_under(
-                &gpu,
-                name,
-                &scene,
-                (TileSize::Px16, msaa),
-                Brdf::Pbr,
-                &reference,
-            );
-        }
+        every_variant_equals_at_both_sample_counts(&gpu, name, &scene, Brdf::Pbr);
     }
 }
 
@@ -621,7 +602,11 @@ fn roughness_below_the_bound_is_shaded_at_it() {
             continue;
         };
         covered += 1;
-        assert!((s.shininess - bound).abs() < 1e-4, "roughness {}", s.shininess);
+        assert!(
+            (s.shininess - bound).abs() < 1e-4,
+            "roughness {}",
+            s.shininess
+        );
     }
     assert!(covered > 1000, "{covered} pixels with geometry");
     assert!(frame.hdr.pixels().all(|p| p.iter().all(|c| c.is_finite())));

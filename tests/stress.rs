@@ -321,7 +321,7 @@ fn a_short_soak_changes_everything_and_memory_holds() {
 }
 
 #[test]
-fn the_panel_changes_the_light_count_the_culling_and_the_shadows_and_the_frame_follows() {
+fn the_panel_changes_the_light_count_the_culling_the_shadows_and_the_model_and_the_frame_follows() {
     let x = XServer::start();
     // The panel's changes go through the window's one path for them, whoever asks: the panel's
     // widgets, the keys, or --panel-action.
@@ -341,6 +341,8 @@ fn the_panel_changes_the_light_count_the_culling_and_the_shadows_and_the_frame_f
             "20:culling=flat",
             "--panel-action",
             "25:shadows=16",
+            "--panel-action",
+            "28:brdf=pbr",
         ],
         Some(&x.display),
     );
@@ -354,10 +356,11 @@ fn the_panel_changes_the_light_count_the_culling_and_the_shadows_and_the_frame_f
     assert_eq!(
         drawn,
         [
-            "frame 0: 256 lights, tiled/binned, shadows marked",
-            "frame 10: 1024 lights, tiled/binned, shadows marked",
-            "frame 20: 1024 lights, tiled/flat, shadows marked",
-            "frame 25: 1024 lights, tiled/flat, shadows 16",
+            "frame 0: 256 lights, tiled/binned phong, shadows marked",
+            "frame 10: 1024 lights, tiled/binned phong, shadows marked",
+            "frame 20: 1024 lights, tiled/flat phong, shadows marked",
+            "frame 25: 1024 lights, tiled/flat phong, shadows 16",
+            "frame 28: 1024 lights, tiled/flat pbr, shadows 16",
         ],
         "{stdout}"
     );

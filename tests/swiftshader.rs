@@ -6,7 +6,7 @@
 mod common;
 
 use common::culling::{
-    brute, brute_under, edge_case_scene, every_variant_equals, every_variant_equals_under,
+    brute, edge_case_scene, every_variant_equals, every_variant_equals_at_both_sample_counts,
     seeded_scene, tiled,
 };
 use common::{glass, pbr, swiftshader};
@@ -33,7 +33,13 @@ fn on_swiftshader() {
     ] {
         for msaa in Msaa::ALL {
             let reference = brute(&gpu, &scene, msaa);
-            for tile in [TileSize::Px8, TileSize::Px16, TileSize::Px32] {
+            // Every tile size at one sample; at four the tile size changes nothing the samples
+            // do (lavapipe's suite holds every size at both counts).
+            let tiles = match msaa {
+                Msaa::X1 => &[TileSize::Px8, TileSize::Px16, TileSize::Px32][..],
+                Msaa::X4 => &[TileSize::Px16][..],
+            };
+            for &tile in tiles {
                 every_variant_equals(&gpu, name, &scene, tile, msaa, &reference);
             }
         }
@@ -74,16 +80,6 @@ fn on_swiftshader() {
         ("seeded pbr", pbr::photometric(seeded_scene(4, 1200))),
         ("panes pbr", pbr::photometric(glass::panes(300, 7))),
     ] {
-        for msaa in Msaa::ALL {
-            let reference = brute_under(&gpu, &scene, msaa, Brdf::Pbr);
-            every_variant_equals_under(
-                &gpu,
-                name,
-                &scene,
-                (TileSize::Px16, msaa),
-                Brdf::Pbr,
-                &reference,
-            );
-        }
+        every_variant_equals_at_both_sample_counts(&gpu, name, &scene, Brdf::Pbr);
     }
 }

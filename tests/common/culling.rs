@@ -103,6 +103,20 @@ pub fn every_variant_equals(
     every_variant_equals_under(gpu, name, scene, (tile, msaa), Brdf::Phong, brute);
 }
 
+/// Every culling variant of `scene` under `brdf` against brute force, at one sample and four,
+/// 16-pixel tiles.
+pub fn every_variant_equals_at_both_sample_counts(
+    gpu: &GpuContext,
+    name: &str,
+    scene: &Scene,
+    brdf: Brdf,
+) {
+    for msaa in Msaa::ALL {
+        let reference = brute_under(gpu, scene, msaa, brdf);
+        every_variant_equals_under(gpu, name, scene, (TileSize::Px16, msaa), brdf, &reference);
+    }
+}
+
 /// [`every_variant_equals`] under shading model `brdf` (`brute` shaded under it too).
 pub fn every_variant_equals_under(
     gpu: &GpuContext,

@@ -11,10 +11,54 @@ pub mod xserver;
 
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    GBufferImage, HdrImage, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
+    Brdf, GBufferImage, HdrImage, Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
     ShadingMode, ShadowImage, TileSize, TileStats, OFFSCREEN_FORMAT,
 };
 use tilelight::Scene;
+
+/// What the CPU reference shades `frame` of `scene` with under `brdf`: the scene's lights,
+/// ambient and camera, white highlights, and the frame's shadows.
+pub fn shading_inputs<'a>(
+    scene: &'a Scene,
+    frame: &'a Frame,
+    brdf: Brdf,
+) -> tilelight::reference::ShadingInputs<'a> {
+    tilelight::reference::ShadingInputs {
+        lights: &scene.lights,
+        ambient: scene.ambient.as_dvec3(),
+        camera: &scene.camera,
+        specular_tint: false,
+        brdf,
+        shadows: frame.shadows.as_ref(),
+    }
+}
+
+/// Every pixel of a one-sample `frame` of `scene` within 1e-3 relative (1e-4 absolute for dim
+/// channels) of the CPU reference under `inputs`, plus the shadow filter's slack where a lookup
+/// is partly lit; `what` names the case in a failure.
+pub fn assert_matches_reference(
+    frame: &Frame,
+    scene: &Scene,
+    inputs: &tilelight::reference::ShadingInputs,
+    what: &str,
+) {
+    use glam::DVec3;
+    use tilelight::reference;
+    let expected = reference::shade_gbuffer(&frame.gbuffer, inputs);
+    for (i, (want, got)) in expected.iter().zip(frame.hdr.pixels()).enumerate() {
+        let got = DVec3::new(got[0].into(), got[1].into(), got[2].into());
+        let slack = frame
+            .gbuffer
+            .centre_surface(i, &scene.camera)
+            .map_or(DVec3::ZERO, |s| reference::shadow_slack(&s, inputs));
+        let bound = want.abs().max(DVec3::splat(1e-4)) * 1e-3 + slack;
+        let error = ((got - *want).abs() / bound).max_element();
+        assert!(
+            error <= 1.0,
+            "{what}, pixel {i}: GPU {got}, CPU {want} ({error:.2} times the bound)"
+        );
+    }
+}
 
 /// A headless GPU context. No adapter is a test failure, never a skip.
 pub fn gpu() -> GpuContext {

@@ -80,65 +80,38 @@ impl Importer<'_> {
         }
         // The other maps read the base colour's UV set (a mesh carries one), each through its
         // own transform.
-        let uv_set = converted
-            .base_color_texture
-            .as_ref()
-            .map_or(None, |t| Some(t.texcoord));
+        let uv_set = converted.base_color_texture.as_ref().map(|t| t.texcoord);
+        // A map of any of glTF's texture-info kinds: its texture, sampler and transform.
+        macro_rules! map {
+            ($info:expr, $what:literal, srgb: $srgb:literal) => {{
+                let info = &$info;
+                let transform = info.extension_value("KHR_texture_transform");
+                let source = (info.texture(), info.tex_coord(), transform);
+                self.map(&converted.name, $what, source, uv_set, $srgb)?
+            }};
+        }
         if let Some(info) = material.normal_texture() {
-            let (texture, transform) = self.map(
-                &converted.name,
-                "normal map",
-                info.texture(),
-                info.tex_coord(),
-                info.extension_value("KHR_texture_transform"),
-                uv_set,
-                false,
-            )?;
+            let map = map!(info, "normal map", srgb: false);
             converted.normal_texture = Some(NormalTexture {
-                texture: texture.texture,
-                sampler: texture.sampler,
+                texture: map.texture,
+                sampler: map.sampler,
                 scale: info.scale(),
-                transform,
+                transform: map.transform,
             });
         }
         if let Some(info) = pbr.metallic_roughness_texture() {
-            let (texture, _) = self.map(
-                &converted.name,
-                "metallic-roughness map",
-                info.texture(),
-                info.tex_coord(),
-                info.extension_value("KHR_texture_transform"),
-                uv_set,
-                false,
-            )?;
-            converted.metallic_roughness_texture = Some(texture);
+            let map = map!(info, "metallic-roughness map", srgb: false);
+            converted.metallic_roughness_texture = Some(map);
         }
         if let Some(info) = material.occlusion_texture() {
-            let (texture, _) = self.map(
-                &converted.name,
-                "occlusion map",
-                info.texture(),
-                info.tex_coord(),
-                info.extension_value("KHR_texture_transform"),
-                uv_set,
-                false,
-            )?;
+            let texture = map!(info, "occlusion map", srgb: false);
             converted.occlusion_texture = Some(OcclusionTexture {
                 texture,
                 strength: info.strength(),
             });
         }
         if let Some(info) = material.emissive_texture() {
-            let (texture, _) = self.map(
-                &converted.name,
-                "emissive map",
-                info.texture(),
-                info.tex_coord(),
-                info.extension_value("KHR_texture_transform"),
-                uv_set,
-                true,
-            )?;
-            converted.emissive_texture = Some(texture);
+            converted.emissive_texture = Some(map!(info, "emissive map", srgb: true));
         }
         converted
             .validate()
@@ -152,19 +125,17 @@ impl Importer<'_> {
     }
 
     /// A map of material `name` other than the base colour: its texture (sRGB colour or
-    /// linear data), sampler and transform, read with UV set `uv_set` (the base colour's, where
-    /// it has one; a map that names another is warned about).
-    #[allow(clippy::too_many_arguments)]
+    /// linear data), sampler and transform, from the file's texture, UV set and
+    /// KHR_texture_transform, read with UV set `uv_set` (the base colour's, where it has one; a
+    /// map that names another is warned about).
     fn map(
         &mut self,
         name: &str,
         what: &str,
-        texture: gltf::Texture,
-        tex_coord: u32,
-        transform_json: Option<&serde_json::Value>,
+        (texture, tex_coord, transform_json): (gltf::Texture, u32, Option<&serde_json::Value>),
         uv_set: Option<u32>,
         srgb: bool,
-    ) -> Result<(MaterialTexture, UvTransform), GltfError> {
+    ) -> Result<MaterialTexture, GltfError> {
         let (transform, texcoord) = texture_transform(transform_json);
         let texcoord = texcoord.unwrap_or(tex_coord);
         let uv_set = uv_set.unwrap_or(texcoord);
@@ -174,13 +145,12 @@ impl Importer<'_> {
                  {uv_set}; both read set {uv_set}"
             );
         }
-        let texture = MaterialTexture {
+        Ok(MaterialTexture {
             texture: self.texture(&texture, srgb)?,
             sampler: sampler(&texture.sampler()),
             texcoord: uv_set,
             transform,
-        };
-        Ok((texture, transform))
+        })
     }
 
     /// Our texture for a glTF texture's image, as sRGB colour or as linear data, decoded once.
