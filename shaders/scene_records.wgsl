@@ -47,7 +47,16 @@ struct MaterialData {
     occlusion_uv_row1: vec4<f32>,
     emissive_uv_row0: vec4<f32>,
     emissive_uv_row1: vec4<f32>,
+    // Which of those three maps the material has (MAP_* bits); the others are not sampled.
+    maps: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
+
+const MAP_METALLIC_ROUGHNESS: u32 = 1u;
+const MAP_OCCLUSION: u32 = 2u;
+const MAP_EMISSIVE: u32 = 4u;
 
 @group(1) @binding(0) var<storage, read> instances: array<InstanceData>;
 @group(1) @binding(1) var<storage, read> materials: array<MaterialData>;

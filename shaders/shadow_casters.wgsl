@@ -20,7 +20,7 @@ struct CasterOutput {
 @vertex
 fn vs_caster(v: VertexInput, @builtin(instance_index) instance: u32) -> CasterOutput {
     let data = instances[instance];
-    let material = materials[data.material];
+    let material = &materials[data.material];
     var out: CasterOutput;
     out.clip = caster_view.view_proj * (data.model * vec4<f32>(v.position, 1.0));
     out.uv = transform_uv(material.uv_row0, material.uv_row1, v.uv);
@@ -31,7 +31,7 @@ fn vs_caster(v: VertexInput, @builtin(instance_index) instance: u32) -> CasterOu
 
 @fragment
 fn fs_cutout(in: CasterOutput) {
-    let material = materials[instances[in.instance].material];
+    let material = &materials[instances[in.instance].material];
     let texel = textureSample(base_color_texture, base_color_sampler, in.uv);
     if material.base_alpha * texel.a * in.alpha < material.alpha_cutoff {
         discard;

@@ -34,7 +34,7 @@ fn vs_main(v: VertexInput, @builtin(instance_index) instance: u32) -> VertexOutp
     out.tangent = vec4<f32>((data.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w * handedness);
     out.color = v.color;
     // Affine, so transforming at the vertices is exact after interpolation.
-    let material = materials[data.material];
+    let material = &materials[data.material];
     out.uv = transform_uv(material.uv_row0, material.uv_row1, v.uv);
     out.normal_uv = transform_uv(material.normal_uv_row0, material.normal_uv_row1, v.uv);
     out.mesh_uv = v.uv;
@@ -70,15 +70,30 @@ fn sample_material(in: VertexOutput, front_facing: bool) -> MaterialSample {
     let face_normal = cross(dpdx(in.world), dpdy(in.world));
     let texel = textureSample(base_color_texture, base_color_sampler, in.uv);
     let normal_texel = textureSample(normal_texture, normal_sampler, in.normal_uv);
-    let data = instances[in.instance];
-    let material = materials[data.material];
+    // Pointers, not copies: a fragment reads only the fields it uses.
+    let data = &instances[in.instance];
+    let material = &materials[data.material];
+    // The maps a material has, sampled with the UV's derivatives taken here, in uniform
+    // control flow: a branch on the material is not uniform to WGSL's analysis, and explicit
+    // gradients need no uniformity, so a map the material lacks costs nothing.
     let uv = in.mesh_uv;
-    let metallic_roughness = textureSample(metallic_roughness_texture, metallic_roughness_sampler,
-        transform_uv(material.metallic_roughness_uv_row0, material.metallic_roughness_uv_row1, uv));
-    let occlusion = textureSample(occlusion_texture, occlusion_sampler,
-        transform_uv(material.occlusion_uv_row0, material.occlusion_uv_row1, uv)).r;
-    let emissive = textureSample(emissive_texture, emissive_sampler,
-        transform_uv(material.emissive_uv_row0, material.emissive_uv_row1, uv)).rgb;
+    let uv_dx = dpdx(uv);
+    let uv_dy = dpdy(uv);
+    var metallic_roughness = vec4<f32>(1.0);
+    if (material.maps & MAP_METALLIC_ROUGHNESS) != 0u {
+        metallic_roughness = sample_map(metallic_roughness_texture, metallic_roughness_sampler,
+            material.metallic_roughness_uv_row0, material.metallic_roughness_uv_row1, uv, uv_dx, uv_dy);
+    }
+    var occlusion = 1.0;
+    if (material.maps & MAP_OCCLUSION) != 0u {
+        occlusion = sample_map(occlusion_texture, occlusion_sampler,
+            material.occlusion_uv_row0, material.occlusion_uv_row1, uv, uv_dx, uv_dy).r;
+    }
+    var emissive = vec3<f32>(1.0);
+    if (material.maps & MAP_EMISSIVE) != 0u {
+        emissive = sample_map(emissive_texture, emissive_sampler,
+            material.emissive_uv_row0, material.emissive_uv_row1, uv, uv_dx, uv_dy).rgb;
+    }
     var out: MaterialSample;
     out.alpha = material.base_alpha * texel.a * in.color.a;
     // One pipeline draws single- and double-sided materials: back faces of single-sided ones
@@ -107,6 +122,15 @@ fn sample_material(in: VertexOutput, front_facing: bool) -> MaterialSample {
     out.occlusion = 1.0 + material.occlusion_strength * (occlusion - 1.0);
     out.emissive = material.emissive * emissive;
     return out;
+}
+
+// A map at `uv` through its UV transform (rows `row0`, `row1`), with the UV's screen
+// derivatives carried through the transform's linear part.
+fn sample_map(map: texture_2d<f32>, map_sampler: sampler, row0: vec4<f32>, row1: vec4<f32>,
+    uv: vec2<f32>, uv_dx: vec2<f32>, uv_dy: vec2<f32>) -> vec4<f32> {
+    let linear = mat2x2<f32>(vec2<f32>(row0.x, row1.x), vec2<f32>(row0.y, row1.y));
+    return textureSampleGrad(map, map_sampler, transform_uv(row0, row1, uv), linear * uv_dx,
+        linear * uv_dy);
 }
 
 // The normal map's normal in the tangent basis (T, B = cross(N, T) * w, N), the tangent made

@@ -179,6 +179,10 @@ fn rust_structs_match_wgsl_layouts() {
                 occlusion_uv_row1,
                 emissive_uv_row0,
                 emissive_uv_row1,
+                maps,
+                _pad0,
+                _pad1,
+                _pad2,
             ]
         ),
         "MaterialData"

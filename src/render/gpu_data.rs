@@ -119,7 +119,7 @@ const _: () = assert!(std::mem::size_of::<FrameUniforms>() == 288);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 64);
 const _: () = assert!(std::mem::size_of::<GpuShadowView>() == 96);
 const _: () = assert!(std::mem::size_of::<InstanceData>() == 144);
-const _: () = assert!(std::mem::size_of::<MaterialData>() == 224);
+const _: () = assert!(std::mem::size_of::<MaterialData>() == 240);
 const _: () = assert!(std::mem::size_of::<Vertex>() == 64);
 
 /// Bytes of light data per light on the GPU.
@@ -263,6 +263,12 @@ pub struct MaterialData {
     pub occlusion_uv_row1: [f32; 4],
     pub emissive_uv_row0: [f32; 4],
     pub emissive_uv_row1: [f32; 4],
+    /// Which of those maps the material has: bit 0 metallic-roughness, 1 occlusion, 2
+    /// emissive (`MAP_*` in the WGSL); the shader samples only those.
+    pub maps: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 impl From<&Material> for MaterialData {
@@ -307,6 +313,12 @@ impl From<&Material> for MaterialData {
             occlusion_uv_row1,
             emissive_uv_row0,
             emissive_uv_row1,
+            maps: u32::from(material.metallic_roughness_texture.is_some())
+                | u32::from(occlusion.is_some()) << 1
+                | u32::from(material.emissive_texture.is_some()) << 2,
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
         }
     }
 }
