@@ -216,10 +216,7 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
         prop::sample::select(Culling::ALL.to_vec()),
         prop::sample::select(Msaa::ALL.to_vec()),
         surfaces,
-        (
-            prop::bool::weighted(1.0 / 16.0),
-            prop::sample::select(Brdf::ALL.to_vec()),
-        ),
+        prop::bool::weighted(1.0 / 16.0),
         lights,
     )
         .prop_map(
@@ -232,9 +229,13 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
                 culling,
                 msaa,
                 (ambient, shininess, specular),
-                (fresh, brdf),
+                fresh,
                 lights,
             )| {
+                // The model follows from digits of the eye's draw rather than a draw of its
+                // own, so the cases (and the seeds kept in the regression file) are the ones
+                // they were before the model was a choice.
+                let brdf = Brdf::ALL[((eye.x * 1024.0) as usize) % Brdf::ALL.len()];
                 // Past 1024 lights the frame is tiny, to keep the case cheap.
                 let (width, height) = if lights.len() > 1024 {
                     (width.min(48), height.min(32))
