@@ -91,13 +91,8 @@ impl Light {
     /// are `0.15 pi r^2` times its intensity; a directional light's lux are `pi` times it (the
     /// Lambertian 1/pi). Range, colour and shape are kept.
     pub fn photometric_from_phong(self) -> Self {
-        use std::f32::consts::PI;
-        let scale = match self.sphere() {
-            Some((_, range)) => 0.15 * PI * range * range,
-            None => PI,
-        };
         Self {
-            intensity: self.intensity * scale,
+            intensity: self.intensity * self.photometric_scale(),
             ..self
         }
     }
@@ -105,14 +100,19 @@ impl Light {
     /// The inverse of [`Light::photometric_from_phong`]: a light in candela or lux as the Phong
     /// light that lights about as brightly.
     pub fn phong_from_photometric(self) -> Self {
+        Self {
+            intensity: self.intensity / self.photometric_scale(),
+            ..self
+        }
+    }
+
+    /// Candela (or lux) a Phong intensity of 1 becomes: `0.15 pi r^2`, or `pi` for a
+    /// directional light.
+    fn photometric_scale(&self) -> f32 {
         use std::f32::consts::PI;
-        let scale = match self.sphere() {
+        match self.sphere() {
             Some((_, range)) => 0.15 * PI * range * range,
             None => PI,
-        };
-        Self {
-            intensity: self.intensity / scale,
-            ..self
         }
     }
 
