@@ -21,8 +21,9 @@ type Pipelines = [Option<wgpu::ComputePipeline>; 1 + Culling::ALL.len()];
 
 /// Pipelines and layouts of the lighting pass for one tile size and sample count.
 pub struct LightingPass {
-    /// Without the shadow lookup, made with the pass; with it, each made at the first frame
-    /// with shadow views that shades so.
+    /// Without and with the shadow lookup, each made at the first frame that shades so: a
+    /// renderer compiles only the variants it uses (five pipelines took 2.6 of the 3.5 s a
+    /// renderer took to make on SwiftShader).
     unshadowed: Pipelines,
     shadowed: Pipelines,
     layout: wgpu::PipelineLayout,
@@ -52,21 +53,14 @@ impl LightingPass {
             "LightingPass::pipeline_layout",
             &[&view.layout, &targets.layout],
         );
-        let mut pass = Self {
+        Self {
             unshadowed: Default::default(),
             shadowed: Default::default(),
             layout,
             tile,
             msaa,
             targets,
-        };
-        let choices = [(ShadingMode::BruteForce, Culling::Flat)]
-            .into_iter()
-            .chain(Culling::ALL.map(|culling| (ShadingMode::Tiled, culling)));
-        for (mode, culling) in choices {
-            pass.prepare(device, mode, culling, false);
         }
-        pass
     }
 
     /// Where a pipeline of `mode` and `culling` goes in a `Pipelines`.
