@@ -8,6 +8,7 @@ use tilelight::gpu::{select_adapter, ErrorLog};
 use tilelight::render::readback::read_texture;
 use tilelight::render::{Msaa, OffscreenTarget, RenderOptions, Renderer, RendererConfig, TileSize};
 use tilelight::scene::generated;
+use tilelight::scene::LightKind;
 use tilelight::Light;
 
 #[test]
@@ -216,4 +217,109 @@ fn the_embed_example_builds_without_the_cli_feature() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// The GPU objects a device holds now (wgpu's `counters`, live objects of each kind), and the
+/// memory attributed to buffers and textures.
+fn live_objects(device: &wgpu::Device) -> [(&'static str, isize); 8] {
+    let hal = device.get_internal_counters().hal;
+    [
+        ("buffers", hal.buffers.read()),
+        ("textures", hal.textures.read()),
+        ("texture views", hal.texture_views.read()),
+        ("bind groups", hal.bind_groups.read()),
+        ("samplers", hal.samplers.read()),
+        ("query sets", hal.query_sets.read()),
+        ("buffer bytes", hal.buffer_memory.read()),
+        ("texture bytes", hal.texture_memory.read()),
+    ]
+}
+
+/// Frames after the first few, recorded in pairs: the second of a pair is recorded while the
+/// first's command buffer, unsubmitted, still holds everything the first used, so an object a
+/// frame makes or replaces (a buffer grown again, a bind group rebuilt round it) is alive twice
+/// and counted. Each frame's queue writes stage in buffers of their own until submitted: as
+/// many, as large, in every frame, so the second frame may add only what the first added.
+#[test]
+fn a_grown_renderers_frames_create_nothing() {
+    let gpu = tilelight::gpu::GpuContext::new_headless().expect("an adapter");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    // Glass (the transparent pass and its froxel lists), shadows and moving lights: every
+    // buffer a frame may grow.
+    let mut scene = generated::builtin("glass", 300, 5).unwrap();
+    let options = RenderOptions {
+        culling: tilelight::render::Culling::Clustered,
+        shadows: tilelight::render::Shadows::All,
+        ..Default::default()
+    };
+    let config = RendererConfig {
+        width: 96,
+        height: 64,
+        output_format: tilelight::render::OFFSCREEN_FORMAT,
+        tile_size: TileSize::Px16,
+        msaa: Msaa::X4,
+    };
+    let mut renderer = Renderer::new(device, config).unwrap();
+    let mut gpu_scene = renderer.upload_scene(device, queue, &scene).unwrap();
+    let output = OffscreenTarget::new(device, 96, 64).unwrap();
+    let mut record = |k: u32| {
+        // The lights move every frame, as the README's embedding loop has them.
+        for light in &mut scene.lights {
+            if let LightKind::Point { position, .. } | LightKind::Spot { position, .. } =
+                &mut light.kind
+            {
+                position.y += 0.01 * k as f32;
+            }
+        }
+        gpu_scene.set_lights(device, queue, &scene.lights).unwrap();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        renderer
+            .render(
+                queue,
+                &mut encoder,
+                &gpu_scene,
+                &scene.camera,
+                &options,
+                &output.view,
+                None,
+            )
+            .unwrap();
+        encoder.finish()
+    };
+    // The first frames grow the lists and draw the shadow views.
+    for k in 0..3 {
+        queue.submit([record(k)]);
+        gpu.finish().unwrap();
+    }
+    let grown = live_objects(device);
+    assert!(
+        grown[0].1 > 0,
+        "wgpu counts no buffers: is its `counters` feature on?"
+    );
+    for pair in [3, 5] {
+        let first = record(pair);
+        let before = live_objects(device);
+        let second = record(pair + 1);
+        let during = live_objects(device);
+        for ((name, grown), ((_, before), (_, during))) in
+            grown.iter().zip(before.iter().zip(during))
+        {
+            let staged = if name.starts_with("buffer") {
+                before - grown
+            } else {
+                0
+            };
+            assert_eq!(during - before, staged, "frame {} made {name}", pair + 1);
+        }
+        queue.submit([first, second]);
+        gpu.finish().unwrap();
+        for ((name, grown), (_, after)) in grown.iter().zip(live_objects(device)) {
+            assert_eq!(
+                after,
+                *grown,
+                "frames {pair} and {} left {name} behind",
+                pair + 1
+            );
+        }
+    }
 }
