@@ -6,12 +6,15 @@ mod common;
 
 use common::golden::compare;
 use common::{gpu, linear_to_srgb, render, srgb_to_linear};
-use glam::{Mat4, Vec3};
+use glam::{DVec2, Mat4, Vec2, Vec3};
 use tilelight::gpu::GpuContext;
 use tilelight::render::mipmaps::level_count;
 use tilelight::render::readback::read_texture_level;
-use tilelight::render::{Msaa, RenderOptions, RendererConfig, TileSize, OFFSCREEN_FORMAT};
-use tilelight::scene::{Material, MaterialTexture, Mesh, MipFilter, SamplerDesc, TextureImage};
+use tilelight::render::{Brdf, Msaa, RenderOptions, RendererConfig, TileSize, OFFSCREEN_FORMAT};
+use tilelight::scene::{
+    Material, MaterialTexture, Mesh, MipFilter, SamplerDesc, TextureImage, UvTransform,
+    MIN_ROUGHNESS,
+};
 use tilelight::{Camera, GpuScene, Renderer, Scene};
 
 /// The next level of an RGBA8 sRGB image: each texel the linear-space mean of the 2x2 above.
@@ -270,4 +273,187 @@ fn the_gbuffer_samples_the_mip_level_its_footprint_calls_for() {
         }
     }
     assert!(minified > 400, "only {minified} minified pixels");
+}
+
+/// An image of `size` x `size` texels of seeded random colours (a small LCG), alpha opaque.
+fn random_texels(size: u32, seed: u64, srgb: bool) -> TextureImage {
+    let mut state = seed;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 56) as u8
+    };
+    let rgba8 = (0..size * size)
+        .flat_map(|_| [next(), next(), next(), 255])
+        .collect();
+    TextureImage {
+        name: format!("random {seed}"),
+        width: size,
+        height: size,
+        rgba8,
+        srgb,
+    }
+}
+
+/// KHR_texture_transform's matrix, written from its spec (translation x rotation x scale, the
+/// rotation [cos sin; -sin cos]), not from the importer's rows.
+fn khr_transform(t: &UvTransform, uv: DVec2) -> DVec2 {
+    let (s, c) = f64::from(t.rotation).sin_cos();
+    let scaled = DVec2::new(uv.x * f64::from(t.scale.x), uv.y * f64::from(t.scale.y));
+    DVec2::new(c * scaled.x + s * scaled.y, -s * scaled.x + c * scaled.y) + t.offset.as_dvec2()
+}
+
+/// A bilinear, repeating sample of `image` at `uv` on the CPU, in linear light for sRGB
+/// images (the GPU decodes before it filters), channels 0..3.
+fn bilinear(image: &TextureImage, uv: DVec2) -> [f64; 3] {
+    let size = f64::from(image.width);
+    let t = uv * size - 0.5;
+    let (x0, y0) = (t.x.floor(), t.y.floor());
+    let (fx, fy) = (t.x - x0, t.y - y0);
+    let texel = |x: f64, y: f64| {
+        let wrap = |v: f64| v.rem_euclid(size) as u32;
+        let i = ((wrap(y) * image.width + wrap(x)) * 4) as usize;
+        [0, 1, 2].map(|c| {
+            let v = image.rgba8[i + c];
+            if image.srgb {
+                srgb_to_linear(v)
+            } else {
+                f64::from(v) / 255.0
+            }
+        })
+    };
+    let [a, b, c, d] = [
+        texel(x0, y0),
+        texel(x0 + 1.0, y0),
+        texel(x0, y0 + 1.0),
+        texel(x0 + 1.0, y0 + 1.0),
+    ];
+    [0, 1, 2].map(|k| {
+        let top = a[k] + (b[k] - a[k]) * fx;
+        let bottom = c[k] + (d[k] - c[k]) * fx;
+        top + (bottom - top) * fy
+    })
+}
+
+/// `sample_material` against a CPU sampler: a flat quad facing the eye, its base colour and
+/// metallic-roughness maps magnified (one level, bilinear, repeating) through UV transforms, the
+/// UV at each pixel centre from the camera ray's hit on the quad's plane. The G-buffer's
+/// albedo, metalness and roughness agree within the filter's weight precision (Vulkan
+/// guarantees 4 sub-texel bits; lavapipe and SwiftShader have 8: 1/256 of a texel step an
+/// axis) plus the 16-bit planes' rounding; a transform with its rotation turned the other way
+/// does not.
+#[test]
+fn the_gbuffer_samples_the_cpu_samplers_texels_at_the_rays_uv() {
+    let gpu = gpu();
+    let (width, height) = (96u32, 64u32);
+    let mut scene = Scene::new(Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO));
+    scene.textures.push(random_texels(8, 1, true));
+    scene.textures.push(random_texels(4, 2, false));
+    let base_transform = UvTransform {
+        offset: Vec2::new(0.3, -0.2),
+        rotation: 0.4,
+        scale: Vec2::new(1.5, 0.8),
+    };
+    let map_transform = UvTransform {
+        offset: Vec2::new(-0.1, 0.25),
+        rotation: -1.1,
+        scale: Vec2::new(0.7, 1.2),
+    };
+    // One level, so no anisotropic filtering (whose taps are the device's own): bilinear.
+    let sampler = SamplerDesc {
+        mip_filter: MipFilter::None,
+        ..Default::default()
+    };
+    let map = |texture, transform| MaterialTexture {
+        texture,
+        sampler,
+        texcoord: 0,
+        transform,
+    };
+    let base_color = Vec3::new(1.0, 0.8, 0.6);
+    let material = scene.add_material(Material {
+        base_color,
+        base_color_texture: Some(map(0, base_transform)),
+        metallic: 1.0,
+        roughness: 1.0,
+        metallic_roughness_texture: Some(map(1, map_transform)),
+        ..Default::default()
+    });
+    // Mesh::plane lies in y = 0 (u along x, v along z); turned to face +z, v runs down.
+    let quad = scene.add_mesh(Mesh::plane(2.0));
+    scene.add_instance(
+        quad,
+        material,
+        Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+    );
+    let options = RenderOptions {
+        brdf: Brdf::Pbr,
+        ..Default::default()
+    };
+    let frame = render(&gpu, &scene, width, height, TileSize::Px16, &options);
+    let camera = &scene.camera;
+    let inverse = (camera.projection(width as f32 / height as f32) * camera.view())
+        .as_dmat4()
+        .inverse();
+    let eye = camera.eye.as_dvec3();
+    let (mut checked, mut worst, mut worst_turned) = (0, 0.0f64, 0.0f64);
+    for y in 0..height {
+        for x in 0..width {
+            let ndc = DVec2::new(
+                2.0 * (f64::from(x) + 0.5) / f64::from(width) - 1.0,
+                1.0 - 2.0 * (f64::from(y) + 0.5) / f64::from(height),
+            );
+            let ray = (inverse.project_point3(ndc.extend(0.5)) - eye).normalize();
+            let hit = eye + ray * (-eye.z / ray.z);
+            // Pixels inside the quad's edges only.
+            if hit.x.abs() > 0.97 || hit.y.abs() > 0.97 {
+                continue;
+            }
+            let uv = DVec2::new((hit.x + 1.0) / 2.0, (1.0 - hit.y) / 2.0);
+            let i = (y * width + x) as usize;
+            let (albedo, normal) = (frame.gbuffer.albedo[i], frame.gbuffer.normal[i]);
+            let expect = |base: &UvTransform, maps: &UvTransform| {
+                let colour = bilinear(&scene.textures[0], khr_transform(base, uv));
+                let [_, roughness, metallic] =
+                    bilinear(&scene.textures[1], khr_transform(maps, uv));
+                [
+                    colour[0] * f64::from(base_color.x),
+                    colour[1] * f64::from(base_color.y),
+                    colour[2] * f64::from(base_color.z),
+                    roughness.max(f64::from(MIN_ROUGHNESS)),
+                    metallic,
+                ]
+            };
+            let got = [albedo[0], albedo[1], albedo[2], albedo[3], normal[3]].map(f64::from);
+            let error = |want: [f64; 5]| {
+                got.iter()
+                    .zip(want)
+                    .map(|(g, w)| (g - w).abs())
+                    .fold(0.0, f64::max)
+            };
+            worst = worst.max(error(expect(&base_transform, &map_transform)));
+            let turned = |t: &UvTransform| UvTransform {
+                rotation: -t.rotation,
+                ..*t
+            };
+            worst_turned = worst_turned.max(error(expect(
+                &turned(&base_transform),
+                &turned(&map_transform),
+            )));
+            checked += 1;
+        }
+    }
+    println!("{checked} pixels: worst {worst:.5}, {worst_turned:.3} with the rotations turned");
+    assert!(checked > 1500, "only {checked} pixels on the quad");
+    // Each axis's weight within 1/256 (rounding is the device's: lavapipe's worst is 1.2/256,
+    // SwiftShader's 0.07/256) on a texel step of at most 1, and a 16-bit float's half step at 1.
+    assert!(
+        worst < 2.0 / 256.0 + 1.0 / 2048.0,
+        "the G-buffer is {worst} from the CPU sampler"
+    );
+    assert!(
+        worst_turned > 0.1,
+        "the comparison cannot tell the rotation's sign: {worst_turned}"
+    );
 }
