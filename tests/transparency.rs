@@ -1,7 +1,8 @@
 //! The transparent pass: alpha-blended panes shaded from their froxels' lists equal brute
 //! force bit for bit (panes at several depths, lights between pane and wall or in front of a
 //! pane only, a pane over the whole screen, panes on froxel depth boundaries, 2100 lights on
-//! every froxel), the blend matches a CPU reference of back-to-front compositing, the sort
+//! every froxel), the blend matches a CPU reference of back-to-front compositing (square panes,
+//! and panes turned, textured, seen from behind and cut by pixels at four samples), the sort
 //! follows depth, alpha 0 and 1 are exact, and the froxel view shows the lists.
 
 mod common;
@@ -455,4 +456,304 @@ fn the_benchmark_glass_covers_its_share_of_the_frame() {
         "the panes cover {:.2}% of the frame",
         share * 100.0
     );
+}
+
+/// A pane of `add_pane` as the CPU sees it: its centre, turn about y, size and material.
+struct PaneShape {
+    at: DVec3,
+    turn: f64,
+    size: (f64, f64),
+    material: usize,
+}
+
+impl PaneShape {
+    /// Where `ray` from `eye` meets the pane's plane: the distance, the pane's UV (Mesh::plane's:
+    /// u along its width, v down its height), its front normal, and how far inside the pane's
+    /// edges the hit lies (negative outside).
+    fn hit(&self, eye: DVec3, ray: DVec3) -> (f64, [f64; 2], DVec3, f64) {
+        let normal = DVec3::new(self.turn.sin(), 0.0, self.turn.cos());
+        let t = (self.at - eye).dot(normal) / ray.dot(normal);
+        let d = eye + ray * t - self.at;
+        // Into the pane's own axes: its width along (cos, 0, -sin), its height along y.
+        let across = DVec3::new(self.turn.cos(), 0.0, -self.turn.sin());
+        let (x, y) = (d.dot(across), d.y);
+        let inside = (0.5 * self.size.0 - x.abs()).min(0.5 * self.size.1 - y.abs());
+        let uv = [x / self.size.0 + 0.5, 0.5 - y / self.size.1];
+        (t, uv, normal, inside)
+    }
+
+    fn add_to(&self, scene: &mut Scene) {
+        let size = (self.size.0 as f32, self.size.1 as f32);
+        add_pane(
+            scene,
+            self.at.as_vec3(),
+            size,
+            self.turn as f32,
+            self.material,
+        );
+    }
+}
+
+/// The four sample positions of Vulkan's standard 4x pattern, in the pixel.
+const STANDARD_4X: [(f64, f64); 4] = [
+    (0.375, 0.125),
+    (0.875, 0.375),
+    (0.125, 0.625),
+    (0.625, 0.875),
+];
+
+/// The CPU reference of panes in any pose over the wall: per sample, every pane its ray meets
+/// (drawn when it faces the eye or is double-sided, shaded at the pixel centre's ray with its
+/// normal turned to the eye, its base colour and alpha times its nearest-filtered texel) is
+/// blended premultiplied into a layer, farthest first; the samples' layers are averaged and
+/// put over the wall shaded from the read-back G-buffer, as the four-sample pass resolves and
+/// composites. The panes are shaded `shift` pixels off the centre. None where a ray passes
+/// near a pane's edge or a texel's border.
+fn posed_pane_reference(
+    frame: &Frame,
+    scene: &Scene,
+    panes: &[PaneShape],
+    msaa: Msaa,
+    shift: (f64, f64),
+) -> Vec<Option<DVec3>> {
+    let inputs = ShadingInputs {
+        lights: &scene.lights,
+        ambient: scene.ambient.as_dvec3(),
+        camera: &scene.camera,
+        specular_tint: RenderOptions::default().specular_tint,
+        brdf: Brdf::Phong,
+        shadows: frame.shadows.as_ref(),
+    };
+    let behind = reference::shade_gbuffer(&frame.gbuffer, &inputs);
+    let eye = scene.camera.eye.as_dvec3();
+    let ray = |x: f64, y: f64| {
+        let along = unproject(&scene.camera, x as f32, y as f32, 1.0).as_dvec3();
+        (along - eye).normalize()
+    };
+    let samples: &[(f64, f64)] = match msaa {
+        Msaa::X1 => &[(0.5, 0.5)],
+        Msaa::X4 => &STANDARD_4X,
+    };
+    (0..WIDTH * HEIGHT)
+        .map(|i| {
+            let (x, y) = (f64::from(i % WIDTH), f64::from(i / WIDTH));
+            let centre = ray(x + 0.5 + shift.0, y + 0.5 + shift.1);
+            let mut layer = DVec3::ZERO;
+            let mut coverage = 0.0;
+            for &(sx, sy) in samples {
+                let through = ray(x + sx, y + sy);
+                let mut hits = Vec::new();
+                for pane in panes {
+                    let (t, _, normal, inside) = pane.hit(eye, through);
+                    // A ray within a hundredth of a unit (an eighth of a pixel here) of an
+                    // edge: which side the rasteriser puts it on is its own rule.
+                    if inside.abs() < 0.01 {
+                        return None;
+                    }
+                    if t > 0.0 && inside > 0.0 {
+                        hits.push((pane, t, normal));
+                    }
+                }
+                hits.sort_by(|a, b| b.1.total_cmp(&a.1));
+                let (mut colour, mut alpha) = (DVec3::ZERO, 0.0);
+                for (pane, _, normal) in hits {
+                    let m = &scene.materials[pane.material];
+                    let facing = normal.dot(eye - pane.at) > 0.0;
+                    if !facing && !m.double_sided {
+                        continue;
+                    }
+                    let (t, uv, _, centre_inside) = pane.hit(eye, centre);
+                    let mut albedo = m.base_color.as_dvec3();
+                    let mut a = f64::from(m.base_alpha);
+                    if let Some(map) = &m.base_color_texture {
+                        let image = &scene.textures[map.texture];
+                        let texel = uv.map(|c| c * f64::from(image.width));
+                        // An edge pixel whose centre is off the pane samples its texture
+                        // where the device puts the centroid.
+                        if centre_inside < 0.0 || texel.iter().any(|c| (c - c.round()).abs() < 1e-3)
+                        {
+                            return None;
+                        }
+                        let [tx, ty] = texel.map(|c| c.floor() as u32);
+                        let k = ((ty * image.width + tx) * 4) as usize;
+                        let unorm = |c: usize| f64::from(image.rgba8[k + c]) / 255.0;
+                        let rgb = DVec3::new(unorm(0), unorm(1), unorm(2));
+                        albedo *= rgb;
+                        a *= f64::from(image.rgba8[k + 3]) / 255.0;
+                    }
+                    let surface = Surface {
+                        position: eye + centre * t,
+                        normal: if facing { normal } else { -normal },
+                        albedo,
+                        shininess: m.shininess.into(),
+                        specular: m.specular.into(),
+                        occlusion: 1.0,
+                        emissive: DVec3::ZERO,
+                    };
+                    colour = reference::shade(&surface, &inputs) * a + colour * (1.0 - a);
+                    alpha = a + alpha * (1.0 - a);
+                }
+                layer += colour / samples.len() as f64;
+                coverage += alpha / samples.len() as f64;
+            }
+            Some(layer + behind[i as usize] * (1.0 - coverage))
+        })
+        .collect()
+}
+
+/// Panes with edges in view, turned, seen from behind, and of textured alpha, against the CPU
+/// compositing reference (`posed_pane_reference`): at one sample under point and spot lights
+/// near the panes (a fragment is shaded at the pixel centre), and at four, with the panes'
+/// edges crossing pixels, under directional lights (a fragment is shaded at its centroid,
+/// which the device picks among its covered samples: a directional light's shading barely
+/// changes across a pixel). A single-sided pane seen from behind is not drawn.
+#[test]
+fn posed_panes_match_the_cpu_compositing_reference() {
+    let gpu = gpu();
+    let mut scene = glass::wall();
+    // Four texels of different colour and alpha, read nearest.
+    scene.textures.push(tilelight::scene::TextureImage {
+        name: "alpha quads".into(),
+        width: 2,
+        height: 2,
+        rgba8: vec![
+            250, 240, 230, 255, 40, 200, 90, 160, 200, 60, 40, 70, 120, 120, 250, 10,
+        ],
+        // Linear, so the check is of the blend and not of the device's sRGB decode (which
+        // `tests/textures.rs` bounds).
+        srgb: false,
+    });
+    let nearest = tilelight::scene::SamplerDesc {
+        mag_linear: false,
+        min_linear: false,
+        mip_filter: tilelight::scene::MipFilter::None,
+        ..Default::default()
+    };
+    let textured = scene.add_material(Material {
+        base_color_texture: Some(tilelight::scene::MaterialTexture {
+            texture: 0,
+            sampler: nearest,
+            texcoord: 0,
+            transform: Default::default(),
+        }),
+        ..glass::glass(Vec3::new(1.0, 0.9, 0.8), 0.9)
+    });
+    let two_sided = scene.add_material(Material {
+        double_sided: true,
+        ..glass::glass(Vec3::new(0.3, 0.6, 0.9), 0.45)
+    });
+    let one_sided = scene.add_material(glass::glass(Vec3::new(0.9, 0.2, 0.2), 0.6));
+    let panes = [
+        PaneShape {
+            at: DVec3::new(-1.7, 1.3, 4.0),
+            turn: 0.35,
+            size: (3.1, 2.6),
+            material: textured,
+        },
+        PaneShape {
+            at: DVec3::new(1.4, 0.6, 7.0),
+            turn: std::f64::consts::PI + 0.5,
+            size: (2.2, 3.0),
+            material: two_sided,
+        },
+        PaneShape {
+            at: DVec3::new(0.2, 2.9, 10.0),
+            turn: std::f64::consts::PI,
+            size: (1.5, 1.0),
+            material: one_sided,
+        },
+    ];
+    for pane in &panes {
+        pane.add_to(&mut scene);
+    }
+    let near = [
+        Light::point(
+            Vec3::new(-1.0, 2.0, 6.0),
+            7.0,
+            Vec3::new(1.0, 0.8, 0.6),
+            1.5,
+        ),
+        Light::point(Vec3::new(2.5, 0.0, 9.0), 6.0, Vec3::new(0.6, 0.8, 1.0), 1.2),
+        Light::spot(
+            Vec3::new(-1.5, 3.5, 8.0),
+            Vec3::new(0.0, -0.5, -1.0),
+            12.0,
+            0.2,
+            0.45,
+            Vec3::new(1.0, 1.0, 0.7),
+            2.0,
+        ),
+        Light::spot(
+            Vec3::new(2.0, 1.0, 12.0),
+            Vec3::new(-0.1, 0.0, -1.0),
+            14.0,
+            0.1,
+            0.3,
+            Vec3::new(0.7, 1.0, 0.8),
+            1.6,
+        ),
+    ];
+    let directional = [
+        Light::directional(Vec3::new(0.3, -0.4, -1.0), Vec3::new(1.0, 0.9, 0.8), 0.8),
+        Light::directional(Vec3::new(-0.5, 0.2, -1.0), Vec3::new(0.3, 0.4, 1.0), 0.4),
+    ];
+    for (lights, msaa) in [(&near[..], Msaa::X1), (&directional[..], Msaa::X4)] {
+        scene.lights = lights.to_vec();
+        let frame = render_at(
+            &gpu,
+            &scene,
+            config(WIDTH, HEIGHT, TileSize::Px16, msaa),
+            &RenderOptions::default(),
+        );
+        // The rasteriser snaps vertices to 1/16 of a pixel (Vulkan's least sub-pixel
+        // precision), which moves the point a fragment is shaded at by as much: the frame must
+        // lie within the references shaded that far off the centre each way, less roundings.
+        let snap = 1.0 / 16.0;
+        let references: Vec<_> = [
+            (0.0, 0.0),
+            (snap, 0.0),
+            (-snap, 0.0),
+            (0.0, snap),
+            (0.0, -snap),
+        ]
+        .map(|shift| posed_pane_reference(&frame, &scene, &panes, msaa, shift))
+        .into();
+        let (mut checked, mut worst) = (0, (0.0f64, 0u32));
+        for i in 0..(WIDTH * HEIGHT) as usize {
+            let Some(wanted) = references.iter().map(|r| r[i]).collect::<Option<Vec<_>>>() else {
+                continue;
+            };
+            let lo = wanted.iter().fold(DVec3::INFINITY, |a, b| a.min(*b));
+            let hi = wanted.iter().fold(DVec3::NEG_INFINITY, |a, b| a.max(*b));
+            let [r, g, b, _] = frame.hdr.pixel(i as u32 % WIDTH, i as u32 / WIDTH);
+            let got = DVec3::new(r.into(), g.into(), b.into());
+            let outside = (lo - got).max(got - hi).max(DVec3::ZERO);
+            let error = (outside / wanted[0].abs().max(DVec3::splat(0.05))).max_element();
+            if error > worst.0 {
+                worst = (error, i as u32);
+            }
+            checked += 1;
+        }
+        let what = format!("{} lights, msaa {}", lights.len(), msaa.name());
+        let (x, y) = (worst.1 % WIDTH, worst.1 / WIDTH);
+        println!(
+            "{what}: {checked} pixels, worst relative error {:.2e} at ({x}, {y})",
+            worst.0
+        );
+        assert!(
+            checked > (WIDTH * HEIGHT * 9 / 10) as usize,
+            "{what}: only {checked} pixels checked"
+        );
+        // Outside that range, as for the square panes: half-float roundings of the wall, each
+        // blend and, at four samples, the layer; four samples add the centroid's shift.
+        let bound = match msaa {
+            Msaa::X1 => 3e-3,
+            Msaa::X4 => 5e-3,
+        };
+        assert!(
+            worst.0 < bound,
+            "{what}: the panes differ from the CPU reference by {:.2e} at ({x}, {y})",
+            worst.0
+        );
+    }
 }
