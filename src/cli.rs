@@ -13,12 +13,12 @@ use anyhow::{bail, Context};
 
 use crate::render::readback::round_scale;
 use crate::render::{
-    Brdf, Culling, DebugView, GpuTimer, Msaa, RenderOptions, Renderer, ShadingMode, ShadowStats,
-    Shadows, TileSize,
+    check_light_count, max_lights, Brdf, Culling, DebugView, GpuTimer, Msaa, RenderOptions,
+    Renderer, ShadingMode, ShadowStats, Shadows, TileSize,
 };
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
-use crate::scene::stage::LightSpread;
+use crate::scene::stage::{LightSpread, Stage};
 use crate::Scene;
 
 /// What a frame is: its size, shading mode, tile size, light seed and view.
@@ -93,6 +93,28 @@ impl FrameArgs {
         } else {
             Brdf::Pbr
         })
+    }
+
+    /// The animated stage of the scene `spec` names: its own lights fixed and `moving`
+    /// seeded lights that move, spread and in the units its model wants, every count checked
+    /// against `device` first. The stress binary's window, headless run and soak all start here.
+    pub fn load_stage(
+        &self,
+        spec: &str,
+        moving: usize,
+        device: &wgpu::Device,
+    ) -> anyhow::Result<Stage> {
+        let brdf = self.brdf_for(spec);
+        let scene = load_scene(
+            spec,
+            0,
+            self.seed,
+            &ImportOptions::default(),
+            max_lights(device),
+            brdf,
+        )?;
+        check_light_count(device, scene.lights.len().saturating_add(moving))?;
+        Ok(Stage::new(scene, moving, spread_for(spec), self.seed, brdf))
     }
 }
 

@@ -13,7 +13,7 @@ use tilelight::render::{
     Spread, OFFSCREEN_FORMAT,
 };
 
-use crate::{stage, update_lights, Args, FramePacer};
+use crate::{update_lights, Args, FramePacer};
 
 #[derive(Serialize)]
 struct Report {
@@ -59,7 +59,9 @@ struct ShadowReport {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let gpu = GpuContext::new_headless()?;
     println!("adapter: {}", gpu.adapter_summary());
-    let mut stage = stage(args, args.lights, &gpu.device)?;
+    let mut stage = args
+        .frame
+        .load_stage(&args.scene, args.lights, &gpu.device)?;
     let config = RendererConfig {
         width: args.frame.width,
         height: args.frame.height,

@@ -20,10 +20,9 @@ use std::time::Instant;
 
 use anyhow::Context;
 use clap::Parser;
-use tilelight::cli::{self, load_scene, FrameArgs};
+use tilelight::cli::{self, FrameArgs};
 use tilelight::gpu::GpuContext;
-use tilelight::render::{check_light_count, max_lights, GpuScene};
-use tilelight::scene::gltf_import::ImportOptions;
+use tilelight::render::GpuScene;
 use tilelight::scene::stage::Stage;
 
 #[derive(Parser, Clone)]
@@ -133,22 +132,6 @@ fn check_outputs(args: &Args) -> anyhow::Result<()> {
         cli::check_output(path, cli::JSON_EXTENSIONS)?;
     }
     Ok(())
-}
-
-/// The stress scene: `--scene` with its own lights still, and `count` animated ones.
-pub fn stage(args: &Args, count: usize, device: &wgpu::Device) -> anyhow::Result<Stage> {
-    let scene = load_scene(
-        &args.scene,
-        0,
-        args.frame.seed,
-        &ImportOptions::default(),
-        max_lights(device),
-        args.frame.brdf_for(&args.scene),
-    )?;
-    check_light_count(device, scene.lights.len().saturating_add(count))?;
-    let spread = cli::spread_for(&args.scene);
-    let brdf = args.frame.brdf_for(&args.scene);
-    Ok(Stage::new(scene, count, spread, args.frame.seed, brdf))
 }
 
 /// Moves the stage's lights to time `t` and uploads them; returns the CPU milliseconds it

@@ -8,14 +8,11 @@
 use std::time::Instant;
 
 use anyhow::{bail, Context};
-use tilelight::cli::{self, load_scene};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    check_light_count, max_lights, Culling, DebugView, OffscreenTarget, RenderOptions, Renderer,
+    check_light_count, Culling, DebugView, OffscreenTarget, RenderOptions, Renderer,
     RendererConfig, ShadingMode, OFFSCREEN_FORMAT,
 };
-use tilelight::scene::gltf_import::ImportOptions;
-use tilelight::scene::stage::Stage;
 
 use crate::Args;
 
@@ -71,21 +68,7 @@ pub fn run(args: &Args, cycles: u64) -> anyhow::Result<()> {
         let mut frames = 0u64;
         for (half, spec) in scenes.iter().enumerate() {
             // Each scene for half the steps: built-in to glTF and back, every cycle.
-            let scene = load_scene(
-                spec,
-                0,
-                args.frame.seed,
-                &ImportOptions::default(),
-                max_lights(&gpu.device),
-                args.frame.brdf_for(spec),
-            )?;
-            let mut stage = Stage::new(
-                scene,
-                0,
-                cli::spread_for(spec),
-                args.frame.seed,
-                args.frame.brdf_for(spec),
-            );
+            let mut stage = args.frame.load_stage(spec, 0, &gpu.device)?;
             let mut gpu_scene = renderer.upload_scene(&gpu.device, &gpu.queue, &stage.scene)?;
             for &(lights, width, height, shading) in &STEPS[half * 4..half * 4 + 4] {
                 check_light_count(&gpu.device, stage.light_count() + lights)?;

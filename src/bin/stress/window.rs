@@ -23,7 +23,7 @@ use winit::window::{Window, WindowId};
 use crate::fly_camera::FlyCamera;
 use crate::panel::{Action, Panel, Readout};
 use crate::surface::{FrameCounter, Surface};
-use crate::{stage, update_lights, Args, FramePacer};
+use crate::{update_lights, Args, FramePacer};
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let event_loop = EventLoop::new()
@@ -161,7 +161,9 @@ impl WindowState {
             ));
         let window = Arc::new(event_loop.create_window(attributes)?);
         let (gpu, surface) = Graphics::connect(&window)?;
-        let stage = stage(args, args.lights, &gpu.device)?;
+        let stage = args
+            .frame
+            .load_stage(&args.scene, args.lights, &gpu.device)?;
         let graphics = Graphics::new(gpu, surface, args, &stage, args.frame.msaa)?;
         let max_texture_side = graphics.gpu.device.limits().max_texture_dimension_2d as usize;
         let panel = Panel::new(&window, max_texture_side, !args.no_panel);
