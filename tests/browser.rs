@@ -12,7 +12,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::golden::compare;
+use common::golden::{compare, Allowance};
 
 const SWIFTSHADER_ICD: &str = "/usr/lib/chromium/vk_swiftshader_icd.json";
 
@@ -141,15 +141,15 @@ fn compare_with_native(web_png: &Path, dir: &Path, msaa: &str, shadows: &str, sc
     let (comparison, _) = compare(&native, &web);
     // The browser's canvas is Bgra8Unorm, so the present shader encodes sRGB itself, where the
     // native image's Rgba8UnormSrgb target encodes in hardware: values may round to the
-    // neighbouring 8-bit step. Nothing else differs, so the images agree far inside the
-    // golden suite's limits (FLIP mean 0.005, 0.2% of pixels more than 4 steps apart).
+    // neighbouring 8-bit step. Nothing else differs, so the images agree as a golden redrawn
+    // by its own driver must (`Allowance::SAME_DRIVER`).
     println!(
         "web against native, {scene} at {msaa} sample(s): FLIP mean {:.5}, {:.3}% of pixels more than 4 steps apart",
         comparison.flip_mean,
         comparison.differing_fraction * 100.0
     );
     assert!(
-        comparison.passes(),
+        comparison.passes(&Allowance::SAME_DRIVER),
         "the browser's frame at {msaa} sample(s) differs from the native one: FLIP mean {:.4}, \
          {:.2}% of pixels more than 4 steps apart; see {} and {}",
         comparison.flip_mean,

@@ -1,10 +1,11 @@
 //! Offscreen regression suite: fixed scenes for every lighting feature, compared with golden
-//! PNGs under tests/golden/ (see tests/common/golden.rs for the limits and blessing).
+//! PNGs under tests/golden/ (see tests/common/golden.rs for the allowances and blessing), on
+//! lavapipe, which drew them, and again on SwiftShader, each golden within its own allowance.
 
 mod common;
 
 use common::golden::{self, check};
-use common::{config, gpu, render, render_at, Frame};
+use common::{config, gpu, render, render_at, swiftshader, Frame};
 use glam::{Mat4, Vec3};
 use tilelight::render::{Brdf, DebugView, Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
 use tilelight::scene::{generated, Camera, LightKind, Material, Mesh};
@@ -12,6 +13,18 @@ use tilelight::{Light, Scene};
 
 const W: u32 = 160;
 const H: u32 = 120;
+
+/// Every other test of this file again on SwiftShader, in a child process: each golden within
+/// its SwiftShader allowance, and each perturbation caught by it.
+#[test]
+fn goldens_hold_on_swiftshader() {
+    if !swiftshader::in_child() {
+        return swiftshader::run_all_in_child(&["goldens_stay_small"]);
+    }
+    let adapter = gpu().adapter_summary();
+    println!("adapter: {adapter}");
+    assert!(adapter.starts_with("SwiftShader"), "got {adapter}");
+}
 
 fn shoot(scene: &Scene, options: &RenderOptions) -> Frame {
     render(&gpu(), scene, W, H, TileSize::Px16, options)
@@ -239,12 +252,15 @@ fn comparison_catches_a_doubled_shininess() {
         m.shininess *= 2.0;
     }
     let (comparison, _) = golden::compare(&expected, &lit(&changed));
+    let allowance = golden::allowance("specular_view_a");
     assert!(
-        !comparison.passes(),
+        !comparison.passes(&allowance),
         "doubling shininess went unnoticed: {comparison:?}"
     );
     // The unchanged scene still passes, so it is the change that fails.
-    assert!(golden::compare(&expected, &lit(&scene)).0.passes());
+    assert!(golden::compare(&expected, &lit(&scene))
+        .0
+        .passes(&allowance));
 }
 
 #[test]
@@ -256,14 +272,15 @@ fn comparison_catches_a_light_moved_by_a_few_pixels() {
     // 0.15 units is about three pixels at this distance.
     let (comparison, _) =
         golden::compare(&expected, &lit(&with_lights(stage(), vec![point(0.15)])));
+    let allowance = golden::allowance("point_range_edge");
     assert!(
-        !comparison.passes(),
+        !comparison.passes(&allowance),
         "moving the light went unnoticed: {comparison:?}"
     );
     assert!(
         golden::compare(&expected, &lit(&with_lights(stage(), vec![point(0.0)])))
             .0
-            .passes()
+            .passes(&allowance)
     );
 }
 
@@ -293,13 +310,14 @@ fn comparison_catches_a_lost_light() {
     let mut lost = scene.clone();
     lost.lights.remove(nearest);
     let (comparison, _) = golden::compare(&expected, &shoot(&lost, &options).image);
+    let allowance = golden::allowance("random_2000");
     assert!(
-        !comparison.passes(),
+        !comparison.passes(&allowance),
         "losing light {nearest} went unnoticed: {comparison:?}"
     );
     assert!(golden::compare(&expected, &shoot(&scene, &options).image)
         .0
-        .passes());
+        .passes(&allowance));
 }
 
 #[test]
@@ -511,16 +529,17 @@ fn four_sample_comparison_catches_a_quarter_pixel_shift_and_one_sample() {
     camera.eye += side * pixel * 0.25;
     camera.target += side * pixel * 0.25;
     let (moved, _) = golden::compare(&expected, &shoot_msaa(&shifted, &options));
+    let allowance = golden::allowance("msaa_lit");
     assert!(
-        !moved.passes(),
+        !moved.passes(&allowance),
         "a quarter-pixel shift went unnoticed: {moved:?}"
     );
     let (single, _) = golden::compare(&expected, &shoot(&scene, &options).image);
     assert!(
-        !single.passes(),
+        !single.passes(&allowance),
         "one sample a pixel went unnoticed: {single:?}"
     );
     assert!(golden::compare(&expected, &shoot_msaa(&scene, &options))
         .0
-        .passes());
+        .passes(&allowance));
 }

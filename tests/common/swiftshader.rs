@@ -15,12 +15,27 @@ pub fn in_child() -> bool {
 /// Runs test `name` of this test binary again on SwiftShader and fails with its log unless it
 /// passed there; the child must print `adapter: ` and the adapter's summary.
 pub fn run_in_child(name: &str) {
+    run_child(&["--exact", name]);
+}
+
+/// Runs every test of this test binary but those in `skip` again on SwiftShader, and fails
+/// with the log unless they passed there; one must print `adapter: ` and the adapter's summary.
+pub fn run_all_in_child(skip: &[&str]) {
+    let mut filter = vec!["--exact"];
+    for name in skip {
+        filter.extend(["--skip", name]);
+    }
+    run_child(&filter);
+}
+
+fn run_child(filter: &[&str]) {
     assert!(
         std::path::Path::new(SWIFTSHADER_ICD).exists(),
         "SwiftShader is missing: {SWIFTSHADER_ICD} (on Debian: apt-get install -y chromium-common)"
     );
     let output = Command::new(std::env::current_exe().expect("the test binary"))
-        .args(["--exact", name, "--nocapture", "--test-threads=1"])
+        .args(filter)
+        .args(["--nocapture", "--test-threads=1"])
         .env("VK_ICD_FILENAMES", SWIFTSHADER_ICD)
         .output()
         .expect("run the test again on SwiftShader");
