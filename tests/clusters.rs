@@ -12,15 +12,15 @@ use tilelight::render::{ClusterData, Culling, Msaa, RenderOptions, Renderer, Til
 use tilelight::scene::generated;
 use tilelight::{Light, Scene};
 
-const WIDTH: u32 = 333;
-const HEIGHT: u32 = 197;
+/// The frame of most checks: tiles cut at both edges.
+const FRAME: (u32, u32) = (333, 197);
 
-/// A clustered frame of `scene`, `frames` times on one renderer (the lists grow to the total
-/// of a frame before), with the last frame's lists read back.
-fn cluster(scene: &Scene, frames: usize) -> ClusterData {
+/// A clustered frame of `scene` of `size` pixels, `frames` times on one renderer (the lists
+/// grow to the total of a frame before), with the last frame's lists read back.
+fn cluster(scene: &Scene, (width, height): (u32, u32), frames: usize) -> ClusterData {
     let gpu = gpu();
     let mut renderer =
-        Renderer::new(&gpu.device, config(WIDTH, HEIGHT, TileSize::Px16, Msaa::X1)).unwrap();
+        Renderer::new(&gpu.device, config(width, height, TileSize::Px16, Msaa::X1)).unwrap();
     let options = RenderOptions {
         culling: Culling::Clustered,
         ..Default::default()
@@ -41,11 +41,11 @@ fn cluster(scene: &Scene, frames: usize) -> ClusterData {
 /// Checks every froxel of `data` against `scene`'s lights at a grid of points through its
 /// piece of the frustum; returns the lights listed over the lights that reach a sample point
 /// (how tight the lists are).
-fn check(scene: &Scene, data: &ClusterData) -> f64 {
+fn check(scene: &Scene, (width, height): (u32, u32), data: &ClusterData) -> f64 {
     let camera = scene.camera;
     let tiles = (data.tiles_x * data.tiles_y) as usize;
     assert_eq!(data.offsets.len(), tiles * CLUSTER_SLICES as usize + 1);
-    let aspect = WIDTH as f32 / HEIGHT as f32;
+    let aspect = width as f32 / height as f32;
     let inverse = (camera.projection(aspect) * camera.view())
         .as_dmat4()
         .inverse();
@@ -66,22 +66,22 @@ fn check(scene: &Scene, data: &ClusterData) -> f64 {
         let (tx, ty) = ((tile as u32 % data.tiles_x), (tile as u32 / data.tiles_x));
         let x0 = f64::from(tx * CLUSTER_TILE);
         let y0 = f64::from(ty * CLUSTER_TILE);
-        let x1 = (x0 + f64::from(CLUSTER_TILE)).min(f64::from(WIDTH));
-        let y1 = (y0 + f64::from(CLUSTER_TILE)).min(f64::from(HEIGHT));
+        let x1 = (x0 + f64::from(CLUSTER_TILE)).min(f64::from(width));
+        let y1 = (y0 + f64::from(CLUSTER_TILE)).min(f64::from(height));
         let t0 = if k == 0 { near } else { slice_start(k) };
         let t1 = if k + 1 == CLUSTER_SLICES {
             far
         } else {
             slice_start(k + 1)
         };
-        let mut must = vec![false; scene.lights.len()];
+        let mut points = Vec::with_capacity(7 * 7 * 7);
         for i in 0..=6 {
             for j in 0..=6 {
                 let px = x0 + (x1 - x0) * f64::from(i) / 6.0;
                 let py = y0 + (y1 - y0) * f64::from(j) / 6.0;
                 let ndc = DVec3::new(
-                    2.0 * px / f64::from(WIDTH) - 1.0,
-                    1.0 - 2.0 * py / f64::from(HEIGHT),
+                    2.0 * px / f64::from(width) - 1.0,
+                    1.0 - 2.0 * py / f64::from(height),
                     0.5,
                 );
                 let ray = (inverse.project_point3(ndc) - eye).normalize();
@@ -89,12 +89,21 @@ fn check(scene: &Scene, data: &ClusterData) -> f64 {
                 let along = ray.dot(forward);
                 for d in 0..=6 {
                     let t = t0 * (t1 / t0).powf(f64::from(d) / 6.0);
-                    let p = eye + ray * (t / along);
-                    for (l, light) in scene.lights.iter().enumerate() {
-                        must[l] |= light_reaches(light, p);
-                    }
+                    points.push(eye + ray * (t / along));
                 }
             }
+        }
+        // A light reaches nothing beyond its range, so one farther than its range from the
+        // box round every point is not tried at each point.
+        let lo = points.iter().fold(DVec3::INFINITY, |a, p| a.min(*p));
+        let hi = points.iter().fold(DVec3::NEG_INFINITY, |a, p| a.max(*p));
+        let mut must = vec![false; scene.lights.len()];
+        for (l, light) in scene.lights.iter().enumerate() {
+            let near_enough = light.sphere().is_none_or(|(position, range)| {
+                let position = position.as_dvec3();
+                position.distance(position.clamp(lo, hi)) < f64::from(range)
+            });
+            must[l] = near_enough && points.iter().any(|&p| light_reaches(light, p));
         }
         for (l, &m) in must.iter().enumerate() {
             if m {
@@ -118,8 +127,8 @@ fn every_froxel_lists_every_light_that_reaches_it_in_ascending_order() {
         .lights
         .push(Light::directional(Vec3::NEG_Y, Vec3::ONE, 0.2));
     // Three frames: the first reports its total, the second grows the buffer to it.
-    let data = cluster(&scene, 3);
-    let ratio = check(&scene, &data);
+    let data = cluster(&scene, FRAME, 3);
+    let ratio = check(&scene, FRAME, &data);
     let (bytes, longest) = data.bytes_and_longest();
     println!(
         "{} froxels, {bytes} bytes of lists and offsets, longest list {longest}, {ratio:.2} \
@@ -127,7 +136,7 @@ fn every_froxel_lists_every_light_that_reaches_it_in_ascending_order() {
         data.offsets.len() - 1
     );
     // The lists are the same frame to frame.
-    assert_eq!(cluster(&scene, 3).offsets, data.offsets);
+    assert_eq!(cluster(&scene, FRAME, 3).offsets, data.offsets);
 }
 
 /// More lights reach every froxel than any fixed cap of the clustered renderers we compare
@@ -139,8 +148,10 @@ fn lists_are_uncapped() {
     field.range = (500.0, 1000.0);
     field.intensity = 0.002;
     scene.lights = field.generate(2100, 99);
-    let data = cluster(&scene, 3);
-    check(&scene, &data);
+    // A small frame: every light reaches every froxel, so the check tries them all at each.
+    let size = (96, 64);
+    let data = cluster(&scene, size, 3);
+    check(&scene, size, &data);
     let (_, longest) = data.bytes_and_longest();
     assert!(
         longest >= 2000,
