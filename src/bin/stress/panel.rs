@@ -169,7 +169,7 @@ impl Panel {
 
     /// Runs the panel's UI for this frame and records its drawing into `encoder`, over `view`
     /// (`size` pixels; a view without sRGB encoding, as egui blends in gamma space). Returns
-    /// the changes asked for.
+    /// the changes asked for, or None when the window is gone (`window_input`).
     #[allow(clippy::too_many_arguments)]
     pub fn draw(
         &mut self,
@@ -182,8 +182,8 @@ impl Panel {
         size: [u32; 2],
         options: &RenderOptions,
         readout: &Readout,
-    ) -> Vec<Action> {
-        let input = self.state.take_egui_input(window);
+    ) -> Option<Vec<Action>> {
+        let input = window_input(&mut self.state, window)?;
         let mut actions = Vec::new();
         let history = &self.history;
         let mut output = self.state.egui_ctx().run_pass(input, |ctx| {
@@ -231,8 +231,22 @@ impl Panel {
         for id in output.textures_delta.free.drain() {
             renderer.free_texture(&id);
         }
-        actions
+        Some(actions)
     }
+}
+
+/// egui's input for this frame, or None when the window is gone. winit 0.30 unwraps the X
+/// server's answer when egui reads the window's size, so a window destroyed from outside
+/// after its last event panics there before its `Destroyed` event arrives; that panic, and
+/// only it, is caught here (without its message) and read as the window gone.
+fn window_input(state: &mut egui_winit::State, window: &Window) -> Option<egui::RawInput> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let input = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        state.take_egui_input(window)
+    }));
+    std::panic::set_hook(hook);
+    input.ok()
 }
 
 /// The panel's widgets; each change becomes an [`Action`].

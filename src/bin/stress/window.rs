@@ -149,6 +149,8 @@ struct WindowState {
     drawn: String,
     /// The frame whose `--panel-action`s were applied last.
     actions_applied_at: Option<u64>,
+    /// Set when the window turned out to be destroyed from outside mid-frame.
+    window_gone: bool,
 }
 
 impl WindowState {
@@ -193,6 +195,7 @@ impl WindowState {
             lights_per_tile: None,
             drawn: String::new(),
             actions_applied_at: None,
+            window_gone: false,
         })
     }
 
@@ -336,7 +339,7 @@ impl WindowState {
                 msaa: g.renderer.config().msaa,
                 shadows: g.renderer.shadow_stats(),
             };
-            self.panel.draw(
+            let drawn = self.panel.draw(
                 &self.window,
                 &mut g.panel,
                 &g.gpu.device,
@@ -346,7 +349,13 @@ impl WindowState {
                 size,
                 &self.options,
                 &readout,
-            )
+            );
+            let Some(actions) = drawn else {
+                // Destroyed from outside: nothing to present to.
+                self.window_gone = true;
+                return Ok(false);
+            };
+            actions
         } else {
             Vec::new()
         };
@@ -493,6 +502,7 @@ impl ApplicationHandler for App {
             WindowEvent::RedrawRequested => {
                 match state.frame(&self.args) {
                     Ok(true) => {}
+                    Ok(false) if state.window_gone => return event_loop.exit(),
                     Ok(false) => return,
                     Err(e) => {
                         let Some(why) = state.device_lost(&e) else {
