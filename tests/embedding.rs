@@ -237,9 +237,12 @@ fn live_objects(device: &wgpu::Device) -> [(&'static str, isize); 8] {
 
 /// Frames after the first few, recorded in pairs: the second of a pair is recorded while the
 /// first's command buffer, unsubmitted, still holds everything the first used, so an object a
-/// frame makes or replaces (a buffer grown again, a bind group rebuilt round it) is alive twice
-/// and counted. Each frame's queue writes stage in buffers of their own until submitted: as
-/// many, as large, in every frame, so the second frame may add only what the first added.
+/// frame makes or replaces is alive twice and counted. wgpu stages each queue write in a buffer
+/// of its own, which holds the written buffer until it is submitted. In one pair the writes
+/// stay pending: a buffer replaced and written each frame is then alive twice, and the second
+/// frame may add only the staging the first added. In the other each frame's writes are
+/// flushed by an empty submission first: the second frame may add nothing at all (a buffer
+/// made and used each frame is then counted).
 #[test]
 fn a_grown_renderers_frames_create_nothing() {
     let gpu = tilelight::gpu::GpuContext::new_headless().expect("an adapter");
@@ -296,15 +299,24 @@ fn a_grown_renderers_frames_create_nothing() {
         grown[0].1 > 0,
         "wgpu counts no buffers: is its `counters` feature on?"
     );
-    for pair in [3, 5] {
-        let first = record(pair);
+    // A frame recorded, with its queue writes flushed and done or left pending.
+    let mut recorded = |k: u32, flush: bool| {
+        let commands = record(k);
+        if flush {
+            queue.submit([]);
+            gpu.finish().unwrap();
+        }
+        commands
+    };
+    for (pair, flush) in [(3, false), (5, true)] {
+        let first = recorded(pair, flush);
         let before = live_objects(device);
-        let second = record(pair + 1);
+        let second = recorded(pair + 1, flush);
         let during = live_objects(device);
         for ((name, grown), ((_, before), (_, during))) in
             grown.iter().zip(before.iter().zip(during))
         {
-            let staged = if name.starts_with("buffer") {
+            let staged = if !flush && name.starts_with("buffer") {
                 before - grown
             } else {
                 0

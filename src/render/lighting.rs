@@ -22,8 +22,8 @@ type Pipelines = [Option<wgpu::ComputePipeline>; 1 + Culling::ALL.len()];
 /// Pipelines and layouts of the lighting pass for one tile size and sample count.
 pub struct LightingPass {
     /// Without and with the shadow lookup, each made at the first frame that shades so: a
-    /// renderer compiles only the variants it uses (five pipelines took 2.6 of the 3.5 s a
-    /// renderer took to make on SwiftShader).
+    /// renderer compiles only the variants it draws with (compiling all five was most of what
+    /// making a renderer cost on the CPU drivers).
     unshadowed: Pipelines,
     shadowed: Pipelines,
     layout: wgpu::PipelineLayout,
