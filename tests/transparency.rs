@@ -143,18 +143,24 @@ fn lights_beyond_any_cap_on_every_froxel_equal_brute_force() {
     }
 }
 
-/// The CPU reference of a frame of `scene` whose panes all face the eye square on (planes of
-/// constant z) and cover its centre: per pixel, the wall from the read-back G-buffer, and
-/// each pane hit by the pixel's ray shaded in f64 and blended over it, farthest first.
-fn composite_reference(frame: &Frame, scene: &Scene, panes: &[(f32, usize)]) -> Vec<DVec3> {
-    let inputs = ShadingInputs {
+/// What the CPU reference shades `scene`'s frame with: its lights under the default options,
+/// Phong, and the shadows the frame read back.
+fn reference_inputs<'a>(frame: &'a Frame, scene: &'a Scene) -> ShadingInputs<'a> {
+    ShadingInputs {
         lights: &scene.lights,
         ambient: scene.ambient.as_dvec3(),
         camera: &scene.camera,
         specular_tint: RenderOptions::default().specular_tint,
         brdf: Brdf::Phong,
         shadows: frame.shadows.as_ref(),
-    };
+    }
+}
+
+/// The CPU reference of a frame of `scene` whose panes all face the eye square on (planes of
+/// constant z) and cover its centre: per pixel, the wall from the read-back G-buffer, and
+/// each pane hit by the pixel's ray shaded in f64 and blended over it, farthest first.
+fn composite_reference(frame: &Frame, scene: &Scene, panes: &[(f32, usize)]) -> Vec<DVec3> {
+    let inputs = reference_inputs(frame, scene);
     let behind = reference::shade_gbuffer(&frame.gbuffer, &inputs);
     let mut order = panes.to_vec();
     order.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -516,14 +522,7 @@ fn posed_pane_reference(
     msaa: Msaa,
     shift: (f64, f64),
 ) -> Vec<Option<DVec3>> {
-    let inputs = ShadingInputs {
-        lights: &scene.lights,
-        ambient: scene.ambient.as_dvec3(),
-        camera: &scene.camera,
-        specular_tint: RenderOptions::default().specular_tint,
-        brdf: Brdf::Phong,
-        shadows: frame.shadows.as_ref(),
-    };
+    let inputs = reference_inputs(frame, scene);
     let behind = reference::shade_gbuffer(&frame.gbuffer, &inputs);
     let eye = scene.camera.eye.as_dvec3();
     let ray = |x: f64, y: f64| {
