@@ -41,6 +41,14 @@ fn sphere_outside_cone(center: vec3<f32>, radius: f32, light: GpuLight) -> bool 
     return distance_to_cone > radius || along > radius + light.range || along < -radius;
 }
 
+// The binning masks (view.wgsl): the mask words one summary bit's lights take...
+const ROUND_WORDS: u32 = LIGHTS_PER_ROUND / 32u;
+
+// ...and the first word (its summary words, then its mask words) of coarse tile `coarse`.
+fn coarse_tile_base(coarse: vec2<u32>) -> u32 {
+    return (coarse.y * frame.coarse_tiles_x + coarse.x) * (frame.summary_words + frame.mask_words);
+}
+
 // The bits of mask word `word` (items word * 32 ..) whose items come before item `end`.
 fn bits_below(word: u32, end: u32) -> u32 {
     let base = word * 32u;

@@ -2,7 +2,8 @@
 // pass and the transparent pass both sum their lights here, from the view group's lights,
 // binning masks and cluster lists (view.wgsl).
 
-struct FroxelLights {
+// Lights summed at a point from a list (a froxel's, a coarse tile's).
+struct ListedLights {
     // The sum of the lights' contributions, in list (ascending index) order.
     total: vec3<f32>,
     // The list's length, for statistics and the froxel view.
@@ -17,7 +18,7 @@ struct FroxelLights {
 // of an `if`: lavapipe and SwiftShader run both sides of a branch, and on SwiftShader the
 // fallback (almost never taken) with the cluster pass's froxel test made the clustered
 // lighting pass of an empty frame three times as slow.
-fn froxel_lights(f: u32, s: Surface, specular_tint: bool) -> FroxelLights {
+fn froxel_lights(f: u32, s: Surface, specular_tint: bool) -> ListedLights {
     let start = cluster_offsets[f];
     let end = cluster_offsets[f + 1u];
     let fits = end <= arrayLength(&cluster_indices);
@@ -38,26 +39,6 @@ fn froxel_lights(f: u32, s: Surface, specular_tint: bool) -> FroxelLights {
             total += shadowed_contribution(cluster_indices[j], s, specular_tint);
         }
     }
-    let words = select(frame.mask_words, 0u, fits);
-    for (var w = 0u; w < min(words, (split + 31u) / 32u); w++) {
-        // In the loop, which runs only on this path: the coarse tile's divisions, done for
-        // every pixel, cost SwiftShader a fifth of an empty frame's pass.
-        var bits = coarse_masks[coarse_base(f) + frame.summary_words + w] & bits_below(w, split);
-        while bits != 0u {
-            let i = w * 32u + countTrailingZeros(bits);
-            bits &= bits - 1u;
-            total += light_contribution(lights[i], s, specular_tint);
-        }
-    }
-    if SHADOWS {
-        for (var w = split / 32u; w < words; w++) {
-            var bits = coarse_masks[coarse_base(f) + frame.summary_words + w] & ~bits_below(w, split);
-            while bits != 0u {
-                let i = w * 32u + countTrailingZeros(bits);
-                bits &= bits - 1u;
-                total += shadowed_contribution(i, s, specular_tint);
-            }
-        }
-    }
-    return FroxelLights(total, end - start);
+    total += binned_lights(coarse_base(f), !fits, s, specular_tint).total;
+    return ListedLights(total, end - start);
 }

@@ -93,6 +93,5 @@ fn light_reaches_froxel(light: GpuLight, box: FroxelBox, eye_l1: f32) -> bool {
 // The first word of the binning masks (summary words, then mask words) of the coarse tile
 // that holds froxel f's cluster tile.
 fn coarse_base(f: u32) -> u32 {
-    let coarse = froxel_tile(f) * CLUSTER_TILE / frame.coarse_size;
-    return (coarse.y * frame.coarse_tiles_x + coarse.x) * (frame.summary_words + frame.mask_words);
+    return coarse_tile_base(froxel_tile(f) * CLUSTER_TILE / frame.coarse_size);
 }

@@ -1,12 +1,16 @@
 // lighting.wgsl — the lighting pass: every G-buffer sample a pixel needs shaded with ambient +
 // Lambert + Phong (lighting_equations.wgsl) into the HDR image, one 8x8 workgroup per screen
-// tile, in three variants, one entry point each over the shared pixels of lighting_pixels.wgsl:
+// tile, in three entry points over the shared pixels of lighting_pixels.wgsl:
 // - `brute_force`, the reference: every sample visits every light, in the lighting order;
 // - `tiled`: per tile, bound (tiled_bounds.wgsl), cull the lights that may reach each 8x8 cell
 //   into an ordered list in workgroup memory and shade each pixel from its cell's entries
 //   (tiled_culling.wgsl, tiled_shading.wgsl);
-// - `clustered`: each pixel shades its froxel's list from the cluster pass (froxels.wgsl,
-//   froxel_lights.wgsl): no culling, no workgroup memory, no barriers.
+// - `per_pixel`: each pixel shades its own lights with no culling, no workgroup memory and no
+//   barriers: its froxel's list from the cluster pass (the clustered variant: froxels.wgsl,
+//   froxel_lights.wgsl), every light binned into its coarse tile (the few-light tile class:
+//   binned_lights.wgsl), or none (the ambient-only class).
+// A frame whose tiles are classed (classify.wgsl) dispatches one pipeline per class over the
+// class's list of tiles (CLASSED, CLASS: class_lists.wgsl); otherwise one workgroup per tile.
 // Every variant sums the same lights in the same order (ascending index in the lighting order
 // of shadow_lookup.wgsl) with the same functions, so their images are identical bit for bit.
 //
@@ -14,7 +18,8 @@
 // workgroup side, TILE_SIZE / GROUP_SIZE pixels per invocation per axis; CELL_SIZE,
 // LIGHTS_PER_ROUND, SAMPLES, ...) and the tiled variant's switches: BINNED (a tile's
 // candidates are the lights binning.wgsl set in its coarse tile's bitmask, not every light)
-// and DEPTH_SLICES (cells also cull by 32 depth slices).
+// and DEPTH_SLICES (cells also cull by 32 depth slices); and EDGES, false in the pipelines of
+// the classes whose tiles hold no edge pixels, which so leave the per-sample path out.
 //
 // A pixel whose samples hold one surface is shaded once, at its centre on that surface (so a
 // four-sample frame shades such a pixel where a one-sample frame does, with the same values);
@@ -31,6 +36,34 @@
 // is not put behind an `if` but into loops over just the items that need it, and rounds of
 // culling are few and large.
 
+// The tile a workgroup shades: its own (one workgroup per tile), or entry `i` of its class's
+// list, `listed` false past the list's end (the last row of its dispatch). Read-only storage
+// at a uniform index, so `listed` is uniform and may end the workgroup before a barrier.
+struct FrameTile {
+    group: vec3<u32>,
+    index: u32,
+    listed: bool,
+}
+
+// After the G-buffer (bindings 0-4), the HDR image and the statistics (lighting_pixels.wgsl).
+@group(1) @binding(7) var<storage, read> class_lists: array<u32>;
+
+fn frame_tile(workgroup: vec3<u32>, groups: vec3<u32>) -> FrameTile {
+    let i = workgroup.y * groups.x + workgroup.x;
+    if !CLASSED {
+        return FrameTile(workgroup, i, true);
+    }
+    let listed = i < class_lists[CLASS];
+    let index = class_lists[class_list_entry(CLASS, select(0u, i, listed))];
+    let across = tiles_across();
+    return FrameTile(vec3<u32>(index % across, index / across, 0u), index, listed);
+}
+
+// The class bits of the tile headers this pipeline writes (0 when tiles are not classed).
+fn header_class() -> u32 {
+    return select(0u, tile_stats_class(CLASS), CLASSED);
+}
+
 fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> vec3<f32> {
     let specular_tint = frame.specular_tint != 0u;
     let texel = load_surface(coord, size, s, edge);
@@ -42,11 +75,12 @@ fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> v
 // shading code, the same edge test and the same resolve. No barriers.
 @compute @workgroup_size(GROUP_SIZE, GROUP_SIZE, 1)
 fn brute_force(
-    @builtin(workgroup_id) group: vec3<u32>,
+    @builtin(workgroup_id) workgroup: vec3<u32>,
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_index) index: u32,
 ) {
     let size = textureDimensions(hdr_output);
+    let group = workgroup;
     let tile_index = group.y * groups.x + group.x;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
@@ -71,12 +105,17 @@ fn brute_force(
 // loop round a barrier, is the same in every invocation (read through workgroupUniformLoad).
 @compute @workgroup_size(GROUP_SIZE, GROUP_SIZE, 1)
 fn tiled(
-    @builtin(workgroup_id) group: vec3<u32>,
+    @builtin(workgroup_id) workgroup: vec3<u32>,
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_index) index: u32,
 ) {
+    let frame_tile = frame_tile(workgroup, groups);
+    if !frame_tile.listed {
+        return;
+    }
     let size = textureDimensions(hdr_output);
-    let tile_index = group.y * groups.x + group.x;
+    let group = frame_tile.group;
+    let tile_index = frame_tile.index;
     clear_workgroup(index);
     bound_cells(group, index, size);
     let tile = workgroupUniformLoad(&boxes[0]);
@@ -85,49 +124,69 @@ fn tiled(
         atomicStore(&tile_stats[tile_stats_cell(tile_index, index)], counts.cell_lights);
     }
     if index == 0u {
-        atomicStore(&tile_stats[tile_stats_header(tile_index)], counts.tile_lights | select(0u, TILE_STATS_GEOMETRY, tile.occupied));
+        atomicStore(&tile_stats[tile_stats_header(tile_index)], counts.tile_lights | select(0u, TILE_STATS_GEOMETRY, tile.occupied) | header_class());
     }
 }
 
-// Sample s of pixel `coord` shaded with its froxel's list (froxel_lights.wgsl). `lights` is
-// the list's length, for the statistics.
+// The lights the per-pixel entry point sums at a shading point, by the pipeline's variant:
+// none (ambient-only tiles), every light of the coarse tile (few-light tiles; the tile's
+// words start at `coarse`), or the froxel's list (clustered).
+fn pixel_lights(coord: vec2<u32>, texel: Texel, coarse: u32) -> ListedLights {
+    let specular_tint = frame.specular_tint != 0u;
+    if CLASSED && CLASS == CLASS_AMBIENT {
+        return ListedLights(vec3<f32>(0.0), 0u);
+    }
+    if CLASSED && (CLASS == CLASS_FEW || CLASS == CLASS_FEW_EDGES) {
+        return binned_lights(coarse, true, texel.surface, specular_tint);
+    }
+    return froxel_lights(froxel_of(coord, texel.distance), texel.surface, specular_tint);
+}
+
+// Sample s of pixel `coord` shaded with its lights (pixel_lights). `lights` is how many were
+// summed, for the statistics.
 struct ListedShade {
     color: vec3<f32>,
     lights: u32,
     valid: bool,
 }
 
-fn shade_from_froxel(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> ListedShade {
+fn shade_alone(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool, coarse: u32) -> ListedShade {
     let texel = load_surface(coord, size, s, edge);
-    var sum = FroxelLights(vec3<f32>(0.0), 0u);
+    var sum = ListedLights(vec3<f32>(0.0), 0u);
     if texel.valid {
-        sum = froxel_lights(froxel_of(coord, texel.distance), texel.surface, frame.specular_tint != 0u);
+        sum = pixel_lights(coord, texel, coarse);
     }
     return ListedShade(sample_color(texel, sum.total), sum.listed, texel.valid);
 }
 
 // Each invocation shades its own pixels (every sample of an edge pixel) and raises its cell's
-// and tile's statistics to the longest list it read (the pass clears them first).
+// and tile's statistics to the most lights it summed (the pass clears them first).
 @compute @workgroup_size(GROUP_SIZE, GROUP_SIZE, 1)
-fn clustered(
-    @builtin(workgroup_id) group: vec3<u32>,
+fn per_pixel(
+    @builtin(workgroup_id) workgroup: vec3<u32>,
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_index) index: u32,
 ) {
+    let frame_tile = frame_tile(workgroup, groups);
+    if !frame_tile.listed {
+        return;
+    }
     let size = textureDimensions(hdr_output);
-    let tile_index = group.y * groups.x + group.x;
+    let group = frame_tile.group;
+    let tile_index = frame_tile.index;
+    let coarse = coarse_tile_base(group.xy * TILE_SIZE / max(frame.coarse_size, 1u));
     var longest = 0u;
     var geometry = false;
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
         let edge = is_edge(coord, size);
-        let first = shade_from_froxel(coord, size, 0u, edge);
+        let first = shade_alone(coord, size, 0u, edge, coarse);
         var most = first.lights;
         geometry = geometry || first.valid;
         if edge {
             var sum = resolve_add(vec4<f32>(0.0), first.color);
             for (var s = 1u; s < SAMPLES; s++) {
-                let other = shade_from_froxel(coord, size, s, true);
+                let other = shade_alone(coord, size, s, true, coarse);
                 sum = resolve_add(sum, other.color);
                 most = max(most, other.lights);
                 geometry = geometry || other.valid;
@@ -142,9 +201,9 @@ fn clustered(
     if longest > 0u {
         atomicMax(&tile_stats[tile_stats_cell(tile_index, cell_of(pixel_coord(group, index, 0u)))], longest);
     }
-    // Invocations without geometry read no list (longest 0), so the maximum of these is the
-    // geometry bit and the longest list of the tile.
-    let header = longest | select(0u, TILE_STATS_GEOMETRY, geometry);
+    // Invocations without geometry sum no lights (longest 0), so the maximum of these is the
+    // geometry bit, the class and the most lights of the tile.
+    let header = longest | select(0u, TILE_STATS_GEOMETRY, geometry) | header_class();
     if header > 0u {
         atomicMax(&tile_stats[tile_stats_header(tile_index)], header);
     }

@@ -66,9 +66,10 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> Texel 
     return texel;
 }
 
-// Whether pixel `coord` is an edge pixel of the frame (false off screen).
+// Whether pixel `coord` is an edge pixel of the frame (false off screen, and in the pipelines
+// of tiles classed as holding none: EDGES).
 fn is_edge(coord: vec2<u32>, size: vec2<u32>) -> bool {
-    return all(coord < size) && is_edge_pixel(coord);
+    return EDGES && all(coord < size) && is_edge_pixel(coord);
 }
 
 // The radiance of a shaded sample: ambient plus the lights' sum, then the emission; none for

@@ -5,10 +5,8 @@
 // implicit zeroing of workgroup memory, which some devices (SwiftShader) pay for in every
 // workgroup.
 
-// A round of culling tests LIGHTS_PER_ROUND consecutive light indices, the lights a summary
-// bit of the binning masks stands for.
-const ROUND_WORDS: u32 = LIGHTS_PER_ROUND / 32u;
-
+// A round of culling tests LIGHTS_PER_ROUND consecutive light indices (ROUND_WORDS words,
+// binned_lights.wgsl), the lights a summary bit of the binning masks stands for.
 const LIGHTS_PER_INVOCATION: u32 = LIGHTS_PER_ROUND / INVOCATIONS;
 
 // Lights the tile list holds. Rounds run while it has room for a whole round; then the list
@@ -17,8 +15,9 @@ const LIST_CAPACITY: u32 = 2048u;
 
 const LIST_WORDS: u32 = LIST_CAPACITY / 32u;
 
-// The samples of an edge pixel after its first: the entries it adds to the tile's sample list.
-const EXTRA_SAMPLES: u32 = SAMPLES - 1u;
+// The samples of an edge pixel after its first: the entries it adds to the tile's sample list
+// (none in a pipeline for tiles without edges).
+const EXTRA_SAMPLES: u32 = select(0u, SAMPLES - 1u, EDGES);
 
 // The same, at least 1 (a divisor and an array size at one sample, where the list is empty).
 const ENTRIES_PER_EDGE: u32 = max(EXTRA_SAMPLES, 1u);

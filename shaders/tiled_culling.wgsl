@@ -173,8 +173,7 @@ fn cull_and_shade(group: vec3<u32>, index: u32, size: vec2<u32>, tile: TileBox) 
     var tile_lights = 0u;
     var cell_lights = 0u;
     // The coarse tile's first word in the binning masks.
-    let coarse_tile = group.xy * TILE_SIZE / max(frame.coarse_size, 1u);
-    let coarse = (coarse_tile.y * frame.coarse_tiles_x + coarse_tile.x) * (frame.summary_words + frame.mask_words);
+    let coarse = coarse_tile_base(group.xy * TILE_SIZE / max(frame.coarse_size, 1u));
     let rounds = (light_count + LIGHTS_PER_ROUND - 1u) / LIGHTS_PER_ROUND;
     var round_index = next_round(0u, rounds, coarse);
     var length = 0u;

@@ -23,7 +23,7 @@ fn fs_main(in: VertexOutput, @builtin(front_facing) front_facing: bool) -> @loca
     let s = Surface(p, m.normal, normalize(frame.camera_position - p), m.albedo, m.shininess,
         m.specular, m.roughness, m.metallic, m.occlusion, m.emissive);
     let specular_tint = frame.specular_tint != 0u;
-    var sum = FroxelLights(vec3<f32>(0.0), frame.light_count);
+    var sum = ListedLights(vec3<f32>(0.0), frame.light_count);
     if CULL {
         let distance = -(frame.view * vec4<f32>(p, 1.0)).z;
         sum = froxel_lights(froxel_of(vec2<u32>(in.clip.xy), distance), s, specular_tint);

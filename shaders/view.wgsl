@@ -54,7 +54,9 @@ struct FrameUniforms {
     // The shading model (BRDF_PHONG or BRDF_PBR, lighting_equations.wgsl): what the G-buffer's
     // material channels hold and how a light's colour falls off.
     brdf: u32,
-    _pad1: u32,
+    // Tile classes (classify.wgsl): a tile whose coarse tile bins at most this many lights is
+    // in the few-light class.
+    few_lights: u32,
     _pad2: u32,
 }
 

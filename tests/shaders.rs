@@ -77,6 +77,7 @@ fn rust_structs_match_wgsl_layouts() {
         mode: Default::default(),
         culling: Default::default(),
         shadows: true,
+        class: None,
     })
     .unwrap();
     let present = parse(&ShaderVariant::Present {
@@ -118,7 +119,7 @@ fn rust_structs_match_wgsl_layouts() {
             far,
             first_shadowed,
             brdf,
-            _pad1,
+            few_lights,
             _pad2,
         ]
     );
@@ -283,9 +284,20 @@ fn moves_with(variant: &ShaderVariant, name: &str) -> bool {
 #[test]
 fn every_user_of_a_shared_number_moves_with_it() {
     let all = ShaderVariant::all();
+    // The class pipelines assemble the same files as the others (their switches change code
+    // paths, not which numbers the files read), so the common numbers are checked in the
+    // unclassed variants and the class numbers in the classed ones.
     let lighting = || {
         all.iter()
-            .filter(|v| matches!(v, ShaderVariant::Lighting { .. }))
+            .filter(|v| matches!(v, ShaderVariant::Lighting { class: None, .. }))
+    };
+    let classed = || {
+        all.iter()
+            .filter(|v| matches!(v, ShaderVariant::Lighting { class: Some(_), .. }))
+    };
+    let classify = || {
+        all.iter()
+            .filter(|v| matches!(v, ShaderVariant::Classify { .. }))
     };
     let present = || {
         all.iter()
@@ -306,7 +318,12 @@ fn every_user_of_a_shared_number_moves_with_it() {
             .filter(|v| matches!(v, ShaderVariant::Markers { .. }))
     };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 15] = [
+    let users: [(&str, Users); 18] = [
+        // The class lists the classification writes and the class pipelines read, and the
+        // class bits of the tile headers those pipelines write.
+        ("CLASS_COUNT", Box::new(classify().chain(classed()))),
+        ("TILE_STATS_CLASS_SHIFT", Box::new(classed())),
+        ("MAX_GROUPS_X", Box::new(classify())),
         // The statistics the lighting pass writes and the heatmap reads.
         ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),
         (

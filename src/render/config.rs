@@ -369,6 +369,104 @@ impl FromStr for Shadows {
     }
 }
 
+/// Whether a tiled frame with binned culling (`binned`, `binned-depth`, `clustered`) sorts its
+/// tiles into [`TileClass`]es, each shaded by a pipeline of its own over its list of tiles
+/// (dispatched indirectly), or shades every tile with the variant's one pipeline. Either
+/// way the image is the same bit for bit; only the cost differs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TileClasses {
+    /// One pipeline for every tile.
+    Off,
+    /// Classed, a tile whose coarse tile bins at most this many lights in the few-light class.
+    FewLights(u32),
+}
+
+impl TileClasses {
+    /// The few-light threshold of the default: measured on both CPU drivers (the
+    /// benchmarks' *Tile classes*).
+    pub const DEFAULT_FEW_LIGHTS: u32 = 32;
+
+    /// The name the command lines and reports use: `off` or the threshold.
+    pub fn name(self) -> String {
+        match self {
+            Self::Off => "off".into(),
+            Self::FewLights(n) => n.to_string(),
+        }
+    }
+}
+
+impl Default for TileClasses {
+    fn default() -> Self {
+        Self::FewLights(Self::DEFAULT_FEW_LIGHTS)
+    }
+}
+
+impl FromStr for TileClasses {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "off" => Ok(Self::Off),
+            n => n.parse().map(Self::FewLights).map_err(|_| {
+                format!("tile classes must be off or a few-light threshold, not '{s}'")
+            }),
+        }
+    }
+}
+
+/// The classes a classed frame sorts its tiles into (shaders/classify.wgsl), by the work each
+/// needs; at four samples the lit ones split by whether the tile holds edge pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TileClass {
+    /// No geometry, or no light binned into its coarse tile: ambient and emission only.
+    Ambient,
+    /// At most the threshold's lights binned: each pixel shades them all, with no shared list
+    /// and no barriers.
+    Few,
+    FewEdges,
+    /// The rest: culled per cell as the frame's variant culls.
+    Many,
+    ManyEdges,
+}
+
+impl TileClass {
+    pub const ALL: [Self; 5] = [
+        Self::Ambient,
+        Self::Few,
+        Self::FewEdges,
+        Self::Many,
+        Self::ManyEdges,
+    ];
+
+    /// The number the shaders know the class by (`CLASS_*`), and its list's place.
+    pub fn shader_id(self) -> u32 {
+        self as u32
+    }
+
+    /// The classes a frame of `msaa` can put tiles in: those with edges only at four samples.
+    pub fn of(msaa: Msaa) -> impl Iterator<Item = Self> {
+        Self::ALL
+            .into_iter()
+            .filter(move |class| msaa == Msaa::X4 || !class.has_edges())
+    }
+
+    /// Whether the class's tiles hold edge pixels (and so need the per-sample path).
+    pub fn has_edges(self) -> bool {
+        matches!(self, Self::FewEdges | Self::ManyEdges)
+    }
+
+    /// The name reports, the legend and the prefix (`CLASS_FEW_EDGES`) use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ambient => "ambient",
+            Self::Few => "few",
+            Self::FewEdges => "few_edges",
+            Self::Many => "many",
+            Self::ManyEdges => "many_edges",
+        }
+    }
+}
+
 /// `FromStr` by `name()` for the enums above, listing the names on failure.
 macro_rules! from_name {
     ($($ty:ty: $what:literal),*) => {$(
@@ -412,6 +510,8 @@ pub struct RenderOptions {
     /// The shading model. Phong by default; a glTF file's materials and lights are written
     /// for [`Brdf::Pbr`].
     pub brdf: Brdf,
+    /// Whether tiles are classed and shaded by class, and the few-light threshold.
+    pub tile_classes: TileClasses,
 }
 
 impl RenderOptions {
@@ -448,6 +548,7 @@ impl Default for RenderOptions {
             shadows: Shadows::Marked,
             shadow_atlas: 4096,
             brdf: Brdf::Phong,
+            tile_classes: TileClasses::default(),
         }
     }
 }

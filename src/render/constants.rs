@@ -47,9 +47,17 @@ pub const READBACK_VEC4S_PER_SAMPLE: u32 = 5;
 /// geometry. The stride, `TileSize::stats_words`, reaches the shaders as `TILE_STATS_WORDS`.
 pub const TILE_STATS_HEADER_WORDS: u32 = 1;
 
-/// The bit of a tile's header set when the tile has geometry (`TILE_STATS_GEOMETRY`); the
-/// bits below it hold the list length.
+/// The bit of a tile's header set when the tile has geometry (`TILE_STATS_GEOMETRY`).
 pub const TILE_STATS_GEOMETRY: u32 = 1 << 31;
+
+/// Where a tile header's class bits start (`TILE_STATS_CLASS_SHIFT`): bits 28 to 30 hold the
+/// tile's `TileClass` id plus one (0 in a frame that does not class its tiles), the bits below
+/// them the list length.
+pub const TILE_STATS_CLASS_SHIFT: u32 = 28;
+
+/// The most workgroups a dispatch may have along one dimension (`MAX_GROUPS_X`, WebGPU's
+/// default limit): larger dispatches are rows of this many.
+pub const MAX_GROUPS_PER_DIMENSION: u32 = 65535;
 
 /// The sides of a shadow view's square atlas tile in texels, powers of two: the smallest a
 /// casting light gets before it counts as unfit, and the largest any view gets.

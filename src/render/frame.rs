@@ -2,7 +2,7 @@
 //! records into. A pass's `encode(&FrameContext, &mut CommandEncoder)` finds here what the
 //! frame shares; what a pass alone uses, it owns.
 
-use crate::render::config::{Culling, RenderOptions, ShadingMode};
+use crate::render::config::{Culling, RenderOptions, ShadingMode, TileClasses};
 use crate::render::gpu_scene::GpuScene;
 use crate::render::targets::RenderTargets;
 use crate::render::timing::{GpuTimer, Pass};
@@ -31,6 +31,9 @@ pub struct FramePlan {
     pub lists: bool,
     /// The frame has shadow views: the lighting pass runs its variant with the shadow lookup.
     pub shadows: bool,
+    /// The classification pass sorts the tiles into classes, which the lighting pass shades
+    /// one pipeline a class (tiled shading, binned culling, tile classes on).
+    pub classes: bool,
 }
 
 impl FramePlan {
@@ -41,10 +44,12 @@ impl FramePlan {
         // The transparent pass shades from froxel lists, which start from the binning masks,
         // whatever the opaque surfaces' culling.
         let lists = tiled && (options.culling == Culling::Clustered || glass);
+        let binned = tiled && options.culling.needs_binning();
         Self {
-            bins: (tiled && options.culling.needs_binning()) || lists,
+            bins: binned || lists,
             lists,
             shadows,
+            classes: binned && options.tile_classes != TileClasses::Off,
         }
     }
 }

@@ -4,7 +4,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
-use crate::render::config::RenderOptions;
+use crate::render::config::{RenderOptions, TileClasses};
 use crate::render::constants::{
     CLUSTER_SLICES, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, SHADOW_NONE,
 };
@@ -51,7 +51,8 @@ pub struct FrameUniforms {
     pub first_shadowed: u32,
     /// The shading model's `BRDF_*` number.
     pub brdf: u32,
-    pub _pad1: u32,
+    /// The few-light threshold of the tile classes (shaders/classify.wgsl).
+    pub few_lights: u32,
     pub _pad2: u32,
 }
 
@@ -108,7 +109,10 @@ impl FrameUniforms {
             far: camera.far,
             first_shadowed: lights,
             brdf: options.brdf.shader_id(),
-            _pad1: 0,
+            few_lights: match options.tile_classes {
+                TileClasses::FewLights(n) => n,
+                TileClasses::Off => 0,
+            },
             _pad2: 0,
         }
     }

@@ -1,35 +1,46 @@
-//! Lighting pass (compute): per-tile light culling and Lambert + Phong shading into HDR.
+//! Lighting pass (compute): per-tile light culling and shading into HDR, one pipeline for
+//! every tile or one per tile class.
 
-use crate::render::config::{Culling, Msaa, ShadingMode, TileSize};
-use crate::render::frame::{FrameContext, FramePass};
+use std::collections::HashMap;
+
+use crate::render::config::{Culling, Msaa, RenderOptions, ShadingMode, TileClass, TileSize};
+use crate::render::frame::{FrameContext, FramePass, FramePlan};
 use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{RenderTargets, TargetBinding, TargetsGroup};
 use crate::render::timing::Pass;
 use crate::render::view::ViewBindings;
 
-/// What the lighting pass binds of the targets (group 1): it reads the G-buffer and writes the
-/// HDR image and the tile statistics.
+/// What the lighting pass binds of the targets (group 1): it reads the G-buffer and the tile
+/// class lists and writes the HDR image and the tile statistics.
 const TARGETS: &[TargetBinding] = &[
     TargetBinding::GBuffer,
     TargetBinding::HdrOutput,
     TargetBinding::TileStats { writable: true },
+    TargetBinding::ClassLists { writable: false },
 ];
 
-/// The pipelines of one shading choice: brute force, then tiled in `Culling::ALL` order.
-type Pipelines = [Option<wgpu::ComputePipeline>; 1 + Culling::ALL.len()];
+/// A lighting pipeline's choices: shading mode, culling (brute force: `Flat`), the shadow
+/// lookup, and the tile class it shades (None: every tile).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct PipelineKey {
+    mode: ShadingMode,
+    culling: Culling,
+    shadows: bool,
+    class: Option<TileClass>,
+}
 
 /// Pipelines and layouts of the lighting pass for one tile size and sample count.
 pub struct LightingPass {
-    /// Without and with the shadow lookup, each made at the first frame that shades so: a
-    /// renderer compiles only the variants it draws with (compiling all five was most of what
-    /// making a renderer cost on the CPU drivers).
-    unshadowed: Pipelines,
-    shadowed: Pipelines,
+    /// Each made at the first frame that shades with it: a renderer compiles only the variants
+    /// it draws with (compiling them all was most of what making a renderer cost on the CPU
+    /// drivers).
+    pipelines: HashMap<PipelineKey, wgpu::ComputePipeline>,
     layout: wgpu::PipelineLayout,
     tile: TileSize,
     msaa: Msaa,
-    /// Group 1: the G-buffer, the HDR output and the per-tile counts (group 0 is the view).
+    /// Group 1: the G-buffer, the HDR output, the per-tile counts and the class lists (group 0
+    /// is the view).
     targets: TargetsGroup,
 }
 
@@ -54,8 +65,7 @@ impl LightingPass {
             &[&view.layout, &targets.layout],
         );
         Self {
-            unshadowed: Default::default(),
-            shadowed: Default::default(),
+            pipelines: HashMap::new(),
             layout,
             tile,
             msaa,
@@ -63,58 +73,63 @@ impl LightingPass {
         }
     }
 
-    /// Where a pipeline of `mode` and `culling` goes in a `Pipelines`.
-    fn slot(mode: ShadingMode, culling: Culling) -> usize {
-        match mode {
-            ShadingMode::BruteForce => 0,
-            ShadingMode::Tiled => 1 + culling as usize,
+    /// The pipelines a frame of `options` and `plan` dispatches, in order: one for every tile,
+    /// or one a class its sample count can hold.
+    fn keys(&self, options: &RenderOptions, plan: FramePlan) -> Vec<PipelineKey> {
+        let key = |class| PipelineKey {
+            mode: options.mode,
+            culling: match options.mode {
+                ShadingMode::BruteForce => Culling::Flat,
+                ShadingMode::Tiled => options.culling,
+            },
+            shadows: plan.shadows,
+            class,
+        };
+        if plan.classes {
+            TileClass::of(self.msaa).map(|c| key(Some(c))).collect()
+        } else {
+            vec![key(None)]
         }
     }
 
-    /// Makes the pipeline a frame of `mode`, `culling` and `shadows` needs, unless it exists.
-    pub fn prepare(
-        &mut self,
-        device: &wgpu::Device,
-        mode: ShadingMode,
-        culling: Culling,
-        shadows: bool,
-    ) {
-        let pipelines = match shadows {
-            false => &mut self.unshadowed,
-            true => &mut self.shadowed,
-        };
-        let slot = &mut pipelines[Self::slot(mode, culling)];
-        if slot.is_some() {
-            return;
+    /// Makes the pipelines a frame of `options` and `plan` needs, unless they exist.
+    pub fn prepare(&mut self, device: &wgpu::Device, options: &RenderOptions, plan: FramePlan) {
+        for key in self.keys(options, plan) {
+            if self.pipelines.contains_key(&key) {
+                continue;
+            }
+            let variant = ShaderVariant::Lighting {
+                tile: self.tile,
+                msaa: self.msaa,
+                mode: key.mode,
+                culling: key.culling,
+                shadows: key.shadows,
+                class: key.class,
+            };
+            let module = variant.create_module(device);
+            // The entry point (lighting.wgsl): culling into a shared list only where a tile
+            // holds many lights and the variant culls so.
+            let many = key
+                .class
+                .is_none_or(|c| matches!(c, TileClass::Many | TileClass::ManyEdges));
+            let entry = match (key.mode, key.culling) {
+                (ShadingMode::BruteForce, _) => "brute_force",
+                (ShadingMode::Tiled, Culling::Clustered) => "per_pixel",
+                (ShadingMode::Tiled, _) if many => "tiled",
+                (ShadingMode::Tiled, _) => "per_pixel",
+            };
+            // The tiled entry point writes every workgroup variable before reading it; the
+            // others have none.
+            let pipeline = compute_pipeline(
+                device,
+                &variant.label(),
+                &self.layout,
+                &module,
+                entry,
+                WorkgroupMemory::WrittenFirst,
+            );
+            self.pipelines.insert(key, pipeline);
         }
-        let culling = match mode {
-            ShadingMode::BruteForce => Culling::Flat,
-            ShadingMode::Tiled => culling,
-        };
-        let variant = ShaderVariant::Lighting {
-            tile: self.tile,
-            msaa: self.msaa,
-            mode,
-            culling,
-            shadows,
-        };
-        let module = variant.create_module(device);
-        // One entry point a variant (lighting.wgsl).
-        let entry = match (mode, culling) {
-            (ShadingMode::BruteForce, _) => "brute_force",
-            (ShadingMode::Tiled, Culling::Clustered) => "clustered",
-            (ShadingMode::Tiled, _) => "tiled",
-        };
-        // The tiled variant writes every workgroup variable before reading it; the others
-        // have none.
-        *slot = Some(compute_pipeline(
-            device,
-            &variant.label(),
-            &self.layout,
-            &module,
-            entry,
-            WorkgroupMemory::WrittenFirst,
-        ));
     }
 
     /// Binds a new set of targets (after a resize).
@@ -128,25 +143,34 @@ impl FramePass for LightingPass {
         Pass::Lighting
     }
 
-    /// Culls and shades every tile of the frame, or shades every light (brute force).
+    /// Culls and shades every tile of the frame, or shades every light (brute force); a
+    /// classed frame, each class's tiles with its own pipeline.
     fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let options = frame.options;
-        if options.mode == ShadingMode::Tiled && options.culling == Culling::Clustered {
-            // The clustered variant raises the statistics to its longest lists.
+        let per_pixel = options.mode == ShadingMode::Tiled && options.culling == Culling::Clustered;
+        if per_pixel || frame.plan.classes {
+            // The per-pixel entry point raises the statistics to its longest lists.
             encoder.clear_buffer(&frame.targets.tile_stats, 0, None);
         }
-        let pipelines = match frame.plan.shadows {
-            false => &self.unshadowed,
-            true => &self.shadowed,
-        };
-        let Some(pipeline) = &pipelines[Self::slot(options.mode, options.culling)] else {
-            unreachable!("Renderer::render prepares the frame's lighting pipeline");
-        };
+        let keys = self.keys(options, frame.plan);
         frame.compute_pass(encoder, Pass::Lighting.scope(), |pass| {
-            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, frame.view, &[]);
             pass.set_bind_group(1, self.targets.group(), &[]);
-            pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1);
+            for key in keys {
+                let Some(pipeline) = self.pipelines.get(&key) else {
+                    unreachable!("Renderer::render prepares the frame's lighting pipelines");
+                };
+                pass.set_pipeline(pipeline);
+                match key.class {
+                    None => {
+                        pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1)
+                    }
+                    Some(class) => {
+                        let offset = 12 * u64::from(class.shader_id());
+                        pass.dispatch_workgroups_indirect(&frame.targets.class_arguments, offset);
+                    }
+                }
+            }
         });
     }
 }

@@ -1,8 +1,9 @@
-//! The renderer: light binning, cluster, G-buffer, tiled lighting, transparent, light marker
-//! and present passes, driven on the caller's device, queue and encoder into the caller's
+//! The renderer: light binning, cluster, shadow, G-buffer, tile classification, tiled
+//! lighting, transparent, light marker and present passes, driven on the caller's device, queue and encoder into the caller's
 //! texture view.
 
 pub mod binning;
+pub mod classify;
 pub mod clusters;
 pub mod config;
 pub mod constants;
@@ -36,10 +37,11 @@ use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 
 pub use binning::{BinningMasks, BinningPass, CoarseMasks};
+pub use classify::ClassifyPass;
 pub use clusters::{ClusterData, ClusterLists, ClusterPass};
 pub use config::{
-    Brdf, Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows, TileSize,
-    Tonemap,
+    Brdf, Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows, TileClass,
+    TileClasses, TileSize, Tonemap,
 };
 pub use constants::CELL_SIZE;
 pub use frame::{FrameContext, FramePass, FramePlan};
@@ -79,6 +81,7 @@ pub struct Renderer {
     /// Draws the shadow views into the shadow atlas it owns.
     shadows: ShadowPass,
     gbuffer: GBufferPass,
+    classify: ClassifyPass,
     lighting: LightingPass,
     transparent: TransparentPass,
     markers: MarkerPass,
@@ -123,6 +126,7 @@ impl Renderer {
             config,
             shadows: ShadowPass::new(device, &scene_layouts),
             gbuffer: GBufferPass::new(device, &view, &scene_layouts, config.msaa),
+            classify: ClassifyPass::new(device, &view, &targets, tile),
             lighting: LightingPass::new(device, &view, &targets, tile),
             transparent: TransparentPass::new(device, &view, &scene_layouts, config.msaa),
             markers: MarkerPass::new(device, &view, &targets),
@@ -175,6 +179,7 @@ impl Renderer {
             self.config.tile_size,
             self.config.msaa,
         )?;
+        self.classify.resize(device, &self.targets);
         self.lighting.resize(device, &self.targets);
         self.transparent.resize();
         self.markers.resize(device, &self.targets);
@@ -228,8 +233,7 @@ impl Renderer {
             .prepare(&self.device, queue, scene, camera, options, size)?;
         let shadowed = !self.shadows.plan().views.is_empty();
         let plan = FramePlan::new(options, !scene.transparent_draws.is_empty(), shadowed);
-        self.lighting
-            .prepare(&self.device, options.mode, options.culling, shadowed);
+        self.lighting.prepare(&self.device, options, plan);
         let masks = &mut self.binning.masks;
         if plan.bins {
             masks.prepare(&self.device, &grid, lights)?;
@@ -287,6 +291,7 @@ impl Renderer {
             &self.clusters,
             &self.shadows,
             &self.gbuffer,
+            &self.classify,
             &self.lighting,
             &self.transparent,
             &self.markers,

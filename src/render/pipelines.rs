@@ -1,8 +1,7 @@
 //! The pipeline builders every pass shares: a pipeline layout over its groups, a compute
 //! pipeline from one entry point, a fullscreen-triangle pipeline, and a dispatch's shape.
 
-/// Most workgroups along one dispatch dimension (the WebGPU limit).
-const MAX_GROUPS_PER_DIMENSION: u32 = 65535;
+use crate::render::constants::MAX_GROUPS_PER_DIMENSION;
 
 /// A pipeline layout over `groups`, group 0 first.
 pub(crate) fn pipeline_layout(

@@ -1,8 +1,10 @@
 //! Copies of GPU textures and buffers back to the CPU, for tests, references and PNG output.
 
 use crate::error::{Error, Result};
-use crate::render::config::TileSize;
-use crate::render::constants::{CELL_SIZE, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS};
+use crate::render::config::{TileClass, TileSize};
+use crate::render::constants::{
+    CELL_SIZE, TILE_STATS_CLASS_SHIFT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+};
 use crate::render::gpu_data::GpuShadowView;
 
 /// The bytes of mip 0 of a 2D texture, rows tightly packed (the copy's row padding removed).
@@ -189,23 +191,46 @@ pub struct TileStats {
     pub cells: u32,
     /// Whether the tile has any geometry (background-only tiles shade nothing).
     pub has_geometry: Vec<bool>,
+    /// The class each tile was shaded as, in a frame that classes its tiles.
+    pub class: Vec<Option<TileClass>>,
 }
 
 impl TileStats {
-    /// Decodes the shader's words (shaders/tile_stats.wgsl): per tile a header, the list length
-    /// with bit 31 set when the tile has geometry, then the count of each cell.
+    /// Decodes the shader's words (shaders/tile_stats.wgsl): per tile a header (the list
+    /// length, the class bits from `TILE_STATS_CLASS_SHIFT`, bit 31 set when the tile has
+    /// geometry), then the count of each cell.
     pub fn from_raw(tiles_x: u32, tiles_y: u32, tile: TileSize, raw: &[u32]) -> Self {
         let words = raw.chunks_exact(tile.stats_words() as usize);
         let header = TILE_STATS_HEADER_WORDS as usize;
+        let length = (1 << TILE_STATS_CLASS_SHIFT) - 1;
+        let class = |w: &[u32]| {
+            let bits = (w[0] & !TILE_STATS_GEOMETRY) >> TILE_STATS_CLASS_SHIFT;
+            bits.checked_sub(1)
+                .and_then(|id| TileClass::ALL.get(id as usize).copied())
+        };
         Self {
             tiles_x,
             tiles_y,
             tile_pixels: tile.pixels(),
-            lights: words.clone().map(|w| w[0] & !TILE_STATS_GEOMETRY).collect(),
+            lights: words.clone().map(|w| w[0] & length).collect(),
             cell_lights: words.clone().flat_map(|w| w[header..].to_vec()).collect(),
             cells: tile.stats_words() - TILE_STATS_HEADER_WORDS,
-            has_geometry: words.map(|w| w[0] & TILE_STATS_GEOMETRY != 0).collect(),
+            has_geometry: words
+                .clone()
+                .map(|w| w[0] & TILE_STATS_GEOMETRY != 0)
+                .collect(),
+            class: words.map(class).collect(),
         }
+    }
+
+    /// How many tiles each class holds, in [`TileClass::ALL`] order (all 0 in a frame whose
+    /// tiles are not classed).
+    pub fn class_counts(&self) -> [u32; TileClass::ALL.len()] {
+        let mut counts = [0; TileClass::ALL.len()];
+        for class in self.class.iter().flatten() {
+            counts[class.shader_id() as usize] += 1;
+        }
+        counts
     }
 
     /// How many lights pixel (x, y) evaluates: the count of its cell of its tile.
@@ -265,16 +290,16 @@ mod tests {
     /// Two 16-pixel tiles side by side, as the lighting pass writes them.
     fn two_tiles() -> TileStats {
         let raw = [
-            0x8000_0000 | 7,
+            0x8000_0000 | (4 << TILE_STATS_CLASS_SHIFT) | 7, // geometry, class Many, 7 listed
             1,
             2,
             3,
-            4, // tile 0: geometry, 7 listed, cells 1..4
+            4, // tile 0: cells 1..4
             0,
             0,
             0,
             0,
-            0, // tile 1: background only
+            0, // tile 1: background only, not classed
         ];
         TileStats::from_raw(2, 1, TileSize::Px16, &raw)
     }
@@ -284,6 +309,8 @@ mod tests {
         let stats = two_tiles();
         assert_eq!(stats.lights, vec![7, 0]);
         assert_eq!(stats.has_geometry, vec![true, false]);
+        assert_eq!(stats.class, vec![Some(TileClass::Many), None]);
+        assert_eq!(stats.class_counts(), [0, 0, 0, 1, 0]);
         assert_eq!(stats.cells, 4);
         assert_eq!(stats.at_pixel(0, 0), 1);
         assert_eq!(stats.at_pixel(8, 0), 2);

@@ -2,12 +2,14 @@
 //! `constants.rs` and the enums' shader ids), its variant's switches and the shared files it
 //! needs. WGSL has no includes, so modules are assembled by concatenation.
 
-use crate::render::config::{Brdf, Culling, DebugView, Msaa, ShadingMode, TileSize, Tonemap};
+use crate::render::config::{
+    Brdf, Culling, DebugView, Msaa, ShadingMode, TileClass, TileSize, Tonemap,
+};
 use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_GROUP_SIZE, CLUSTER_SLICES, CLUSTER_TILE, HEAT_STOPS,
     LIGHTING_GROUP_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
-    READBACK_GROUP_SIZE, READBACK_VEC4S_PER_SAMPLE, SHADOW_NONE, TILE_STATS_GEOMETRY,
-    TILE_STATS_HEADER_WORDS,
+    MAX_GROUPS_PER_DIMENSION, READBACK_GROUP_SIZE, READBACK_VEC4S_PER_SAMPLE, SHADOW_NONE,
+    TILE_STATS_CLASS_SHIFT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
 };
 use crate::render::targets::{GBUFFER_PLANES, HDR_FORMAT};
 
@@ -29,6 +31,9 @@ const LIGHTING_PIXELS: &str = include_str!("../../shaders/lighting_pixels.wgsl")
 const TILED_BOUNDS: &str = include_str!("../../shaders/tiled_bounds.wgsl");
 const TILED_CULLING: &str = include_str!("../../shaders/tiled_culling.wgsl");
 const TILED_SHADING: &str = include_str!("../../shaders/tiled_shading.wgsl");
+const BINNED_LIGHTS: &str = include_str!("../../shaders/binned_lights.wgsl");
+const CLASS_LISTS: &str = include_str!("../../shaders/class_lists.wgsl");
+const CLASSIFY: &str = include_str!("../../shaders/classify.wgsl");
 const BINNING: &str = include_str!("../../shaders/binning.wgsl");
 const FROXELS: &str = include_str!("../../shaders/froxels.wgsl");
 const CLUSTERS: &str = include_str!("../../shaders/clusters.wgsl");
@@ -56,15 +61,22 @@ fn number(name: impl Into<String>, value: u32) -> SharedNumber {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShaderVariant {
     GBuffer,
-    /// The lighting pass; `culling` only matters for tiled shading, and `shadows` builds the
+    /// The lighting pass; `culling` only matters for tiled shading, `shadows` builds the
     /// shadow lookup in (a frame without shadow views runs the variant without it, whose light
-    /// loops are what they were before shadows).
+    /// loops are what they were before shadows), and `class` makes the pipeline of one tile
+    /// class, which shades its class's list of tiles (None: every tile).
     Lighting {
         tile: TileSize,
         msaa: Msaa,
         mode: ShadingMode,
         culling: Culling,
         shadows: bool,
+        class: Option<TileClass>,
+    },
+    /// The tile classification pass.
+    Classify {
+        tile: TileSize,
+        msaa: Msaa,
     },
     Binning,
     /// The cluster pass (count, scan and fill).
@@ -108,15 +120,24 @@ impl ShaderVariant {
         for msaa in Msaa::ALL {
             all.extend([Self::Markers { msaa }, Self::GBufferReadback { msaa }]);
             for tile in TileSize::ALL {
+                all.push(Self::Classify { tile, msaa });
                 for shadows in [false, true] {
                     for culling in Culling::ALL {
-                        all.push(Self::Lighting {
-                            tile,
-                            msaa,
-                            mode: ShadingMode::Tiled,
-                            culling,
-                            shadows,
-                        });
+                        // The class pipelines differ from the others in code paths, not in
+                        // the tile's numbers: they are listed at one tile size (each variant
+                        // validated costs the shader tests time).
+                        let classed = culling.needs_binning() && tile == TileSize::default();
+                        let classes = TileClass::of(msaa).filter(move |_| classed);
+                        for class in std::iter::once(None).chain(classes.map(Some)) {
+                            all.push(Self::Lighting {
+                                tile,
+                                msaa,
+                                mode: ShadingMode::Tiled,
+                                culling,
+                                shadows,
+                                class,
+                            });
+                        }
                     }
                     all.push(Self::Lighting {
                         tile,
@@ -124,6 +145,7 @@ impl ShaderVariant {
                         mode: ShadingMode::BruteForce,
                         culling: Culling::Flat,
                         shadows,
+                        class: None,
                     });
                 }
                 for encode_srgb in [true, false] {
@@ -150,11 +172,13 @@ impl ShaderVariant {
                 mode: ShadingMode::Tiled,
                 culling,
                 shadows,
+                class,
             } => format!(
-                "LightingPass::shader(tiled, {}, {}px, msaa {}, shadows {shadows})",
+                "LightingPass::shader(tiled, {}, {}px, msaa {}, shadows {shadows}, class {})",
                 culling.name(),
                 tile.pixels(),
-                msaa.name()
+                msaa.name(),
+                class.map_or("none", TileClass::name),
             ),
             Self::Lighting {
                 tile,
@@ -163,6 +187,11 @@ impl ShaderVariant {
                 ..
             } => format!(
                 "LightingPass::shader(brute, {}px, msaa {}, shadows {shadows})",
+                tile.pixels(),
+                msaa.name()
+            ),
+            Self::Classify { tile, msaa } => format!(
+                "ClassifyPass::shader({}px, msaa {})",
                 tile.pixels(),
                 msaa.name()
             ),
@@ -196,7 +225,9 @@ impl ShaderVariant {
                 numbers.extend(tile_numbers(tile));
                 numbers.push(number("GROUP_SIZE", LIGHTING_GROUP_SIZE));
             }
-            Self::Present { tile, .. } => numbers.extend(tile_numbers(tile)),
+            Self::Present { tile, .. } | Self::Classify { tile, .. } => {
+                numbers.extend(tile_numbers(tile))
+            }
             Self::GBuffer
             | Self::Binning
             | Self::Clusters
@@ -216,6 +247,7 @@ impl ShaderVariant {
     fn msaa(&self) -> Option<Msaa> {
         match *self {
             Self::Lighting { msaa, .. }
+            | Self::Classify { msaa, .. }
             | Self::Present { msaa, .. }
             | Self::Markers { msaa }
             | Self::GBufferReadback { msaa } => Some(msaa),
@@ -291,9 +323,19 @@ impl ShaderVariant {
         match *self {
             Self::GBuffer => [&prefix, VIEW, COMMON, SCENE_RECORDS, SURFACE, GBUFFER].concat(),
             Self::Lighting {
-                culling, shadows, ..
+                culling,
+                shadows,
+                class,
+                ..
             } => {
                 switch(&mut prefix, "SHADOWS", shadows);
+                switch(&mut prefix, "CLASSED", class.is_some());
+                // The class this pipeline shades (any id where tiles are not classed).
+                let id = class.map_or(0, TileClass::shader_id);
+                prefix.push_str(&format!("const CLASS: u32 = {id}u;\n"));
+                // Ambient tiles keep the per-sample path: shading ambient alone costs little.
+                let edges = class.is_none_or(|c| c == TileClass::Ambient || c.has_edges());
+                switch(&mut prefix, "EDGES", edges);
                 switch(&mut prefix, "BINNED", culling.tiles_read_masks());
                 switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
                 // The lighting pass writes the HDR image as a storage texture of its format.
@@ -310,8 +352,10 @@ impl ShaderVariant {
                     LIGHTING_EQUATIONS,
                     SAMPLE_SURFACE,
                     SHADOW_LOOKUP,
+                    BINNED_LIGHTS,
                     FROXEL_LIGHTS,
                     TILE_STATS,
+                    CLASS_LISTS,
                     LIGHTING_PIXELS,
                     TILED_BOUNDS,
                     TILED_CULLING,
@@ -320,6 +364,15 @@ impl ShaderVariant {
                 ]
                 .concat()
             }
+            Self::Classify { .. } => [
+                &prefix,
+                VIEW,
+                COMMON,
+                GBUFFER_SAMPLES,
+                CLASS_LISTS,
+                CLASSIFY,
+            ]
+            .concat(),
             Self::Binning => [&prefix, VIEW, COMMON, BINNING].concat(),
             Self::Clusters => [&prefix, VIEW, COMMON, FROXELS, CLUSTERS].concat(),
             Self::Transparent { mode } => {
@@ -333,6 +386,7 @@ impl ShaderVariant {
                     FROXELS,
                     LIGHTING_EQUATIONS,
                     SHADOW_LOOKUP,
+                    BINNED_LIGHTS,
                     FROXEL_LIGHTS,
                     SCENE_RECORDS,
                     SURFACE,
@@ -406,6 +460,11 @@ fn shared_numbers() -> Vec<SharedNumber> {
         let name = format!("BRDF_{}", brdf.name().to_uppercase());
         numbers.push(number(name, brdf.shader_id()));
     }
+    for class in TileClass::ALL {
+        let name = format!("CLASS_{}", class.name().to_uppercase());
+        numbers.push(number(name, class.shader_id()));
+    }
+    numbers.push(number("CLASS_COUNT", TileClass::ALL.len() as u32));
     for view in DebugView::ALL {
         let name = format!("VIEW_{}", view.name().to_uppercase());
         numbers.push(number(name, view.shader_id()));
@@ -421,6 +480,8 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("CLUSTER_TILE", CLUSTER_TILE),
         number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),
         number("TILE_STATS_GEOMETRY", TILE_STATS_GEOMETRY),
+        number("TILE_STATS_CLASS_SHIFT", TILE_STATS_CLASS_SHIFT),
+        number("MAX_GROUPS_X", MAX_GROUPS_PER_DIMENSION),
         number("SHADOW_NONE", SHADOW_NONE),
     ]);
     numbers

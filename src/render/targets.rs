@@ -2,8 +2,9 @@
 //! and the groups through which the passes bind them.
 
 use crate::error::{Error, Result};
-use crate::render::config::{Msaa, TileSize};
+use crate::render::config::{Msaa, TileClass, TileSize};
 use crate::render::layout::{storage_entry, texture_entry};
+use crate::render::limits::storage_limit;
 
 /// One plane of the G-buffer: its name (`gbuffer_<name>` in WGSL, `GBufferPass::<name>` as a
 /// label) and its format.
@@ -105,6 +106,11 @@ pub struct RenderTargets {
     pub hdr: Target,
     /// Culling statistics, `TileSize::stats_words` u32 a tile (see `TileStats`).
     pub tile_stats: wgpu::Buffer,
+    /// The tile class lists (shaders/class_lists.wgsl): a count a class, then a slot a tile
+    /// for each class.
+    pub class_lists: wgpu::Buffer,
+    /// Per class, the lighting pass's indirect dispatch over its list (x, y, z).
+    pub class_arguments: wgpu::Buffer,
 }
 
 impl RenderTargets {
@@ -132,6 +138,17 @@ impl RenderTargets {
         };
         let tiles_x = width.div_ceil(tile.pixels());
         let tiles_y = height.div_ceil(tile.pixels());
+        let classes = TileClass::ALL.len() as u64;
+        let class_list_bytes = 4 * classes * (1 + u64::from(tiles_x * tiles_y));
+        let limit = storage_limit(device);
+        if class_list_bytes > limit {
+            return Err(Error::ExceedsDevice {
+                what: format!("the tile class lists of {tiles_x}x{tiles_y} tiles"),
+                size: class_list_bytes,
+                limit,
+                unit: "bytes",
+            });
+        }
         Ok(Self {
             width,
             height,
@@ -157,6 +174,21 @@ impl RenderTargets {
                 usage: wgpu::BufferUsages::STORAGE
                     | wgpu::BufferUsages::COPY_SRC
                     | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            // COPY_DST: each classed frame clears the counts first.
+            class_lists: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("ClassifyPass::class_lists"),
+                size: class_list_bytes,
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::COPY_SRC
+                    | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            class_arguments: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("ClassifyPass::class_arguments"),
+                size: 12 * classes,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
                 mapped_at_creation: false,
             }),
         })
@@ -243,6 +275,10 @@ pub(crate) enum TargetBinding {
     HdrImage,
     /// The tile statistics, a storage buffer.
     TileStats { writable: bool },
+    /// The tile class lists, a storage buffer.
+    ClassLists { writable: bool },
+    /// The class lists' indirect dispatch arguments, a storage buffer written.
+    ClassArguments,
 }
 
 /// A pass's group of the frame's targets (group 1 of the lighting, marker and present passes
@@ -282,9 +318,10 @@ impl TargetsGroup {
                     count: None,
                 }),
                 TargetBinding::HdrImage => entries.push(texture_entry(next, stages, false)),
-                TargetBinding::TileStats { writable } => {
+                TargetBinding::TileStats { writable } | TargetBinding::ClassLists { writable } => {
                     entries.push(storage_entry(next, stages, !writable));
                 }
+                TargetBinding::ClassArguments => entries.push(storage_entry(next, stages, false)),
             }
         }
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -325,6 +362,12 @@ impl TargetsGroup {
                 }
                 TargetBinding::TileStats { .. } => {
                     resources.push(targets.tile_stats.as_entire_binding());
+                }
+                TargetBinding::ClassLists { .. } => {
+                    resources.push(targets.class_lists.as_entire_binding());
+                }
+                TargetBinding::ClassArguments => {
+                    resources.push(targets.class_arguments.as_entire_binding());
                 }
             }
         }

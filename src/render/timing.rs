@@ -22,6 +22,8 @@ pub enum Pass {
     /// The shadow pass, in frames that redraw a shadow view.
     Shadows,
     GBuffer,
+    /// The tile classification pass, in tiled frames with binned culling and tile classes.
+    Classify,
     Lighting,
     /// The transparent pass (with its composite at four samples), in frames with
     /// alpha-blended draws.
@@ -33,11 +35,12 @@ pub enum Pass {
 
 impl Pass {
     /// Every pass, in the order a frame runs them.
-    pub const ALL: [Self; 8] = [
+    pub const ALL: [Self; 9] = [
         Self::Binning,
         Self::Clusters,
         Self::Shadows,
         Self::GBuffer,
+        Self::Classify,
         Self::Lighting,
         Self::Transparent,
         Self::Markers,
@@ -51,6 +54,7 @@ impl Pass {
             Self::Clusters => "ClusterPass",
             Self::Shadows => "ShadowPass",
             Self::GBuffer => "GBufferPass",
+            Self::Classify => "ClassifyPass",
             Self::Lighting => "LightingPass",
             Self::Transparent => "TransparentPass",
             Self::Markers => "MarkerPass",
@@ -65,6 +69,7 @@ impl Pass {
             Self::Clusters => "clusters",
             Self::Shadows => "shadows",
             Self::GBuffer => "G-buffer",
+            Self::Classify => "classify",
             Self::Lighting => "lighting",
             Self::Transparent => "transparent",
             Self::Markers => "light markers",
@@ -80,6 +85,7 @@ impl Pass {
             Self::Clusters => "clusters",
             Self::Shadows => "shadows",
             Self::GBuffer => "gbuffer",
+            Self::Classify => "classify",
             Self::Lighting => "lighting",
             Self::Transparent => "transparent",
             Self::Markers => "markers",

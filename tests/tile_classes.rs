@@ -1,0 +1,183 @@
+//! Tile classes: a classed frame sorts its tiles into ambient-only, few-light and many-light
+//! classes (the lit two split by edge pixels at four samples) and shades each class with a
+//! pipeline of its own. Every class must appear in the test scene, every tile must be in the
+//! class its contents call for (worked out here from the read-back G-buffer, HDR image and
+//! binning masks, not from the shader's rules), and the image must equal brute force bit for
+//! bit in every binned culling variant, at every threshold and with classes off; on lavapipe,
+//! then all again on SwiftShader in a child process.
+
+mod common;
+
+use common::culling::{brute, compare, HEIGHT, WIDTH};
+use common::{config, draw, gpu, read_frame, swiftshader, Frame};
+use glam::Vec3;
+use tilelight::gpu::GpuContext;
+use tilelight::render::{
+    BinningMasks, Culling, Msaa, RenderOptions, Renderer, TileClass, TileClasses, TileSize,
+};
+use tilelight::scene::generated::{self, LightField};
+use tilelight::Scene;
+
+/// Runs this file's other tests again on SwiftShader.
+#[test]
+fn tile_classes_hold_on_swiftshader() {
+    if !swiftshader::in_child() {
+        return swiftshader::run_all_in_child(&[]);
+    }
+    let adapter = gpu().adapter_summary();
+    println!("adapter: {adapter}");
+    assert!(adapter.starts_with("SwiftShader"), "got {adapter}");
+}
+
+/// The grid with sky above its far edge, a dense cluster of small lights in its back-left
+/// corner (coarse tiles binning far more than the default threshold), a few lights at its
+/// front right and none between: tiles of every class.
+fn scene_of_every_class() -> Scene {
+    let mut scene = generated::grid();
+    let mut dense =
+        LightField::for_bounds(Vec3::new(-22.0, 0.0, -22.0), Vec3::new(-8.0, 2.0, -8.0));
+    dense.range = (2.0, 4.0);
+    let mut sparse = LightField::for_bounds(Vec3::new(8.0, 0.0, 12.0), Vec3::new(16.0, 2.0, 18.0));
+    sparse.range = (2.0, 3.0);
+    scene.lights = dense.generate(300, 5);
+    scene.lights.extend(sparse.generate(4, 6));
+    scene
+}
+
+/// One frame of `scene` with 16-pixel tiles, read back with its binning masks.
+fn classed_frame(
+    gpu: &GpuContext,
+    scene: &Scene,
+    msaa: Msaa,
+    culling: Culling,
+    tile_classes: TileClasses,
+) -> (Frame, BinningMasks) {
+    let mut renderer =
+        Renderer::new(&gpu.device, config(WIDTH, HEIGHT, TileSize::Px16, msaa)).expect("renderer");
+    let options = RenderOptions {
+        culling,
+        tile_classes,
+        ..Default::default()
+    };
+    let output = draw(gpu, &mut renderer, scene, &options).expect("draw");
+    let frame = read_frame(gpu, &renderer, &output).expect("read back");
+    let masks = renderer
+        .read_binning_masks(&gpu.device, &gpu.queue)
+        .expect("read masks")
+        .expect("a binned frame has masks");
+    (frame, masks)
+}
+
+/// The class each tile's contents call for: ambient without geometry or without a light
+/// binned into its coarse tile; few when that tile bins at most `few` lights; many otherwise;
+/// the lit classes with edges when some pixel of the tile was shaded at every sample.
+fn expected_classes(frame: &Frame, masks: &BinningMasks, few: u32) -> Vec<TileClass> {
+    let (tile, samples) = (TileSize::Px16.pixels(), frame.gbuffer.samples);
+    let tiles_y = HEIGHT.div_ceil(tile);
+    let mut classes = Vec::new();
+    for ty in 0..tiles_y {
+        for tx in 0..frame.tiles_x {
+            let (mut geometry, mut edges) = (false, false);
+            for y in ty * tile..((ty + 1) * tile).min(HEIGHT) {
+                for x in tx * tile..((tx + 1) * tile).min(WIDTH) {
+                    // Sample-major: sample s of every pixel, then sample s + 1.
+                    let pixel = (y * WIDTH + x) as usize;
+                    let plane = (WIDTH * HEIGHT) as usize;
+                    geometry |= (0..samples as usize)
+                        .any(|s| frame.gbuffer.position[s * plane + pixel][3] > 0.0);
+                    edges |= frame.hdr.pixel(x, y)[3] == samples as f32 && samples > 1;
+                }
+            }
+            let coarse = masks.grid.coarse_size;
+            let binned = masks.lights(tx * tile / coarse, ty * tile / coarse).len() as u32;
+            classes.push(match (geometry && binned > 0, binned <= few, edges) {
+                (false, _, _) => TileClass::Ambient,
+                (true, true, false) => TileClass::Few,
+                (true, true, true) => TileClass::FewEdges,
+                (true, false, false) => TileClass::Many,
+                (true, false, true) => TileClass::ManyEdges,
+            });
+        }
+    }
+    classes
+}
+
+#[test]
+fn every_tile_is_in_the_class_its_contents_need() {
+    let gpu = gpu();
+    let scene = scene_of_every_class();
+    let few = TileClasses::DEFAULT_FEW_LIGHTS;
+    for msaa in Msaa::ALL {
+        let (frame, masks) = classed_frame(
+            &gpu,
+            &scene,
+            msaa,
+            Culling::Binned,
+            TileClasses::FewLights(few),
+        );
+        let expected = expected_classes(&frame, &masks, few);
+        let classed: Vec<TileClass> = frame
+            .tile_stats
+            .class
+            .iter()
+            .map(|c| c.expect("a classed frame names every tile's class"))
+            .collect();
+        for (tile, (got, want)) in classed.iter().zip(&expected).enumerate() {
+            assert_eq!(
+                got,
+                want,
+                "msaa {}: tile ({}, {}) shaded as {got:?}, its contents need {want:?}",
+                msaa.name(),
+                tile as u32 % frame.tiles_x,
+                tile as u32 / frame.tiles_x
+            );
+        }
+        let counts = frame.tile_stats.class_counts();
+        for class in TileClass::of(msaa) {
+            assert!(
+                counts[class.shader_id() as usize] > 0,
+                "msaa {}: no tile in class {class:?} ({counts:?})",
+                msaa.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn every_class_equals_brute_force_in_every_binned_variant() {
+    let gpu = gpu();
+    let scene = scene_of_every_class();
+    for msaa in Msaa::ALL {
+        let reference = brute(&gpu, &scene, msaa);
+        let mut cases = vec![
+            (Culling::Binned, TileClasses::Off),
+            // Every lit tile in the many classes, then in the few ones.
+            (Culling::Binned, TileClasses::FewLights(0)),
+            (Culling::Binned, TileClasses::FewLights(u32::MAX)),
+        ];
+        for culling in [Culling::Binned, Culling::BinnedDepth, Culling::Clustered] {
+            cases.push((culling, TileClasses::default()));
+        }
+        for (culling, classes) in cases {
+            let (frame, _) = classed_frame(&gpu, &scene, msaa, culling, classes);
+            let name = format!(
+                "classes-{}-{}-msaa{}",
+                classes.name(),
+                culling.name(),
+                msaa.name()
+            );
+            compare(&name, &frame, &reference);
+            let classed = frame
+                .tile_stats
+                .class
+                .iter()
+                .filter(|c| c.is_some())
+                .count();
+            let want = match classes {
+                TileClasses::Off => 0,
+                TileClasses::FewLights(_) => frame.tile_stats.class.len(),
+            };
+            assert_eq!(classed, want, "{name}: tiles with a class");
+        }
+    }
+}
