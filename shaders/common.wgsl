@@ -21,6 +21,15 @@ fn cull_sphere(center: vec3<f32>, range: f32, eye_l1: f32) -> CullSphere {
     return CullSphere(range * 1.0001 + margin, margin);
 }
 
+// Whether light `i` may reach a point of the world-space box lo..hi: false only where it adds
+// exactly zero there (its cull sphere misses the box). Directional lights reach everywhere.
+// Reads 16 of the light's 64 bytes (and its kind), not the whole record.
+fn light_may_reach_box(i: u32, lo: vec3<f32>, hi: vec3<f32>, eye_l1: f32) -> bool {
+    let center = lights[i].position;
+    let radius = cull_sphere(center, lights[i].range, eye_l1).radius;
+    return lights[i].kind == LIGHT_DIRECTIONAL || sphere_hits_box(center, radius, lo, hi);
+}
+
 fn camera_l1() -> f32 {
     return dot(abs(frame.camera_position), vec3<f32>(1.0));
 }

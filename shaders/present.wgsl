@@ -98,6 +98,40 @@ fn heatmap(coord: vec2<u32>, point: GBufferPoint) -> vec3<f32> {
     return heat(f32(lights) / f32(max(frame.heatmap_max, 1u)));
 }
 
+// The tile classes' colours, in TileClass order: ambient grey, few green, few with edges
+// cyan, many orange, many with edges red.
+const CLASS_COLOURS = array<vec3<f32>, 5>(
+    vec3<f32>(0.35, 0.35, 0.45),
+    vec3<f32>(0.1, 0.8, 0.2),
+    vec3<f32>(0.0, 0.8, 0.9),
+    vec3<f32>(1.0, 0.55, 0.0),
+    vec3<f32>(0.95, 0.1, 0.1),
+);
+
+// The class each tile was shaded as (its header's class bits, tile_stats.wgsl) over the dimmed
+// lit image, tiles outlined, and the legend: a swatch a class, in TileClass order, in the
+// bottom-left corner. Black where the frame did not class its tiles.
+fn tile_classes(coord: vec2<u32>) -> vec3<f32> {
+    let size = textureDimensions(hdr_image);
+    let p = vec2<f32>(coord) + 0.5;
+    for (var c = 0u; c < CLASS_COUNT; c++) {
+        let corner = vec2<f32>(16.0 + f32(c) * 20.0, f32(size.y) - 28.0);
+        if all(p >= corner) && all(p < corner + 12.0) {
+            return CLASS_COLOURS[c];
+        }
+    }
+    let tile = coord / TILE_SIZE;
+    let tiles_x = (size.x + TILE_SIZE - 1u) / TILE_SIZE;
+    let header = tile_stats[tile_stats_header(tile.y * tiles_x + tile.x)];
+    let tile_class = (header & ~TILE_STATS_GEOMETRY) >> TILE_STATS_CLASS_SHIFT;
+    if tile_class == 0u {
+        return vec3<f32>(0.0);
+    }
+    let lit = saturate(tonemap(textureLoad(hdr_image, coord, 0).rgb * frame.exposure, frame.tonemap));
+    let border = any(coord % TILE_SIZE == vec2<u32>(0u));
+    return select(0.6 * CLASS_COLOURS[min(tile_class - 1u, CLASS_COUNT - 1u)] + 0.4 * lit, vec3<f32>(0.0), border);
+}
+
 // The shadow atlas, a square the frame's height from the left edge: depth as grey (nearer the
 // light brighter, cleared texels black), each view's tile outlined in orange; to its right the
 // lit image, dimmed.
@@ -147,6 +181,9 @@ fn debug_color(coord: vec2<u32>) -> vec3<f32> {
     let point = load_centre_point(coord);
     if frame.debug_view == VIEW_SHADOWS {
         return atlas_view(coord);
+    }
+    if frame.debug_view == VIEW_CLASSES {
+        return tile_classes(coord);
     }
     if frame.debug_view == VIEW_HEATMAP || frame.debug_view == VIEW_FROXELS || frame.debug_view == VIEW_SHADOWED {
         let key = legend(coord);

@@ -7,10 +7,7 @@
 // First test, for every light: can light `i` reach the tile's world-space box? Cheap (16 of
 // the light's 64 bytes), and it removes most lights. Directional lights always pass.
 fn may_reach_tile(i: u32, tile: TileBox, eye_l1: f32) -> bool {
-    let center = lights[i].position;
-    let range = lights[i].range;
-    let radius = cull_sphere(center, range, eye_l1).radius;
-    return lights[i].kind == LIGHT_DIRECTIONAL || sphere_hits_box(center, radius, tile.world_lo, tile.world_hi);
+    return light_may_reach_box(i, tile.world_lo, tile.world_hi, eye_l1);
 }
 
 // The slices a depth interval centred on view-space z overlaps, as a mask.

@@ -14,7 +14,7 @@ use anyhow::{bail, Context};
 use crate::render::readback::round_scale;
 use crate::render::{
     check_light_count, max_lights, Brdf, Culling, DebugView, GpuTimer, Msaa, RenderOptions,
-    Renderer, ShadingMode, ShadowStats, Shadows, TileSize,
+    Renderer, ShadingMode, ShadowStats, Shadows, TileClasses, TileSize,
 };
 use crate::scene::generated;
 use crate::scene::gltf_import::{self, ImportOptions};
@@ -37,6 +37,12 @@ pub struct FrameArgs {
     /// shade their froxel's list). All four give the same image.
     #[arg(long, default_value = "binned")]
     pub culling: Culling,
+    /// Tile classes of binned culling (binned, binned-depth, clustered): N sorts the tiles
+    /// into ambient-only, few-light (at most N lights binned into the tile's coarse tile,
+    /// shaded per pixel without a shared list) and many-light, each shaded by its own
+    /// pipeline; off shades every tile alike. The same image either way.
+    #[arg(long, default_value_t = TileClasses::default())]
+    pub classes: TileClasses,
     /// Tile side in pixels: 8, 16 or 32.
     #[arg(long, default_value = "16", allow_hyphen_values = true)]
     pub tile: TileSize,
@@ -50,7 +56,8 @@ pub struct FrameArgs {
     /// What to show: lit, heatmap (lights per pixel), position, normal, albedo, shininess, edges
     /// (the pixels shaded at every sample), froxels (the lights each glass pane's froxel lists),
     /// shadows (the shadow atlas, tiles outlined), shadowed (the lights each pixel lies in the
-    /// shadow of).
+    /// shadow of), classes (each tile's class: ambient grey, few green, few with edges cyan,
+    /// many orange, many with edges red).
     #[arg(long, default_value = "lit")]
     pub view: DebugView,
     /// Which lights cast shadows: marked (a glTF file's own lights and the default key and
@@ -76,6 +83,7 @@ impl FrameArgs {
             brdf: self.brdf_for(spec),
             mode: self.mode,
             culling: self.culling,
+            tile_classes: self.classes,
             debug_view: self.view,
             shadows: self.shadows,
             shadow_atlas: self.shadow_atlas,

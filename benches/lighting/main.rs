@@ -32,8 +32,8 @@ use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
     Brdf, Culling, GpuTimer, Msaa, OffscreenTarget, Pass, PassTimes, RenderOptions, RenderTargets,
-    Renderer, RendererConfig, ShadingMode, ShadowStats, Shadows, Spread, TileSize, CELL_SIZE,
-    LIGHT_BYTES, OFFSCREEN_FORMAT,
+    Renderer, RendererConfig, ShadingMode, ShadowStats, Shadows, Spread, TileClass, TileClasses,
+    TileSize, CELL_SIZE, LIGHT_BYTES, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, LightField};
 use tilelight::scene::LightKind;
@@ -67,9 +67,13 @@ struct Config {
     /// The shading model.
     #[serde(serialize_with = "brdf_name")]
     brdf: Brdf,
+    /// Tile classes: off or the few-light threshold (binned culling variants only).
+    #[serde(serialize_with = "classes_name")]
+    classes: TileClasses,
 }
 
-/// A configuration but its light count: resolution, tile, samples, variant and shadows.
+/// A configuration but its light count: resolution, tile, samples, variant, shadows, shading
+/// model and tile classes.
 type ConfigKey = (u32, u32, u32, u32, &'static str, String);
 
 impl Config {
@@ -84,7 +88,8 @@ impl Config {
             self.shadows.name(),
             if self.still { "" } else { "~" },
             self.brdf.name()
-        );
+        ) + "/"
+            + &self.classes.name();
         let (w, h) = (self.width, self.height);
         (w, h, self.tile, self.msaa, self.variant(), shadows)
     }
@@ -96,6 +101,10 @@ fn mode_name<S: serde::Serializer>(mode: &ShadingMode, s: S) -> Result<S::Ok, S:
 
 fn brdf_name<S: serde::Serializer>(brdf: &Brdf, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(brdf.name())
+}
+
+fn classes_name<S: serde::Serializer>(classes: &TileClasses, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&classes.name())
 }
 
 fn shadows_name<S: serde::Serializer>(shadows: &Shadows, s: S) -> Result<S::Ok, S::Error> {
@@ -137,6 +146,12 @@ struct Measurement {
     cell_limit_tightness: Option<f64>,
     /// Brute-force lighting ms / this lighting ms, brute force measured in the same run.
     speedup_vs_brute: Option<f64>,
+    /// This lighting ms over what shading only the lights that truly reach each pixel would
+    /// cost at brute force's cost a light (brute ms x reaching_per_pixel / lights, brute force
+    /// in the same run): the pass's overhead over ideal culling (1.0 is none).
+    over_reaching_at_brute_cost: Option<f64>,
+    /// Tiles of each class in the last frame, in `TileClass::ALL` order (all 0 unclassed).
+    class_tiles: [u32; TileClass::ALL.len()],
     /// Bytes of render targets per pixel: the G-buffer (every sample), the HDR texture and the
     /// RGBA8 output the present pass writes.
     render_target_bytes_per_pixel: u64,
@@ -209,6 +224,9 @@ struct Options {
     /// Shading models: phong, pbr.
     #[arg(long = "brdf", value_delimiter = ',', default_values = ["phong"])]
     brdfs: Vec<Brdf>,
+    /// Tile classes of the binned culling variants: off, or few-light thresholds (a sweep).
+    #[arg(long = "classes", value_delimiter = ',', default_values_t = [TileClasses::default()])]
+    classes: Vec<TileClasses>,
     /// The folder for results.{json,csv} and the plots [default: target/bench].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -350,9 +368,21 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         let output = OffscreenTarget::new(&gpu.device, width, height).expect("output");
         for &lights in &options.lights {
             scene.lights = field.generate(lights, SEED);
+            // Tile classes matter only where tiles read the binning masks.
             let variants = options.modes.iter().flat_map(|&mode| match mode {
-                ShadingMode::BruteForce => vec![(mode, None)],
-                ShadingMode::Tiled => options.cullings.iter().map(|&c| (mode, Some(c))).collect(),
+                ShadingMode::BruteForce => vec![(mode, None, TileClasses::Off)],
+                ShadingMode::Tiled => options
+                    .cullings
+                    .iter()
+                    .flat_map(|&c| {
+                        match c.needs_binning() {
+                            true => options.classes.clone(),
+                            false => vec![TileClasses::Off],
+                        }
+                        .into_iter()
+                        .map(move |classes| (mode, Some(c), classes))
+                    })
+                    .collect(),
             });
             let shadows = options.shadows.iter().flat_map(|&shadows| match shadows {
                 Shadows::Off => vec![(shadows, true)],
@@ -363,7 +393,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                 .flat_map(|v| options.brdfs.iter().map(move |&b| (v, b)))
                 .collect();
             let mut runs = Vec::new();
-            for (((mode, culling), (shadows, still)), brdf) in variants {
+            for (((mode, culling, classes), (shadows, still)), brdf) in variants {
                 let c = Config {
                     lights,
                     width,
@@ -375,6 +405,7 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                     shadows,
                     still,
                     brdf,
+                    classes,
                 };
                 // Brute force does the same work at every tile size: once is enough; and at
                 // 1920x1080 it takes minutes a frame here, with no target to check.
@@ -384,8 +415,10 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
                 {
                     continue;
                 }
+                // From a run with lights: a run of none says nothing of what lights cost.
                 let predicted = last
                     .get(&c.key())
+                    .filter(|&&(n, _)| n > 0)
                     .map(|&(n, ms)| ms * lights as f64 / n as f64);
                 let cap = match mode {
                     ShadingMode::Tiled => TILED_CAP_MS,
@@ -455,9 +488,13 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         .iter_mut()
         .filter(|m| m.config.mode == ShadingMode::Tiled)
     {
-        m.speedup_vs_brute = brute
-            .get(&same(&m.config))
-            .map(|b| b / m.ms(Pass::Lighting).median);
+        let lighting = m.ms(Pass::Lighting).median;
+        let brute = brute.get(&same(&m.config)).copied();
+        m.speedup_vs_brute = brute.map(|b| b / lighting);
+        let ideal = brute
+            .zip(m.reaching_per_pixel)
+            .map(|(b, reach)| b * reach / m.config.lights.max(1) as f64);
+        m.over_reaching_at_brute_cost = ideal.filter(|&i| i > 0.0).map(|i| lighting / i);
     }
     if !skipped.is_empty() {
         println!("skipped (predicted over {TILED_CAP_MS} ms tiled / {BRUTE_CAP_MS} ms brute per frame; run with --full):");
@@ -540,6 +577,7 @@ impl Run {
                 culling: config.culling.unwrap_or(Culling::Flat),
                 shadows: config.shadows,
                 brdf: config.brdf,
+                tile_classes: config.classes,
                 ..Default::default()
             },
             moved: scene.lights.clone(),
@@ -656,6 +694,8 @@ impl Run {
             culling_tightness: None,
             cell_limit_tightness: None,
             speedup_vs_brute: None,
+            over_reaching_at_brute_cost: None,
+            class_tiles: counts.class_counts(),
             // The caller's output texture (RGBA8) counts as a target too.
             render_target_bytes_per_pixel: RenderTargets::bytes_per_pixel(renderer.config().msaa)
                 + 4,
@@ -721,8 +761,9 @@ impl Measurement {
 fn print_row(m: &Measurement) {
     let c = &m.config;
     println!(
-        "{:>12} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {} {} shadows {}{}: lighting p95 {:>9.2} ms; {}; {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames; shadow views {} ({} drawn, {} draws, {} unfit)",
+        "{:>12} classes {:>3} {:>6} lights {:>4}x{:<4} tile {:>2} msaa {} {} shadows {}{}: lighting p95 {:>9.2} ms; {}; {:>6.1} lights/tile (max {:>5}), tightness {}, {} frames; shadow views {} ({} drawn, {} draws, {} unfit)",
         c.variant(),
+        c.classes.name(),
         c.lights,
         c.width,
         c.height,
@@ -819,8 +860,9 @@ fn write_outputs(
 
     let pass_columns: Vec<String> = Pass::ALL.map(pass_column).to_vec();
     let mut csv = format!(
-        "variant,lights,width,height,tile,msaa,shadows,still,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,record_cpu_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame,shadow_lights,shadow_views,shadow_views_drawn,shadow_draws,shadow_unfit,shadow_atlas_bytes,shadow_texels_per_view,brdf\n",
-        pass_columns.join(",")
+        "variant,lights,width,height,tile,msaa,shadows,still,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,record_cpu_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame,shadow_lights,shadow_views,shadow_views_drawn,shadow_draws,shadow_unfit,shadow_atlas_bytes,shadow_texels_per_view,brdf,classes,over_reaching_at_brute_cost,{}\n",
+        pass_columns.join(","),
+        TileClass::ALL.map(|c| format!("{}_tiles", c.name())).join(",")
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
@@ -829,7 +871,7 @@ fn write_outputs(
             .map(|pass| format!("{:.3}", m.ms(pass).median))
             .to_vec();
         csv += &format!(
-            "{},{},{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{},{},{},{},{},{},{},{:.1},{}\n",
+            "{},{},{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{},{},{},{},{},{},{},{:.1},{},{},{},{}\n",
             c.variant(),
             c.lights,
             c.width,
@@ -867,7 +909,10 @@ fn write_outputs(
             m.shadow_unfit,
             m.shadow_atlas_bytes,
             m.shadow_texels_per_view,
-            c.brdf.name()
+            c.brdf.name(),
+            c.classes.name(),
+            opt(m.over_reaching_at_brute_cost),
+            m.class_tiles.map(|n| n.to_string()).join(",")
         );
     }
     std::fs::write(out.join("results.csv"), csv).expect("write results.csv");

@@ -337,6 +337,12 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     if let Some(stats) = first_shadows {
         println!("first frame {}", cli::shadow_line(&stats));
     }
+    if options.mode == tilelight::render::ShadingMode::Tiled {
+        let stats = renderer.read_tile_stats(&gpu.device, &gpu.queue)?;
+        if let Some(line) = stats.class_line() {
+            println!("{line}");
+        }
+    }
     println!("wrote {}", args.out.display());
     cli::write_trace(timer.as_ref(), args.trace.as_deref())
 }

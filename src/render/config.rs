@@ -282,10 +282,14 @@ pub enum DebugView {
     /// The shadowed lights each pixel lies in the shadow of (a casting light that reaches it
     /// and is at least partly blocked), on the heatmap's scale.
     Shadowed,
+    /// The [`TileClass`] each tile was shaded as, over the dimmed lit image, tiles outlined:
+    /// ambient grey, few green, few with edges cyan, many orange, many with edges red (the
+    /// legend's swatches, bottom left, in that order); black where tiles are not classed.
+    Classes,
 }
 
 impl DebugView {
-    pub const ALL: [Self; 10] = [
+    pub const ALL: [Self; 11] = [
         Self::Lit,
         Self::Heatmap,
         Self::Position,
@@ -296,6 +300,7 @@ impl DebugView {
         Self::Froxels,
         Self::Shadows,
         Self::Shadowed,
+        Self::Classes,
     ];
 
     /// The number the shader switches on (`VIEW_*`).
@@ -315,6 +320,7 @@ impl DebugView {
             Self::Froxels => "froxels",
             Self::Shadows => "shadows",
             Self::Shadowed => "shadowed",
+            Self::Classes => "classes",
         }
     }
 
@@ -384,7 +390,7 @@ pub enum TileClasses {
 impl TileClasses {
     /// The few-light threshold of the default: measured on both CPU drivers (the
     /// benchmarks' *Tile classes*).
-    pub const DEFAULT_FEW_LIGHTS: u32 = 32;
+    pub const DEFAULT_FEW_LIGHTS: u32 = 8;
 
     /// The name the command lines and reports use: `off` or the threshold.
     pub fn name(self) -> String {
@@ -392,6 +398,12 @@ impl TileClasses {
             Self::Off => "off".into(),
             Self::FewLights(n) => n.to_string(),
         }
+    }
+}
+
+impl std::fmt::Display for TileClasses {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.name())
     }
 }
 

@@ -223,6 +223,22 @@ impl TileStats {
         }
     }
 
+    /// The tiles of each class, for reports: `tile classes: ambient 120, few 30, many 4`
+    /// (classes without tiles left out); None in a frame whose tiles are not classed.
+    pub fn class_line(&self) -> Option<String> {
+        let counts = self.class_counts();
+        if counts.iter().all(|&n| n == 0) {
+            return None;
+        }
+        let classes: Vec<String> = TileClass::ALL
+            .iter()
+            .zip(counts)
+            .filter(|(_, n)| *n > 0)
+            .map(|(class, n)| format!("{} {n}", class.name()))
+            .collect();
+        Some(format!("tile classes: {}", classes.join(", ")))
+    }
+
     /// How many tiles each class holds, in [`TileClass::ALL`] order (all 0 in a frame whose
     /// tiles are not classed).
     pub fn class_counts(&self) -> [u32; TileClass::ALL.len()] {
@@ -311,6 +327,7 @@ mod tests {
         assert_eq!(stats.has_geometry, vec![true, false]);
         assert_eq!(stats.class, vec![Some(TileClass::Many), None]);
         assert_eq!(stats.class_counts(), [0, 0, 0, 1, 0]);
+        assert_eq!(stats.class_line().as_deref(), Some("tile classes: many 1"));
         assert_eq!(stats.cells, 4);
         assert_eq!(stats.at_pixel(0, 0), 1);
         assert_eq!(stats.at_pixel(8, 0), 2);

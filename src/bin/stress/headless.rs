@@ -10,7 +10,7 @@ use tilelight::gpu::GpuContext;
 use tilelight::render::timing::Pass;
 use tilelight::render::{
     GpuScene, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
-    Spread, OFFSCREEN_FORMAT,
+    Spread, TileClass, OFFSCREEN_FORMAT,
 };
 
 use crate::{update_lights, Args, FramePacer};
@@ -37,6 +37,10 @@ struct Report {
     light_update_ms: Spread,
     lights_per_tile_mean: f64,
     lights_per_tile_max: u32,
+    /// Tiles of each class in the last frame (`TileClass::name`); empty when not classed.
+    tile_classes: BTreeMap<&'static str, u32>,
+    #[serde(skip)]
+    class_line: Option<String>,
     shadows: ShadowReport,
 }
 
@@ -200,6 +204,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         light_update_ms: Spread::of(update_ms),
         lights_per_tile_mean: mean,
         lights_per_tile_max: max,
+        tile_classes: TileClass::ALL
+            .iter()
+            .zip(stats.class_counts())
+            .filter(|_| stats.class_line().is_some())
+            .map(|(class, n)| (class.name(), n))
+            .collect(),
+        class_line: stats.class_line(),
         shadows,
     };
     print_table(&report);
@@ -240,6 +251,9 @@ fn print_table(r: &Report) {
         "lights per tile: mean {:.1}, max {}",
         r.lights_per_tile_mean, r.lights_per_tile_max
     );
+    if let Some(line) = &r.class_line {
+        println!("{line}");
+    }
     let s = &r.shadows;
     println!(
         "shadows ({}): {} lights, {} views; a frame redrew {:.1} views in {:.1} draws; {} unfit \

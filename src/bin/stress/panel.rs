@@ -77,8 +77,10 @@ pub struct Readout {
     /// The animated lights, which the slider sets, and every light of the scene.
     pub moving_lights: usize,
     pub total_lights: usize,
-    /// Mean and most lights a tile shades, from the latest statistics read back.
+    /// Mean and most lights a tile shades, and the tiles of each class, from the latest
+    /// statistics read back.
     pub lights_per_tile: Option<(f64, u32)>,
+    pub tile_classes: Option<String>,
     pub recoveries: u32,
     /// The renderer's samples a pixel.
     pub msaa: Msaa,
@@ -312,6 +314,9 @@ fn controls(
         Some((mean, max)) => ui.label(format!("lights per tile: mean {mean:.1}, most {max}")),
         None => ui.label("lights per tile: (brute force shades every light)"),
     };
+    if let Some(classes) = &readout.tile_classes {
+        ui.label(classes.as_str());
+    }
     let s = readout.shadows;
     ui.label(format!(
         "shadows: {} lights, {} views ({} redrawn), {} unfit",

@@ -145,6 +145,7 @@ struct WindowState {
     recoveries: u32,
     panel: Panel,
     lights_per_tile: Option<(f64, u32)>,
+    tile_classes: Option<String>,
     /// What the last frame drew, as printed when it changes ("1024 lights, tiled/binned").
     drawn: String,
     /// The frame whose `--panel-action`s were applied last.
@@ -193,6 +194,7 @@ impl WindowState {
             recoveries: 0,
             panel,
             lights_per_tile: None,
+            tile_classes: None,
             drawn: String::new(),
             actions_applied_at: None,
             window_gone: false,
@@ -335,6 +337,7 @@ impl WindowState {
                 moving_lights: self.stage.lights.moving_len(),
                 total_lights: self.stage.light_count(),
                 lights_per_tile: self.lights_per_tile,
+                tile_classes: self.tile_classes.clone(),
                 recoveries: self.recoveries,
                 msaa: g.renderer.config().msaa,
                 shadows: g.renderer.shadow_stats(),
@@ -373,15 +376,12 @@ impl WindowState {
         // The panel's statistics, once a second or so: reading them back waits for the GPU.
         let tiled = self.options.mode == tilelight::render::ShadingMode::Tiled;
         if self.panel.visible && presented % 60 == 0 {
-            self.lights_per_tile = if tiled {
-                Some(
-                    g.renderer
-                        .read_tile_stats(&g.gpu.device, &g.gpu.queue)?
-                        .mean_max(),
-                )
-            } else {
-                None
+            let stats = match tiled {
+                true => Some(g.renderer.read_tile_stats(&g.gpu.device, &g.gpu.queue)?),
+                false => None,
             };
+            self.lights_per_tile = stats.as_ref().map(|s| s.mean_max());
+            self.tile_classes = stats.and_then(|s| s.class_line());
         }
         if drawn != self.drawn {
             println!("frame {presented}: {drawn}");
