@@ -1,8 +1,9 @@
 // class_lists.wgsl — the layout of the tile class lists, which the classification pass
-// (classify.wgsl) fills and the lighting pass reads: CLASS_COUNT counts, then per class
-// (CLASS_AMBIENT, CLASS_FEW, ...: the shader ids of `TileClass`) one slot per tile of the
-// frame, the first `count` of them holding its tiles' row-major indices. The classes are
-// listed in src/render/config.rs (`TileClass`), which the loader takes these numbers from.
+// (classify.wgsl) fills and the lighting pass dispatches its pipelines over: LIST_COUNT counts,
+// then per list (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES: the shader ids of `ClassList`)
+// one slot per tile of the frame, the first `count` of them holding a tile's row-major index
+// with its class's header bits (tile_stats_class) above it. CLASS_LISTS maps a class
+// (CLASS_*, `TileClass`) to its list; the loader takes all of these from src/render/config.rs.
 
 // The frame's tiles a row, from its size.
 fn tiles_across() -> u32 {
@@ -14,13 +15,16 @@ fn tile_count() -> u32 {
     return tiles_across() * ((frame.viewport_height + TILE_SIZE - 1u) / TILE_SIZE);
 }
 
-// Where entry i of class `tile_class`'s list lies.
-fn class_list_entry(tile_class: u32, i: u32) -> u32 {
-    return CLASS_COUNT + tile_class * tile_count() + i;
+// Where entry i of list `list` lies.
+fn class_list_entry(list: u32, i: u32) -> u32 {
+    return LIST_COUNT + list * tile_count() + i;
 }
 
-// A tile header's class bits (tile_stats.wgsl): the class's id plus one, 0 left for a frame
-// whose tiles are not classed.
+// A tile header's class bits (tile_stats.wgsl), also an entry's: the class's id plus one, 0
+// left for a frame whose tiles are not classed.
 fn tile_stats_class(tile_class: u32) -> u32 {
     return (tile_class + 1u) << TILE_STATS_CLASS_SHIFT;
 }
+
+// The tile index of a list entry (the bits below its class bits).
+const TILE_INDEX_BITS: u32 = (1u << TILE_STATS_CLASS_SHIFT) - 1u;

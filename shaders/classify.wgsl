@@ -1,20 +1,20 @@
 // classify.wgsl — the tile classification pass, between the G-buffer and lighting passes of a
-// tiled frame with binned culling: each screen tile (a workgroup) joins the list of the class
-// its work needs (class_lists.wgsl), and the lighting pass shades each class's list with a
-// pipeline of its own, dispatched indirectly with the arguments written here:
+// tiled frame with binned culling: each screen tile (a workgroup) gets the class its work
+// needs and joins that class's list (class_lists.wgsl), and the lighting pass shades each list
+// with a pipeline of its own, dispatched indirectly with the arguments written here:
 // - CLASS_AMBIENT: no geometry, or no light binned into its coarse tile: ambient and emission;
 // - CLASS_FEW: at most frame.few_lights lights binned there: each pixel shades all of them,
 //   with no shared list and no barriers;
 // - CLASS_MANY: the rest, culled per cell as the frame's variant culls;
 // the last two split at four samples by whether the tile holds edge pixels (CLASS_FEW_EDGES,
-// CLASS_MANY_EDGES), so that only tiles with edges pay for the per-sample path. A tile's
-// class decides only how it is shaded, never what: every class sums the same lights in the
-// same order.
+// CLASS_MANY_EDGES), so that only tiles with edges pay for the per-sample path. The first three
+// share the per-pixel list (CLASS_LISTS). A tile's class decides only how it is shaded, never
+// what: every class sums the same lights in the same order.
 
 // After the G-buffer (group 1, bindings 0-4, declared by the loader).
 @group(1) @binding(5) var<storage, read_write> class_lists: array<atomic<u32>>;
 
-// Per class, dispatch_workgroups_indirect's x, y, z.
+// Per list, dispatch_workgroups_indirect's x, y, z.
 @group(1) @binding(6) var<storage, read_write> class_arguments: array<u32>;
 
 const INVOCATIONS: u32 = 64u;
@@ -73,18 +73,20 @@ fn classify(@builtin(workgroup_id) tile: vec3<u32>, @builtin(local_invocation_in
         if (features & 1u) == 0u || lights == 0u {
             tile_class = CLASS_AMBIENT;
         }
-        let slot = atomicAdd(&class_lists[tile_class], 1u);
-        atomicStore(&class_lists[class_list_entry(tile_class, slot)], tile.y * tiles_across() + tile.x);
+        let list = CLASS_LISTS[tile_class];
+        let slot = atomicAdd(&class_lists[list], 1u);
+        let entry = (tile.y * tiles_across() + tile.x) | tile_stats_class(tile_class);
+        atomicStore(&class_lists[class_list_entry(list, slot)], entry);
     }
 }
 
-// After `classify`: each class's count as a dispatch of that many workgroups, rows of at most
-// MAX_GROUPS_X (the lighting pass numbers them y * x + x and skips those past the count); a
-// class without tiles dispatches nothing.
-@compute @workgroup_size(CLASS_COUNT, 1, 1)
-fn write_arguments(@builtin(local_invocation_index) tile_class: u32) {
-    let count = atomicLoad(&class_lists[tile_class]);
-    class_arguments[tile_class * 3u] = min(count, MAX_GROUPS_X);
-    class_arguments[tile_class * 3u + 1u] = (count + MAX_GROUPS_X - 1u) / MAX_GROUPS_X;
-    class_arguments[tile_class * 3u + 2u] = 1u;
+// After `classify`: each list's count as a dispatch of that many workgroups, rows of at most
+// MAX_GROUPS_X (the lighting pass numbers them y * x + x and skips those past the count); an
+// empty list dispatches nothing.
+@compute @workgroup_size(LIST_COUNT, 1, 1)
+fn write_arguments(@builtin(local_invocation_index) list: u32) {
+    let count = atomicLoad(&class_lists[list]);
+    class_arguments[list * 3u] = min(count, MAX_GROUPS_X);
+    class_arguments[list * 3u + 1u] = (count + MAX_GROUPS_X - 1u) / MAX_GROUPS_X;
+    class_arguments[list * 3u + 2u] = 1u;
 }

@@ -7,10 +7,10 @@
 //   (tiled_culling.wgsl, tiled_shading.wgsl);
 // - `per_pixel`: each pixel shades its own lights with no culling, no workgroup memory and no
 //   barriers: its froxel's list from the cluster pass (the clustered variant: froxels.wgsl,
-//   froxel_lights.wgsl), every light binned into its coarse tile (the few-light tile class:
-//   binned_lights.wgsl), or none (the ambient-only class).
-// A frame whose tiles are classed (classify.wgsl) dispatches one pipeline per class over the
-// class's list of tiles (CLASSED, CLASS: class_lists.wgsl); otherwise one workgroup per tile.
+//   froxel_lights.wgsl), or every light binned into its coarse tile (the ambient and few-light
+//   tile classes: binned_lights.wgsl).
+// A frame whose tiles are classed (classify.wgsl) dispatches one pipeline a list of classed
+// tiles over that list (CLASSED, LIST: class_lists.wgsl); otherwise one workgroup a tile.
 // Every variant sums the same lights in the same order (ascending index in the lighting order
 // of shadow_lookup.wgsl) with the same functions, so their images are identical bit for bit.
 //
@@ -18,8 +18,8 @@
 // workgroup side, TILE_SIZE / GROUP_SIZE pixels per invocation per axis; CELL_SIZE,
 // LIGHTS_PER_ROUND, SAMPLES, ...) and the tiled variant's switches: BINNED (a tile's
 // candidates are the lights binning.wgsl set in its coarse tile's bitmask, not every light)
-// and DEPTH_SLICES (cells also cull by 32 depth slices); and EDGES, false in the pipelines of
-// the classes whose tiles hold no edge pixels, which so leave the per-sample path out.
+// and DEPTH_SLICES (cells also cull by 32 depth slices); and EDGES, false in the pipeline of
+// the many-light tiles that hold no edge pixels, which so leaves the per-sample path out.
 //
 // A pixel whose samples hold one surface is shaded once, at its centre on that surface (so a
 // four-sample frame shades such a pixel where a one-sample frame does, with the same values);
@@ -36,12 +36,14 @@
 // is not put behind an `if` but into loops over just the items that need it, and rounds of
 // culling are few and large.
 
-// The tile a workgroup shades: its own (one workgroup per tile), or entry `i` of its class's
-// list, `listed` false past the list's end (the last row of its dispatch). Read-only storage
-// at a uniform index, so `listed` is uniform and may end the workgroup before a barrier.
+// The tile a workgroup shades: its own (one workgroup per tile), or entry `i` of its list of
+// classed tiles, `listed` false past the list's end (the last row of its dispatch), with the
+// class's header bits (0 unclassed). Read-only storage at a uniform index, so `listed` is
+// uniform and may end the workgroup before a barrier.
 struct FrameTile {
     group: vec3<u32>,
     index: u32,
+    class_bits: u32,
     listed: bool,
 }
 
@@ -51,17 +53,13 @@ struct FrameTile {
 fn frame_tile(workgroup: vec3<u32>, groups: vec3<u32>) -> FrameTile {
     let i = workgroup.y * groups.x + workgroup.x;
     if !CLASSED {
-        return FrameTile(workgroup, i, true);
+        return FrameTile(workgroup, i, 0u, true);
     }
-    let listed = i < class_lists[CLASS];
-    let index = class_lists[class_list_entry(CLASS, select(0u, i, listed))];
+    let listed = i < class_lists[LIST];
+    let entry = class_lists[class_list_entry(LIST, select(0u, i, listed))];
+    let index = entry & TILE_INDEX_BITS;
     let across = tiles_across();
-    return FrameTile(vec3<u32>(index % across, index / across, 0u), index, listed);
-}
-
-// The class bits of the tile headers this pipeline writes (0 when tiles are not classed).
-fn header_class() -> u32 {
-    return select(0u, tile_stats_class(CLASS), CLASSED);
+    return FrameTile(vec3<u32>(index % across, index / across, 0u), index, entry & ~TILE_INDEX_BITS, listed);
 }
 
 fn shade_every_light(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> vec3<f32> {
@@ -124,19 +122,16 @@ fn tiled(
         atomicStore(&tile_stats[tile_stats_cell(tile_index, index)], counts.cell_lights);
     }
     if index == 0u {
-        atomicStore(&tile_stats[tile_stats_header(tile_index)], counts.tile_lights | select(0u, TILE_STATS_GEOMETRY, tile.occupied) | header_class());
+        atomicStore(&tile_stats[tile_stats_header(tile_index)], counts.tile_lights | select(0u, TILE_STATS_GEOMETRY, tile.occupied) | frame_tile.class_bits);
     }
 }
 
-// The lights the per-pixel entry point sums at a shading point, by the pipeline's variant:
-// none (ambient-only tiles), every light of the coarse tile (few-light tiles; the tile's
-// words start at `coarse`), or the froxel's list (clustered).
+// The lights the per-pixel entry point sums at a shading point, by the pipeline: every light
+// of the coarse tile for the per-pixel list of ambient and few-light tiles (the tile's words
+// start at `coarse`; none binned for an ambient tile), else the froxel's list (clustered).
 fn pixel_lights(coord: vec2<u32>, texel: Texel, coarse: u32) -> ListedLights {
     let specular_tint = frame.specular_tint != 0u;
-    if CLASSED && CLASS == CLASS_AMBIENT {
-        return ListedLights(vec3<f32>(0.0), 0u);
-    }
-    if CLASSED && (CLASS == CLASS_FEW || CLASS == CLASS_FEW_EDGES) {
+    if CLASSED && LIST == LIST_PER_PIXEL {
         return binned_lights(coarse, true, texel.surface, specular_tint);
     }
     return froxel_lights(froxel_of(coord, texel.distance), texel.surface, specular_tint);
@@ -203,7 +198,7 @@ fn per_pixel(
     }
     // Invocations without geometry sum no lights (longest 0), so the maximum of these is the
     // geometry bit, the class and the most lights of the tile.
-    let header = longest | select(0u, TILE_STATS_GEOMETRY, geometry) | header_class();
+    let header = longest | select(0u, TILE_STATS_GEOMETRY, geometry) | frame_tile.class_bits;
     if header > 0u {
         atomicMax(&tile_stats[tile_stats_header(tile_index)], header);
     }

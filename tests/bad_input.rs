@@ -351,6 +351,43 @@ fn more_lights_than_the_device_holds_is_an_error_naming_the_limit() {
     );
 }
 
+#[test]
+fn tile_class_lists_beyond_the_device_are_an_error_naming_the_limit() {
+    // A device whose storage bindings hold 8 KiB: a 640x360 frame's class lists (4 bytes a
+    // tile for each of 5 classes, 920 tiles of 16 pixels) do not fit.
+    let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
+    let adapter = pollster::block_on(tilelight::gpu::select_adapter(&instance, None)).unwrap();
+    let (device, _queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        required_limits: wgpu::Limits {
+            max_storage_buffer_binding_size: 8192,
+            ..Default::default()
+        },
+        ..Default::default()
+    }))
+    .unwrap();
+    let config = RendererConfig {
+        width: 640,
+        height: 360,
+        output_format: OFFSCREEN_FORMAT,
+        tile_size: TileSize::Px16,
+        msaa: Msaa::X1,
+    };
+    match Renderer::new(&device, config) {
+        Err(
+            e @ Error::ExceedsDevice {
+                size: 18420,
+                limit: 8192,
+                ..
+            },
+        ) => {
+            let message = e.to_string();
+            assert!(message.contains("tile class lists"), "{message}");
+        }
+        Err(other) => panic!("another error: {other}"),
+        Ok(_) => panic!("a renderer whose class lists do not fit was made"),
+    }
+}
+
 fn cli(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_tilelight"))
         .args(args)

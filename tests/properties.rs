@@ -30,8 +30,8 @@ use proptest::test_runner::{Config, FileFailurePersistence, RngAlgorithm, TestRn
 use tilelight::error::{Error, LightError};
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
-    Brdf, Culling, Msaa, RenderOptions, Renderer, RendererConfig, ShadingMode, TileSize,
-    OFFSCREEN_FORMAT,
+    Brdf, Culling, Msaa, RenderOptions, Renderer, RendererConfig, ShadingMode, TileClass,
+    TileClasses, TileSize, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::{generated, roughness_from_shininess};
 use tilelight::{Camera, Light, Scene};
@@ -125,6 +125,9 @@ struct Case {
     shininess: f32,
     specular: f32,
     brdf: Brdf,
+    /// The tiled frame's tile classes: the default, off, or thresholds that put every lit
+    /// tile in the many or the few classes.
+    classes: TileClasses,
     /// Drawn on a renderer of its own rather than one that earlier cases grew.
     fresh: bool,
     lights: Vec<LightCase>,
@@ -236,6 +239,12 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
                 // own, so the cases (and the seeds kept in the regression file) are the ones
                 // they were before the model was a choice.
                 let brdf = Brdf::ALL[((eye.x * 1024.0) as usize) % Brdf::ALL.len()];
+                let classes = [
+                    TileClasses::default(),
+                    TileClasses::Off,
+                    TileClasses::FewLights(0),
+                    TileClasses::FewLights(1 << 20),
+                ][((eye.y * 1024.0) as usize) % 4];
                 // Past 1024 lights the frame is tiny, to keep the case cheap.
                 let (width, height) = if lights.len() > 1024 {
                     (width.min(48), height.min(32))
@@ -258,6 +267,7 @@ fn case(sizes: &Sizes) -> impl Strategy<Value = Case> {
                     shininess,
                     specular,
                     brdf,
+                    classes,
                     fresh,
                     lights,
                 }
@@ -349,6 +359,8 @@ impl Case {
 struct Bench {
     gpu: GpuContext,
     renderers: HashMap<(TileSize, Msaa), Renderer>,
+    /// Tiles of each class over the tiled frames so far.
+    class_tiles: [u64; TileClass::ALL.len()],
 }
 
 impl Bench {
@@ -356,6 +368,7 @@ impl Bench {
         Self {
             gpu: common::gpu(),
             renderers: HashMap::new(),
+            class_tiles: [0; TileClass::ALL.len()],
         }
     }
 
@@ -390,6 +403,14 @@ impl Bench {
         renderer.resize(&gpu.device, width, height)?;
         common::draw(gpu, renderer, scene, options)?;
         let hdr = renderer.read_hdr(&gpu.device, &gpu.queue)?;
+        if options.mode == ShadingMode::Tiled {
+            let counts = renderer
+                .read_tile_stats(&gpu.device, &gpu.queue)?
+                .class_counts();
+            for (total, n) in self.class_tiles.iter_mut().zip(counts) {
+                *total += u64::from(n);
+            }
+        }
         gpu.finish()?;
         Ok(hdr.bits)
     }
@@ -405,6 +426,7 @@ impl Bench {
         let tiled = RenderOptions {
             culling: case.culling,
             brdf: case.brdf,
+            tile_classes: case.classes,
             ..Default::default()
         };
         let fail = |e: Error| TestCaseError::fail(format!("the renderer refused the case: {e}"));
@@ -417,10 +439,11 @@ impl Bench {
             let (x, y) = (i as u32 % case.width, i as u32 / case.width);
             let differing = want.iter().zip(&got).filter(|(a, b)| a != b).count();
             return Err(TestCaseError::fail(format!(
-                "tiled ({:?}, {}, {} samples) differs from brute force at pixel ({x}, {y}): {:?} \
-                 against {:?}; {differing} pixels differ",
+                "tiled ({:?}, {}, classes {}, {} samples) differs from brute force at pixel \
+                 ({x}, {y}): {:?} against {:?}; {differing} pixels differ",
                 case.tile,
                 case.culling.name(),
+                case.classes.name(),
                 case.msaa.samples(),
                 got[i],
                 want[i]
@@ -513,6 +536,15 @@ fn random_scenes_render_tiled_exactly_as_brute_force() {
     if let Err(e) = result {
         panic!("{e}");
     }
+    // The cases reached every tile class.
+    let classes = bench.borrow().class_tiles;
+    println!("tiles of each class: {classes:?}");
+    for (class, n) in TileClass::ALL.iter().zip(classes) {
+        assert!(
+            n > 0,
+            "no case shaded a tile of class {class:?}: {classes:?}"
+        );
+    }
 }
 
 /// A light made invalid in one field: a NaN where a number goes, or a negative range.
@@ -563,6 +595,7 @@ fn invalid_lights_are_refused_with_the_typed_error() {
             shininess: 32.0,
             specular: 0.5,
             brdf: Brdf::Phong,
+            classes: TileClasses::default(),
             fresh: false,
             lights,
         };

@@ -318,11 +318,15 @@ fn every_user_of_a_shared_number_moves_with_it() {
             .filter(|v| matches!(v, ShaderVariant::Markers { .. }))
     };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 18] = [
-        // The class lists the classification writes and the class pipelines read, and the
-        // class bits of the tile headers those pipelines write.
-        ("CLASS_COUNT", Box::new(classify().chain(classed()))),
-        ("TILE_STATS_CLASS_SHIFT", Box::new(classed())),
+    let users: [(&str, Users); 19] = [
+        // The class lists the classification writes and the class pipelines read, the class
+        // bits of their entries and of the tile headers, which the classes view reads.
+        ("LIST_COUNT", Box::new(classify().chain(classed()))),
+        (
+            "TILE_STATS_CLASS_SHIFT",
+            Box::new(classify().chain(classed()).chain(present())),
+        ),
+        ("CLASS_COUNT", Box::new(present())),
         ("MAX_GROUPS_X", Box::new(classify())),
         // The statistics the lighting pass writes and the heatmap reads.
         ("TILE_STATS_WORDS", Box::new(lighting().chain(present()))),

@@ -61,6 +61,9 @@ fn classed_frame(
     };
     let output = draw(gpu, &mut renderer, scene, &options).expect("draw");
     let frame = read_frame(gpu, &renderer, &output).expect("read back");
+    // Lists without tiles dispatch nothing (the many-light ones at the highest threshold),
+    // and must validate.
+    gpu.finish().expect("no validation error");
     let masks = renderer
         .read_binning_masks(&gpu.device, &gpu.queue)
         .expect("read masks")

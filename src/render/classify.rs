@@ -1,7 +1,8 @@
-//! Tile classification pass (compute): sorts the frame's tiles into the lists of their
-//! [`TileClass`]es and writes each class's indirect dispatch, for the lighting pass.
+//! Tile classification pass (compute): sorts the frame's tiles by their
+//! [`crate::render::TileClass`] into the lists the lighting pass dispatches its pipelines over,
+//! and writes each list's indirect dispatch.
 
-use crate::render::config::{Msaa, TileClass, TileSize};
+use crate::render::config::{ClassList, Msaa, TileSize};
 use crate::render::frame::{FrameContext, FramePass};
 use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::shaders::ShaderVariant;
@@ -82,7 +83,7 @@ impl FramePass for ClassifyPass {
     /// Empties the lists' counts, classes every tile, then writes the dispatches.
     fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let targets = frame.targets;
-        let counts = 4 * TileClass::ALL.len() as u64;
+        let counts = 4 * ClassList::ALL.len() as u64;
         encoder.clear_buffer(&targets.class_lists, 0, Some(counts));
         frame.compute_pass(encoder, Pass::Classify.scope(), |pass| {
             pass.set_bind_group(0, frame.view, &[]);

@@ -376,8 +376,8 @@ impl FromStr for Shadows {
 }
 
 /// Whether a tiled frame with binned culling (`binned`, `binned-depth`, `clustered`) sorts its
-/// tiles into [`TileClass`]es, each shaded by a pipeline of its own over its list of tiles
-/// (dispatched indirectly), or shades every tile with the variant's one pipeline. Either
+/// tiles into [`TileClass`]es, shaded by pipelines of their own over their lists of tiles
+/// ([`ClassList`], dispatched indirectly), or shades every tile with the variant's one pipeline. Either
 /// way the image is the same bit for bit; only the cost differs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TileClasses {
@@ -473,6 +473,57 @@ impl TileClass {
             Self::Ambient => "ambient",
             Self::Few => "few",
             Self::FewEdges => "few_edges",
+            Self::Many => "many",
+            Self::ManyEdges => "many_edges",
+        }
+    }
+
+    /// The list, and so the pipeline, the class's tiles are shaded from. Ambient and
+    /// few-light tiles share one: with no light binned its per-pixel loops have no trips, and
+    /// its edge test costs a pixel little where there is no shared sample list to skip.
+    pub fn list(self) -> ClassList {
+        match self {
+            Self::Ambient | Self::Few | Self::FewEdges => ClassList::PerPixel,
+            Self::Many => ClassList::Many,
+            Self::ManyEdges => ClassList::ManyEdges,
+        }
+    }
+}
+
+/// The lists a classed frame's tiles are dispatched from, one lighting pipeline each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ClassList {
+    /// Ambient and few-light tiles: each pixel shades its coarse tile's binned lights alone.
+    PerPixel,
+    /// Many-light tiles without edge pixels: the frame's culling variant, no per-sample path.
+    Many,
+    /// Many-light tiles with edge pixels.
+    ManyEdges,
+}
+
+impl ClassList {
+    pub const ALL: [Self; 3] = [Self::PerPixel, Self::Many, Self::ManyEdges];
+
+    /// The number the shaders know the list by (`LIST_*`), its place among the lists.
+    pub fn shader_id(self) -> u32 {
+        self as u32
+    }
+
+    /// The lists a frame of `msaa` fills: the edge one only at four samples.
+    pub fn of(msaa: Msaa) -> impl Iterator<Item = Self> {
+        Self::ALL
+            .into_iter()
+            .filter(move |list| msaa == Msaa::X4 || *list != Self::ManyEdges)
+    }
+
+    /// Whether its pipeline keeps the per-sample path.
+    pub fn has_edges(self) -> bool {
+        self != Self::Many
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::PerPixel => "per_pixel",
             Self::Many => "many",
             Self::ManyEdges => "many_edges",
         }
@@ -617,6 +668,7 @@ mod tests {
         assert_eq!(TileSize::Px8.stats_words(), 2);
         assert_eq!(TileSize::Px16.stats_words(), 5);
         assert_eq!(TileSize::Px32.stats_words(), 17);
-        assert_eq!(DebugView::Shadowed.next(), DebugView::Lit);
+        assert_eq!(DebugView::Shadowed.next(), DebugView::Classes);
+        assert_eq!(DebugView::Classes.next(), DebugView::Lit);
     }
 }

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use crate::render::config::{Culling, Msaa, RenderOptions, ShadingMode, TileClass, TileSize};
+use crate::render::config::{ClassList, Culling, Msaa, RenderOptions, ShadingMode, TileSize};
 use crate::render::frame::{FrameContext, FramePass, FramePlan};
 use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::shaders::ShaderVariant;
@@ -21,13 +21,13 @@ const TARGETS: &[TargetBinding] = &[
 ];
 
 /// A lighting pipeline's choices: shading mode, culling (brute force: `Flat`), the shadow
-/// lookup, and the tile class it shades (None: every tile).
+/// lookup, and the list of classed tiles it shades (None: every tile).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 struct PipelineKey {
     mode: ShadingMode,
     culling: Culling,
     shadows: bool,
-    class: Option<TileClass>,
+    class: Option<ClassList>,
 }
 
 /// Pipelines and layouts of the lighting pass for one tile size and sample count.
@@ -74,7 +74,7 @@ impl LightingPass {
     }
 
     /// The pipelines a frame of `options` and `plan` dispatches, in order: one for every tile,
-    /// or one a class its sample count can hold.
+    /// or one a list of classed tiles its sample count fills.
     fn keys(&self, options: &RenderOptions, plan: FramePlan) -> Vec<PipelineKey> {
         let key = |class| PipelineKey {
             mode: options.mode,
@@ -86,7 +86,7 @@ impl LightingPass {
             class,
         };
         if plan.classes {
-            TileClass::of(self.msaa).map(|c| key(Some(c))).collect()
+            ClassList::of(self.msaa).map(|c| key(Some(c))).collect()
         } else {
             vec![key(None)]
         }
@@ -109,9 +109,7 @@ impl LightingPass {
             let module = variant.create_module(device);
             // The entry point (lighting.wgsl): culling into a shared list only where a tile
             // holds many lights and the variant culls so.
-            let many = key
-                .class
-                .is_none_or(|c| matches!(c, TileClass::Many | TileClass::ManyEdges));
+            let many = key.class != Some(ClassList::PerPixel);
             let entry = match (key.mode, key.culling) {
                 (ShadingMode::BruteForce, _) => "brute_force",
                 (ShadingMode::Tiled, Culling::Clustered) => "per_pixel",
@@ -144,7 +142,7 @@ impl FramePass for LightingPass {
     }
 
     /// Culls and shades every tile of the frame, or shades every light (brute force); a
-    /// classed frame, each class's tiles with its own pipeline.
+    /// classed frame, each list of classed tiles with its own pipeline.
     fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let options = frame.options;
         let per_pixel = options.mode == ShadingMode::Tiled && options.culling == Culling::Clustered;
@@ -165,8 +163,8 @@ impl FramePass for LightingPass {
                     None => {
                         pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1)
                     }
-                    Some(class) => {
-                        let offset = 12 * u64::from(class.shader_id());
+                    Some(list) => {
+                        let offset = 12 * u64::from(list.shader_id());
                         pass.dispatch_workgroups_indirect(&frame.targets.class_arguments, offset);
                     }
                 }

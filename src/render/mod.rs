@@ -40,8 +40,8 @@ pub use binning::{BinningMasks, BinningPass, CoarseMasks};
 pub use classify::ClassifyPass;
 pub use clusters::{ClusterData, ClusterLists, ClusterPass};
 pub use config::{
-    Brdf, Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows, TileClass,
-    TileClasses, TileSize, Tonemap,
+    Brdf, ClassList, Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows,
+    TileClass, TileClasses, TileSize, Tonemap,
 };
 pub use constants::CELL_SIZE;
 pub use frame::{FrameContext, FramePass, FramePlan};

@@ -3,7 +3,7 @@
 //! needs. WGSL has no includes, so modules are assembled by concatenation.
 
 use crate::render::config::{
-    Brdf, Culling, DebugView, Msaa, ShadingMode, TileClass, TileSize, Tonemap,
+    Brdf, ClassList, Culling, DebugView, Msaa, ShadingMode, TileClass, TileSize, Tonemap,
 };
 use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, CLUSTER_GROUP_SIZE, CLUSTER_SLICES, CLUSTER_TILE, HEAT_STOPS,
@@ -63,15 +63,15 @@ pub enum ShaderVariant {
     GBuffer,
     /// The lighting pass; `culling` only matters for tiled shading, `shadows` builds the
     /// shadow lookup in (a frame without shadow views runs the variant without it, whose light
-    /// loops are what they were before shadows), and `class` makes the pipeline of one tile
-    /// class, which shades its class's list of tiles (None: every tile).
+    /// loops are what they were before shadows), and `class` makes the pipeline of one list of
+    /// classed tiles (None: every tile).
     Lighting {
         tile: TileSize,
         msaa: Msaa,
         mode: ShadingMode,
         culling: Culling,
         shadows: bool,
-        class: Option<TileClass>,
+        class: Option<ClassList>,
     },
     /// The tile classification pass.
     Classify {
@@ -127,7 +127,7 @@ impl ShaderVariant {
                         // the tile's numbers: they are listed at one tile size (each variant
                         // validated costs the shader tests time).
                         let classed = culling.needs_binning() && tile == TileSize::default();
-                        let classes = TileClass::of(msaa).filter(move |_| classed);
+                        let classes = ClassList::of(msaa).filter(move |_| classed);
                         for class in std::iter::once(None).chain(classes.map(Some)) {
                             all.push(Self::Lighting {
                                 tile,
@@ -178,7 +178,7 @@ impl ShaderVariant {
                 culling.name(),
                 tile.pixels(),
                 msaa.name(),
-                class.map_or("none", TileClass::name),
+                class.map_or("none", ClassList::name),
             ),
             Self::Lighting {
                 tile,
@@ -283,6 +283,16 @@ impl ShaderVariant {
             HEAT_STOPS.len(),
             stops.join(", ")
         ));
+        // Each tile class's list (`TileClass::list`), for the classification.
+        let lists: Vec<String> = TileClass::ALL
+            .iter()
+            .map(|c| format!("{}u", c.list().shader_id()))
+            .collect();
+        prefix.push_str(&format!(
+            "const CLASS_LISTS = array<u32, {}>({});\n",
+            lists.len(),
+            lists.join(", ")
+        ));
         let switch = |prefix: &mut String, name: &str, on: bool| {
             prefix.push_str(&format!("const {name}: bool = {on};\n"));
         };
@@ -330,12 +340,10 @@ impl ShaderVariant {
             } => {
                 switch(&mut prefix, "SHADOWS", shadows);
                 switch(&mut prefix, "CLASSED", class.is_some());
-                // The class this pipeline shades (any id where tiles are not classed).
-                let id = class.map_or(0, TileClass::shader_id);
-                prefix.push_str(&format!("const CLASS: u32 = {id}u;\n"));
-                // Ambient tiles keep the per-sample path: shading ambient alone costs little.
-                let edges = class.is_none_or(|c| c == TileClass::Ambient || c.has_edges());
-                switch(&mut prefix, "EDGES", edges);
+                // The list this pipeline shades (any id where tiles are not classed).
+                let id = class.map_or(0, ClassList::shader_id);
+                prefix.push_str(&format!("const LIST: u32 = {id}u;\n"));
+                switch(&mut prefix, "EDGES", class.is_none_or(ClassList::has_edges));
                 switch(&mut prefix, "BINNED", culling.tiles_read_masks());
                 switch(&mut prefix, "DEPTH_SLICES", culling == Culling::BinnedDepth);
                 // The lighting pass writes the HDR image as a storage texture of its format.
@@ -465,6 +473,11 @@ fn shared_numbers() -> Vec<SharedNumber> {
         numbers.push(number(name, class.shader_id()));
     }
     numbers.push(number("CLASS_COUNT", TileClass::ALL.len() as u32));
+    for list in ClassList::ALL {
+        let name = format!("LIST_{}", list.name().to_uppercase());
+        numbers.push(number(name, list.shader_id()));
+    }
+    numbers.push(number("LIST_COUNT", ClassList::ALL.len() as u32));
     for view in DebugView::ALL {
         let name = format!("VIEW_{}", view.name().to_uppercase());
         numbers.push(number(name, view.shader_id()));

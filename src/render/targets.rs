@@ -2,7 +2,7 @@
 //! and the groups through which the passes bind them.
 
 use crate::error::{Error, Result};
-use crate::render::config::{Msaa, TileClass, TileSize};
+use crate::render::config::{ClassList, Msaa, TileSize};
 use crate::render::layout::{storage_entry, texture_entry};
 use crate::render::limits::storage_limit;
 
@@ -106,10 +106,10 @@ pub struct RenderTargets {
     pub hdr: Target,
     /// Culling statistics, `TileSize::stats_words` u32 a tile (see `TileStats`).
     pub tile_stats: wgpu::Buffer,
-    /// The tile class lists (shaders/class_lists.wgsl): a count a class, then a slot a tile
-    /// for each class.
+    /// The tile class lists (shaders/class_lists.wgsl): a count a list, then a slot a tile
+    /// for each list.
     pub class_lists: wgpu::Buffer,
-    /// Per class, the lighting pass's indirect dispatch over its list (x, y, z).
+    /// Per list, the lighting pass's indirect dispatch over it (x, y, z).
     pub class_arguments: wgpu::Buffer,
 }
 
@@ -138,8 +138,8 @@ impl RenderTargets {
         };
         let tiles_x = width.div_ceil(tile.pixels());
         let tiles_y = height.div_ceil(tile.pixels());
-        let classes = TileClass::ALL.len() as u64;
-        let class_list_bytes = 4 * classes * (1 + u64::from(tiles_x * tiles_y));
+        let lists = ClassList::ALL.len() as u64;
+        let class_list_bytes = 4 * lists * (1 + u64::from(tiles_x * tiles_y));
         let limit = storage_limit(device);
         if class_list_bytes > limit {
             return Err(Error::ExceedsDevice {
@@ -187,7 +187,7 @@ impl RenderTargets {
             }),
             class_arguments: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("ClassifyPass::class_arguments"),
-                size: 12 * classes,
+                size: 12 * lists,
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
                 mapped_at_creation: false,
             }),
