@@ -1,6 +1,6 @@
-//! Tile classification pass (compute): sorts the frame's tiles by their
-//! [`crate::render::TileClass`] into the lists the lighting pass dispatches its pipelines over,
-//! and writes each list's indirect dispatch.
+//! Tile classification pass (compute): sorts the frame's tiles by their class (`TileClass`)
+//! into the lists the lighting pass dispatches its pipelines over, and writes each list's
+//! indirect dispatch.
 
 use crate::render::config::{ClassList, Msaa, TileSize};
 use crate::render::frame::{FrameContext, FramePass};
