@@ -353,8 +353,8 @@ fn more_lights_than_the_device_holds_is_an_error_naming_the_limit() {
 
 #[test]
 fn tile_class_lists_beyond_the_device_are_an_error_naming_the_limit() {
-    // A device whose storage bindings hold 8 KiB: a 640x360 frame's class lists (4 bytes a
-    // tile for each of 5 classes, 920 tiles of 16 pixels) do not fit.
+    // A device whose storage bindings hold 8 KiB: a 640x360 frame's class lists (a count and
+    // 4 bytes a tile for each list, 920 tiles of 16 pixels) do not fit.
     let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
     let adapter = pollster::block_on(tilelight::gpu::select_adapter(&instance, None)).unwrap();
     let (device, _queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {

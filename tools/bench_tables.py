@@ -7,7 +7,10 @@
 In the document, a table is the text between `<!-- bench-table RUN_FOLDER -->` and
 `<!-- /bench-table -->`; it is rewritten from RUN_FOLDER/results.json with the command that
 wrote the run and the adapter it ran on, one row per configuration in the order the bench
-measured them.
+measured them. Between `<!-- bench-classes RUN_FOLDER -->` and `<!-- /bench-classes -->` goes
+a run of a tile-class sweep (`--classes off,...`) instead: one row per light count, resolution
+and sample count, a column per setting, each the classification plus lighting and the whole
+frame, both as GPU ms medians.
 """
 
 import json
@@ -15,7 +18,13 @@ import os
 import re
 import sys
 
-BLOCK = re.compile(r"(<!-- bench-table (\S+) -->\n)(.*?)(<!-- /bench-table -->)", re.S)
+BLOCK = re.compile(r"(<!-- bench-(table|classes) (\S+) -->\n)(.*?)(<!-- /bench-(?:table|classes) -->)", re.S)
+
+# The renderer's default few-light threshold (`TileClasses::DEFAULT_FEW_LIGHTS`), whose run
+# gives the class counts.
+DEFAULT_FEW_LIGHTS = "8"
+
+PASSES = ("binning", "clusters", "shadows", "gbuffer", "classify", "lighting", "transparent", "markers", "present")
 
 
 def fmt(value, digits=2, suffix=""):
@@ -56,13 +65,54 @@ def table(folder):
     return "\n".join(lines) + "\n"
 
 
+def frame_ms(m):
+    return sum(m[f"{p}_ms"]["median"] for p in PASSES if f"{p}_ms" in m)
+
+
+def classes_table(folder):
+    with open(os.path.join(folder, "results.json")) as f:
+        report = json.load(f)
+    settings = []
+    rows = {}
+    for m in report["results"]:
+        c = m["config"]
+        setting = c["classes"] if c["mode"] == "tiled" else "brute"
+        if setting not in settings:
+            settings.append(setting)
+        key = (c["lights"], f"{c['width']}x{c['height']}", c["msaa"])
+        rows.setdefault(key, {})[setting] = m
+    names = [s if s in ("off", "brute") else f"classes {s}" for s in settings]
+    lines = [
+        f"`{report['command']}`, on `{report['adapter']}`; per setting, classify + lighting ms "
+        "/ whole frame ms (GPU medians), and the tiles of each class (ambient, few, few with "
+        "edges, many, many with edges) at the default threshold:",
+        "",
+        "| lights | resolution | samples | " + " | ".join(names) + " | tiles by class |",
+        "|---:|---|---:|" + "---:|" * len(names) + "---|",
+    ]
+    for (lights, res, msaa), by in rows.items():
+        cells = []
+        for setting in settings:
+            m = by.get(setting)
+            if m is None:
+                cells.append("—")
+                continue
+            shade = m["classify_ms"]["median"] + m["lighting_ms"]["median"]
+            cells.append(f"{shade:.1f} / {frame_ms(m):.1f}")
+        shown = by.get(DEFAULT_FEW_LIGHTS) or by.get(settings[-1])
+        tiles = " / ".join(str(n) for n in shown["class_tiles"]) if shown else "—"
+        lines.append(f"| {lights} | {res} | {msaa} | " + " | ".join(cells) + f" | {tiles} |")
+    return "\n".join(lines) + "\n"
+
+
 def update(document):
     with open(document) as f:
         text = f.read()
     root = os.path.dirname(os.path.dirname(os.path.abspath(document)))
 
     def refresh(match):
-        return match.group(1) + table(os.path.join(root, match.group(2))) + match.group(4)
+        make = table if match.group(2) == "table" else classes_table
+        return match.group(1) + make(os.path.join(root, match.group(3))) + match.group(5)
 
     text, count = BLOCK.subn(refresh, text)
     with open(document, "w") as f:
