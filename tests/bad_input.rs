@@ -372,14 +372,13 @@ fn tile_class_lists_beyond_the_device_are_an_error_naming_the_limit() {
         tile_size: TileSize::Px16,
         msaa: Msaa::X1,
     };
+    let bytes = 4 * tilelight::render::ClassList::ALL.len() as u64 * (1 + 40 * 23);
     match Renderer::new(&device, config) {
         Err(
             e @ Error::ExceedsDevice {
-                size: 18420,
-                limit: 8192,
-                ..
+                size, limit: 8192, ..
             },
-        ) => {
+        ) if size == bytes => {
             let message = e.to_string();
             assert!(message.contains("tile class lists"), "{message}");
         }
