@@ -4,14 +4,13 @@
 
 // The lights binned into the coarse tile whose words start at `base`, at surface s, summed in
 // ascending index (the lighting order of shadow_lookup.wgsl, those with shadow views last),
-// and how many of them came within range of s. Only the rounds whose summary bit is set are read, so a tile far
+// and how many they were. Only the rounds whose summary bit is set are read, so a tile far
 // from most lights reads few words. A light binned here that cannot reach s adds exactly zero
 // (the culling rules), so the sum equals brute force's bit for bit. With `walk` false nothing
 // is read: a loop of no trips rather than the side of an `if`, since the CPU drivers run both
 // sides of a branch.
 fn binned_lights(base: u32, walk: bool, s: Surface, specular_tint: bool) -> ListedLights {
     let split = shadow_split(0u, frame.light_count);
-    let eye_l1 = camera_l1();
     var total = vec3<f32>(0.0);
     var count = 0u;
     for (var summary = 0u; summary < select(0u, frame.summary_words, walk); summary++) {
@@ -21,16 +20,7 @@ fn binned_lights(base: u32, walk: bool, s: Surface, specular_tint: bool) -> List
             rounds &= rounds - 1u;
             let end = min((round + 1u) * ROUND_WORDS, frame.mask_words);
             for (var w = round * ROUND_WORDS; w < end; w++) {
-                // A light whose cull sphere misses s adds exactly zero to it: a cheap test of
-                // the word's lights first (a loop over them, not an `if` a light), then the
-                // full evaluation only of those it keeps.
-                var candidates = coarse_masks[base + frame.summary_words + w];
-                var word = 0u;
-                while candidates != 0u {
-                    let b = countTrailingZeros(candidates);
-                    candidates &= candidates - 1u;
-                    word |= select(0u, 1u << b, light_may_reach_box(w * 32u + b, s.position, s.position, eye_l1));
-                }
+                let word = coarse_masks[base + frame.summary_words + w];
                 count += countOneBits(word);
                 // A word's lights below `split` (no shadow views), then its others: still
                 // ascending, since every light of a later word lies above both.

@@ -7,7 +7,9 @@ mod common;
 use common::golden::{self, check};
 use common::{config, gpu, render, render_at, swiftshader, Frame};
 use glam::{Mat4, Vec3};
-use tilelight::render::{Brdf, DebugView, Msaa, RenderOptions, ShadingMode, TileSize, Tonemap};
+use tilelight::render::{
+    Brdf, DebugView, Msaa, RenderOptions, ShadingMode, TileClasses, TileSize, Tonemap,
+};
 use tilelight::scene::{generated, Camera, LightKind, Material, Mesh};
 use tilelight::{Light, Scene};
 
@@ -486,18 +488,28 @@ fn shoot_msaa(scene: &Scene, options: &RenderOptions) -> image::RgbaImage {
     .image
 }
 
-/// At four samples: the lit image, the heatmap (each sample's cell), the edges view and the
-/// markers (each occluded in proportion to the samples in front of it).
+/// At four samples: the lit image, the heatmap (each sample's cell), the tile classes, the
+/// edges view and the markers (each occluded in proportion to the samples in front of it).
 #[test]
 fn four_samples_lit_heatmap_and_markers() {
     let scene = marker_scene();
     check("msaa_lit", &shoot_msaa(&scene, &RenderOptions::default()));
+    // The heatmap of the culled cells: unclassed, every tile culls per cell (a classed
+    // frame's per-pixel tiles count the lights each pixel block kept).
     let heatmap = RenderOptions {
         debug_view: DebugView::Heatmap,
         heatmap_max: 4,
+        tile_classes: TileClasses::Off,
         ..Default::default()
     };
     check("msaa_heatmap", &shoot_msaa(&scene, &heatmap));
+    // Each tile's class, with the legend: ambient sky, the few-light floor, and the few-light
+    // tiles that hold the boxes' edges.
+    let classes = RenderOptions {
+        debug_view: DebugView::Classes,
+        ..Default::default()
+    };
+    check("msaa_classes", &shoot_msaa(&scene, &classes));
     let markers = RenderOptions {
         show_lights: true,
         ..Default::default()

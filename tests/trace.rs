@@ -17,10 +17,17 @@ fn events(path: &Path) -> Vec<serde_json::Value> {
 }
 
 /// Complete ("X") events with a name, a start, a duration and a process and thread id, the
-/// passes of each frame one after the other: with the default (binned) culling, the binning
-/// pass first.
+/// passes of each frame one after the other: with the default (binned) culling and tile
+/// classes, the binning pass first and the classification before the lighting.
 fn check_frames(events: &[serde_json::Value], frames: usize) {
-    let scopes = [Pass::Binning, Pass::GBuffer, Pass::Lighting, Pass::Present].map(Pass::scope);
+    let scopes = [
+        Pass::Binning,
+        Pass::GBuffer,
+        Pass::Classify,
+        Pass::Lighting,
+        Pass::Present,
+    ]
+    .map(Pass::scope);
     assert_eq!(events.len(), frames * scopes.len(), "{events:?}");
     let mut last_end = f64::MIN;
     for (i, event) in events.iter().enumerate() {

@@ -46,6 +46,7 @@ const ON_SWIFTSHADER: &[(&str, Allowance)] = &[
     ("double_sided_back_face", allow(0.0068, 0.00054, 255)),
     ("heatmap", allow(0.0131, 0.015, 47)),
     ("light_markers", allow(0.0104, 0.002, 104)),
+    ("msaa_classes", allow(0.0087, 0.00134, 44)),
     ("msaa_edges", allow(0.017, 0.0026, 255)),
     ("msaa_heatmap", allow(0.00126, 0.0001, 2)),
     ("msaa_lit", allow(0.0105, 0.0032, 65)),
