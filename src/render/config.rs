@@ -388,8 +388,10 @@ pub enum TileClasses {
 }
 
 impl TileClasses {
-    /// The few-light threshold of the default: measured on both CPU drivers (the
-    /// benchmarks' *Tile classes*).
+    /// The few-light threshold of the default. A few-light tile's pixels each evaluate every
+    /// light binned into its 64-pixel coarse tile, where a culled tile's evaluate only those
+    /// that reach their 8x8 cell, so the threshold is kept low; the bench's `--classes` sweep
+    /// measures where the two paths cross.
     pub const DEFAULT_FEW_LIGHTS: u32 = 8;
 
     /// The name the command lines and reports use: `off` or the threshold.
