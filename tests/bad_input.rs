@@ -302,20 +302,25 @@ fn impossible_sizes_are_errors() {
     gpu.finish().unwrap();
 }
 
-#[test]
-fn more_lights_than_the_device_holds_is_an_error_naming_the_limit() {
-    // A device that allows 1000 lights' worth of storage binding.
+/// A device of the default adapter whose storage bindings hold at most `bytes`.
+fn device_with_storage_bindings_of(bytes: u64) -> (wgpu::Device, wgpu::Queue) {
     let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
     let adapter = pollster::block_on(tilelight::gpu::select_adapter(&instance, None)).unwrap();
-    let limit = 1000 * tilelight::render::LIGHT_BYTES;
-    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+    pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         required_limits: wgpu::Limits {
-            max_storage_buffer_binding_size: limit,
+            max_storage_buffer_binding_size: bytes,
             ..Default::default()
         },
         ..Default::default()
     }))
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn more_lights_than_the_device_holds_is_an_error_naming_the_limit() {
+    // A device that allows 1000 lights' worth of storage binding.
+    let limit = 1000 * tilelight::render::LIGHT_BYTES;
+    let (device, queue) = device_with_storage_bindings_of(limit);
     let config = RendererConfig {
         width: 32,
         height: 32,
@@ -355,16 +360,7 @@ fn more_lights_than_the_device_holds_is_an_error_naming_the_limit() {
 fn tile_class_lists_beyond_the_device_are_an_error_naming_the_limit() {
     // A device whose storage bindings hold 8 KiB: a 640x360 frame's class lists (a count and
     // 4 bytes a tile for each list, 920 tiles of 16 pixels) do not fit.
-    let instance = wgpu::Instance::new(tilelight::gpu::instance_descriptor());
-    let adapter = pollster::block_on(tilelight::gpu::select_adapter(&instance, None)).unwrap();
-    let (device, _queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-        required_limits: wgpu::Limits {
-            max_storage_buffer_binding_size: 8192,
-            ..Default::default()
-        },
-        ..Default::default()
-    }))
-    .unwrap();
+    let (device, _queue) = device_with_storage_bindings_of(8192);
     let config = RendererConfig {
         width: 640,
         height: 360,
