@@ -41,9 +41,20 @@ fn count_binned(base: u32, index: u32, limit: u32) -> u32 {
 
 @compute @workgroup_size(INVOCATIONS, 1, 1)
 fn classify(@builtin(workgroup_id) tile: vec3<u32>, @builtin(local_invocation_index) index: u32) {
+    let base = coarse_tile_base(tile.xy * TILE_SIZE / max(frame.coarse_size, 1u));
+    let count = count_binned(base, index, frame.few_lights);
+    if count != 0u {
+        atomicAdd(&binned, count);
+    }
+    workgroupBarrier();
+    // A tile with no light binned is ambient however it is covered, so its pixels are read
+    // only when some light may reach it (a loop bound, not an `if`: devices without branches
+    // skip only loops).
+    let lights = atomicLoad(&binned);
+    let pixels = select(0u, TILE_SIZE * TILE_SIZE, lights != 0u);
     let size = vec2<u32>(frame.viewport_width, frame.viewport_height);
     var found = 0u;
-    for (var p = index; p < TILE_SIZE * TILE_SIZE; p += INVOCATIONS) {
+    for (var p = index; p < pixels; p += INVOCATIONS) {
         let coord = tile.xy * TILE_SIZE + vec2<u32>(p % TILE_SIZE, p / TILE_SIZE);
         if all(coord < size) {
             // An edge pixel holds geometry in some sample; any other holds it at its centre
@@ -56,15 +67,9 @@ fn classify(@builtin(workgroup_id) tile: vec3<u32>, @builtin(local_invocation_in
     if found != 0u {
         atomicOr(&features, found);
     }
-    let base = coarse_tile_base(tile.xy * TILE_SIZE / max(frame.coarse_size, 1u));
-    let count = count_binned(base, index, frame.few_lights);
-    if count != 0u {
-        atomicAdd(&binned, count);
-    }
     workgroupBarrier();
     if index == 0u {
         let features = atomicLoad(&features);
-        let lights = atomicLoad(&binned);
         let edges = (features & 2u) != 0u;
         var tile_class = select(CLASS_MANY, CLASS_MANY_EDGES, edges);
         if lights <= frame.few_lights {

@@ -504,9 +504,11 @@ fn four_samples_lit_heatmap_and_markers() {
     };
     check("msaa_heatmap", &shoot_msaa(&scene, &heatmap));
     // Each tile's class, with the legend: ambient sky, the few-light floor, and the few-light
-    // tiles that hold the boxes' edges.
+    // tiles that hold the boxes' edges. At a threshold of its own, so that the picture shows
+    // the view, not whichever threshold is the default.
     let classes = RenderOptions {
         debug_view: DebugView::Classes,
+        tile_classes: TileClasses::FewLights(8),
         ..Default::default()
     };
     check("msaa_classes", &shoot_msaa(&scene, &classes));
