@@ -144,11 +144,13 @@ struct Measurement {
     /// The least tightness culling with one list per 8x8 cell can reach: per pixel, the
     /// lights that truly reach any pixel of its cell, over those that reach it.
     cell_limit_tightness: Option<f64>,
-    /// Brute-force lighting ms / this lighting ms, brute force measured in the same run.
+    /// Brute-force lighting ms / this lighting ms (with the classification pass's, classed),
+    /// brute force measured in the same run.
     speedup_vs_brute: Option<f64>,
-    /// This lighting ms over what shading only the lights that truly reach each pixel would
-    /// cost at brute force's cost a light (brute ms x reaching_per_pixel / lights, brute force
-    /// in the same run): the pass's overhead over ideal culling (1.0 is none).
+    /// This lighting ms (with the classification pass's) over what shading only the lights
+    /// that truly reach each pixel would cost at brute force's cost a light (brute ms x
+    /// reaching_per_pixel / lights, brute force in the same run): the pass's overhead over
+    /// ideal culling (1.0 is none).
     over_reaching_at_brute_cost: Option<f64>,
     /// Tiles of each class in the last frame, in `TileClass::ALL` order (all 0 unclassed).
     class_tiles: [u32; TileClass::ALL.len()],
@@ -488,7 +490,8 @@ fn sweep(gpu: &GpuContext, options: &Options) -> Vec<Measurement> {
         .iter_mut()
         .filter(|m| m.config.mode == ShadingMode::Tiled)
     {
-        let lighting = m.ms(Pass::Lighting).median;
+        // A classed frame's lighting includes sorting its tiles.
+        let lighting = m.ms(Pass::Lighting).median + m.ms(Pass::Classify).median;
         let brute = brute.get(&same(&m.config)).copied();
         m.speedup_vs_brute = brute.map(|b| b / lighting);
         let ideal = brute
