@@ -390,9 +390,10 @@ pub enum TileClasses {
 impl TileClasses {
     /// The few-light threshold of the default. A few-light tile's pixels each evaluate every
     /// light binned into its 64-pixel coarse tile, where a culled tile's evaluate only those
-    /// that reach their 8x8 cell, so the threshold is kept low: the bench's `--classes` sweep
-    /// on both CPU drivers finds 4 no slower than unclassed at any light count, resolution or
-    /// sample count, where 8 and above lose at 256 lights (`docs/BENCHMARKS.md`).
+    /// that reach their 8x8 cell, so the threshold is kept low: in the bench's `--classes`
+    /// sweep on both CPU drivers the frame at 256 lights grows with the threshold from 8 up,
+    /// while at 4 it is within the runs' noise of unclassed there and faster from 1024 lights
+    /// (`docs/BENCHMARKS.md`, *Tile classes*).
     pub const DEFAULT_FEW_LIGHTS: u32 = 4;
 
     /// The name the command lines and reports use: `off` or the threshold.
