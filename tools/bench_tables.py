@@ -58,7 +58,7 @@ def table(folder):
             f"| {c['lights']} | {c['width']}x{c['height']} | {variant} | {c['tile']} "
             f"| {m['lighting_ms']['median']:.1f} / {m['lighting_ms']['p95']:.1f} "
             f"| {fmt(m['binning_ms']['median']) if binned else '—'} "
-            f"| {fmt(m['classify_ms']['median']) if m['config'].get('classes', 'off') != 'off' else '—'} "
+            f"| {fmt(m['classify_ms']['median']) if c['classes'] != 'off' else '—'} "
             f"| {m['gbuffer_ms']['median']:.1f} | {m['present_ms']['median']:.1f} "
             f"| {m['lights_per_tile_mean']:.1f} / {m['lights_per_tile_max']} | {shaded} "
             f"| {tightness} | {masks} | {fmt(m['speedup_vs_brute'], 1, 'x')} |"
