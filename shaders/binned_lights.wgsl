@@ -1,6 +1,6 @@
 // binned_lights.wgsl — a point shaded with every light binned into its coarse tile
-// (binning.wgsl), in ascending index: what the lighting pass's few-light tiles shade, and
-// froxel_lights.wgsl's fallback for a froxel whose list did not fit.
+// (binning.wgsl), in ascending index: the fallback of a froxel whose list did not fit
+// (froxel_lights.wgsl) and of a few-light tile whose list did not fit its slots (lighting.wgsl).
 
 // The lights binned into the coarse tile whose words start at `base`, at surface s, summed in
 // ascending index (the lighting order of shadow_lookup.wgsl, those with shadow views last),

@@ -1,9 +1,12 @@
 // class_lists.wgsl — the layout of the tile class lists, which the classification pass
 // (classify.wgsl) fills and the lighting pass dispatches its pipelines over: LIST_COUNT counts,
-// then per list (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES: the shader ids of `ClassList`)
+// then per list (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES, LIST_AMBIENT: the shader ids of
+// `ClassList`)
 // one slot per tile of the frame, the first `count` of them holding a tile's row-major index
-// with its class's header bits (tile_stats_class) above it. CLASS_LISTS maps a class
-// (CLASS_*, `TileClass`) to its list; the loader takes all of these from src/render/config.rs.
+// with its class's header bits (tile_stats_class) above it; then per tile its own light list,
+// a header and TILE_LIGHT_SLOTS entries (tile_lights_header). CLASS_LISTS maps a class
+// (CLASS_*, `TileClass`) to its list; the loader takes all of these from src/render/config.rs
+// and src/render/constants.rs.
 
 // The frame's tiles a row, from its size.
 fn tiles_across() -> u32 {
@@ -28,3 +31,10 @@ fn tile_stats_class(tile_class: u32) -> u32 {
 
 // The tile index of a list entry (the bits below its class bits).
 const TILE_INDEX_BITS: u32 = (1u << TILE_STATS_CLASS_SHIFT) - 1u;
+
+// Where the light list of tile `tile` (row-major) starts: its header, the lights the tile's
+// pixels sum (the list's length, 0 for an ambient tile, or TILE_LIGHTS_BINNED for every light
+// binned into its coarse tile), then that many light indices in ascending order.
+fn tile_lights_header(tile: u32) -> u32 {
+    return LIST_COUNT * (1u + tile_count()) + tile * (1u + TILE_LIGHT_SLOTS);
+}

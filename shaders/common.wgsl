@@ -1,8 +1,8 @@
 // common.wgsl — what every pass shares after the view group (view.wgsl): the culling margin
-// and the tests built on it, and the heatmap's colours. The numbers
-// shared with Rust (LIGHT_*, TONEMAP_*, VIEW_*, CELL_SIZE, LIGHTS_PER_ROUND, ...) are not
-// written here: the loader (src/render/shaders.rs) emits them from src/render/constants.rs
-// ahead of this file.
+// and the tests built on it, the order keys that bound floats with atomics, and the heatmap's
+// colours. The numbers shared with Rust (LIGHT_*, TONEMAP_*, VIEW_*, CELL_SIZE,
+// LIGHTS_PER_ROUND, ...) are not written here: the loader (src/render/shaders.rs) emits them
+// from src/render/constants.rs ahead of this file.
 
 // A light's range sphere as culling tests see it: widened by a rounding margin that covers the
 // differences between culling and shading arithmetic (the view transform, division
@@ -28,6 +28,17 @@ fn light_may_reach_box(i: u32, lo: vec3<f32>, hi: vec3<f32>, eye_l1: f32) -> boo
     let center = lights[i].position;
     let radius = cull_sphere(center, lights[i].range, eye_l1).radius;
     return lights[i].kind == LIGHT_DIRECTIONAL || sphere_hits_box(center, radius, lo, hi);
+}
+
+// Maps a float to a u32 whose unsigned order is the float's order (negatives included), so
+// workgroup atomicMin/atomicMax can bound signed coordinates.
+fn order_key(f: f32) -> u32 {
+    let bits = bitcast<u32>(f);
+    return select(bits | 0x80000000u, ~bits, (bits & 0x80000000u) != 0u);
+}
+
+fn from_order_key(key: u32) -> f32 {
+    return bitcast<f32>(select(~key, key & 0x7fffffffu, (key & 0x80000000u) != 0u));
 }
 
 fn camera_l1() -> f32 {

@@ -7,8 +7,8 @@
 //   (tiled_culling.wgsl, tiled_shading.wgsl);
 // - `per_pixel`: each pixel shades its own lights with no culling, no workgroup memory and no
 //   barriers: its froxel's list from the cluster pass (the clustered variant: froxels.wgsl,
-//   froxel_lights.wgsl), or every light binned into its coarse tile (the ambient and few-light
-//   tile classes: binned_lights.wgsl).
+//   froxel_lights.wgsl), or the tile's own list from the classification (the ambient and
+//   few-light tile classes).
 // A frame whose tiles are classed (classify.wgsl) dispatches one pipeline a list of classed
 // tiles over that list (CLASSED, LIST: class_lists.wgsl); otherwise one workgroup a tile.
 // Every variant sums the same lights in the same order (ascending index in the lighting order
@@ -126,13 +126,47 @@ fn tiled(
     }
 }
 
-// The lights the per-pixel entry point sums at a shading point, by the pipeline: every light
-// of the coarse tile for the per-pixel list of ambient and few-light tiles (the tile's words
-// start at `coarse`; none binned for an ambient tile), else the froxel's list (clustered).
-fn pixel_lights(coord: vec2<u32>, texel: Texel, coarse: u32) -> ListedLights {
+// The lights of an ambient or few-light tile (row-major `tile`) at surface s: the list the
+// classification wrote of those that may reach the tile (class_lists.wgsl; empty for an
+// ambient tile), or, for a tile whose list did not fit its slots, every light binned into
+// its coarse tile (whose words start at `coarse`). In ascending index, those without shadow
+// views in a loop of their own, as binned_lights.wgsl sums them.
+fn tile_lights(tile: u32, coarse: u32, s: Surface, specular_tint: bool) -> ListedLights {
+    let header = tile_lights_header(tile);
+    let length = class_lists[header];
+    let listed = select(length, 0u, length == TILE_LIGHTS_BINNED);
+    var split = listed;
+    if SHADOWS {
+        split = 0u;
+        for (var e = 0u; e < listed; e++) {
+            split += u32(class_lists[header + 1u + e] < frame.first_shadowed);
+        }
+    }
+    var total = vec3<f32>(0.0);
+    for (var e = 0u; e < split; e++) {
+        total += light_contribution(lights[class_lists[header + 1u + e]], s, specular_tint);
+    }
+    if SHADOWS {
+        for (var e = split; e < listed; e++) {
+            total += shadowed_contribution(class_lists[header + 1u + e], s, specular_tint);
+        }
+    }
+    // With a list, a walk of no trips, whose zero sum leaves `total` as it is.
+    let binned = binned_lights(coarse, length == TILE_LIGHTS_BINNED, s, specular_tint);
+    return ListedLights(total + binned.total, listed + binned.listed);
+}
+
+// The lights the per-pixel entry point sums at a shading point, by the pipeline: none for the
+// list of ambient tiles (a constant branch, so its pipeline holds no light code), the tile's
+// own (tile_lights) for the per-pixel list of few-light tiles, else the froxel's list
+// (clustered).
+fn pixel_lights(coord: vec2<u32>, texel: Texel, tile: u32, coarse: u32) -> ListedLights {
     let specular_tint = frame.specular_tint != 0u;
+    if CLASSED && LIST == LIST_AMBIENT {
+        return ListedLights(vec3<f32>(0.0), 0u);
+    }
     if CLASSED && LIST == LIST_PER_PIXEL {
-        return binned_lights(coarse, true, texel.surface, specular_tint);
+        return tile_lights(tile, coarse, texel.surface, specular_tint);
     }
     return froxel_lights(froxel_of(coord, texel.distance), texel.surface, specular_tint);
 }
@@ -145,11 +179,11 @@ struct ListedShade {
     valid: bool,
 }
 
-fn shade_alone(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool, coarse: u32) -> ListedShade {
+fn shade_alone(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool, tile: u32, coarse: u32) -> ListedShade {
     let texel = load_surface(coord, size, s, edge);
     var sum = ListedLights(vec3<f32>(0.0), 0u);
     if texel.valid {
-        sum = pixel_lights(coord, texel, coarse);
+        sum = pixel_lights(coord, texel, tile, coarse);
     }
     return ListedShade(sample_color(texel, sum.total), sum.listed, texel.valid);
 }
@@ -175,13 +209,13 @@ fn per_pixel(
     for (var k = 0u; k < PIXELS; k++) {
         let coord = pixel_coord(group, index, k);
         let edge = is_edge(coord, size);
-        let first = shade_alone(coord, size, 0u, edge, coarse);
+        let first = shade_alone(coord, size, 0u, edge, tile_index, coarse);
         var most = first.lights;
         geometry = geometry || first.valid;
         if edge {
             var sum = resolve_add(vec4<f32>(0.0), first.color);
             for (var s = 1u; s < SAMPLES; s++) {
-                let other = shade_alone(coord, size, s, true, coarse);
+                let other = shade_alone(coord, size, s, true, tile_index, coarse);
                 sum = resolve_add(sum, other.color);
                 most = max(most, other.lights);
                 geometry = geometry || other.valid;

@@ -69,17 +69,6 @@ struct TileBox {
     occupied: bool,
 }
 
-// Maps a float to a u32 whose unsigned order is the float's order (negatives included), so
-// workgroup atomicMin/atomicMax can bound signed coordinates.
-fn order_key(f: f32) -> u32 {
-    let bits = bitcast<u32>(f);
-    return select(bits | 0x80000000u, ~bits, (bits & 0x80000000u) != 0u);
-}
-
-fn from_order_key(key: u32) -> f32 {
-    return bitcast<f32>(select(~key, key & 0x7fffffffu, (key & 0x80000000u) != 0u));
-}
-
 fn decode_cell(c: u32) -> TileBox {
     var box: TileBox;
     let o = c * 6u;

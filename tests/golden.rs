@@ -380,10 +380,17 @@ fn lights_per_pixel_heatmap() {
     let frame = render(&gpu, &scene, 320, 180, TileSize::Px16, &options);
     check("heatmap", &frame.image);
     // The default culling is binned: binning only ever removes lights from a cell's list,
-    // so no cell shades more lights than with flat culling (and a few shade fewer).
+    // so no cell shades more lights than with flat culling (and a few shade fewer). Both
+    // unclassed: a few-light tile's pixels shade every light of the tile's own list, which
+    // may hold more than a cell's.
+    let unclassed = RenderOptions {
+        tile_classes: tilelight::render::TileClasses::Off,
+        ..options
+    };
+    let frame = render(&gpu, &scene, 320, 180, TileSize::Px16, &unclassed);
     let flat = RenderOptions {
         culling: tilelight::render::Culling::Flat,
-        ..options
+        ..unclassed
     };
     let flat = render(&gpu, &scene, 320, 180, TileSize::Px16, &flat);
     let (mut fewer, mut total) = (0, 0);

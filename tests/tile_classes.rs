@@ -14,8 +14,10 @@ use glam::Vec3;
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     BinningMasks, Culling, Msaa, RenderOptions, Renderer, TileClass, TileClasses, TileSize,
+    TILE_LIGHT_SLOTS,
 };
 use tilelight::scene::generated::{self, LightField};
+use tilelight::scene::LightKind;
 use tilelight::Scene;
 
 /// Runs this file's other tests again on SwiftShader.
@@ -71,29 +73,56 @@ fn classed_frame(
     (frame, masks)
 }
 
-/// The class each tile's contents call for: ambient without geometry or without a light
-/// binned into its coarse tile; few when that tile bins at most `few` lights; many otherwise;
-/// the lit classes with edges when some pixel of the tile was shaded at every sample.
-fn expected_classes(frame: &Frame, masks: &BinningMasks, few: u32) -> Vec<TileClass> {
+/// The class each tile's contents call for: ambient without geometry or without a light,
+/// of those binned into its coarse tile, whose range sphere meets the world bounds of the
+/// tile's points; few when at most `few` lights' spheres meet them; many otherwise; the lit
+/// classes with edges when some pixel of the tile was shaded at every sample. The points are
+/// the read-back G-buffer samples, where the lighting pass shades a one-surface pixel at its
+/// centre, so the spheres are taken at `reach` times the lights' ranges: the tile's class
+/// at 0.95 and at 1.05 brackets the one its shading points call for.
+fn expected_classes(
+    scene: &Scene,
+    frame: &Frame,
+    masks: &BinningMasks,
+    few: u32,
+    reach: f32,
+) -> Vec<TileClass> {
     let (tile, samples) = (TileSize::Px16.pixels(), frame.gbuffer.samples);
     let tiles_y = HEIGHT.div_ceil(tile);
+    let plane = (WIDTH * HEIGHT) as usize;
     let mut classes = Vec::new();
     for ty in 0..tiles_y {
         for tx in 0..frame.tiles_x {
-            let (mut geometry, mut edges) = (false, false);
+            let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+            let mut edges = false;
             for y in ty * tile..((ty + 1) * tile).min(HEIGHT) {
                 for x in tx * tile..((tx + 1) * tile).min(WIDTH) {
                     // Sample-major: sample s of every pixel, then sample s + 1.
                     let pixel = (y * WIDTH + x) as usize;
-                    let plane = (WIDTH * HEIGHT) as usize;
-                    geometry |= (0..samples as usize)
-                        .any(|s| frame.gbuffer.position[s * plane + pixel][3] > 0.0);
+                    for s in 0..samples as usize {
+                        let p = frame.gbuffer.position[s * plane + pixel];
+                        if p[3] > 0.0 {
+                            let p = Vec3::new(p[0], p[1], p[2]);
+                            (lo, hi) = (lo.min(p), hi.max(p));
+                        }
+                    }
                     edges |= frame.hdr.pixel(x, y)[3] == samples as f32 && samples > 1;
                 }
             }
+            let geometry = lo.cmple(hi).all();
             let coarse = masks.grid.coarse_size;
-            let binned = masks.lights(tx * tile / coarse, ty * tile / coarse).len() as u32;
-            classes.push(match (geometry && binned > 0, binned <= few, edges) {
+            let reaching = masks
+                .lights(tx * tile / coarse, ty * tile / coarse)
+                .iter()
+                .filter(|&&i| match scene.lights[i as usize].kind {
+                    LightKind::Directional { .. } => true,
+                    LightKind::Point { position, range }
+                    | LightKind::Spot {
+                        position, range, ..
+                    } => position.clamp(lo, hi).distance(position) <= range * reach,
+                })
+                .count() as u32;
+            classes.push(match (geometry && reaching > 0, reaching <= few, edges) {
                 (false, _, _) => TileClass::Ambient,
                 (true, true, false) => TileClass::Few,
                 (true, true, true) => TileClass::FewEdges,
@@ -118,23 +147,36 @@ fn every_tile_is_in_the_class_its_contents_need() {
             Culling::Binned,
             TileClasses::FewLights(few),
         );
-        let expected = expected_classes(&frame, &masks, few);
+        assert!(
+            frame.shadows.is_none(),
+            "the lights are in the scene's order"
+        );
+        let nearer = expected_classes(&scene, &frame, &masks, few, 0.95);
+        let farther = expected_classes(&scene, &frame, &masks, few, 1.05);
         let classed: Vec<TileClass> = frame
             .tile_stats
             .class
             .iter()
             .map(|c| c.expect("a classed frame names every tile's class"))
             .collect();
-        for (tile, (got, want)) in classed.iter().zip(&expected).enumerate() {
-            assert_eq!(
-                got,
-                want,
+        for (tile, got) in classed.iter().enumerate() {
+            let want = [nearer[tile], farther[tile]];
+            assert!(
+                want.contains(got),
                 "msaa {}: tile ({}, {}) shaded as {got:?}, its contents need {want:?}",
                 msaa.name(),
                 tile as u32 % frame.tiles_x,
                 tile as u32 / frame.tiles_x
             );
         }
+        // The bracket decides almost every tile: the test checks classes, not its slack.
+        let open = nearer.iter().zip(&farther).filter(|(a, b)| a != b).count();
+        assert!(
+            open * 20 <= classed.len(),
+            "msaa {}: {open} of {} tiles between two classes",
+            msaa.name(),
+            classed.len()
+        );
         let counts = frame.tile_stats.class_counts();
         for class in TileClass::of(msaa) {
             assert!(
@@ -181,6 +223,19 @@ fn every_class_equals_brute_force_in_every_binned_variant() {
                 TileClasses::FewLights(_) => frame.tile_stats.class.len(),
             };
             assert_eq!(classed, want, "{name}: tiles with a class");
+            // Past its list's slots a few-light tile walks every light binned into its
+            // coarse tile: the dense corner has such tiles at the highest threshold.
+            if classes == TileClasses::FewLights(u32::MAX) {
+                let stats = &frame.tile_stats;
+                let walked = (0..stats.class.len()).filter(|&t| {
+                    matches!(stats.class[t], Some(TileClass::Few | TileClass::FewEdges))
+                        && stats.lights[t] > TILE_LIGHT_SLOTS
+                });
+                assert!(
+                    walked.count() > 0,
+                    "{name}: no few-light tile past its slots"
+                );
+            }
         }
     }
 }

@@ -47,7 +47,7 @@ impl ClassifyPass {
         );
         let variant = ShaderVariant::Classify { tile, msaa };
         let module = variant.create_module(device);
-        // The workgroup counters start at zero.
+        // The classification zeroes its own counters, which are all it reads before writing.
         let pipeline = |entry| {
             compute_pipeline(
                 device,
@@ -55,7 +55,7 @@ impl ClassifyPass {
                 &layout,
                 &module,
                 entry,
-                WorkgroupMemory::Zeroed,
+                WorkgroupMemory::WrittenFirst,
             )
         };
         Self {

@@ -383,7 +383,7 @@ impl FromStr for Shadows {
 pub enum TileClasses {
     /// One pipeline for every tile.
     Off,
-    /// Classed, a tile whose coarse tile bins at most this many lights in the few-light class.
+    /// Classed, a tile that at most this many lights may reach in the few-light class.
     FewLights(u32),
 }
 
@@ -434,10 +434,11 @@ impl FromStr for TileClasses {
 /// needs; at four samples the lit ones split by whether the tile holds edge pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TileClass {
-    /// No geometry, or no light binned into its coarse tile: ambient and emission only.
+    /// No geometry, or no light that may reach its shading points (of those binned into its
+    /// coarse tile): ambient and emission only.
     Ambient,
-    /// At most the threshold's lights binned: each pixel shades them all, with no shared list
-    /// and no barriers.
+    /// At most the threshold's lights may reach its shading points: the classification lists
+    /// them, and each pixel shades them all, with no shared list and no barriers.
     Few,
     FewEdges,
     /// The rest: culled per cell as the frame's variant culls.
@@ -482,12 +483,13 @@ impl TileClass {
         }
     }
 
-    /// The list, and so the pipeline, the class's tiles are shaded from. Ambient and
-    /// few-light tiles share one: with no light binned its per-pixel loops have no trips, and
-    /// its edge test costs a pixel little where there is no shared sample list to skip.
+    /// The list, and so the pipeline, the class's tiles are shaded from. Few-light tiles with
+    /// and without edges share one: its edge test costs a pixel little where there is no
+    /// shared sample list to skip.
     pub fn list(self) -> ClassList {
         match self {
-            Self::Ambient | Self::Few | Self::FewEdges => ClassList::PerPixel,
+            Self::Ambient => ClassList::Ambient,
+            Self::Few | Self::FewEdges => ClassList::PerPixel,
             Self::Many => ClassList::Many,
             Self::ManyEdges => ClassList::ManyEdges,
         }
@@ -497,16 +499,18 @@ impl TileClass {
 /// The lists a classed frame's tiles are dispatched from, one lighting pipeline each.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ClassList {
-    /// Ambient and few-light tiles: each pixel shades its coarse tile's binned lights alone.
+    /// Few-light tiles: each pixel shades its tile's own list of lights alone.
     PerPixel,
     /// Many-light tiles without edge pixels: the frame's culling variant, no per-sample path.
     Many,
     /// Many-light tiles with edge pixels.
     ManyEdges,
+    /// Ambient tiles: each pixel shades ambient and emission, built without the lights' code.
+    Ambient,
 }
 
 impl ClassList {
-    pub const ALL: [Self; 3] = [Self::PerPixel, Self::Many, Self::ManyEdges];
+    pub const ALL: [Self; 4] = [Self::PerPixel, Self::Many, Self::ManyEdges, Self::Ambient];
 
     /// The number the shaders know the list by (`LIST_*`), its place among the lists.
     pub fn shader_id(self) -> u32 {
@@ -528,6 +532,7 @@ impl ClassList {
     pub fn name(self) -> &'static str {
         match self {
             Self::PerPixel => "per_pixel",
+            Self::Ambient => "ambient",
             Self::Many => "many",
             Self::ManyEdges => "many_edges",
         }

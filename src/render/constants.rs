@@ -55,6 +55,15 @@ pub const TILE_STATS_GEOMETRY: u32 = 1 << 31;
 /// them the list length.
 pub const TILE_STATS_CLASS_SHIFT: u32 = 28;
 
+/// The most lights a classed tile's own list holds (`TILE_LIGHT_SLOTS`): the classification
+/// lists the lights that may reach a few-light tile's points, and a tile with more than this
+/// many under a higher threshold walks its coarse tile's binned lights instead.
+pub const TILE_LIGHT_SLOTS: u32 = 32;
+
+/// A tile list's header when the tile walks its coarse tile's binned lights, not a list of its
+/// own (`TILE_LIGHTS_BINNED`); otherwise the header is the list's length.
+pub const TILE_LIGHTS_BINNED: u32 = u32::MAX;
+
 /// The most workgroups a dispatch may have along one dimension (`MAX_GROUPS_X`, WebGPU's
 /// default limit): larger dispatches are rows of this many.
 pub const MAX_GROUPS_PER_DIMENSION: u32 = 65535;

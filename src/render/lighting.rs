@@ -109,7 +109,7 @@ impl LightingPass {
             let module = variant.create_module(device);
             // The entry point (lighting.wgsl): culling into a shared list only where a tile
             // holds many lights and the variant culls so.
-            let many = key.class != Some(ClassList::PerPixel);
+            let many = !matches!(key.class, Some(ClassList::PerPixel | ClassList::Ambient));
             let entry = match (key.mode, key.culling) {
                 (ShadingMode::BruteForce, _) => "brute_force",
                 (ShadingMode::Tiled, Culling::Clustered) => "per_pixel",

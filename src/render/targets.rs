@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::render::config::{ClassList, Msaa, TileSize};
+use crate::render::constants::TILE_LIGHT_SLOTS;
 use crate::render::layout::{storage_entry, texture_entry};
 use crate::render::limits::storage_limit;
 
@@ -107,7 +108,7 @@ pub struct RenderTargets {
     /// Culling statistics, `TileSize::stats_words` u32 a tile (see `TileStats`).
     pub tile_stats: wgpu::Buffer,
     /// The tile class lists (shaders/class_lists.wgsl): a count a list, then a slot a tile
-    /// for each list.
+    /// for each list, then each tile's own light list.
     pub class_lists: wgpu::Buffer,
     /// Per list, the lighting pass's indirect dispatch over it (x, y, z).
     pub class_arguments: wgpu::Buffer,
@@ -139,7 +140,9 @@ impl RenderTargets {
         let tiles_x = width.div_ceil(tile.pixels());
         let tiles_y = height.div_ceil(tile.pixels());
         let lists = ClassList::ALL.len() as u64;
-        let class_list_bytes = 4 * lists * (1 + u64::from(tiles_x * tiles_y));
+        let tiles = u64::from(tiles_x * tiles_y);
+        let tile_light_words = tiles * u64::from(1 + TILE_LIGHT_SLOTS);
+        let class_list_bytes = 4 * (lists * (1 + tiles) + tile_light_words);
         let limit = storage_limit(device);
         if class_list_bytes > limit {
             return Err(Error::ExceedsDevice {
