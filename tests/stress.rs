@@ -321,7 +321,8 @@ fn a_short_soak_changes_everything_and_memory_holds() {
 }
 
 #[test]
-fn the_panel_changes_the_light_count_the_culling_the_shadows_and_the_model_and_the_frame_follows() {
+fn the_panel_changes_the_light_count_the_culling_the_classes_the_shadows_and_the_model_and_the_frame_follows(
+) {
     let x = XServer::start();
     // The panel's changes go through the window's one path for them, whoever asks: the panel's
     // widgets, the keys, or --panel-action.
@@ -337,6 +338,8 @@ fn the_panel_changes_the_light_count_the_culling_the_shadows_and_the_model_and_t
             "30",
             "--panel-action",
             "10:lights=1024",
+            "--panel-action",
+            "15:classes=off",
             "--panel-action",
             "20:culling=flat",
             "--panel-action",
@@ -356,11 +359,12 @@ fn the_panel_changes_the_light_count_the_culling_the_shadows_and_the_model_and_t
     assert_eq!(
         drawn,
         [
-            "frame 0: 256 lights, tiled/binned phong, shadows marked",
-            "frame 10: 1024 lights, tiled/binned phong, shadows marked",
-            "frame 20: 1024 lights, tiled/flat phong, shadows marked",
-            "frame 25: 1024 lights, tiled/flat phong, shadows 16",
-            "frame 28: 1024 lights, tiled/flat pbr, shadows 16",
+            "frame 0: 256 lights, tiled/binned phong, classes 4, shadows marked",
+            "frame 10: 1024 lights, tiled/binned phong, classes 4, shadows marked",
+            "frame 15: 1024 lights, tiled/binned phong, classes off, shadows marked",
+            "frame 20: 1024 lights, tiled/flat phong, classes off, shadows marked",
+            "frame 25: 1024 lights, tiled/flat phong, classes off, shadows 16",
+            "frame 28: 1024 lights, tiled/flat pbr, classes off, shadows 16",
         ],
         "{stdout}"
     );

@@ -56,6 +56,10 @@ async function main() {
     document.getElementById('brdf').value = params.get('brdf');
     app.set_brdf(params.get('brdf'));
   }
+  if (params.has('classes')) {
+    document.getElementById('classes').value = params.get('classes');
+    app.set_classes(params.get('classes'));
+  }
   if (params.has('shadows')) {
     document.getElementById('shadows').value = params.get('shadows');
     app.set_shadows(params.get('shadows'));
@@ -69,6 +73,7 @@ async function main() {
   });
   control('lights', (el) => app.set_light_count(Math.max(0, Math.min(max_lights(), Number(el.value) | 0))));
   control('shading', (el) => app.set_shading(el.value));
+  control('classes', (el) => app.set_classes(el.value));
   control('shadows', (el) => app.set_shadows(el.value));
   control('view', (el) => app.set_view(el.value));
   control('markers', (el) => app.set_show_lights(el.checked));
@@ -107,6 +112,7 @@ async function main() {
     try {
       const fresh = await App.create(canvas, Number(document.getElementById('lights').value) | 0, seed);
       fresh.set_shading(document.getElementById('shading').value);
+      fresh.set_classes(document.getElementById('classes').value);
       fresh.set_shadows(document.getElementById('shadows').value);
       fresh.set_view(document.getElementById('view').value);
       fresh.set_show_lights(document.getElementById('markers').checked);

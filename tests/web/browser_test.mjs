@@ -101,6 +101,14 @@ try {
     // One 8-bit step is what a one-ULP difference in HDR can become.
     if (worst > 1) problems.push(`shading ${shading} differs from binned by ${worst} steps`);
   }
+  // The tile-class control: unclassed and at each threshold, the same frame again.
+  for (const classes of ['off', '16', '4']) {
+    await page.select('#classes', classes);
+    await waitFrames((await page.evaluate(() => window.tilelight.frames)) + 2);
+    const { worst, differing } = await grab(false);
+    console.log(`classes ${classes}: ${differing} channels differ from the default, by at most ${worst}`);
+    if (worst > 1) problems.push(`classes ${classes} differ from the default by ${worst} steps`);
+  }
   // Four samples a pixel: the same frame, for the native comparison beside the first.
   {
     const msaa = await browser.newPage();

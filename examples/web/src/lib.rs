@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 use tilelight::render::{
     Brdf, Culling, DebugView, GpuScene, GpuTimer, PassTimes, RenderOptions, Renderer, Msaa, RendererConfig,
     Shadows,
-    ShadingMode, TileSize,
+    ShadingMode, TileClasses, TileSize,
 };
 use tilelight::scene::generated;
 use tilelight::scene::gltf_import::{self, ImportOptions};
@@ -277,6 +277,13 @@ impl App {
             self.options.culling = name.parse::<Culling>().map_err(js_error)?;
             self.options.mode = ShadingMode::Tiled;
         }
+        Ok(())
+    }
+
+    /// Whether tiled frames with binned culling class their tiles: `off`, or the few-light
+    /// threshold (a tile that at most this many lights reach shades them from its own list).
+    pub fn set_classes(&mut self, name: &str) -> Result<(), JsValue> {
+        self.options.tile_classes = name.parse::<TileClasses>().map_err(js_error)?;
         Ok(())
     }
 

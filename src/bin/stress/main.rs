@@ -74,8 +74,8 @@ pub struct Args {
     #[arg(long, conflicts_with = "headless")]
     no_panel: bool,
     /// Window: apply a panel control at a frame, as FRAME:NAME=VALUE (lights=1024,
-    /// culling=flat, brdf=pbr, shadows=64, mode=brute, tonemap=reinhard, exposure=2,
-    /// view=heatmap, markers=false); repeatable (for tests and demos).
+    /// culling=flat, classes=off, brdf=pbr, shadows=64, mode=brute, tonemap=reinhard,
+    /// exposure=2, view=heatmap, markers=false); repeatable (for tests and demos).
     #[arg(long, conflicts_with = "headless", value_parser = parse_panel_action)]
     panel_action: Vec<(u64, panel::Action)>,
     /// Destroy the GPU device at this frame, as a driver reset would (for recovery tests): the

@@ -1,5 +1,5 @@
 //! The stress window's control panel (egui, drawn onto the surface after the present pass):
-//! light count, shading and culling, shadows, tonemap and exposure, debug view and markers, a rolling
+//! light count, shading and culling, tile classes, shadows, tonemap and exposure, debug view and markers, a rolling
 //! plot of each pass's GPU time and the frame time, the lights-per-tile statistics, and the
 //! heatmap's colour scale.
 
@@ -11,7 +11,7 @@ use egui::{Color32, Pos2, Rect, Rgba, Sense, Stroke, Vec2};
 use tilelight::render::constants::heat_colour;
 use tilelight::render::{
     Brdf, Culling, DebugView, Msaa, Pass, PassTimes, RenderOptions, ShadingMode, ShadowStats,
-    Shadows, Tonemap,
+    Shadows, TileClasses, Tonemap,
 };
 use tilelight::scene::stage::Stage;
 use winit::window::Window;
@@ -23,6 +23,7 @@ pub enum Action {
     Lights(usize),
     Mode(ShadingMode),
     Culling(Culling),
+    Classes(TileClasses),
     Brdf(Brdf),
     Shadows(Shadows),
     Msaa(Msaa),
@@ -35,8 +36,8 @@ pub enum Action {
 impl FromStr for Action {
     type Err = anyhow::Error;
 
-    /// `lights=1024`, `mode=brute`, `culling=flat`, `brdf=pbr`, `shadows=64`, `msaa=4`,
-    /// `tonemap=reinhard`, `exposure=2`, `view=heatmap`, `markers=false`.
+    /// `lights=1024`, `mode=brute`, `culling=flat`, `classes=off`, `brdf=pbr`, `shadows=64`,
+    /// `msaa=4`, `tonemap=reinhard`, `exposure=2`, `view=heatmap`, `markers=false`.
     fn from_str(text: &str) -> anyhow::Result<Self> {
         let (name, value) = text
             .split_once('=')
@@ -51,6 +52,7 @@ impl FromStr for Action {
             "lights" => Self::Lights(value.parse()?),
             "mode" => Self::Mode(ShadingMode::ALL[by_name(&ShadingMode::ALL.map(|m| m.name()))?]),
             "culling" => Self::Culling(value.parse().map_err(|e: String| anyhow!(e))?),
+            "classes" => Self::Classes(value.parse().map_err(|e: String| anyhow!(e))?),
             "brdf" => Self::Brdf(value.parse().map_err(|e: String| anyhow!(e))?),
             "shadows" => Self::Shadows(value.parse().map_err(|e: String| anyhow!(e))?),
             "msaa" => Self::Msaa(value.parse().map_err(|e: String| anyhow!(e))?),
@@ -96,6 +98,14 @@ const SHADOW_CHOICES: [Shadows; 6] = [
     Shadows::Brightest(64),
     Shadows::Brightest(256),
     Shadows::All,
+];
+
+/// The panel's tile-class choices: off, or the few-light thresholds the bench sweeps.
+const CLASS_CHOICES: [TileClasses; 4] = [
+    TileClasses::Off,
+    TileClasses::FewLights(4),
+    TileClasses::FewLights(8),
+    TileClasses::FewLights(16),
 ];
 
 /// The panel: egui's context and window input, shown or hidden, and the plot's history. What
@@ -274,6 +284,14 @@ fn controls(
         }
     });
     choice(ui, "culling", &mut culling, &Culling::ALL, Culling::name);
+    let mut classes = options.tile_classes;
+    choice(
+        ui,
+        "tile classes",
+        &mut classes,
+        &CLASS_CHOICES,
+        TileClasses::name,
+    );
     let mut brdf = options.brdf;
     choice(ui, "shading model", &mut brdf, &Brdf::ALL, Brdf::name);
     let mut shadows = options.shadows;
@@ -296,6 +314,7 @@ fn controls(
     for (changed, action) in [
         (mode != options.mode, Action::Mode(mode)),
         (culling != options.culling, Action::Culling(culling)),
+        (classes != options.tile_classes, Action::Classes(classes)),
         (brdf != options.brdf, Action::Brdf(brdf)),
         (shadows != options.shadows, Action::Shadows(shadows)),
         (msaa != readout.msaa, Action::Msaa(msaa)),

@@ -208,6 +208,7 @@ impl WindowState {
             Action::Lights(count) => self.set_light_count(count),
             Action::Mode(mode) => options.mode = mode,
             Action::Culling(culling) => options.culling = culling,
+            Action::Classes(classes) => options.tile_classes = classes,
             Action::Brdf(brdf) => {
                 options.brdf = brdf;
                 self.stage.set_brdf(brdf);
@@ -323,9 +324,10 @@ impl WindowState {
             g.timer.as_mut(),
         )?;
         let drawn = format!(
-            "{} lights, {}, shadows {}",
+            "{} lights, {}, classes {}, shadows {}",
             self.stage.light_count(),
             cli::shading_name(&self.options),
+            self.options.tile_classes,
             self.options.shadows.name()
         );
         let actions = if self.panel.visible {
