@@ -389,11 +389,13 @@ pub enum TileClasses {
 
 impl TileClasses {
     /// The few-light threshold of the default. A few-light tile's pixels each evaluate every
-    /// light binned into its 64-pixel coarse tile, where a culled tile's evaluate only those
-    /// that reach their 8x8 cell, so the threshold is kept low: in the bench's `--classes`
-    /// sweep on both CPU drivers the frame at 256 lights grows with the threshold from 8 up,
-    /// while at 4 it is within the runs' noise of unclassed there and faster from 1024 lights
-    /// (`docs/BENCHMARKS.md`, *Tile classes*).
+    /// light of the tile's own list, where a many-light tile's evaluate those that reach their
+    /// 8x8 cell, so a longer list costs every pixel more, while the tile is spared the bounds,
+    /// culling and barriers of the many-light path. In the bench's `--classes` sweep on both
+    /// CPU drivers no threshold of 4, 8 and 16 is faster everywhere: on lavapipe, the steadier
+    /// driver, the three are within the run's noise of each other at every light count, so the
+    /// default stays at 4, the shortest list a pixel walks (`docs/BENCHMARKS.md`, *Tile
+    /// classes*).
     pub const DEFAULT_FEW_LIGHTS: u32 = 4;
 
     /// The name the command lines and reports use: `off` or the threshold.
