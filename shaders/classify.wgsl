@@ -47,7 +47,7 @@ fn count_binned(base: u32, index: u32, limit: u32, needed: bool) -> u32 {
     var count = 0u;
     let rounds = select(0u, frame.summary_words * 32u, needed);
     for (var round = index; round < rounds && count <= limit; round += INVOCATIONS) {
-        if (coarse_masks[base + round / 32u] & (1u << (round % 32u))) != 0u {
+        if round_binned(base, round) {
             for (var w = round * ROUND_WORDS; w < min((round + 1u) * ROUND_WORDS, frame.mask_words); w++) {
                 count += countOneBits(coarse_masks[base + frame.summary_words + w]);
             }
@@ -56,12 +56,16 @@ fn count_binned(base: u32, index: u32, limit: u32, needed: bool) -> u32 {
     return count;
 }
 
+// Whether the summary bit of round `round` of the coarse tile at `base` is set.
+fn round_binned(base: u32, round: u32) -> bool {
+    return (coarse_masks[base + round / 32u] & (1u << (round % 32u))) != 0u;
+}
+
 // Mask word w of the coarse tile at `base`: 0 without reading it where its round's summary
 // bit is clear.
 fn binned_word(base: u32, w: u32) -> u32 {
-    let round = w / ROUND_WORDS;
     var word = 0u;
-    if (coarse_masks[base + round / 32u] & (1u << (round % 32u))) != 0u {
+    if round_binned(base, w / ROUND_WORDS) {
         word = coarse_masks[base + frame.summary_words + w];
     }
     return word;
