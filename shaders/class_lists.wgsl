@@ -4,7 +4,8 @@
 // `ClassList`)
 // one slot per tile of the frame, the first `count` of them holding a tile's row-major index
 // with its class's header bits (tile_stats_class) above it; then per tile its own light list,
-// a header and TILE_LIGHT_SLOTS entries (tile_lights_header). CLASS_LISTS maps a class
+// a header and TILE_LIGHT_SLOTS entries (tile_lights_header); then per tile the record its
+// classification bounds it in (tile_bounds_record). CLASS_LISTS maps a class
 // (CLASS_*, `TileClass`) to its list; the loader takes all of these from src/render/config.rs
 // and src/render/constants.rs.
 
@@ -38,3 +39,15 @@ const TILE_INDEX_BITS: u32 = (1u << TILE_STATS_CLASS_SHIFT) - 1u;
 fn tile_lights_header(tile: u32) -> u32 {
     return LIST_COUNT * (1u + tile_count()) + tile * (1u + TILE_LIGHT_SLOTS);
 }
+
+// Where the bounds record of tile `tile` starts, after every tile's light list: the world
+// bounds of its shading points as order keys (common.wgsl), the highest three and then the
+// lowest three inverted, so that both grow by atomicMax from the cleared zero, and its
+// feature bits (bit 0: geometry, bit 1: an edge pixel); TILE_BOUNDS_WORDS words.
+fn tile_bounds_record(tile: u32) -> u32 {
+    return tile_lights_header(tile_count()) + tile * TILE_BOUNDS_WORDS;
+}
+
+const TILE_BOUNDS_HI: u32 = 0u;
+const TILE_BOUNDS_LO_INVERTED: u32 = 3u;
+const TILE_FEATURES: u32 = 6u;

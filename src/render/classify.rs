@@ -3,6 +3,7 @@
 //! indirect dispatch.
 
 use crate::render::config::{ClassList, Msaa, TileSize};
+use crate::render::constants::CLASSIFY_GROUP_SIZE;
 use crate::render::frame::{FrameContext, FramePass};
 use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::shaders::ShaderVariant;
@@ -18,8 +19,9 @@ const TARGETS: &[TargetBinding] = &[
     TargetBinding::ClassArguments,
 ];
 
-/// The classification's two steps and its group of targets.
+/// The classification's three steps and its group of targets.
 pub struct ClassifyPass {
+    bound_tiles: wgpu::ComputePipeline,
     classify: wgpu::ComputePipeline,
     write_arguments: wgpu::ComputePipeline,
     targets: TargetsGroup,
@@ -47,7 +49,7 @@ impl ClassifyPass {
         );
         let variant = ShaderVariant::Classify { tile, msaa };
         let module = variant.create_module(device);
-        // The classification zeroes its own counters, which are all it reads before writing.
+        // No step has workgroup memory.
         let pipeline = |entry| {
             compute_pipeline(
                 device,
@@ -59,6 +61,7 @@ impl ClassifyPass {
             )
         };
         Self {
+            bound_tiles: pipeline("bound_tiles"),
             classify: pipeline("classify"),
             write_arguments: pipeline("write_arguments"),
             targets,
@@ -80,16 +83,31 @@ impl FramePass for ClassifyPass {
         frame.plan.classes
     }
 
-    /// Empties the lists' counts, classes every tile, then writes the dispatches.
+    /// Empties the lists' counts and the tiles' bounds, bounds each tile (an invocation a
+    /// pixel column), classes each (an invocation a tile), then writes the dispatches.
     fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let targets = frame.targets;
         let counts = 4 * ClassList::ALL.len() as u64;
+        let bounds = targets.tile_bounds_bytes();
         encoder.clear_buffer(&targets.class_lists, 0, Some(counts));
+        encoder.clear_buffer(
+            &targets.class_lists,
+            bounds.start,
+            Some(bounds.end - bounds.start),
+        );
+        let group = u64::from(CLASSIFY_GROUP_SIZE);
+        let tiles = u64::from(targets.tiles_x * targets.tiles_y);
         frame.compute_pass(encoder, Pass::Classify.scope(), |pass| {
             pass.set_bind_group(0, frame.view, &[]);
             pass.set_bind_group(1, self.targets.group(), &[]);
+            pass.set_pipeline(&self.bound_tiles);
+            pass.dispatch_workgroups(
+                targets.width.div_ceil(CLASSIFY_GROUP_SIZE),
+                targets.tiles_y,
+                1,
+            );
             pass.set_pipeline(&self.classify);
-            pass.dispatch_workgroups(targets.tiles_x, targets.tiles_y, 1);
+            pass.dispatch_workgroups(tiles.div_ceil(group) as u32, 1, 1);
             pass.set_pipeline(&self.write_arguments);
             pass.dispatch_workgroups(1, 1, 1);
         });

@@ -31,6 +31,10 @@ pub const LIGHTING_GROUP_SIZE: u32 = 8;
 /// (`CLUSTER_GROUP_SIZE`).
 pub const CLUSTER_GROUP_SIZE: u32 = 64;
 
+/// Invocations of a classification workgroup (`CLASSIFY_GROUP_SIZE`): pixel columns in its
+/// first step, tiles in its second.
+pub const CLASSIFY_GROUP_SIZE: u32 = 64;
+
 /// Invocations of a binning workgroup, one a light (`BINNING_GROUP_SIZE`).
 pub const BINNING_GROUP_SIZE: u32 = 64;
 
@@ -59,6 +63,11 @@ pub const TILE_STATS_CLASS_SHIFT: u32 = 28;
 /// lists the lights that may reach a few-light tile's points, and a tile with more than this
 /// many under a higher threshold walks its coarse tile's binned lights instead.
 pub const TILE_LIGHT_SLOTS: u32 = 32;
+
+/// Words of a tile's bounds record in the class lists buffer (`TILE_BOUNDS_WORDS`): the
+/// classification's first step merges each pixel column's bounds and features into it (three
+/// highest, three lowest, the feature bits).
+pub const TILE_BOUNDS_WORDS: u32 = 7;
 
 /// A tile list's header when the tile walks its coarse tile's binned lights, not a list of its
 /// own (`TILE_LIGHTS_BINNED`); otherwise the header is the list's length.

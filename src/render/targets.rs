@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::render::config::{ClassList, Msaa, TileSize};
-use crate::render::constants::TILE_LIGHT_SLOTS;
+use crate::render::constants::{TILE_BOUNDS_WORDS, TILE_LIGHT_SLOTS};
 use crate::render::layout::{storage_entry, texture_entry};
 use crate::render::limits::storage_limit;
 
@@ -108,13 +108,28 @@ pub struct RenderTargets {
     /// Culling statistics, `TileSize::stats_words` u32 a tile (see `TileStats`).
     pub tile_stats: wgpu::Buffer,
     /// The tile class lists (shaders/class_lists.wgsl): a count a list, then a slot a tile
-    /// for each list, then each tile's own light list.
+    /// for each list, then each tile's own light list, then each tile's bounds record.
     pub class_lists: wgpu::Buffer,
     /// Per list, the lighting pass's indirect dispatch over it (x, y, z).
     pub class_arguments: wgpu::Buffer,
 }
 
+/// The words of the class lists buffer for `tiles` tiles (shaders/class_lists.wgsl) that hold
+/// the tiles' bounds records, which end it.
+fn class_list_words(tiles: u64) -> std::ops::Range<u64> {
+    let lists = ClassList::ALL.len() as u64;
+    let records = lists * (1 + tiles) + tiles * u64::from(1 + TILE_LIGHT_SLOTS);
+    records..records + tiles * u64::from(TILE_BOUNDS_WORDS)
+}
+
 impl RenderTargets {
+    /// The bytes of `class_lists` that hold the tiles' bounds records, which each classed frame
+    /// clears.
+    pub fn tile_bounds_bytes(&self) -> std::ops::Range<u64> {
+        let words = class_list_words(u64::from(self.tiles_x * self.tiles_y));
+        4 * words.start..4 * words.end
+    }
+
     pub fn new(
         device: &wgpu::Device,
         (width, height): (u32, u32),
@@ -141,8 +156,7 @@ impl RenderTargets {
         let tiles_y = height.div_ceil(tile.pixels());
         let lists = ClassList::ALL.len() as u64;
         let tiles = u64::from(tiles_x * tiles_y);
-        let tile_light_words = tiles * u64::from(1 + TILE_LIGHT_SLOTS);
-        let class_list_bytes = 4 * (lists * (1 + tiles) + tile_light_words);
+        let class_list_bytes = 4 * class_list_words(tiles).end;
         let limit = storage_limit(device);
         if class_list_bytes > limit {
             return Err(Error::ExceedsDevice {
