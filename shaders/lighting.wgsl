@@ -204,27 +204,35 @@ fn per_pixel(
     let group = frame_tile.group;
     let tile_index = frame_tile.index;
     let coarse = coarse_tile_base(group.xy * TILE_SIZE / max(frame.coarse_size, 1u));
+    var edges = 0u;
+    for (var k = 0u; k < PIXELS; k++) {
+        edges |= u32(is_edge(pixel_coord(group, index, k), size)) << k;
+    }
+    // The invocation's shading points in one loop, pixel by pixel (every sample of an edge
+    // pixel, the centre of another), not a loop of samples in a loop of pixels: a device
+    // that runs both sides of a branch then runs as many trips as the invocation with the
+    // most points, not every sample of every pixel.
+    let points = PIXELS + (SAMPLES - 1u) * countOneBits(edges);
+    var k = 0u;
+    var s = 0u;
+    var sum = vec4<f32>(0.0);
     var longest = 0u;
     var geometry = false;
-    for (var k = 0u; k < PIXELS; k++) {
+    for (var p = 0u; p < points; p++) {
         let coord = pixel_coord(group, index, k);
-        let edge = is_edge(coord, size);
-        let first = shade_alone(coord, size, 0u, edge, tile_index, coarse);
-        var most = first.lights;
-        geometry = geometry || first.valid;
-        if edge {
-            var sum = resolve_add(vec4<f32>(0.0), first.color);
-            for (var s = 1u; s < SAMPLES; s++) {
-                let other = shade_alone(coord, size, s, true, tile_index, coarse);
-                sum = resolve_add(sum, other.color);
-                most = max(most, other.lights);
-                geometry = geometry || other.valid;
-            }
-            write_pixel(coord, size, sum.rgb / sum.w, SAMPLES);
-        } else {
-            write_pixel(coord, size, first.color, 1u);
+        let edge = (edges & (1u << k)) != 0u;
+        let shaded = shade_alone(coord, size, s, edge, tile_index, coarse);
+        longest = max(longest, shaded.lights);
+        geometry = geometry || shaded.valid;
+        sum = resolve_add(sum, shaded.color);
+        s += 1u;
+        if !edge || s == SAMPLES {
+            let color = select(sum.rgb / sum.w, shaded.color, !edge);
+            write_pixel(coord, size, color, select(1u, SAMPLES, edge));
+            k += 1u;
+            s = 0u;
+            sum = vec4<f32>(0.0);
         }
-        longest = max(longest, most);
     }
     // Only values above the cleared 0 are written: atomics serialise on some devices.
     if longest > 0u {
