@@ -83,7 +83,22 @@ fn headless_run_reports_sane_figures() {
             "{pass}: {median} ms is not a plausible figure"
         );
     }
-    assert!(report["lighting_ms"]["median"].as_f64().unwrap() > 0.0);
+    let lighting = report["lighting_ms"]["median"].as_f64().unwrap();
+    assert!(lighting > 0.0);
+    // The default frame classes its tiles (binned, four samples): each list's time, a GPU pass
+    // of its own, is part of the lighting pass's in every frame, so its median is no more.
+    for list in tilelight::render::ClassList::ALL {
+        let median = report[format!("{}_list_ms", list.name())]["median"].as_f64();
+        assert!(
+            median.is_some_and(|ms| ms >= 0.0 && ms <= lighting),
+            "{}: {median:?} against lighting {lighting}",
+            list.name()
+        );
+        assert!(
+            stdout.contains(&format!("  {} list (GPU)", list.name())),
+            "{stdout}"
+        );
+    }
     let (mean, max) = (
         report["lights_per_tile_mean"].as_f64().unwrap(),
         report["lights_per_tile_max"].as_u64().unwrap(),

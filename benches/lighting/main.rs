@@ -31,9 +31,9 @@ use serde::Serialize;
 use tilelight::gpu::GpuContext;
 use tilelight::reference;
 use tilelight::render::{
-    Brdf, Culling, GpuTimer, Msaa, OffscreenTarget, Pass, PassTimes, RenderOptions, RenderTargets,
-    Renderer, RendererConfig, ShadingMode, ShadowStats, Shadows, Spread, TileClass, TileClasses,
-    TileSize, CELL_SIZE, LIGHT_BYTES, OFFSCREEN_FORMAT,
+    Brdf, ClassList, Culling, GpuTimer, Msaa, OffscreenTarget, Pass, PassTimes, RenderOptions,
+    RenderTargets, Renderer, RendererConfig, ShadingMode, ShadowStats, Shadows, Spread, TileClass,
+    TileClasses, TileSize, CELL_SIZE, LIGHT_BYTES, OFFSCREEN_FORMAT,
 };
 use tilelight::scene::generated::{self, LightField};
 use tilelight::scene::LightKind;
@@ -127,6 +127,10 @@ struct Measurement {
     /// for clustered or tiled with glass, the transparent pass without glass).
     #[serde(flatten)]
     passes: BTreeMap<String, Spread>,
+    /// `<list>_list_ms` for each list of classed tiles the lighting pass shaded
+    /// (`ClassList::name`), GPU milliseconds, their sum the lighting pass's; empty unclassed.
+    #[serde(flatten)]
+    lists: BTreeMap<String, Spread>,
     /// The share of the frame the glass panes cover.
     glass_coverage: f64,
     frame_wall_ms: Spread,
@@ -683,10 +687,22 @@ impl Run {
                 (pass_column(pass), Spread::of(ms))
             })
             .collect();
+        let lists = ClassList::ALL
+            .into_iter()
+            .filter_map(|list| {
+                let ms: Option<Vec<f64>> =
+                    samples.iter().map(|(t, _, _)| t.list_ms(list)).collect();
+                Some((
+                    list_column(list),
+                    Spread::of(ms.filter(|ms| !ms.is_empty())?),
+                ))
+            })
+            .collect();
         Measurement {
             config,
             frames,
             passes,
+            lists,
             glass_coverage: 0.0,
             frame_wall_ms: Spread::of(samples.iter().map(|(_, w, _)| *w).collect()),
             record_cpu_ms: Spread::of(samples.iter().map(|(_, _, r)| *r).collect()),
@@ -754,6 +770,10 @@ fn pass_column(pass: Pass) -> String {
     format!("{}_ms", pass.key())
 }
 
+fn list_column(list: ClassList) -> String {
+    format!("{}_list_ms", list.name())
+}
+
 impl Measurement {
     /// The spread of `pass`'s GPU milliseconds.
     fn ms(&self, pass: Pass) -> Spread {
@@ -778,6 +798,9 @@ fn print_row(m: &Measurement) {
         m.ms(Pass::Lighting).p95,
         Pass::ALL
             .map(|pass| format!("{} {:.2}", pass.title(), m.ms(pass).median))
+            .into_iter()
+            .chain(m.lists.iter().map(|(column, s)| format!("{column} {:.2}", s.median)))
+            .collect::<Vec<_>>()
             .join(", "),
         m.lights_per_tile_mean,
         m.lights_per_tile_max,
@@ -862,10 +885,12 @@ fn write_outputs(
     .expect("write results.json");
 
     let pass_columns: Vec<String> = Pass::ALL.map(pass_column).to_vec();
+    let list_columns: Vec<String> = ClassList::ALL.map(list_column).to_vec();
     let mut csv = format!(
-        "variant,lights,width,height,tile,msaa,shadows,still,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,record_cpu_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame,shadow_lights,shadow_views,shadow_views_drawn,shadow_draws,shadow_unfit,shadow_atlas_bytes,shadow_texels_per_view,brdf,classes,over_reaching_at_brute_cost,{}\n",
+        "variant,lights,width,height,tile,msaa,shadows,still,edge_pixel_share,frames,{},lighting_p95_ms,frame_wall_ms,record_cpu_ms,lights_per_tile_mean,lights_per_tile_max,shaded_per_pixel,reaching_per_pixel,culling_tightness,cell_limit_tightness,speedup_vs_brute,target_bytes_per_pixel,tile_stats_bytes_per_pixel,light_bytes,binning_mask_bytes,coarse_tile,cluster_list_bytes,cluster_longest_list,glass_coverage,gpu_objects_per_frame,shadow_lights,shadow_views,shadow_views_drawn,shadow_draws,shadow_unfit,shadow_atlas_bytes,shadow_texels_per_view,brdf,classes,over_reaching_at_brute_cost,{},{}\n",
         pass_columns.join(","),
-        TileClass::ALL.map(|c| format!("{}_tiles", c.name())).join(",")
+        TileClass::ALL.map(|c| format!("{}_tiles", c.name())).join(","),
+        list_columns.join(",")
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
     for m in results {
@@ -873,8 +898,12 @@ fn write_outputs(
         let passes: Vec<String> = Pass::ALL
             .map(|pass| format!("{:.3}", m.ms(pass).median))
             .to_vec();
+        let lists: Vec<String> = list_columns
+            .iter()
+            .map(|column| opt(m.lists.get(column).map(|s| s.median)))
+            .collect();
         csv += &format!(
-            "{},{},{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{},{},{},{},{},{},{},{:.1},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{:.4},{},{},{:.3},{:.3},{:.3},{:.2},{},{:.2},{},{},{},{},{},{:.3},{},{},{},{},{},{:.3},{},{},{},{},{},{},{},{:.1},{},{},{},{},{}\n",
             c.variant(),
             c.lights,
             c.width,
@@ -915,7 +944,8 @@ fn write_outputs(
             c.brdf.name(),
             c.classes.name(),
             opt(m.over_reaching_at_brute_cost),
-            m.class_tiles.map(|n| n.to_string()).join(",")
+            m.class_tiles.map(|n| n.to_string()).join(","),
+            lists.join(",")
         );
     }
     std::fs::write(out.join("results.csv"), csv).expect("write results.csv");

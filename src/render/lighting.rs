@@ -8,7 +8,7 @@ use crate::render::frame::{FrameContext, FramePass, FramePlan};
 use crate::render::pipelines::{compute_pipeline, pipeline_layout, WorkgroupMemory};
 use crate::render::shaders::ShaderVariant;
 use crate::render::targets::{RenderTargets, TargetBinding, TargetsGroup};
-use crate::render::timing::Pass;
+use crate::render::timing::{list_scope, Pass};
 use crate::render::view::ViewBindings;
 
 /// What the lighting pass binds of the targets (group 1): it reads the G-buffer and the tile
@@ -150,14 +150,17 @@ impl FramePass for LightingPass {
             // The per-pixel entry point raises the statistics to its longest lists.
             encoder.clear_buffer(&frame.targets.tile_stats, 0, None);
         }
-        let keys = self.keys(options, frame.plan);
-        frame.compute_pass(encoder, Pass::Lighting.scope(), |pass| {
-            pass.set_bind_group(0, frame.view, &[]);
-            pass.set_bind_group(1, self.targets.group(), &[]);
-            for key in keys {
-                let Some(pipeline) = self.pipelines.get(&key) else {
-                    unreachable!("Renderer::render prepares the frame's lighting pipelines");
-                };
+        // A classed frame times each list in a GPU pass of its own (`list_scope`).
+        for key in self.keys(options, frame.plan) {
+            let Some(pipeline) = self.pipelines.get(&key) else {
+                unreachable!("Renderer::render prepares the frame's lighting pipelines");
+            };
+            let scope = key
+                .class
+                .map_or_else(|| Pass::Lighting.scope().to_string(), list_scope);
+            frame.compute_pass(encoder, &scope, |pass| {
+                pass.set_bind_group(0, frame.view, &[]);
+                pass.set_bind_group(1, self.targets.group(), &[]);
                 pass.set_pipeline(pipeline);
                 match key.class {
                     None => {
@@ -168,7 +171,7 @@ impl FramePass for LightingPass {
                         pass.dispatch_workgroups_indirect(&frame.targets.class_arguments, offset);
                     }
                 }
-            }
-        });
+            });
+        }
     }
 }

@@ -9,6 +9,7 @@ use std::sync::{Arc, Mutex};
 use wgpu_profiler::{GpuProfiler, GpuProfilerQuery, GpuProfilerSettings, GpuTimerQueryResult};
 
 use crate::error::{Error, Result};
+use crate::render::config::ClassList;
 
 /// The passes of a frame, in the order a frame runs them. Each pass declares here its name,
 /// which is its timing scope and its GPU objects' label; [`PassTimes`], the CLI's GPU line,
@@ -100,19 +101,42 @@ impl Pass {
     }
 }
 
-/// GPU milliseconds of each pass of one frame, in [`Pass::ALL`] order; None for a pass the
-/// frame did not run.
+/// The timing scope of the lighting pass's GPU pass over a list of classed tiles
+/// (`LightingPass::per_pixel`): the lighting pass's time is the sum of its lists'.
+pub(crate) fn list_scope(list: ClassList) -> String {
+    format!("{}::{}", Pass::Lighting.scope(), list.name())
+}
+
+/// GPU milliseconds of each pass of one frame, in [`Pass::ALL`] order, None for a pass the
+/// frame did not run; and of the lighting pass's lists of classed tiles, in [`ClassList::ALL`]
+/// order, None in a frame that does not class its tiles.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PassTimes {
     ms: [Option<f64>; Pass::ALL.len()],
+    lists: [Option<f64>; ClassList::ALL.len()],
 }
 
 impl PassTimes {
     /// Times from `ms`, called for each pass: its milliseconds, None where it did not run.
-    pub fn from_fn(mut ms: impl FnMut(Pass) -> Option<f64>) -> Self {
+    pub fn from_fn(ms: impl FnMut(Pass) -> Option<f64>) -> Self {
+        Self::from_fns(ms, |_| None)
+    }
+
+    /// Times from `ms`, called for each pass, and `list_ms`, for each list of classed tiles.
+    pub fn from_fns(
+        mut ms: impl FnMut(Pass) -> Option<f64>,
+        mut list_ms: impl FnMut(ClassList) -> Option<f64>,
+    ) -> Self {
         Self {
             ms: Pass::ALL.map(&mut ms),
+            lists: ClassList::ALL.map(&mut list_ms),
         }
+    }
+
+    /// The lighting pass's milliseconds over the tiles of `list`, None when the frame did not
+    /// class its tiles or its lists do not include it.
+    pub fn list_ms(&self, list: ClassList) -> Option<f64> {
+        self.lists[list as usize]
     }
 
     /// The pass's milliseconds, 0 when the frame did not run it.
@@ -123,6 +147,16 @@ impl PassTimes {
     /// The pass's milliseconds, None when the frame did not run it.
     pub fn ran(&self, pass: Pass) -> Option<f64> {
         self.ms[pass as usize]
+    }
+
+    /// The lighting pass's time by list of classed tiles, for a readout:
+    /// `lighting by tile list: per_pixel 2.10, many 3.00, ambient 0.30 ms`; None unclassed.
+    pub fn list_line(&self) -> Option<String> {
+        let lists: Vec<String> = ClassList::ALL
+            .into_iter()
+            .filter_map(|list| Some(format!("{} {:.2}", list.name(), self.list_ms(list)?)))
+            .collect();
+        (!lists.is_empty()).then(|| format!("lighting by tile list: {} ms", lists.join(", ")))
     }
 
     /// The passes the frame ran, in order, with their milliseconds.
@@ -138,16 +172,27 @@ impl PassTimes {
 
     /// The times of one frame's scopes; None unless every pass of every frame was timed.
     fn from_scopes(scopes: &[GpuTimerQueryResult]) -> Option<Self> {
-        // A scope may time several passes (the transparent pass and its composite).
-        let ms = |name: &str| {
-            let mut times = scopes.iter().filter(|s| s.label == name).peekable();
+        // A pass may have several scopes (the transparent pass and its composite; the
+        // lighting pass's lists, `list_scope`).
+        let ms = |of_pass: &dyn Fn(&str) -> bool| {
+            let mut times = scopes.iter().filter(|s| of_pass(&s.label)).peekable();
             times.peek()?;
             times.try_fold(0.0, |sum, scope| {
                 let time = scope.time.as_ref()?;
                 Some(sum + (time.end - time.start).max(0.0) * 1e3)
             })
         };
-        let times = Self::from_fn(|pass| ms(pass.scope()));
+        let times = Self::from_fns(
+            |pass| {
+                let scope = pass.scope();
+                ms(&|label| {
+                    label == scope
+                        || (pass == Pass::Lighting
+                            && ClassList::ALL.iter().any(|&l| label == list_scope(l)))
+                })
+            },
+            |list| ms(&|label| label == list_scope(list)),
+        );
         Pass::ALL
             .iter()
             .all(|&pass| !pass.every_frame() || times.ran(pass).is_some())
@@ -335,6 +380,19 @@ mod tests {
             "G-buffer 1.20, lighting 5.02, transparent 0.50, light markers 0.25, present 0.40 ms"
         );
         assert!((glass.total_ms() - 7.374).abs() < 1e-9);
+        assert_eq!(glass.list_line(), None);
+        let classed = PassTimes::from_fns(
+            |pass| times.ran(pass),
+            |list| match list {
+                ClassList::PerPixel => Some(2.1),
+                ClassList::Ambient => Some(0.3),
+                _ => None,
+            },
+        );
+        assert_eq!(
+            classed.list_line().as_deref(),
+            Some("lighting by tile list: per_pixel 2.10, ambient 0.30 ms")
+        );
     }
 
     #[test]

@@ -9,8 +9,8 @@ use tilelight::cli;
 use tilelight::gpu::GpuContext;
 use tilelight::render::timing::Pass;
 use tilelight::render::{
-    GpuScene, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig, ShadingMode,
-    Spread, TileClass, OFFSCREEN_FORMAT,
+    ClassList, GpuScene, GpuTimer, OffscreenTarget, RenderOptions, Renderer, RendererConfig,
+    ShadingMode, Spread, TileClass, OFFSCREEN_FORMAT,
 };
 
 use crate::{update_lights, Args, FramePacer};
@@ -33,6 +33,10 @@ struct Report {
     /// passes of every frame are null without timestamps.
     #[serde(flatten)]
     passes: BTreeMap<String, Option<Spread>>,
+    /// `<list>_list_ms` for each list of classed tiles the lighting pass shaded
+    /// (`ClassList::name`), GPU milliseconds; none unclassed or without timestamps.
+    #[serde(flatten)]
+    lists: BTreeMap<String, Spread>,
     frame_ms: Spread,
     light_update_ms: Spread,
     lights_per_tile_mean: f64,
@@ -171,6 +175,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             (spread.is_some() || pass.every_frame()).then(|| (format!("{}_ms", pass.key()), spread))
         })
         .collect();
+    let lists = ClassList::ALL
+        .into_iter()
+        .filter_map(|list| {
+            let times: Vec<f64> = pass_times.iter().filter_map(|t| t.list_ms(list)).collect();
+            (!times.is_empty()).then(|| (list_column(list), Spread::of(times)))
+        })
+        .collect();
     let last = shadow_stats.last().copied().unwrap_or_default();
     let average = |f: fn(&tilelight::render::ShadowStats) -> u32| {
         shadow_stats.iter().map(|s| f64::from(f(s))).sum::<f64>() / shadow_stats.len().max(1) as f64
@@ -200,6 +211,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "gpu timestamps"
         },
         passes,
+        lists,
         frame_ms: Spread::of(frame_ms),
         light_update_ms: Spread::of(update_ms),
         lights_per_tile_mean: mean,
@@ -219,6 +231,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         println!("wrote {}", path.display());
     }
     cli::write_trace(timer.as_ref(), args.trace.as_deref())
+}
+
+/// The report's key of a list's time: `per_pixel_list_ms`.
+fn list_column(list: ClassList) -> String {
+    format!("{}_list_ms", list.name())
 }
 
 fn print_table(r: &Report) {
@@ -243,6 +260,13 @@ fn print_table(r: &Report) {
     for pass in Pass::ALL {
         if let Some(&spread) = r.passes.get(&format!("{}_ms", pass.key())) {
             row(&format!("{} (GPU)", pass.title()), spread);
+        }
+        if pass == Pass::Lighting {
+            for list in ClassList::ALL {
+                if let Some(&spread) = r.lists.get(&list_column(list)) {
+                    row(&format!("  {} list (GPU)", list.name()), Some(spread));
+                }
+            }
         }
     }
     row("frame (wall)", Some(r.frame_ms));

@@ -336,6 +336,9 @@ fn controls(
     if let Some(classes) = &readout.tile_classes {
         ui.label(classes.as_str());
     }
+    if let Some(lists) = history.back().and_then(|s| s.times?.list_line()) {
+        ui.label(lists);
+    }
     let s = readout.shadows;
     ui.label(format!(
         "shadows: {} lights, {} views ({} redrawn), {} unfit",
