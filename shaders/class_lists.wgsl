@@ -1,13 +1,15 @@
 // class_lists.wgsl — the layout of the tile class lists, which the classification pass
-// (classify.wgsl) fills and the lighting pass dispatches its pipelines over: LIST_COUNT counts,
-// then per list (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES, LIST_AMBIENT: the shader ids of
-// `ClassList`)
-// one slot per tile of the frame, the first `count` of them holding a tile's row-major index
-// with its class's header bits (tile_stats_class) above it; then per tile its own light list,
-// a header and TILE_LIGHT_SLOTS entries (tile_lights_header); then per tile the record its
-// classification bounds it in (tile_bounds_record). CLASS_LISTS maps a class
-// (CLASS_*, `TileClass`) to its list; the loader takes all of these from src/render/config.rs
-// and src/render/constants.rs.
+// (classify.wgsl) fills and the lighting pass dispatches its pipelines over: LIST_SLOTS counts,
+// then per list slot one entry per tile of the frame, the first `count` of them holding a
+// tile's row-major index with its class's header bits (tile_stats_class, TILE_STATS_SHADOWED)
+// above it; then per tile its own light list, a header and TILE_LIGHT_SLOTS entries
+// (tile_lights_header); then per tile the record its classification bounds it in
+// (tile_bounds_record). The slots are the lists (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES,
+// LIST_AMBIENT: the shader ids of `ClassList`, LIST_COUNT of them) of the tiles that no light
+// with shadow views may reach, then the same lists of the others (`ClassList::slot`): only
+// the second half's pipelines have the shadow lookup. CLASS_LISTS maps a class (CLASS_*,
+// `TileClass`) to its list; the loader takes all of these from src/render/config.rs and
+// src/render/constants.rs.
 
 // The frame's tiles a row, from its size.
 fn tiles_across() -> u32 {
@@ -21,7 +23,7 @@ fn tile_count() -> u32 {
 
 // Where entry i of list `list` lies.
 fn class_list_entry(list: u32, i: u32) -> u32 {
-    return LIST_COUNT + list * tile_count() + i;
+    return LIST_SLOTS + list * tile_count() + i;
 }
 
 // A tile header's class bits (tile_stats.wgsl), also an entry's: the class's id plus one, 0
@@ -30,14 +32,14 @@ fn tile_stats_class(tile_class: u32) -> u32 {
     return (tile_class + 1u) << TILE_STATS_CLASS_SHIFT;
 }
 
-// The tile index of a list entry (the bits below its class bits).
-const TILE_INDEX_BITS: u32 = (1u << TILE_STATS_CLASS_SHIFT) - 1u;
+// The tile index of a list entry (the bits below its class and shadow bits).
+const TILE_INDEX_BITS: u32 = TILE_STATS_SHADOWED - 1u;
 
 // Where the light list of tile `tile` (row-major) starts: its header, the lights the tile's
 // pixels sum (the list's length, 0 for an ambient tile, or TILE_LIGHTS_BINNED for every light
 // binned into its coarse tile), then that many light indices in ascending order.
 fn tile_lights_header(tile: u32) -> u32 {
-    return LIST_COUNT * (1u + tile_count()) + tile * (1u + TILE_LIGHT_SLOTS);
+    return LIST_SLOTS * (1u + tile_count()) + tile * (1u + TILE_LIGHT_SLOTS);
 }
 
 // Where the bounds record of tile `tile` starts, after every tile's light list: the world

@@ -152,6 +152,19 @@ fn classify(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     let listed = reaching <= listable;
+    // Whether a light with shadow views (the lighting order's last, from first_shadowed) may
+    // reach the bounds: only then is the tile shaded by a pipeline with the shadow lookup.
+    // Lights without views reach most tiles, so this is a walk of its own over just theirs.
+    var shadowed = false;
+    let first = frame.first_shadowed;
+    for (var w = first / 32u; w < select(0u, frame.mask_words, lit) && !shadowed; w++) {
+        var bits = binned_word(base, w) & ~bits_below(w, first);
+        while bits != 0u && !shadowed {
+            let light = w * 32u + countTrailingZeros(bits);
+            bits &= bits - 1u;
+            shadowed = light_may_reach_box(light, lo, hi, eye_l1);
+        }
+    }
     // Only a threshold above the list's slots needs the binned lights counted.
     let overflow = frame.few_lights > TILE_LIGHT_SLOTS;
     let binned = count_binned(base, frame.few_lights, overflow && !listed);
@@ -166,21 +179,23 @@ fn classify(@builtin(global_invocation_id) id: vec3<u32>) {
         tile_class = CLASS_AMBIENT;
         length = 0u;
     }
-    join_list(tile_index, tile_class, length);
+    join_list(tile_index, tile_class, shadowed && tile_class != CLASS_AMBIENT, length);
 }
 
-// Puts tile `tile_index` on the list of its class, with its own list's length.
-fn join_list(tile_index: u32, tile_class: u32, length: u32) {
+// Puts tile `tile_index` on the list of its class, in the half of those some light with
+// shadow views may reach when `shadowed`, with its own list's length.
+fn join_list(tile_index: u32, tile_class: u32, shadowed: bool, length: u32) {
     atomicStore(&class_lists[tile_lights_header(tile_index)], length);
-    let list = CLASS_LISTS[tile_class];
+    let list = CLASS_LISTS[tile_class] + select(0u, LIST_COUNT, shadowed);
     let place = atomicAdd(&class_lists[list], 1u);
-    atomicStore(&class_lists[class_list_entry(list, place)], tile_index | tile_stats_class(tile_class));
+    let bits = tile_stats_class(tile_class) | select(0u, TILE_STATS_SHADOWED, shadowed);
+    atomicStore(&class_lists[class_list_entry(list, place)], tile_index | bits);
 }
 
 // After `classify`: each list's count as a dispatch of that many workgroups, rows of at most
 // MAX_GROUPS_X (the lighting pass numbers them y * x + x and skips those past the count); an
 // empty list dispatches nothing.
-@compute @workgroup_size(LIST_COUNT, 1, 1)
+@compute @workgroup_size(LIST_SLOTS, 1, 1)
 fn write_arguments(@builtin(local_invocation_index) list: u32) {
     let count = atomicLoad(&class_lists[list]);
     class_arguments[list * 3u] = min(count, MAX_GROUPS_X);

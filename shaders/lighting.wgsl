@@ -10,7 +10,10 @@
 //   froxel_lights.wgsl), or the tile's own list from the classification (the ambient and
 //   few-light tile classes).
 // A frame whose tiles are classed (classify.wgsl) dispatches one pipeline a list of classed
-// tiles over that list (CLASSED, LIST: class_lists.wgsl); otherwise one workgroup a tile.
+// tiles over that list (CLASSED, LIST: class_lists.wgsl), and in a frame with shadow views a
+// second one, with the shadow lookup, over the list's tiles that a light with views may reach
+// (LIST_SLOT); otherwise one workgroup a tile. A light that may not reach a tile's points
+// adds exactly zero there, with its lookup or without.
 // Every variant sums the same lights in the same order (ascending index in the lighting order
 // of shadow_lookup.wgsl) with the same functions, so their images are identical bit for bit.
 //
@@ -50,13 +53,17 @@ struct FrameTile {
 // After the G-buffer (bindings 0-4), the HDR image and the statistics (lighting_pixels.wgsl).
 @group(1) @binding(7) var<storage, read> class_lists: array<u32>;
 
+// The list slot a classed pipeline shades (class_lists.wgsl): its list's tiles that lights
+// with shadow views may reach when it has the lookup, the others when not.
+const LIST_SLOT: u32 = LIST + select(0u, LIST_COUNT, SHADOWS);
+
 fn frame_tile(workgroup: vec3<u32>, groups: vec3<u32>) -> FrameTile {
     let i = workgroup.y * groups.x + workgroup.x;
     if !CLASSED {
         return FrameTile(workgroup, i, 0u, true);
     }
-    let listed = i < class_lists[LIST];
-    let entry = class_lists[class_list_entry(LIST, select(0u, i, listed))];
+    let listed = i < class_lists[LIST_SLOT];
+    let entry = class_lists[class_list_entry(LIST_SLOT, select(0u, i, listed))];
     let index = entry & TILE_INDEX_BITS;
     let across = tiles_across();
     return FrameTile(vec3<u32>(index % across, index / across, 0u), index, entry & ~TILE_INDEX_BITS, listed);

@@ -1,7 +1,8 @@
 // tile_stats.wgsl — the layout of the per-tile culling statistics, which the lighting pass
 // writes and the heatmap reads (and src/render/readback.rs decodes): per tile, row-major,
 // TILE_STATS_WORDS words; first TILE_STATS_HEADER_WORDS of header (the length of the tile's
-// list, with the bit TILE_STATS_GEOMETRY set when the tile has geometry), then the lights each
+// list, with the bit TILE_STATS_GEOMETRY set when the tile has geometry and, in a classed
+// frame, the class bits and TILE_STATS_SHADOWED: class_lists.wgsl), then the lights each
 // 8x8 cell shades, row-major within the tile. The loader emits these numbers and TILE_SIZE
 // from the Rust definitions.
 

@@ -2,9 +2,11 @@
 //! classes (the lit two split by edge pixels at four samples) and shades each class with a
 //! pipeline of its own. Every class must appear in the test scene, every tile must be in the
 //! class its contents call for (worked out here from the read-back G-buffer, HDR image and
-//! binning masks, not from the shader's rules), and the image must equal brute force bit for
-//! bit in every binned culling variant, at every threshold and with classes off; on lavapipe,
-//! then all again on SwiftShader in a child process.
+//! binning masks, not from the shader's rules), and in a frame with shadow views in the half
+//! of its class's list that has the shadow lookup exactly when a casting light may reach it;
+//! the image must equal brute force bit for bit in every binned culling variant, at every
+//! threshold, with classes off and with shadows; on lavapipe, then all again on SwiftShader in
+//! a child process.
 
 mod common;
 
@@ -46,6 +48,18 @@ fn scene_of_every_class() -> Scene {
     scene
 }
 
+/// The same scene with its four sparse lights casting: the last in the scene's order, so the
+/// lighting order (those without shadow views first) is the scene's, and the dense corner's
+/// tiles are lit by lights without views only.
+fn scene_with_casting_lights() -> Scene {
+    let mut scene = scene_of_every_class();
+    let first = scene.lights.len() - 4;
+    for light in &mut scene.lights[first..] {
+        light.casts_shadow = true;
+    }
+    scene
+}
+
 /// One frame of `scene` with 16-pixel tiles, read back with its binning masks.
 fn classed_frame(
     gpu: &GpuContext,
@@ -56,6 +70,7 @@ fn classed_frame(
 ) -> (Frame, BinningMasks) {
     let mut renderer =
         Renderer::new(&gpu.device, config(WIDTH, HEIGHT, TileSize::Px16, msaa)).expect("renderer");
+    // The lights marked to cast do (`Shadows::Marked`).
     let options = RenderOptions {
         culling,
         tile_classes,
@@ -76,17 +91,19 @@ fn classed_frame(
 /// The class each tile's contents call for: ambient without geometry or without a light,
 /// of those binned into its coarse tile, whose range sphere meets the world bounds of the
 /// tile's points; few when at most `few` lights' spheres meet them; many otherwise; the lit
-/// classes with edges when some pixel of the tile was shaded at every sample. The points are
-/// the read-back G-buffer samples, where the lighting pass shades a one-surface pixel at its
-/// centre, so the spheres are taken at `reach` times the lights' ranges: the tile's class
-/// at 0.95 and at 1.05 brackets the one its shading points call for.
+/// classes with edges when some pixel of the tile was shaded at every sample. With it, whether
+/// a lit tile is shadowed: a casting light's sphere meets its bounds (the scene's order must
+/// be the lighting order). The points are the read-back G-buffer samples, where the lighting
+/// pass shades a one-surface pixel at its centre, so the spheres are taken at `reach` times
+/// the lights' ranges: the tile's class at 0.95 and at 1.05 brackets the one its shading
+/// points call for.
 fn expected_classes(
     scene: &Scene,
     frame: &Frame,
     masks: &BinningMasks,
     few: u32,
     reach: f32,
-) -> Vec<TileClass> {
+) -> Vec<(TileClass, bool)> {
     let (tile, samples) = (TileSize::Px16.pixels(), frame.gbuffer.samples);
     let tiles_y = HEIGHT.div_ceil(tile);
     let plane = (WIDTH * HEIGHT) as usize;
@@ -111,24 +128,29 @@ fn expected_classes(
             }
             let geometry = lo.cmple(hi).all();
             let coarse = masks.grid.coarse_size;
-            let reaching = masks
+            let reaching: Vec<u32> = masks
                 .lights(tx * tile / coarse, ty * tile / coarse)
-                .iter()
-                .filter(|&&i| match scene.lights[i as usize].kind {
+                .into_iter()
+                .filter(|&i| match scene.lights[i as usize].kind {
                     LightKind::Directional { .. } => true,
                     LightKind::Point { position, range }
                     | LightKind::Spot {
                         position, range, ..
                     } => position.clamp(lo, hi).distance(position) <= range * reach,
                 })
-                .count() as u32;
-            classes.push(match (geometry && reaching > 0, reaching <= few, edges) {
+                .collect();
+            let count = reaching.len() as u32;
+            let class = match (geometry && count > 0, count <= few, edges) {
                 (false, _, _) => TileClass::Ambient,
                 (true, true, false) => TileClass::Few,
                 (true, true, true) => TileClass::FewEdges,
                 (true, false, false) => TileClass::Many,
                 (true, false, true) => TileClass::ManyEdges,
-            });
+            };
+            let casting = reaching
+                .iter()
+                .any(|&i| scene.lights[i as usize].casts_shadow);
+            classes.push((class, geometry && casting));
         }
     }
     classes
@@ -137,52 +159,64 @@ fn expected_classes(
 #[test]
 fn every_tile_is_in_the_class_its_contents_need() {
     let gpu = gpu();
-    let scene = scene_of_every_class();
     let few = TileClasses::DEFAULT_FEW_LIGHTS;
-    for msaa in Msaa::ALL {
-        let (frame, masks) = classed_frame(
-            &gpu,
-            &scene,
-            msaa,
-            Culling::Binned,
-            TileClasses::FewLights(few),
-        );
-        assert!(
-            frame.shadows.is_none(),
-            "the lights are in the scene's order"
-        );
-        let nearer = expected_classes(&scene, &frame, &masks, few, 0.95);
-        let farther = expected_classes(&scene, &frame, &masks, few, 1.05);
-        let classed: Vec<TileClass> = frame
-            .tile_stats
-            .class
-            .iter()
-            .map(|c| c.expect("a classed frame names every tile's class"))
-            .collect();
-        for (tile, got) in classed.iter().enumerate() {
-            let want = [nearer[tile], farther[tile]];
-            assert!(
-                want.contains(got),
-                "msaa {}: tile ({}, {}) shaded as {got:?}, its contents need {want:?}",
-                msaa.name(),
-                tile as u32 % frame.tiles_x,
-                tile as u32 / frame.tiles_x
+    for (scene, shadows) in [
+        (scene_of_every_class(), false),
+        (scene_with_casting_lights(), true),
+    ] {
+        for msaa in Msaa::ALL {
+            let (frame, masks) = classed_frame(
+                &gpu,
+                &scene,
+                msaa,
+                Culling::Binned,
+                TileClasses::FewLights(few),
             );
-        }
-        // The bracket decides almost every tile: the test checks classes, not its slack.
-        let open = nearer.iter().zip(&farther).filter(|(a, b)| a != b).count();
-        assert!(
-            open * 20 <= classed.len(),
-            "msaa {}: {open} of {} tiles between two classes",
-            msaa.name(),
-            classed.len()
-        );
-        let counts = frame.tile_stats.class_counts();
-        for class in TileClass::of(msaa) {
+            let name = format!("msaa {}, shadows {shadows}", msaa.name());
+            assert_eq!(frame.shadows.is_some(), shadows, "{name}");
+            let nearer = expected_classes(&scene, &frame, &masks, few, 0.95);
+            let farther = expected_classes(&scene, &frame, &masks, few, 1.05);
+            let stats = &frame.tile_stats;
+            let classed: Vec<(TileClass, bool)> = (0..stats.class.len())
+                .map(|t| {
+                    let class = stats.class[t].expect("a classed frame names every tile's class");
+                    (class, stats.shadowed[t])
+                })
+                .collect();
+            for (tile, got) in classed.iter().enumerate() {
+                let want = [nearer[tile], farther[tile]];
+                assert!(
+                    want.contains(got),
+                    "{name}: tile ({}, {}) shaded as {got:?}, its contents need {want:?}",
+                    tile as u32 % frame.tiles_x,
+                    tile as u32 / frame.tiles_x
+                );
+            }
+            // The bracket decides almost every tile: the test checks classes, not its slack.
+            let open = nearer.iter().zip(&farther).filter(|(a, b)| a != b).count();
             assert!(
-                counts[class.shader_id() as usize] > 0,
-                "msaa {}: no tile in class {class:?} ({counts:?})",
-                msaa.name()
+                open * 20 <= classed.len(),
+                "{name}: {open} of {} tiles between two classes",
+                classed.len()
+            );
+            let counts = stats.class_counts();
+            for class in TileClass::of(msaa) {
+                assert!(
+                    counts[class.shader_id() as usize] > 0,
+                    "{name}: no tile in class {class:?} ({counts:?})"
+                );
+            }
+            // With shadows, both halves of the lit lists have tiles.
+            let lit = |shadowed: bool| {
+                let half = classed
+                    .iter()
+                    .filter(|&&(c, s)| c != TileClass::Ambient && s == shadowed);
+                half.count()
+            };
+            let halves = (lit(false), lit(true));
+            assert!(
+                halves.0 > 0 && (halves.1 > 0) == shadows,
+                "{name}: lit tiles without and with casting lights {halves:?}"
             );
         }
     }
@@ -191,51 +225,63 @@ fn every_tile_is_in_the_class_its_contents_need() {
 #[test]
 fn every_class_equals_brute_force_in_every_binned_variant() {
     let gpu = gpu();
-    let scene = scene_of_every_class();
-    for msaa in Msaa::ALL {
-        let reference = brute(&gpu, &scene, msaa);
-        let mut cases = vec![
-            (Culling::Binned, TileClasses::Off),
-            // Every lit tile in the many classes, then in the few ones.
-            (Culling::Binned, TileClasses::FewLights(0)),
-            (Culling::Binned, TileClasses::FewLights(u32::MAX)),
-        ];
-        for culling in [Culling::Binned, Culling::BinnedDepth, Culling::Clustered] {
-            cases.push((culling, TileClasses::default()));
+    // With shadows, the default threshold in every variant and the highest (the binned
+    // walk past the slots, with lookups) in binned: both halves of every lit list.
+    for (scene, shadows) in [
+        (scene_of_every_class(), false),
+        (scene_with_casting_lights(), true),
+    ] {
+        for msaa in Msaa::ALL {
+            every_case_equals_brute(&gpu, &scene, shadows, msaa);
         }
-        for (culling, classes) in cases {
-            let (frame, _) = classed_frame(&gpu, &scene, msaa, culling, classes);
-            let name = format!(
-                "classes-{}-{}-msaa{}",
-                classes.name(),
-                culling.name(),
-                msaa.name()
+    }
+}
+
+fn every_case_equals_brute(gpu: &GpuContext, scene: &Scene, shadows: bool, msaa: Msaa) {
+    let reference = brute(gpu, scene, msaa);
+    let mut cases = vec![(Culling::Binned, TileClasses::FewLights(u32::MAX))];
+    if !shadows {
+        // Every lit tile in the many classes, then unclassed.
+        cases.push((Culling::Binned, TileClasses::FewLights(0)));
+        cases.push((Culling::Binned, TileClasses::Off));
+    }
+    for culling in [Culling::Binned, Culling::BinnedDepth, Culling::Clustered] {
+        cases.push((culling, TileClasses::default()));
+    }
+    for (culling, classes) in cases {
+        let (frame, _) = classed_frame(gpu, scene, msaa, culling, classes);
+        assert_eq!(frame.shadows.is_some(), shadows);
+        let name = format!(
+            "classes-{}-{}-msaa{}{}",
+            classes.name(),
+            culling.name(),
+            msaa.name(),
+            if shadows { "-shadows" } else { "" }
+        );
+        compare(&name, &frame, &reference);
+        let classed = frame
+            .tile_stats
+            .class
+            .iter()
+            .filter(|c| c.is_some())
+            .count();
+        let want = match classes {
+            TileClasses::Off => 0,
+            TileClasses::FewLights(_) => frame.tile_stats.class.len(),
+        };
+        assert_eq!(classed, want, "{name}: tiles with a class");
+        // Past its list's slots a few-light tile walks every light binned into its
+        // coarse tile: the dense corner has such tiles at the highest threshold.
+        if classes == TileClasses::FewLights(u32::MAX) {
+            let stats = &frame.tile_stats;
+            let walked = (0..stats.class.len()).filter(|&t| {
+                matches!(stats.class[t], Some(TileClass::Few | TileClass::FewEdges))
+                    && stats.lights[t] > TILE_LIGHT_SLOTS
+            });
+            assert!(
+                walked.count() > 0,
+                "{name}: no few-light tile past its slots"
             );
-            compare(&name, &frame, &reference);
-            let classed = frame
-                .tile_stats
-                .class
-                .iter()
-                .filter(|c| c.is_some())
-                .count();
-            let want = match classes {
-                TileClasses::Off => 0,
-                TileClasses::FewLights(_) => frame.tile_stats.class.len(),
-            };
-            assert_eq!(classed, want, "{name}: tiles with a class");
-            // Past its list's slots a few-light tile walks every light binned into its
-            // coarse tile: the dense corner has such tiles at the highest threshold.
-            if classes == TileClasses::FewLights(u32::MAX) {
-                let stats = &frame.tile_stats;
-                let walked = (0..stats.class.len()).filter(|&t| {
-                    matches!(stats.class[t], Some(TileClass::Few | TileClass::FewEdges))
-                        && stats.lights[t] > TILE_LIGHT_SLOTS
-                });
-                assert!(
-                    walked.count() > 0,
-                    "{name}: no few-light tile past its slots"
-                );
-            }
         }
     }
 }

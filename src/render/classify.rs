@@ -87,7 +87,7 @@ impl FramePass for ClassifyPass {
     /// pixel column), classes each (an invocation a tile), then writes the dispatches.
     fn encode(&self, frame: &FrameContext, encoder: &mut wgpu::CommandEncoder) {
         let targets = frame.targets;
-        let counts = 4 * ClassList::ALL.len() as u64;
+        let counts = 4 * ClassList::SLOTS as u64;
         let bounds = targets.tile_bounds_bytes();
         encoder.clear_buffer(&targets.class_lists, 0, Some(counts));
         encoder.clear_buffer(

@@ -519,6 +519,17 @@ impl ClassList {
         self as u32
     }
 
+    /// The lists in the class lists buffer (`LIST_SLOTS`): each list twice, for the tiles that
+    /// no light with shadow views may reach and then for the others (`slot`).
+    pub const SLOTS: usize = 2 * Self::ALL.len();
+
+    /// Where the list's tiles are in the class lists buffer and its dispatches: the first
+    /// half for tiles no light with shadow views may reach, shaded by a pipeline without the
+    /// shadow lookup, the second for the others (`shadowed`).
+    pub fn slot(self, shadowed: bool) -> u32 {
+        self.shader_id() + u32::from(shadowed) * Self::ALL.len() as u32
+    }
+
     /// The lists a frame of `msaa` fills: the edge one only at four samples.
     pub fn of(msaa: Msaa) -> impl Iterator<Item = Self> {
         Self::ALL

@@ -74,21 +74,29 @@ impl LightingPass {
     }
 
     /// The pipelines a frame of `options` and `plan` dispatches, in order: one for every tile,
-    /// or one a list of classed tiles its sample count fills.
+    /// or one a list of classed tiles its sample count fills; with shadow views, a second
+    /// one a lit list, with the lookup, over its tiles that a light with views may reach.
     fn keys(&self, options: &RenderOptions, plan: FramePlan) -> Vec<PipelineKey> {
-        let key = |class| PipelineKey {
+        let key = |shadows, class| PipelineKey {
             mode: options.mode,
             culling: match options.mode {
                 ShadingMode::BruteForce => Culling::Flat,
                 ShadingMode::Tiled => options.culling,
             },
-            shadows: plan.shadows,
+            shadows,
             class,
         };
         if plan.classes {
-            ClassList::of(self.msaa).map(|c| key(Some(c))).collect()
+            let shadowed = plan.shadows.then_some(true);
+            ClassList::of(self.msaa)
+                .flat_map(|c| {
+                    let lit = c != ClassList::Ambient;
+                    let halves = std::iter::once(false).chain(shadowed.filter(|_| lit));
+                    halves.map(move |shadows| key(shadows, Some(c)))
+                })
+                .collect()
         } else {
-            vec![key(None)]
+            vec![key(plan.shadows, None)]
         }
     }
 
@@ -167,7 +175,7 @@ impl FramePass for LightingPass {
                         pass.dispatch_workgroups(frame.targets.tiles_x, frame.targets.tiles_y, 1)
                     }
                     Some(list) => {
-                        let offset = 12 * u64::from(list.shader_id());
+                        let offset = 12 * u64::from(list.slot(key.shadows));
                         pass.dispatch_workgroups_indirect(&frame.targets.class_arguments, offset);
                     }
                 }

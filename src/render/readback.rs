@@ -4,6 +4,7 @@ use crate::error::{Error, Result};
 use crate::render::config::{TileClass, TileSize};
 use crate::render::constants::{
     CELL_SIZE, TILE_STATS_CLASS_SHIFT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+    TILE_STATS_SHADOWED,
 };
 use crate::render::gpu_data::GpuShadowView;
 
@@ -193,16 +194,19 @@ pub struct TileStats {
     pub has_geometry: Vec<bool>,
     /// The class each tile was shaded as, in a frame that classes its tiles.
     pub class: Vec<Option<TileClass>>,
+    /// Whether a classed tile was shaded by its class's pipeline with the shadow lookup: some
+    /// light with shadow views may reach it.
+    pub shadowed: Vec<bool>,
 }
 
 impl TileStats {
     /// Decodes the shader's words (shaders/tile_stats.wgsl): per tile a header (the list
-    /// length, the class bits from `TILE_STATS_CLASS_SHIFT`, bit 31 set when the tile has
-    /// geometry), then the count of each cell.
+    /// length, `TILE_STATS_SHADOWED`, the class bits from `TILE_STATS_CLASS_SHIFT`, bit 31 set
+    /// when the tile has geometry), then the count of each cell.
     pub fn from_raw(tiles_x: u32, tiles_y: u32, tile: TileSize, raw: &[u32]) -> Self {
         let words = raw.chunks_exact(tile.stats_words() as usize);
         let header = TILE_STATS_HEADER_WORDS as usize;
-        let length = (1 << TILE_STATS_CLASS_SHIFT) - 1;
+        let length = TILE_STATS_SHADOWED - 1;
         let class = |w: &[u32]| {
             let bits = (w[0] & !TILE_STATS_GEOMETRY) >> TILE_STATS_CLASS_SHIFT;
             bits.checked_sub(1)
@@ -218,6 +222,10 @@ impl TileStats {
             has_geometry: words
                 .clone()
                 .map(|w| w[0] & TILE_STATS_GEOMETRY != 0)
+                .collect(),
+            shadowed: words
+                .clone()
+                .map(|w| w[0] & TILE_STATS_SHADOWED != 0)
                 .collect(),
             class: words.map(class).collect(),
         }

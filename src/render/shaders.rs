@@ -11,6 +11,7 @@ use crate::render::constants::{
     LIGHT_POINT, LIGHT_SPOT, MAX_GROUPS_PER_DIMENSION, READBACK_GROUP_SIZE,
     READBACK_VEC4S_PER_SAMPLE, SHADOW_NONE, TILE_BOUNDS_WORDS, TILE_LIGHTS_BINNED,
     TILE_LIGHT_SLOTS, TILE_STATS_CLASS_SHIFT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
+    TILE_STATS_SHADOWED,
 };
 use crate::render::targets::{GBUFFER_PLANES, HDR_FORMAT};
 
@@ -479,6 +480,7 @@ fn shared_numbers() -> Vec<SharedNumber> {
         numbers.push(number(name, list.shader_id()));
     }
     numbers.push(number("LIST_COUNT", ClassList::ALL.len() as u32));
+    numbers.push(number("LIST_SLOTS", ClassList::SLOTS as u32));
     for view in DebugView::ALL {
         let name = format!("VIEW_{}", view.name().to_uppercase());
         numbers.push(number(name, view.shader_id()));
@@ -496,6 +498,7 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("TILE_STATS_HEADER_WORDS", TILE_STATS_HEADER_WORDS),
         number("TILE_STATS_GEOMETRY", TILE_STATS_GEOMETRY),
         number("TILE_STATS_CLASS_SHIFT", TILE_STATS_CLASS_SHIFT),
+        number("TILE_STATS_SHADOWED", TILE_STATS_SHADOWED),
         number("MAX_GROUPS_X", MAX_GROUPS_PER_DIMENSION),
         number("TILE_LIGHT_SLOTS", TILE_LIGHT_SLOTS),
         number("TILE_LIGHTS_BINNED", TILE_LIGHTS_BINNED),

@@ -117,7 +117,7 @@ pub struct RenderTargets {
 /// The words of the class lists buffer for `tiles` tiles (shaders/class_lists.wgsl) that hold
 /// the tiles' bounds records, which end it.
 fn class_list_words(tiles: u64) -> std::ops::Range<u64> {
-    let lists = ClassList::ALL.len() as u64;
+    let lists = ClassList::SLOTS as u64;
     let records = lists * (1 + tiles) + tiles * u64::from(1 + TILE_LIGHT_SLOTS);
     records..records + tiles * u64::from(TILE_BOUNDS_WORDS)
 }
@@ -154,7 +154,7 @@ impl RenderTargets {
         };
         let tiles_x = width.div_ceil(tile.pixels());
         let tiles_y = height.div_ceil(tile.pixels());
-        let lists = ClassList::ALL.len() as u64;
+        let lists = ClassList::SLOTS as u64;
         let tiles = u64::from(tiles_x * tiles_y);
         let class_list_bytes = 4 * class_list_words(tiles).end;
         let limit = storage_limit(device);
