@@ -295,6 +295,9 @@ fn every_user_of_a_shared_number_moves_with_it() {
         all.iter()
             .filter(|v| matches!(v, ShaderVariant::Lighting { class: Some(_), .. }))
     };
+    // Those with the shadow lookup, which shade the second half of each list.
+    let classed_shadowed =
+        || classed().filter(|v| matches!(v, ShaderVariant::Lighting { shadows: true, .. }));
     let classify = || {
         all.iter()
             .filter(|v| matches!(v, ShaderVariant::Classify { .. }))
@@ -318,10 +321,15 @@ fn every_user_of_a_shared_number_moves_with_it() {
             .filter(|v| matches!(v, ShaderVariant::Markers { .. }))
     };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 19] = [
+    let users: [(&str, Users); 23] = [
         // The class lists the classification writes and the class pipelines read, the class
         // bits of their entries and of the tile headers, which the classes view reads.
-        ("LIST_COUNT", Box::new(classify().chain(classed()))),
+        ("LIST_SLOTS", Box::new(classify().chain(classed()))),
+        ("LIST_COUNT", Box::new(classify().chain(classed_shadowed()))),
+        ("TILE_STATS_SHADOWED", Box::new(classify().chain(classed()))),
+        // The classification's own: its workgroups and the tiles' bounds records.
+        ("CLASSIFY_GROUP_SIZE", Box::new(classify())),
+        ("TILE_BOUNDS_WORDS", Box::new(classify())),
         (
             "TILE_STATS_CLASS_SHIFT",
             Box::new(classify().chain(classed()).chain(present())),

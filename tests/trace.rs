@@ -1,11 +1,13 @@
 //! `--trace` writes the GPU scopes of every rendered frame as a Chrome trace (JSON trace
-//! events, the format Perfetto and chrome://tracing open): one complete event per pass and
-//! frame, named as the passes, in order.
+//! events, the format Perfetto and chrome://tracing open): one complete event per GPU pass and
+//! frame, named as the passes (the lighting pass's lists of classed tiles as its own), in
+//! order.
 
 use std::path::Path;
 use std::process::Command;
 
 use tilelight::render::timing::Pass;
+use tilelight::render::{ClassList, Msaa};
 
 fn events(path: &Path) -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(path).unwrap();
@@ -18,21 +20,26 @@ fn events(path: &Path) -> Vec<serde_json::Value> {
 
 /// Complete ("X") events with a name, a start, a duration and a process and thread id, the
 /// passes of each frame one after the other: with the default (binned) culling and tile
-/// classes, the binning pass first and the classification before the lighting.
+/// classes, the binning pass first, the classification before the lighting, and the lighting
+/// a GPU pass a list of classed tiles (four samples, no shadow views: one half of each).
 fn check_frames(events: &[serde_json::Value], frames: usize) {
-    let scopes = [
-        Pass::Binning,
-        Pass::GBuffer,
-        Pass::Classify,
-        Pass::Lighting,
-        Pass::Present,
+    let pass = |pass: Pass| pass.scope().to_string();
+    let lists =
+        ClassList::of(Msaa::X4).map(|list| format!("{}::{}", pass(Pass::Lighting), list.name()));
+    let scopes: Vec<String> = [
+        pass(Pass::Binning),
+        pass(Pass::GBuffer),
+        pass(Pass::Classify),
     ]
-    .map(Pass::scope);
+    .into_iter()
+    .chain(lists)
+    .chain([pass(Pass::Present)])
+    .collect();
     assert_eq!(events.len(), frames * scopes.len(), "{events:?}");
     let mut last_end = f64::MIN;
     for (i, event) in events.iter().enumerate() {
         assert_eq!(event["ph"], "X", "{event}");
-        assert_eq!(event["name"], scopes[i % scopes.len()], "{event}");
+        assert_eq!(event["name"], scopes[i % scopes.len()].as_str(), "{event}");
         assert!(event["pid"].is_u64() && event["tid"].is_u64(), "{event}");
         let (ts, dur) = (
             event["ts"].as_f64().unwrap(),
