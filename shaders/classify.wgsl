@@ -9,14 +9,15 @@
 // - CLASS_MANY: the rest, culled per cell as the frame's variant culls;
 // the last two split at four samples by whether the tile holds edge pixels (CLASS_FEW_EDGES,
 // CLASS_MANY_EDGES), so that only tiles with edges pay for the per-sample path. The few-light
-// classes share the per-pixel list (CLASS_LISTS). A tile's class decides only how it is
-// shaded, never what: every class sums the same lights in the same order, and a light left off a tile's list
-// adds exactly zero to each of its points (the cull sphere of common.wgsl).
+// classes share the per-pixel list (CLASS_LISTS), and each list has a half for the tiles some
+// light with shadow views may reach (class_lists.wgsl). A tile's class decides only how it is
+// shaded, never what: every class sums the same lights in the same order, and a light left off
+// a tile's list adds exactly zero to each of its points (the cull sphere of common.wgsl).
 
 // After the G-buffer (group 1, bindings 0-4, declared by the loader).
 @group(1) @binding(5) var<storage, read_write> class_lists: array<atomic<u32>>;
 
-// Per list, dispatch_workgroups_indirect's x, y, z.
+// Per list slot, dispatch_workgroups_indirect's x, y, z.
 @group(1) @binding(6) var<storage, read_write> class_arguments: array<u32>;
 
 // Both steps below run without workgroup memory or barriers: the CPU drivers run a workgroup
