@@ -182,16 +182,14 @@ impl PassTimes {
                 Some(sum + (time.end - time.start).max(0.0) * 1e3)
             })
         };
+        let lists = ClassList::ALL.map(list_scope);
         let times = Self::from_fns(
             |pass| {
                 let scope = pass.scope();
-                ms(&|label| {
-                    label == scope
-                        || (pass == Pass::Lighting
-                            && ClassList::ALL.iter().any(|&l| label == list_scope(l)))
-                })
+                let of_lists = pass == Pass::Lighting;
+                ms(&|label| label == scope || (of_lists && lists.iter().any(|l| l == label)))
             },
-            |list| ms(&|label| label == list_scope(list)),
+            |list| ms(&|label| label == lists[list as usize]),
         );
         Pass::ALL
             .iter()
