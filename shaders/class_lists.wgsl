@@ -2,12 +2,13 @@
 // (classify.wgsl) fills and the lighting pass dispatches its pipelines over: LIST_SLOTS counts,
 // then per list slot one entry per tile of the frame, the first `count` of them holding a
 // tile's row-major index with its class's header bits (tile_stats_class, TILE_STATS_SHADOWED)
-// above it; then per tile its own light list, a header and TILE_LIGHT_SLOTS entries
-// (tile_lights_header); then per tile the record its classification bounds it in
-// (tile_bounds_record). The slots are the lists (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES,
-// LIST_AMBIENT: the shader ids of `ClassList`, LIST_COUNT of them) of the tiles that no light
-// with shadow views may reach, then the same lists of the others (`ClassList::slot`): only
-// the second half's pipelines have the shadow lookup. CLASS_LISTS maps a class (CLASS_*,
+// above it; then per tile its own light list: a header, TILE_LIGHT_SLOTS entries and the
+// entries that reach each cell (tile_lights_header); then per tile the record its
+// classification bounds its cells in (tile_bounds_record). The slots are the lists
+// (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES, LIST_AMBIENT: the shader ids of `ClassList`,
+// LIST_COUNT of them) of the tiles that no light with shadow views may reach, then the same
+// lists of the others (`ClassList::slot`): only the second half's pipelines have the shadow
+// lookup. CLASS_LISTS maps a class (CLASS_*,
 // `TileClass`) to its list; the loader takes all of these from src/render/config.rs and
 // src/render/constants.rs.
 
@@ -35,21 +36,36 @@ fn tile_stats_class(tile_class: u32) -> u32 {
 // The tile index of a list entry (the bits below its class and shadow bits).
 const TILE_INDEX_BITS: u32 = TILE_STATS_SHADOWED - 1u;
 
-// Where the light list of tile `tile` (row-major) starts: its header, the lights the tile's
-// pixels sum (the list's length, 0 for an ambient tile, or TILE_LIGHTS_BINNED for every light
-// binned into its coarse tile), then that many light indices in ascending order.
+// Where the light list of tile `tile` (row-major) starts, TILE_LIST_WORDS words: its header,
+// the lights the tile's pixels sum (the list's length, 0 for an ambient tile, or
+// TILE_LIGHTS_BINNED for every light binned into its coarse tile), TILE_LIGHT_SLOTS light
+// indices in ascending order (the first `length` set), then a word a cell (tile_cell_lights)
+// with bit e set when entry e's light may reach the cell.
 fn tile_lights_header(tile: u32) -> u32 {
-    return LIST_SLOTS * (1u + tile_count()) + tile * (1u + TILE_LIGHT_SLOTS);
+    return LIST_SLOTS * (1u + tile_count()) + tile * TILE_LIST_WORDS;
 }
 
-// Where the bounds record of tile `tile` starts, after every tile's light list: the world
-// bounds of its shading points as order keys (common.wgsl), the highest three and then the
-// lowest three inverted, so that both grow by atomicMax from the cleared zero, and its
-// feature bits (bit 0: geometry, bit 1: an edge pixel); TILE_BOUNDS_WORDS words.
+// The word of tile `tile`'s list whose bits are the entries that may reach cell `cell`.
+fn tile_cell_lights(tile: u32, cell: u32) -> u32 {
+    return tile_lights_header(tile) + 1u + TILE_LIGHT_SLOTS + cell;
+}
+
+// Where the bounds record of tile `tile` starts, after every tile's light list,
+// TILE_BOUNDS_WORDS words: per cell the world bounds of its shading points as order keys
+// (common.wgsl), the highest three and then the lowest three inverted, so that both grow by
+// atomicMax from the cleared zero; then the tile's feature bits (bit 0: geometry, bit 1: an
+// edge pixel).
 fn tile_bounds_record(tile: u32) -> u32 {
     return tile_lights_header(tile_count()) + tile * TILE_BOUNDS_WORDS;
 }
 
-const TILE_BOUNDS_HI: u32 = 0u;
-const TILE_BOUNDS_LO_INVERTED: u32 = 3u;
-const TILE_FEATURES: u32 = 6u;
+// The offsets of cell c's bounds within its tile's record, and of the feature bits.
+fn cell_bounds_hi(c: u32) -> u32 {
+    return 6u * c;
+}
+
+fn cell_bounds_lo_inverted(c: u32) -> u32 {
+    return 6u * c + 3u;
+}
+
+const TILE_FEATURES: u32 = 6u * CELLS;

@@ -5,7 +5,8 @@
 // - CLASS_AMBIENT: no geometry, or no light that may reach the world bounds of its shading
 //   points (of those binned into its coarse tile): ambient and emission;
 // - CLASS_FEW: at most frame.few_lights lights may reach them: the tile's own list of those
-//   lights, written here, which each pixel shades with no shared list and no barriers;
+//   lights, written here with the entries that may reach each 8x8 cell, of which each pixel
+//   shades its cell's with no shared list and no barriers;
 // - CLASS_MANY: the rest, culled per cell as the frame's variant culls;
 // the last two split at four samples by whether the tile holds edge pixels (CLASS_FEW_EDGES,
 // CLASS_MANY_EDGES), so that only tiles with edges pay for the per-sample path. The few-light
@@ -65,8 +66,9 @@ fn count_binned(base: u32, limit: u32, needed: bool) -> u32 {
 }
 
 // Step one, an invocation a pixel column of a tile: the world bounds of the column's shading
-// points and its features, merged into the tile's record (class_lists.wgsl). An invocation
-// reads a column, not a row, so that neighbouring invocations read neighbouring pixels.
+// points in each cell it crosses and its features, merged into the tile's record
+// (class_lists.wgsl). An invocation reads a column, not a row, so that neighbouring
+// invocations read neighbouring pixels.
 @compute @workgroup_size(CLASSIFY_GROUP_SIZE, 1, 1)
 fn bound_tiles(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<u32>(frame.viewport_width, frame.viewport_height);
@@ -76,46 +78,78 @@ fn bound_tiles(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= size.x || !any_binned(coarse_base(tile)) {
         return;
     }
+    let record = tile_bounds_record(tile.y * tiles_across() + tile.x);
+    let column_cell = (id.x % TILE_SIZE) / CELL_SIZE;
     var found = 0u;
-    var lo = vec3<f32>(3.0e38);
-    var hi = vec3<f32>(-3.0e38);
-    let top = tile.y * TILE_SIZE;
-    for (var row = top; row < min(top + TILE_SIZE, size.y); row++) {
-        let coord = vec2<u32>(id.x, row);
-        // The points the lighting pass shades (gbuffer_samples.wgsl): any pixel's centre
-        // when its surface depth is set, an edge pixel's every sample instead (a loop of no
-        // trips elsewhere, and none at one sample). An edge pixel holds geometry in some
-        // sample.
-        let edge = is_edge_pixel(coord);
-        let centre = load_centre_point(coord);
-        if centre.valid && !edge {
-            lo = min(lo, centre.world);
-            hi = max(hi, centre.world);
+    for (var cell_row = 0u; cell_row < CELLS_PER_SIDE; cell_row++) {
+        var lo = vec3<f32>(3.0e38);
+        var hi = vec3<f32>(-3.0e38);
+        let top = tile.y * TILE_SIZE + cell_row * CELL_SIZE;
+        for (var row = top; row < min(top + CELL_SIZE, size.y); row++) {
+            let coord = vec2<u32>(id.x, row);
+            // The points the lighting pass shades (gbuffer_samples.wgsl): any pixel's centre
+            // when its surface depth is set, an edge pixel's every sample instead (a loop of
+            // no trips elsewhere, and none at one sample). An edge pixel holds geometry in
+            // some sample.
+            let edge = is_edge_pixel(coord);
+            let centre = load_centre_point(coord);
+            if centre.valid && !edge {
+                lo = min(lo, centre.world);
+                hi = max(hi, centre.world);
+            }
+            for (var s = 0u; s < select(0u, SAMPLES, edge); s++) {
+                let point = load_gbuffer_point(coord, s);
+                if point.valid {
+                    lo = min(lo, point.world);
+                    hi = max(hi, point.world);
+                }
+            }
+            found |= u32(edge || centre.valid) | (u32(edge) << 1u);
         }
-        for (var s = 0u; s < select(0u, SAMPLES, edge); s++) {
-            let point = load_gbuffer_point(coord, s);
-            if point.valid {
-                lo = min(lo, point.world);
-                hi = max(hi, point.world);
+        if all(lo <= hi) {
+            let cell = cell_row * CELLS_PER_SIDE + column_cell;
+            for (var a = 0u; a < 3u; a++) {
+                atomicMax(&class_lists[record + cell_bounds_hi(cell) + a], order_key(hi[a]));
+                atomicMax(&class_lists[record + cell_bounds_lo_inverted(cell) + a], ~order_key(lo[a]));
             }
         }
-        found |= u32(edge || centre.valid) | (u32(edge) << 1u);
     }
-    let record = tile_bounds_record(tile.y * tiles_across() + tile.x);
     if found != 0u {
         atomicOr(&class_lists[record + TILE_FEATURES], found);
     }
-    if all(lo <= hi) {
-        for (var a = 0u; a < 3u; a++) {
-            atomicMax(&class_lists[record + TILE_BOUNDS_HI + a], order_key(hi[a]));
-            atomicMax(&class_lists[record + TILE_BOUNDS_LO_INVERTED + a], ~order_key(lo[a]));
-        }
+}
+
+// A cell's world bounds from its tile's record. A cell no column wrote (no geometry) keeps
+// the cleared keys, which decode to NaN, so it says so itself: a written highest key is never
+// 0 (order_key of a number).
+struct CellBounds {
+    lo: vec3<f32>,
+    hi: vec3<f32>,
+    occupied: bool,
+}
+
+fn cell_bounds(record: u32, cell: u32) -> CellBounds {
+    var bounds: CellBounds;
+    for (var a = 0u; a < 3u; a++) {
+        bounds.lo[a] = from_order_key(~atomicLoad(&class_lists[record + cell_bounds_lo_inverted(cell) + a]));
+        bounds.hi[a] = from_order_key(atomicLoad(&class_lists[record + cell_bounds_hi(cell) + a]));
     }
+    bounds.occupied = atomicLoad(&class_lists[record + cell_bounds_hi(cell)]) != 0u;
+    return bounds;
+}
+
+// Whether light `light` may reach a point of a cell: its cull sphere meets the cell's bounds
+// and, for a spot, the sphere round them meets its cone (common.wgsl), as a many-light
+// pipeline culls a cell by its world bounds.
+fn light_may_reach_cell(light: u32, cell: CellBounds, eye_l1: f32) -> bool {
+    return cell.occupied && light_may_reach_box(light, cell.lo, cell.hi, eye_l1)
+        && !spot_misses_box(lights[light], eye_l1, cell.lo, cell.hi);
 }
 
 // Step two, an invocation a tile: its class from its record and the lights binned into its
 // coarse tile that may reach its bounds (the test the many-light pipelines cull a tile with
-// first), listed in ascending index while they fit the slots.
+// first), listed in ascending index while they fit the slots, and for a listed tile the
+// entries that may reach each cell.
 @compute @workgroup_size(CLASSIFY_GROUP_SIZE, 1, 1)
 fn classify(@builtin(global_invocation_id) id: vec3<u32>) {
     let tile_index = id.x;
@@ -127,11 +161,16 @@ fn classify(@builtin(global_invocation_id) id: vec3<u32>) {
     let record = tile_bounds_record(tile_index);
     let features = atomicLoad(&class_lists[record + TILE_FEATURES]);
     let lit = (features & 1u) != 0u;
-    var lo = vec3<f32>(0.0);
-    var hi = vec3<f32>(0.0);
-    for (var a = 0u; a < 3u; a++) {
-        lo[a] = from_order_key(~atomicLoad(&class_lists[record + TILE_BOUNDS_LO_INVERTED + a]));
-        hi[a] = from_order_key(atomicLoad(&class_lists[record + TILE_BOUNDS_HI + a]));
+    // The tile's bounds, the union of its cells'.
+    var cells: array<CellBounds, CELLS>;
+    var lo = vec3<f32>(3.0e38);
+    var hi = vec3<f32>(-3.0e38);
+    for (var c = 0u; c < CELLS; c++) {
+        cells[c] = cell_bounds(record, c);
+        if cells[c].occupied {
+            lo = min(lo, cells[c].lo);
+            hi = max(hi, cells[c].hi);
+        }
     }
     let eye_l1 = camera_l1();
     let header = tile_lights_header(tile_index);
@@ -153,6 +192,18 @@ fn classify(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     let listed = reaching <= listable;
+    // A listed tile's entries by the cells they may reach, as the many-light pipelines cull
+    // each cell: a pixel then shades only its cell's.
+    var cell_lights: array<u32, CELLS>;
+    for (var e = 0u; e < select(0u, reaching, listed); e++) {
+        let light = atomicLoad(&class_lists[header + 1u + e]);
+        for (var c = 0u; c < CELLS; c++) {
+            cell_lights[c] |= u32(light_may_reach_cell(light, cells[c], eye_l1)) << e;
+        }
+    }
+    for (var c = 0u; c < CELLS; c++) {
+        atomicStore(&class_lists[tile_cell_lights(tile_index, c)], cell_lights[c]);
+    }
     // Whether a light with shadow views (the lighting order's last, from first_shadowed) may
     // reach the bounds: only then is the tile shaded by a pipeline with the shadow lookup.
     // Lights without views reach most tiles, so this is a walk of its own over just theirs.

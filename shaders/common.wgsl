@@ -45,6 +45,15 @@ fn camera_l1() -> f32 {
     return dot(abs(frame.camera_position), vec3<f32>(1.0));
 }
 
+// Whether the world box lo..hi lies wholly outside the cone of `light`, a spot (false for any
+// other kind): the test of the sphere round the box, widened by the light's cull margin.
+fn spot_misses_box(light: GpuLight, eye_l1: f32, lo: vec3<f32>, hi: vec3<f32>) -> bool {
+    let center = 0.5 * (lo + hi);
+    let extent = 0.5 * length(hi - lo);
+    let margin = cull_sphere(light.position, light.range, eye_l1).margin;
+    return light.kind == LIGHT_SPOT && sphere_outside_cone(center, extent * 1.0001 + margin, light);
+}
+
 // Whether a sphere meets an axis-aligned box.
 fn sphere_hits_box(center: vec3<f32>, radius: f32, lo: vec3<f32>, hi: vec3<f32>) -> bool {
     let outside = max(max(lo - center, center - hi), vec3<f32>(0.0));

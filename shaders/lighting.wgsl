@@ -133,15 +133,17 @@ fn tiled(
     }
 }
 
-// The lights of an ambient or few-light tile (row-major `tile`) at surface s: the list the
-// classification wrote of those that may reach the tile (class_lists.wgsl; empty for an
-// ambient tile), or, for a tile whose list did not fit its slots, every light binned into
-// its coarse tile (whose words start at `coarse`). In ascending index, those without shadow
-// views in a loop of their own, as binned_lights.wgsl sums them.
-fn tile_lights(tile: u32, coarse: u32, s: Surface, specular_tint: bool) -> ListedLights {
+// The lights of an ambient or few-light tile (row-major `tile`) at surface s in cell `cell`:
+// those of the list the classification wrote that may reach the cell (class_lists.wgsl;
+// empty for an ambient tile), or, for a tile whose list did not fit its slots, every light
+// binned into its coarse tile (whose words start at `coarse`). In ascending index, those
+// without shadow views in a loop of their own, as binned_lights.wgsl sums them.
+fn tile_lights(tile: u32, cell: u32, coarse: u32, s: Surface, specular_tint: bool) -> ListedLights {
     let header = tile_lights_header(tile);
     let length = class_lists[header];
     let listed = select(length, 0u, length == TILE_LIGHTS_BINNED);
+    let reach = select(class_lists[tile_cell_lights(tile, cell)], 0u, listed == 0u);
+    // The entries before `split` are lights without shadow views.
     var split = listed;
     if SHADOWS {
         split = 0u;
@@ -150,17 +152,23 @@ fn tile_lights(tile: u32, coarse: u32, s: Surface, specular_tint: bool) -> Liste
         }
     }
     var total = vec3<f32>(0.0);
-    for (var e = 0u; e < split; e++) {
+    var bits = reach & bits_below(0u, split);
+    while bits != 0u {
+        let e = countTrailingZeros(bits);
+        bits &= bits - 1u;
         total += light_contribution(lights[class_lists[header + 1u + e]], s, specular_tint);
     }
     if SHADOWS {
-        for (var e = split; e < listed; e++) {
+        bits = reach & ~bits_below(0u, split);
+        while bits != 0u {
+            let e = countTrailingZeros(bits);
+            bits &= bits - 1u;
             total += shadowed_contribution(class_lists[header + 1u + e], s, specular_tint);
         }
     }
     // With a list, a walk of no trips, whose zero sum leaves `total` as it is.
     let binned = binned_lights(coarse, length == TILE_LIGHTS_BINNED, s, specular_tint);
-    return ListedLights(total + binned.total, listed + binned.listed);
+    return ListedLights(total + binned.total, countOneBits(reach) + binned.listed);
 }
 
 // The lights the per-pixel entry point sums at a shading point, by the pipeline: none for the
@@ -173,7 +181,7 @@ fn pixel_lights(coord: vec2<u32>, texel: Texel, tile: u32, coarse: u32) -> Liste
         return ListedLights(vec3<f32>(0.0), 0u);
     }
     if CLASSED && LIST == LIST_PER_PIXEL {
-        return tile_lights(tile, coarse, texel.surface, specular_tint);
+        return tile_lights(tile, cell_of(coord), coarse, texel.surface, specular_tint);
     }
     return froxel_lights(froxel_of(coord, texel.distance), texel.surface, specular_tint);
 }

@@ -9,10 +9,6 @@ const PIXELS: u32 = SPAN * SPAN;
 
 const INVOCATIONS: u32 = GROUP_SIZE * GROUP_SIZE;
 
-// Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile;
-// CELLS_PER_SIDE and cell_of are in tile_stats.wgsl).
-const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
-
 const INVOCATIONS_PER_CELL: u32 = INVOCATIONS / CELLS;
 
 const BLOCKS_PER_CELL_SIDE: u32 = CELL_SIZE / SPAN;

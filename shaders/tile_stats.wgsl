@@ -8,6 +8,9 @@
 
 const CELLS_PER_SIDE: u32 = TILE_SIZE / CELL_SIZE;
 
+// Cells: 8x8-pixel blocks, the granularity at which pixels skip lights (1, 4 or 16 a tile).
+const CELLS: u32 = CELLS_PER_SIDE * CELLS_PER_SIDE;
+
 // The cell of its tile that pixel `coord` lies in.
 fn cell_of(coord: vec2<u32>) -> u32 {
     let within = (coord % TILE_SIZE) / CELL_SIZE;

@@ -359,8 +359,8 @@ fn more_lights_than_the_device_holds_is_an_error_naming_the_limit() {
 #[test]
 fn tile_class_lists_beyond_the_device_are_an_error_naming_the_limit() {
     // A device whose storage bindings hold 8 KiB: a 640x360 frame's class lists (a count and
-    // 4 bytes a tile for each half of each list, then each tile's own light list and bounds
-    // record, 920 tiles of 16 pixels) do not fit.
+    // 4 bytes a tile for each half of each list, then each tile's own light list and its
+    // cells' bounds record, 920 tiles of 16 pixels) do not fit.
     let (device, _queue) = device_with_storage_bindings_of(8192);
     let config = RendererConfig {
         width: 640,
@@ -371,7 +371,7 @@ fn tile_class_lists_beyond_the_device_are_an_error_naming_the_limit() {
     };
     let tiles = 40 * 23;
     let lists = tilelight::render::ClassList::SLOTS as u64 * (1 + tiles);
-    let per_tile = 1 + tilelight::render::TILE_LIGHT_SLOTS + tilelight::render::TILE_BOUNDS_WORDS;
+    let per_tile = TileSize::Px16.list_words() + TileSize::Px16.bounds_words();
     let bytes = 4 * (lists + tiles * u64::from(per_tile));
     match Renderer::new(&device, config) {
         Err(

@@ -321,7 +321,7 @@ fn every_user_of_a_shared_number_moves_with_it() {
             .filter(|v| matches!(v, ShaderVariant::Markers { .. }))
     };
     type Users<'a> = Box<dyn Iterator<Item = &'a ShaderVariant> + 'a>;
-    let users: [(&str, Users); 23] = [
+    let users: [(&str, Users); 24] = [
         // The class lists the classification writes and the class pipelines read, the class
         // bits of their entries and of the tile headers, which the classes view reads.
         ("LIST_SLOTS", Box::new(classify().chain(classed()))),
@@ -330,6 +330,7 @@ fn every_user_of_a_shared_number_moves_with_it() {
         // The classification's own: its workgroups and the tiles' bounds records.
         ("CLASSIFY_GROUP_SIZE", Box::new(classify())),
         ("TILE_BOUNDS_WORDS", Box::new(classify())),
+        ("TILE_LIST_WORDS", Box::new(classify().chain(classed()))),
         (
             "TILE_STATS_CLASS_SHIFT",
             Box::new(classify().chain(classed()).chain(present())),

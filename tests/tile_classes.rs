@@ -16,7 +16,7 @@ use glam::Vec3;
 use tilelight::gpu::GpuContext;
 use tilelight::render::{
     BinningMasks, Culling, Msaa, RenderOptions, Renderer, TileClass, TileClasses, TileSize,
-    TILE_LIGHT_SLOTS,
+    CELL_SIZE, TILE_LIGHT_SLOTS,
 };
 use tilelight::scene::generated::{self, LightField};
 use tilelight::scene::LightKind;
@@ -104,43 +104,22 @@ fn expected_classes(
     few: u32,
     reach: f32,
 ) -> Vec<(TileClass, bool)> {
-    let (tile, samples) = (TileSize::Px16.pixels(), frame.gbuffer.samples);
+    let tile = TileSize::Px16.pixels();
     let tiles_y = HEIGHT.div_ceil(tile);
-    let plane = (WIDTH * HEIGHT) as usize;
     let mut classes = Vec::new();
     for ty in 0..tiles_y {
         for tx in 0..frame.tiles_x {
-            let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
-            let mut edges = false;
-            for y in ty * tile..((ty + 1) * tile).min(HEIGHT) {
-                for x in tx * tile..((tx + 1) * tile).min(WIDTH) {
-                    // Sample-major: sample s of every pixel, then sample s + 1.
-                    let pixel = (y * WIDTH + x) as usize;
-                    for s in 0..samples as usize {
-                        let p = frame.gbuffer.position[s * plane + pixel];
-                        if p[3] > 0.0 {
-                            let p = Vec3::new(p[0], p[1], p[2]);
-                            (lo, hi) = (lo.min(p), hi.max(p));
-                        }
-                    }
-                    edges |= frame.hdr.pixel(x, y)[3] == samples as f32 && samples > 1;
-                }
-            }
-            let geometry = lo.cmple(hi).all();
-            let coarse = masks.grid.coarse_size;
-            let reaching: Vec<u32> = masks
-                .lights(tx * tile / coarse, ty * tile / coarse)
-                .into_iter()
-                .filter(|&i| match scene.lights[i as usize].kind {
-                    LightKind::Directional { .. } => true,
-                    LightKind::Point { position, range }
-                    | LightKind::Spot {
-                        position, range, ..
-                    } => position.clamp(lo, hi).distance(position) <= range * reach,
-                })
-                .collect();
+            let bounds = point_bounds(frame, tx * tile, ty * tile, tile);
+            let samples = frame.gbuffer.samples;
+            let edges = (ty * tile..((ty + 1) * tile).min(HEIGHT)).any(|y| {
+                (tx * tile..((tx + 1) * tile).min(WIDTH))
+                    .any(|x| frame.hdr.pixel(x, y)[3] == samples as f32 && samples > 1)
+            });
+            let reaching = bounds.map_or(Vec::new(), |b| {
+                lights_meeting(scene, masks, (tx * tile, ty * tile), b, reach)
+            });
             let count = reaching.len() as u32;
-            let class = match (geometry && count > 0, count <= few, edges) {
+            let class = match (bounds.is_some() && count > 0, count <= few, edges) {
                 (false, _, _) => TileClass::Ambient,
                 (true, true, false) => TileClass::Few,
                 (true, true, true) => TileClass::FewEdges,
@@ -150,10 +129,98 @@ fn expected_classes(
             let casting = reaching
                 .iter()
                 .any(|&i| scene.lights[i as usize].casts_shadow);
-            classes.push((class, geometry && casting));
+            classes.push((class, bounds.is_some() && casting));
         }
     }
     classes
+}
+
+/// The world bounds of the read-back G-buffer samples of the `side`-pixel square at (x0, y0),
+/// `None` where it holds no geometry.
+fn point_bounds(frame: &Frame, x0: u32, y0: u32, side: u32) -> Option<(Vec3, Vec3)> {
+    let plane = (WIDTH * HEIGHT) as usize;
+    let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+    for y in y0..(y0 + side).min(HEIGHT) {
+        for x in x0..(x0 + side).min(WIDTH) {
+            // Sample-major: sample s of every pixel, then sample s + 1.
+            let pixel = (y * WIDTH + x) as usize;
+            for s in 0..frame.gbuffer.samples as usize {
+                let p = frame.gbuffer.position[s * plane + pixel];
+                if p[3] > 0.0 {
+                    let p = Vec3::new(p[0], p[1], p[2]);
+                    (lo, hi) = (lo.min(p), hi.max(p));
+                }
+            }
+        }
+    }
+    lo.cmple(hi).all().then_some((lo, hi))
+}
+
+/// The lights binned into the coarse tile of pixel `at` whose range sphere, at `reach` times
+/// the range, meets the box `lo..hi` (directional lights always do).
+fn lights_meeting(
+    scene: &Scene,
+    masks: &BinningMasks,
+    at: (u32, u32),
+    (lo, hi): (Vec3, Vec3),
+    reach: f32,
+) -> Vec<u32> {
+    let coarse = masks.grid.coarse_size;
+    masks
+        .lights(at.0 / coarse, at.1 / coarse)
+        .into_iter()
+        .filter(|&i| match scene.lights[i as usize].kind {
+            LightKind::Directional { .. } => true,
+            LightKind::Point { position, range }
+            | LightKind::Spot {
+                position, range, ..
+            } => position.clamp(lo, hi).distance(position) <= range * reach,
+        })
+        .collect()
+}
+
+/// Each few-light tile's pixels shade the lights of its list that may reach their 8x8 cell:
+/// a cell's count lies between the point lights whose spheres meet the cell's points at 0.95
+/// times their ranges (a spot's cone may leave it out) and the lights whose spheres meet them
+/// at 1.05. Returns how many cells shaded fewer lights than their tile's busiest cell
+/// (none where a tile's pixels all shade its whole list).
+fn check_few_tiles_shade_their_cells(
+    name: &str,
+    scene: &Scene,
+    frame: &Frame,
+    masks: &BinningMasks,
+) -> usize {
+    let tile = TileSize::Px16.pixels();
+    let stats = &frame.tile_stats;
+    let cells_per_side = tile / CELL_SIZE;
+    let mut narrower = 0;
+    for t in 0..stats.class.len() {
+        if !matches!(stats.class[t], Some(TileClass::Few | TileClass::FewEdges)) {
+            continue;
+        }
+        let (tx, ty) = (t as u32 % frame.tiles_x, t as u32 / frame.tiles_x);
+        for c in 0..stats.cells {
+            let x0 = tx * tile + c % cells_per_side * CELL_SIZE;
+            let y0 = ty * tile + c / cells_per_side * CELL_SIZE;
+            let Some(bounds) = point_bounds(frame, x0, y0, CELL_SIZE) else {
+                continue;
+            };
+            let meeting = |reach| lights_meeting(scene, masks, (x0, y0), bounds, reach);
+            let shaded = stats.cell_lights[t * stats.cells as usize + c as usize];
+            let least = meeting(0.95)
+                .into_iter()
+                .filter(|&i| !matches!(scene.lights[i as usize].kind, LightKind::Spot { .. }))
+                .count() as u32;
+            let most = meeting(1.05).len() as u32;
+            assert!(
+                (least..=most).contains(&shaded),
+                "{name}: cell {c} of few-light tile ({tx}, {ty}) shades {shaded} lights, \
+                 {least} to {most} reach its points"
+            );
+            narrower += usize::from(shaded < stats.lights[t]);
+        }
+    }
+    narrower
 }
 
 #[test]
@@ -192,6 +259,11 @@ fn every_tile_is_in_the_class_its_contents_need() {
                     tile as u32 / frame.tiles_x
                 );
             }
+            let narrower = check_few_tiles_shade_their_cells(&name, &scene, &frame, &masks);
+            assert!(
+                narrower > 0,
+                "{name}: every few-light tile's cells shade as many lights as its busiest"
+            );
             // The bracket decides almost every tile: the test checks classes, not its slack.
             let open = nearer.iter().zip(&farther).filter(|(a, b)| a != b).count();
             assert!(

@@ -4,7 +4,9 @@
 use std::str::FromStr;
 
 use crate::error::OptionsError;
-use crate::render::constants::{CELL_SIZE, SHADOW_TILE_MAX, TILE_STATS_HEADER_WORDS};
+use crate::render::constants::{
+    CELL_SIZE, SHADOW_TILE_MAX, TILE_LIGHT_SLOTS, TILE_STATS_HEADER_WORDS,
+};
 
 /// What a renderer is built for: its size, tile size, samples a pixel and the format of the
 /// views it renders into (a surface format or an offscreen one).
@@ -97,7 +99,26 @@ impl TileSize {
     /// Words a tile of the lighting pass's statistics takes (`TILE_STATS_WORDS` in the
     /// shaders): the header (the list length), then a count per cell.
     pub fn stats_words(self) -> u32 {
-        TILE_STATS_HEADER_WORDS + self.cells_per_side() * self.cells_per_side()
+        TILE_STATS_HEADER_WORDS + self.cells()
+    }
+
+    /// Cells a tile.
+    pub fn cells(self) -> u32 {
+        self.cells_per_side() * self.cells_per_side()
+    }
+
+    /// Words a classed tile's own light list takes in the class lists buffer
+    /// (`TILE_LIST_WORDS`, shaders/class_lists.wgsl): its length, [`TILE_LIGHT_SLOTS`]
+    /// entries, then a word a cell with a bit for each entry whose light may reach the cell.
+    pub fn list_words(self) -> u32 {
+        1 + TILE_LIGHT_SLOTS + self.cells()
+    }
+
+    /// Words of a tile's bounds record in the class lists buffer (`TILE_BOUNDS_WORDS`): the
+    /// classification's first step merges each pixel column's bounds into its cells' (three
+    /// highest, three lowest, a cell) and its features into the last word.
+    pub fn bounds_words(self) -> u32 {
+        6 * self.cells() + 1
     }
 
     pub fn from_pixels(pixels: u32) -> Option<Self> {
@@ -388,15 +409,14 @@ pub enum TileClasses {
 }
 
 impl TileClasses {
-    /// The few-light threshold of the default. A few-light tile's pixels each evaluate every
-    /// light of the tile's own list, where a many-light tile's evaluate those that reach their
-    /// 8x8 cell, so a longer list costs every pixel more, while the tile is spared the bounds,
-    /// culling and barriers of the many-light path. In the bench's `--classes` sweep on both
-    /// CPU drivers no threshold of 4, 8 and 16 is faster everywhere: on lavapipe, the steadier
-    /// driver, the three are within the run's noise of each other at every light count, so the
-    /// default stays at 4, the shortest list a pixel walks (`docs/BENCHMARKS.md`, *Tile
-    /// classes*).
-    pub const DEFAULT_FEW_LIGHTS: u32 = 4;
+    /// The few-light threshold of the default. A few-light tile's pixels each evaluate the
+    /// lights of the tile's own list that may reach their 8x8 cell, as a many-light tile's
+    /// do, while the tile is spared the many-light path's bounds, culling and barriers; so
+    /// the default is the most the list holds ([`TILE_LIGHT_SLOTS`]). In the bench's
+    /// `--classes` sweep on both CPU drivers it is the fastest of 4, 16 and 32 or within the
+    /// run's noise of it at every light count, resolution and sample count
+    /// (`docs/BENCHMARKS.md`, *Tile classes*).
+    pub const DEFAULT_FEW_LIGHTS: u32 = TILE_LIGHT_SLOTS;
 
     /// The name the command lines and reports use: `off` or the threshold.
     pub fn name(self) -> String {

@@ -60,19 +60,15 @@ pub const TILE_STATS_GEOMETRY: u32 = 1 << 31;
 pub const TILE_STATS_CLASS_SHIFT: u32 = 28;
 
 /// The most lights a classed tile's own list holds (`TILE_LIGHT_SLOTS`): the classification
-/// lists the lights that may reach a few-light tile's points, and a tile with more than this
-/// many under a higher threshold walks its coarse tile's binned lights instead.
+/// lists the lights that may reach a few-light tile's points, with a word a cell of a bit an
+/// entry (so at most 32), and a tile with more than this many under a higher threshold walks
+/// its coarse tile's binned lights instead.
 pub const TILE_LIGHT_SLOTS: u32 = 32;
 
 /// The bit of a classed tile's header (and of its list entry) set when some light with shadow
 /// views may reach it (`TILE_STATS_SHADOWED`): its list is the shadowed half, whose pipeline
 /// has the shadow lookup; the bits below it hold the list length (or the tile index).
 pub const TILE_STATS_SHADOWED: u32 = 1 << 27;
-
-/// Words of a tile's bounds record in the class lists buffer (`TILE_BOUNDS_WORDS`): the
-/// classification's first step merges each pixel column's bounds and features into it (three
-/// highest, three lowest, the feature bits).
-pub const TILE_BOUNDS_WORDS: u32 = 7;
 
 /// A tile list's header when the tile walks its coarse tile's binned lights, not a list of its
 /// own (`TILE_LIGHTS_BINNED`); otherwise the header is the list's length.

@@ -43,7 +43,7 @@ pub use config::{
     Brdf, ClassList, Culling, DebugView, Msaa, RenderOptions, RendererConfig, ShadingMode, Shadows,
     TileClass, TileClasses, TileSize, Tonemap,
 };
-pub use constants::{CELL_SIZE, TILE_BOUNDS_WORDS, TILE_LIGHT_SLOTS};
+pub use constants::{CELL_SIZE, TILE_LIGHT_SLOTS};
 pub use frame::{FrameContext, FramePass, FramePlan};
 pub use gbuffer::GBufferPass;
 pub use gbuffer_readback::GBufferReadback;

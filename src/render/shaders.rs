@@ -9,9 +9,8 @@ use crate::render::constants::{
     BINNING_GROUP_SIZE, CELL_SIZE, CLASSIFY_GROUP_SIZE, CLUSTER_GROUP_SIZE, CLUSTER_SLICES,
     CLUSTER_TILE, HEAT_STOPS, LIGHTING_GROUP_SIZE, LIGHTS_PER_ROUND, LIGHT_DIRECTIONAL,
     LIGHT_POINT, LIGHT_SPOT, MAX_GROUPS_PER_DIMENSION, READBACK_GROUP_SIZE,
-    READBACK_VEC4S_PER_SAMPLE, SHADOW_NONE, TILE_BOUNDS_WORDS, TILE_LIGHTS_BINNED,
-    TILE_LIGHT_SLOTS, TILE_STATS_CLASS_SHIFT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS,
-    TILE_STATS_SHADOWED,
+    READBACK_VEC4S_PER_SAMPLE, SHADOW_NONE, TILE_LIGHTS_BINNED, TILE_LIGHT_SLOTS,
+    TILE_STATS_CLASS_SHIFT, TILE_STATS_GEOMETRY, TILE_STATS_HEADER_WORDS, TILE_STATS_SHADOWED,
 };
 use crate::render::targets::{GBUFFER_PLANES, HDR_FORMAT};
 
@@ -379,6 +378,7 @@ impl ShaderVariant {
                 VIEW,
                 COMMON,
                 GBUFFER_SAMPLES,
+                TILE_STATS,
                 CLASS_LISTS,
                 CLASSIFY,
             ]
@@ -502,16 +502,18 @@ fn shared_numbers() -> Vec<SharedNumber> {
         number("MAX_GROUPS_X", MAX_GROUPS_PER_DIMENSION),
         number("TILE_LIGHT_SLOTS", TILE_LIGHT_SLOTS),
         number("TILE_LIGHTS_BINNED", TILE_LIGHTS_BINNED),
-        number("TILE_BOUNDS_WORDS", TILE_BOUNDS_WORDS),
         number("SHADOW_NONE", SHADOW_NONE),
     ]);
     numbers
 }
 
-/// The numbers of a pass built for one tile size: its side and its statistics' stride.
-fn tile_numbers(tile: TileSize) -> [SharedNumber; 2] {
+/// The numbers of a pass built for one tile size: its side, its statistics' stride and the
+/// strides of its class lists' tile records.
+fn tile_numbers(tile: TileSize) -> [SharedNumber; 4] {
     [
         number("TILE_SIZE", tile.pixels()),
         number("TILE_STATS_WORDS", tile.stats_words()),
+        number("TILE_LIST_WORDS", tile.list_words()),
+        number("TILE_BOUNDS_WORDS", tile.bounds_words()),
     ]
 }

@@ -3,7 +3,6 @@
 
 use crate::error::{Error, Result};
 use crate::render::config::{ClassList, Msaa, TileSize};
-use crate::render::constants::{TILE_BOUNDS_WORDS, TILE_LIGHT_SLOTS};
 use crate::render::layout::{storage_entry, texture_entry};
 use crate::render::limits::storage_limit;
 
@@ -100,6 +99,7 @@ pub struct RenderTargets {
     pub height: u32,
     pub tiles_x: u32,
     pub tiles_y: u32,
+    pub tile: TileSize,
     pub msaa: Msaa,
     /// The G-buffer, `msaa.samples()` samples a pixel, in [`GBUFFER_PLANES`] order.
     pub gbuffer: [Target; GBUFFER_PLANES.len()],
@@ -116,17 +116,17 @@ pub struct RenderTargets {
 
 /// The words of the class lists buffer for `tiles` tiles (shaders/class_lists.wgsl) that hold
 /// the tiles' bounds records, which end it.
-fn class_list_words(tiles: u64) -> std::ops::Range<u64> {
+fn class_list_words(tiles: u64, tile: TileSize) -> std::ops::Range<u64> {
     let lists = ClassList::SLOTS as u64;
-    let records = lists * (1 + tiles) + tiles * u64::from(1 + TILE_LIGHT_SLOTS);
-    records..records + tiles * u64::from(TILE_BOUNDS_WORDS)
+    let records = lists * (1 + tiles) + tiles * u64::from(tile.list_words());
+    records..records + tiles * u64::from(tile.bounds_words())
 }
 
 impl RenderTargets {
     /// The bytes of `class_lists` that hold the tiles' bounds records, which each classed frame
     /// clears.
     pub fn tile_bounds_bytes(&self) -> std::ops::Range<u64> {
-        let words = class_list_words(u64::from(self.tiles_x * self.tiles_y));
+        let words = class_list_words(u64::from(self.tiles_x * self.tiles_y), self.tile);
         4 * words.start..4 * words.end
     }
 
@@ -156,7 +156,7 @@ impl RenderTargets {
         let tiles_y = height.div_ceil(tile.pixels());
         let lists = ClassList::SLOTS as u64;
         let tiles = u64::from(tiles_x * tiles_y);
-        let class_list_bytes = 4 * class_list_words(tiles).end;
+        let class_list_bytes = 4 * class_list_words(tiles, tile).end;
         let limit = storage_limit(device);
         if class_list_bytes > limit {
             return Err(Error::ExceedsDevice {
@@ -171,6 +171,7 @@ impl RenderTargets {
             height,
             tiles_x,
             tiles_y,
+            tile,
             msaa,
             gbuffer: GBUFFER_PLANES.each_ref().map(plane),
             hdr: Target::new(

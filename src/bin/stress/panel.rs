@@ -104,8 +104,8 @@ const SHADOW_CHOICES: [Shadows; 6] = [
 const CLASS_CHOICES: [TileClasses; 4] = [
     TileClasses::Off,
     TileClasses::FewLights(4),
-    TileClasses::FewLights(8),
     TileClasses::FewLights(16),
+    TileClasses::FewLights(32),
 ];
 
 /// The panel: egui's context and window input, shown or hidden, and the plot's history. What
