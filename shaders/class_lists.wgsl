@@ -39,15 +39,18 @@ const TILE_INDEX_BITS: u32 = TILE_STATS_SHADOWED - 1u;
 // Where the light list of tile `tile` (row-major) starts, TILE_LIST_WORDS words: its header,
 // the lights the tile's pixels sum (the list's length, 0 for an ambient tile, or
 // TILE_LIGHTS_BINNED for every light binned into its coarse tile), TILE_LIGHT_SLOTS light
-// indices in ascending order (the first `length` set), then a word a cell (tile_cell_lights)
-// with bit e set when entry e's light may reach the cell.
+// indices in ascending order (the first `length` set), then CELL_LIGHT_WORDS words a cell
+// (tile_cell_lights) with bit e set when entry e's light may reach the cell.
 fn tile_lights_header(tile: u32) -> u32 {
     return LIST_SLOTS * (1u + tile_count()) + tile * TILE_LIST_WORDS;
 }
 
-// The word of tile `tile`'s list whose bits are the entries that may reach cell `cell`.
-fn tile_cell_lights(tile: u32, cell: u32) -> u32 {
-    return tile_lights_header(tile) + 1u + TILE_LIGHT_SLOTS + cell;
+// Words a cell of a tile list's entries that reach it, a bit an entry.
+const CELL_LIGHT_WORDS: u32 = TILE_LIGHT_SLOTS / 32u;
+
+// Word `word` of the entries of tile `tile`'s list that may reach cell `cell`.
+fn tile_cell_lights(tile: u32, cell: u32, word: u32) -> u32 {
+    return tile_lights_header(tile) + 1u + TILE_LIGHT_SLOTS + cell * CELL_LIGHT_WORDS + word;
 }
 
 // Where the bounds record of tile `tile` starts, after every tile's light list,

@@ -194,22 +194,31 @@ fn classify(@builtin(global_invocation_id) id: vec3<u32>) {
     let listed = reaching <= listable;
     // A listed tile's entries by the cells they may reach, as the many-light pipelines cull
     // each cell: a pixel then shades only its cell's.
-    var cell_lights: array<u32, CELLS>;
-    for (var e = 0u; e < select(0u, reaching, listed); e++) {
-        let light = atomicLoad(&class_lists[header + 1u + e]);
-        for (var c = 0u; c < CELLS; c++) {
-            cell_lights[c] |= u32(light_may_reach_cell(light, cells[c], eye_l1)) << e;
-        }
-    }
-    for (var c = 0u; c < CELLS; c++) {
-        atomicStore(&class_lists[tile_cell_lights(tile_index, c)], cell_lights[c]);
-    }
-    // Whether a light with shadow views (the lighting order's last, from first_shadowed) may
-    // reach the bounds: only then is the tile shaded by a pipeline with the shadow lookup.
-    // Lights without views reach most tiles, so this is a walk of its own over just theirs.
+    // With them, whether a light with shadow views (the lighting order's last, from
+    // first_shadowed) may reach a cell: only then is the tile shaded by a pipeline with the
+    // shadow lookup.
+    var cell_lights: array<u32, CELLS * CELL_LIGHT_WORDS>;
     var shadowed = false;
     let first = frame.first_shadowed;
-    for (var w = first / 32u; w < select(0u, frame.mask_words, lit) && !shadowed; w++) {
+    for (var e = 0u; e < select(0u, reaching, listed); e++) {
+        let light = atomicLoad(&class_lists[header + 1u + e]);
+        var cells_reached = 0u;
+        for (var c = 0u; c < CELLS; c++) {
+            let reaches = u32(light_may_reach_cell(light, cells[c], eye_l1));
+            cell_lights[c * CELL_LIGHT_WORDS + e / 32u] |= reaches << (e % 32u);
+            cells_reached |= reaches;
+        }
+        shadowed = shadowed || (light >= first && cells_reached != 0u);
+    }
+    // Only the words a list of this length uses: the lighting reads no others.
+    for (var w = 0u; w < (select(0u, reaching, listed) + 31u) / 32u; w++) {
+        for (var c = 0u; c < CELLS; c++) {
+            atomicStore(&class_lists[tile_cell_lights(tile_index, c, w)], cell_lights[c * CELL_LIGHT_WORDS + w]);
+        }
+    }
+    // A tile without a list of its own: whether a light with views may reach its bounds, a
+    // walk of its own over just those lights (lights without views reach most tiles).
+    for (var w = first / 32u; w < select(0u, frame.mask_words, lit && !listed) && !shadowed; w++) {
         var bits = binned_word(base, w) & ~bits_below(w, first);
         while bits != 0u && !shadowed {
             let light = w * 32u + countTrailingZeros(bits);

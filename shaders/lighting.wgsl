@@ -142,33 +142,44 @@ fn tile_lights(tile: u32, cell: u32, coarse: u32, s: Surface, specular_tint: boo
     let header = tile_lights_header(tile);
     let length = class_lists[header];
     let listed = select(length, 0u, length == TILE_LIGHTS_BINNED);
-    let reach = select(class_lists[tile_cell_lights(tile, cell)], 0u, listed == 0u);
-    // The entries before `split` are lights without shadow views.
-    var split = listed;
-    if SHADOWS {
-        split = 0u;
-        for (var e = 0u; e < listed; e++) {
-            split += u32(class_lists[header + 1u + e] < frame.first_shadowed);
+    // The entries before `split` are lights without shadow views (a binary search of the
+    // ascending entries; all of them without SHADOWS).
+    var split = 0u;
+    var hi = select(0u, listed, SHADOWS);
+    while split < hi {
+        let mid = (split + hi) / 2u;
+        if class_lists[header + 1u + mid] < frame.first_shadowed {
+            split = mid + 1u;
+        } else {
+            hi = mid;
         }
     }
+    split = select(listed, split, SHADOWS);
     var total = vec3<f32>(0.0);
-    var bits = reach & bits_below(0u, split);
-    while bits != 0u {
-        let e = countTrailingZeros(bits);
-        bits &= bits - 1u;
-        total += light_contribution(lights[class_lists[header + 1u + e]], s, specular_tint);
+    var reaching = 0u;
+    for (var word = 0u; word < (listed + 31u) / 32u; word++) {
+        let reach = class_lists[tile_cell_lights(tile, cell, word)];
+        reaching += countOneBits(reach);
+        var bits = reach & bits_below(word, split);
+        while bits != 0u {
+            let e = word * 32u + countTrailingZeros(bits);
+            bits &= bits - 1u;
+            total += light_contribution(lights[class_lists[header + 1u + e]], s, specular_tint);
+        }
     }
     if SHADOWS {
-        bits = reach & ~bits_below(0u, split);
-        while bits != 0u {
-            let e = countTrailingZeros(bits);
-            bits &= bits - 1u;
-            total += shadowed_contribution(class_lists[header + 1u + e], s, specular_tint);
+        for (var word = split / 32u; word < (listed + 31u) / 32u; word++) {
+            var bits = class_lists[tile_cell_lights(tile, cell, word)] & ~bits_below(word, split);
+            while bits != 0u {
+                let e = word * 32u + countTrailingZeros(bits);
+                bits &= bits - 1u;
+                total += shadowed_contribution(class_lists[header + 1u + e], s, specular_tint);
+            }
         }
     }
     // With a list, a walk of no trips, whose zero sum leaves `total` as it is.
     let binned = binned_lights(coarse, length == TILE_LIGHTS_BINNED, s, specular_tint);
-    return ListedLights(total + binned.total, countOneBits(reach) + binned.listed);
+    return ListedLights(total + binned.total, reaching + binned.listed);
 }
 
 // The lights the per-pixel entry point sums at a shading point, by the pipeline: none for the

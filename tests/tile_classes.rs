@@ -34,7 +34,7 @@ fn tile_classes_hold_on_swiftshader() {
 }
 
 /// The grid with sky above its far edge, a dense cluster of small lights in its back-left
-/// corner (coarse tiles binning far more than the default threshold), a few lights at its
+/// corner (coarse tiles binning more lights than a tile's own list holds), a few lights at its
 /// front right and none between: tiles of every class.
 fn scene_of_every_class() -> Scene {
     let mut scene = generated::grid();
@@ -92,8 +92,9 @@ fn classed_frame(
 /// of those binned into its coarse tile, whose range sphere meets the world bounds of the
 /// tile's points; few when at most `few` lights' spheres meet them; many otherwise; the lit
 /// classes with edges when some pixel of the tile was shaded at every sample. With it, whether
-/// a lit tile is shadowed: a casting light's sphere meets its bounds (the scene's order must
-/// be the lighting order). The points are the read-back G-buffer samples, where the lighting
+/// a lit tile is shadowed: a casting light's sphere meets the bounds of one of its cells (a
+/// few-light tile, whose list the classification culls per cell) or its own bounds (a
+/// many-light tile); the scene's order must be the lighting order. The points are the read-back G-buffer samples, where the lighting
 /// pass shades a one-surface pixel at its centre, so the spheres are taken at `reach` times
 /// the lights' ranges: the tile's class at 0.95 and at 1.05 brackets the one its shading
 /// points call for.
@@ -105,6 +106,7 @@ fn expected_classes(
     reach: f32,
 ) -> Vec<(TileClass, bool)> {
     let tile = TileSize::Px16.pixels();
+    let cells_per_side = tile / CELL_SIZE;
     let tiles_y = HEIGHT.div_ceil(tile);
     let mut classes = Vec::new();
     for ty in 0..tiles_y {
@@ -126,13 +128,36 @@ fn expected_classes(
                 (true, false, false) => TileClass::Many,
                 (true, false, true) => TileClass::ManyEdges,
             };
-            let casting = reaching
-                .iter()
-                .any(|&i| scene.lights[i as usize].casts_shadow);
+            let casts = |i: &u32| scene.lights[*i as usize].casts_shadow;
+            let casting = match class {
+                // A tile with a list of its own: a casting light that may reach one of its
+                // cells, as each cell culls (a spot's cone may leave it out, so at the nearer
+                // reach only point lights count).
+                TileClass::Few | TileClass::FewEdges => {
+                    (0..cells_per_side * cells_per_side).any(|c| {
+                        let (x0, y0) = (
+                            tx * tile + c % cells_per_side * CELL_SIZE,
+                            ty * tile + c / cells_per_side * CELL_SIZE,
+                        );
+                        point_bounds(frame, x0, y0, CELL_SIZE).is_some_and(|b| {
+                            lights_meeting(scene, masks, (x0, y0), b, reach)
+                                .iter()
+                                .filter(|&&i| reach > 1.0 || !is_spot(scene, i))
+                                .any(casts)
+                        })
+                    })
+                }
+                // Otherwise a casting light whose sphere meets the tile's bounds.
+                _ => reaching.iter().any(casts),
+            };
             classes.push((class, bounds.is_some() && casting));
         }
     }
     classes
+}
+
+fn is_spot(scene: &Scene, light: u32) -> bool {
+    matches!(scene.lights[light as usize].kind, LightKind::Spot { .. })
 }
 
 /// The world bounds of the read-back G-buffer samples of the `side`-pixel square at (x0, y0),
@@ -209,7 +234,7 @@ fn check_few_tiles_shade_their_cells(
             let shaded = stats.cell_lights[t * stats.cells as usize + c as usize];
             let least = meeting(0.95)
                 .into_iter()
-                .filter(|&i| !matches!(scene.lights[i as usize].kind, LightKind::Spot { .. }))
+                .filter(|&i| !is_spot(scene, i))
                 .count() as u32;
             let most = meeting(1.05).len() as u32;
             assert!(
@@ -223,10 +248,15 @@ fn check_few_tiles_shade_their_cells(
     narrower
 }
 
+/// A threshold at which the test scene has tiles of every class at both sample counts: at the
+/// default (the list's slots) the dense corner's many-light tiles all hold edges at four
+/// samples. The rules do not depend on the threshold.
+const EVERY_CLASS_FEW_LIGHTS: u32 = 16;
+
 #[test]
 fn every_tile_is_in_the_class_its_contents_need() {
     let gpu = gpu();
-    let few = TileClasses::DEFAULT_FEW_LIGHTS;
+    let few = EVERY_CLASS_FEW_LIGHTS;
     for (scene, shadows) in [
         (scene_of_every_class(), false),
         (scene_with_casting_lights(), true),
@@ -297,8 +327,9 @@ fn every_tile_is_in_the_class_its_contents_need() {
 #[test]
 fn every_class_equals_brute_force_in_every_binned_variant() {
     let gpu = gpu();
-    // With shadows, the default threshold in every variant and the highest (the binned
-    // walk past the slots, with lookups) in binned: both halves of every lit list.
+    // With shadows, the default threshold and one with tiles of every class in every variant,
+    // and the highest (the binned walk past the slots, with lookups) in binned: both halves
+    // of every lit list.
     for (scene, shadows) in [
         (scene_of_every_class(), false),
         (scene_with_casting_lights(), true),
@@ -317,8 +348,10 @@ fn every_case_equals_brute(gpu: &GpuContext, scene: &Scene, shadows: bool, msaa:
         cases.push((Culling::Binned, TileClasses::FewLights(0)));
         cases.push((Culling::Binned, TileClasses::Off));
     }
+    // Each variant at the default and at the threshold with tiles of every class.
     for culling in [Culling::Binned, Culling::BinnedDepth, Culling::Clustered] {
         cases.push((culling, TileClasses::default()));
+        cases.push((culling, TileClasses::FewLights(EVERY_CLASS_FEW_LIGHTS)));
     }
     for (culling, classes) in cases {
         let (frame, _) = classed_frame(gpu, scene, msaa, culling, classes);

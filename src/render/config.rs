@@ -109,9 +109,9 @@ impl TileSize {
 
     /// Words a classed tile's own light list takes in the class lists buffer
     /// (`TILE_LIST_WORDS`, shaders/class_lists.wgsl): its length, [`TILE_LIGHT_SLOTS`]
-    /// entries, then a word a cell with a bit for each entry whose light may reach the cell.
+    /// entries, then for each cell a bit an entry, set when its light may reach the cell.
     pub fn list_words(self) -> u32 {
-        1 + TILE_LIGHT_SLOTS + self.cells()
+        1 + TILE_LIGHT_SLOTS + self.cells() * TILE_LIGHT_SLOTS / 32
     }
 
     /// Words of a tile's bounds record in the class lists buffer (`TILE_BOUNDS_WORDS`): the

@@ -59,11 +59,11 @@ pub const TILE_STATS_GEOMETRY: u32 = 1 << 31;
 /// them the list length.
 pub const TILE_STATS_CLASS_SHIFT: u32 = 28;
 
-/// The most lights a classed tile's own list holds (`TILE_LIGHT_SLOTS`): the classification
-/// lists the lights that may reach a few-light tile's points, with a word a cell of a bit an
-/// entry (so at most 32), and a tile with more than this many under a higher threshold walks
-/// its coarse tile's binned lights instead.
-pub const TILE_LIGHT_SLOTS: u32 = 32;
+/// The most lights a classed tile's own list holds (`TILE_LIGHT_SLOTS`, a multiple of 32):
+/// the classification lists the lights that may reach a few-light tile's points, with a bit
+/// an entry for each cell (`TILE_LIGHT_SLOTS / 32` words a cell), and a tile with more than
+/// this many under a higher threshold walks its coarse tile's binned lights instead.
+pub const TILE_LIGHT_SLOTS: u32 = 64;
 
 /// The bit of a classed tile's header (and of its list entry) set when some light with shadow
 /// views may reach it (`TILE_STATS_SHADOWED`): its list is the shadowed half, whose pipeline
