@@ -374,8 +374,8 @@ fn the_panel_changes_the_light_count_the_culling_the_classes_the_shadows_and_the
     assert_eq!(
         drawn,
         [
-            "frame 0: 256 lights, tiled/binned phong, classes 32, shadows marked",
-            "frame 10: 1024 lights, tiled/binned phong, classes 32, shadows marked",
+            "frame 0: 256 lights, tiled/binned phong, classes 64, shadows marked",
+            "frame 10: 1024 lights, tiled/binned phong, classes 64, shadows marked",
             "frame 15: 1024 lights, tiled/binned phong, classes off, shadows marked",
             "frame 20: 1024 lights, tiled/flat phong, classes off, shadows marked",
             "frame 25: 1024 lights, tiled/flat phong, classes off, shadows 16",

@@ -22,7 +22,7 @@ BLOCK = re.compile(r"(<!-- bench-(table|classes) (\S+) -->\n)(.*?)(<!-- /bench-(
 
 # The renderer's default few-light threshold (`TileClasses::DEFAULT_FEW_LIGHTS`), whose run
 # gives the class counts.
-DEFAULT_FEW_LIGHTS = "32"
+DEFAULT_FEW_LIGHTS = "64"
 
 PASSES = ("binning", "clusters", "shadows", "gbuffer", "classify", "lighting", "transparent", "markers", "present")
 

@@ -413,7 +413,7 @@ impl TileClasses {
     /// lights of the tile's own list that may reach their 8x8 cell, as a many-light tile's
     /// do, while the tile is spared the many-light path's bounds, culling and barriers; so
     /// the default is the most the list holds ([`TILE_LIGHT_SLOTS`]). In the bench's
-    /// `--classes` sweep on both CPU drivers it is the fastest of 4, 16 and 32 or within the
+    /// `--classes` sweep on both CPU drivers it is the fastest of 4, 16 and 64 or within the
     /// run's noise of it at every light count, resolution and sample count
     /// (`docs/BENCHMARKS.md`, *Tile classes*).
     pub const DEFAULT_FEW_LIGHTS: u32 = TILE_LIGHT_SLOTS;

@@ -105,7 +105,7 @@ const CLASS_CHOICES: [TileClasses; 4] = [
     TileClasses::Off,
     TileClasses::FewLights(4),
     TileClasses::FewLights(16),
-    TileClasses::FewLights(32),
+    TileClasses::FewLights(64),
 ];
 
 /// The panel: egui's context and window input, shown or hidden, and the plot's history. What
