@@ -381,8 +381,8 @@ fn lights_per_pixel_heatmap() {
     check("heatmap", &frame.image);
     // The default culling is binned: binning only ever removes lights from a cell's list,
     // so no cell shades more lights than with flat culling (and a few shade fewer). Both
-    // unclassed: a few-light tile's pixels shade every light of the tile's own list, which
-    // may hold more than a cell's.
+    // unclassed: a few-light tile's cells keep the lights their world bounds meet, where the
+    // tiled entry also culls by their view-space bounds, so they may keep more.
     let unclassed = RenderOptions {
         tile_classes: tilelight::render::TileClasses::Off,
         ..options
