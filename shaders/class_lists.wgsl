@@ -8,9 +8,8 @@
 // (LIST_PER_PIXEL, LIST_MANY, LIST_MANY_EDGES, LIST_AMBIENT: the shader ids of `ClassList`,
 // LIST_COUNT of them) of the tiles that no light with shadow views may reach, then the same
 // lists of the others (`ClassList::slot`): only the second half's pipelines have the shadow
-// lookup. CLASS_LISTS maps a class (CLASS_*,
-// `TileClass`) to its list; the loader takes all of these from src/render/config.rs and
-// src/render/constants.rs.
+// lookup. CLASS_LISTS maps a class (CLASS_*, `TileClass`) to its list; the loader takes all
+// of these from src/render/config.rs and src/render/constants.rs.
 
 // The frame's tiles a row, from its size.
 fn tiles_across() -> u32 {
