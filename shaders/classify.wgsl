@@ -138,12 +138,12 @@ fn cell_bounds(record: u32, cell: u32) -> CellBounds {
     return bounds;
 }
 
-// Whether light `light` may reach a point of a cell: its cull sphere meets the cell's bounds
-// and, for a spot, the sphere round them meets its cone (common.wgsl), as a many-light
-// pipeline culls a cell by its world bounds.
-fn light_may_reach_cell(light: u32, cell: CellBounds, eye_l1: f32) -> bool {
-    return cell.occupied && light_may_reach_box(light, cell.lo, cell.hi, eye_l1)
-        && !spot_misses_box(lights[light], eye_l1, cell.lo, cell.hi);
+// Whether `light` may reach a point of a cell: its cull sphere meets the cell's bounds (a
+// directional light's always does) and, for a spot, the sphere round them meets its cone
+// (common.wgsl), as a many-light pipeline culls a cell by its world bounds.
+fn light_may_reach_cell(light: GpuLight, sphere: CullSphere, cell: CellBounds) -> bool {
+    let meets = light.kind == LIGHT_DIRECTIONAL || sphere_hits_box(light.position, sphere.radius, cell.lo, cell.hi);
+    return cell.occupied && meets && !spot_misses_box(light, sphere.margin, cell.lo, cell.hi);
 }
 
 // Step two, an invocation a tile: its class from its record and the lights binned into its
@@ -201,14 +201,16 @@ fn classify(@builtin(global_invocation_id) id: vec3<u32>) {
     var shadowed = false;
     let first = frame.first_shadowed;
     for (var e = 0u; e < select(0u, reaching, listed); e++) {
-        let light = atomicLoad(&class_lists[header + 1u + e]);
+        let index = atomicLoad(&class_lists[header + 1u + e]);
+        let light = lights[index];
+        let sphere = cull_sphere(light.position, light.range, eye_l1);
         var cells_reached = 0u;
         for (var c = 0u; c < CELLS; c++) {
-            let reaches = u32(light_may_reach_cell(light, cells[c], eye_l1));
+            let reaches = u32(light_may_reach_cell(light, sphere, cells[c]));
             cell_lights[c * CELL_LIGHT_WORDS + e / 32u] |= reaches << (e % 32u);
             cells_reached |= reaches;
         }
-        shadowed = shadowed || (light >= first && cells_reached != 0u);
+        shadowed = shadowed || (index >= first && cells_reached != 0u);
     }
     // Only the words a list of this length uses: the lighting reads no others.
     for (var w = 0u; w < (select(0u, reaching, listed) + 31u) / 32u; w++) {

@@ -46,11 +46,11 @@ fn camera_l1() -> f32 {
 }
 
 // Whether the world box lo..hi lies wholly outside the cone of `light`, a spot (false for any
-// other kind): the test of the sphere round the box, widened by the light's cull margin.
-fn spot_misses_box(light: GpuLight, eye_l1: f32, lo: vec3<f32>, hi: vec3<f32>) -> bool {
+// other kind): the test of the sphere round the box, widened by the light's cull margin
+// (cull_sphere's, which the caller has already).
+fn spot_misses_box(light: GpuLight, margin: f32, lo: vec3<f32>, hi: vec3<f32>) -> bool {
     let center = 0.5 * (lo + hi);
     let extent = 0.5 * length(hi - lo);
-    let margin = cull_sphere(light.position, light.range, eye_l1).margin;
     return light.kind == LIGHT_SPOT && sphere_outside_cone(center, extent * 1.0001 + margin, light);
 }
 

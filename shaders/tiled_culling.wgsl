@@ -19,7 +19,7 @@ fn slice_mask(z: f32, radius: f32, box: TileBox) -> u32 {
 
 // Conservative: false only when the light adds exactly zero to every point of the box, whose
 // points occupy the depth slices `slices` (DEPTH_SLICES only).
-fn light_touches_box(light: GpuLight, view_center: vec3<f32>, sphere: CullSphere, eye_l1: f32, box: TileBox, slices: u32) -> bool {
+fn light_touches_box(light: GpuLight, view_center: vec3<f32>, sphere: CullSphere, box: TileBox, slices: u32) -> bool {
     if light.kind == LIGHT_DIRECTIONAL {
         return box.occupied;
     }
@@ -27,7 +27,7 @@ fn light_touches_box(light: GpuLight, view_center: vec3<f32>, sphere: CullSphere
         && sphere_hits_box(light.position, sphere.radius, box.world_lo, box.world_hi)
         && sphere_hits_box(view_center, sphere.radius, box.view_lo, box.view_hi)
         && (!DEPTH_SLICES || (slice_mask(view_center.z, sphere.radius, box) & slices) != 0u)
-        && !spot_misses_box(light, eye_l1, box.world_lo, box.world_hi);
+        && !spot_misses_box(light, sphere.margin, box.world_lo, box.world_hi);
 }
 
 // Second test, only for survivors of the first: the cells light `i` can reach, by its world
@@ -38,7 +38,7 @@ fn cells_reached(i: u32, eye_l1: f32) -> u32 {
     let sphere = cull_sphere(light.position, light.range, eye_l1);
     var cells = 0u;
     for (var c = 0u; c < CELLS; c++) {
-        cells |= u32(light_touches_box(light, view_center, sphere, eye_l1, boxes[1u + c], atomicLoad(&cell_slices[c]))) << c;
+        cells |= u32(light_touches_box(light, view_center, sphere, boxes[1u + c], atomicLoad(&cell_slices[c]))) << c;
     }
     return cells;
 }

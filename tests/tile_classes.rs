@@ -106,7 +106,6 @@ fn expected_classes(
     reach: f32,
 ) -> Vec<(TileClass, bool)> {
     let tile = TileSize::Px16.pixels();
-    let cells_per_side = tile / CELL_SIZE;
     let tiles_y = HEIGHT.div_ceil(tile);
     let mut classes = Vec::new();
     for ty in 0..tiles_y {
@@ -133,20 +132,14 @@ fn expected_classes(
                 // A tile with a list of its own: a casting light that may reach one of its
                 // cells, as each cell culls (a spot's cone may leave it out, so at the nearer
                 // reach only point lights count).
-                TileClass::Few | TileClass::FewEdges => {
-                    (0..cells_per_side * cells_per_side).any(|c| {
-                        let (x0, y0) = (
-                            tx * tile + c % cells_per_side * CELL_SIZE,
-                            ty * tile + c / cells_per_side * CELL_SIZE,
-                        );
-                        point_bounds(frame, x0, y0, CELL_SIZE).is_some_and(|b| {
-                            lights_meeting(scene, masks, (x0, y0), b, reach)
-                                .iter()
-                                .filter(|&&i| reach > 1.0 || !is_spot(scene, i))
-                                .any(casts)
-                        })
+                TileClass::Few | TileClass::FewEdges => cells_of(tx, ty).any(|(_, (x0, y0))| {
+                    point_bounds(frame, x0, y0, CELL_SIZE).is_some_and(|b| {
+                        lights_meeting(scene, masks, (x0, y0), b, reach)
+                            .iter()
+                            .filter(|&&i| reach > 1.0 || !is_spot(scene, i))
+                            .any(casts)
                     })
-                }
+                }),
                 // Otherwise a casting light whose sphere meets the tile's bounds.
                 _ => reaching.iter().any(casts),
             };
@@ -154,6 +147,16 @@ fn expected_classes(
         }
     }
     classes
+}
+
+/// The cells of the 16-pixel tile (tx, ty), row-major, each with its top-left pixel.
+fn cells_of(tx: u32, ty: u32) -> impl Iterator<Item = (u32, (u32, u32))> {
+    let tile = TileSize::Px16.pixels();
+    let side = tile / CELL_SIZE;
+    (0..side * side).map(move |c| {
+        let x0 = tx * tile + c % side * CELL_SIZE;
+        (c, (x0, ty * tile + c / side * CELL_SIZE))
+    })
 }
 
 fn is_spot(scene: &Scene, light: u32) -> bool {
@@ -215,18 +218,14 @@ fn check_few_tiles_shade_their_cells(
     frame: &Frame,
     masks: &BinningMasks,
 ) -> usize {
-    let tile = TileSize::Px16.pixels();
     let stats = &frame.tile_stats;
-    let cells_per_side = tile / CELL_SIZE;
     let mut narrower = 0;
     for t in 0..stats.class.len() {
         if !matches!(stats.class[t], Some(TileClass::Few | TileClass::FewEdges)) {
             continue;
         }
         let (tx, ty) = (t as u32 % frame.tiles_x, t as u32 / frame.tiles_x);
-        for c in 0..stats.cells {
-            let x0 = tx * tile + c % cells_per_side * CELL_SIZE;
-            let y0 = ty * tile + c / cells_per_side * CELL_SIZE;
+        for (c, (x0, y0)) in cells_of(tx, ty) {
             let Some(bounds) = point_bounds(frame, x0, y0, CELL_SIZE) else {
                 continue;
             };
