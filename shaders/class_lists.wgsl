@@ -56,7 +56,7 @@ fn tile_cell_lights(tile: u32, cell: u32, word: u32) -> u32 {
 // TILE_BOUNDS_WORDS words: per cell the world bounds of its shading points as order keys
 // (common.wgsl), the highest three and then the lowest three inverted, so that both grow by
 // atomicMax from the cleared zero; then the tile's feature bits (bit 0: geometry, bit 1: an
-// edge pixel).
+// edge pixel); then a bit a pixel, set for an edge pixel (tile_edge_bit).
 fn tile_bounds_record(tile: u32) -> u32 {
     return tile_lights_header(tile_count()) + tile * TILE_BOUNDS_WORDS;
 }
@@ -71,3 +71,14 @@ fn cell_bounds_lo_inverted(c: u32) -> u32 {
 }
 
 const TILE_FEATURES: u32 = 6u * CELLS;
+
+const TILE_EDGE_BITS: u32 = TILE_FEATURES + 1u;
+
+// The place of pixel `within` (its place in its tile) among its tile's edge bits, which start at
+// word TILE_EDGE_BITS of its record: column by column, so that the bits of a pixel column, which
+// one invocation of the classification tests, lie in one word (TILE_SIZE is 32 or a divisor of
+// it).
+fn tile_edge_bit(within: vec2<u32>) -> u32 {
+    return within.x * TILE_SIZE + within.y;
+}
+

@@ -81,6 +81,7 @@ fn bound_tiles(@builtin(global_invocation_id) id: vec3<u32>) {
     let record = tile_bounds_record(tile.y * tiles_across() + tile.x);
     let column_cell = (id.x % TILE_SIZE) / CELL_SIZE;
     var found = 0u;
+    var column_edges = 0u;
     for (var cell_row = 0u; cell_row < CELLS_PER_SIDE; cell_row++) {
         var lo = vec3<f32>(3.0e38);
         var hi = vec3<f32>(-3.0e38);
@@ -105,6 +106,7 @@ fn bound_tiles(@builtin(global_invocation_id) id: vec3<u32>) {
                 }
             }
             found |= u32(edge || centre.valid) | (u32(edge) << 1u);
+            column_edges |= u32(edge) << (row % TILE_SIZE);
         }
         if all(lo <= hi) {
             let cell = cell_row * CELLS_PER_SIDE + column_cell;
@@ -116,6 +118,12 @@ fn bound_tiles(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     if found != 0u {
         atomicOr(&class_lists[record + TILE_FEATURES], found);
+    }
+    // The column's edge pixels, kept for the lighting pass (class_lists.wgsl); none is the
+    // cleared word.
+    if column_edges != 0u {
+        let bit = tile_edge_bit(vec2<u32>(id.x % TILE_SIZE, 0u));
+        atomicOr(&class_lists[record + TILE_EDGE_BITS + bit / 32u], column_edges << (bit % 32u));
     }
 }
 

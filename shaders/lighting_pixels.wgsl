@@ -63,9 +63,24 @@ fn load_surface(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool) -> Texel 
 }
 
 // Whether pixel `coord` is an edge pixel of the frame (false off screen, and in the pipelines
-// of tiles classed as holding none: EDGES).
+// of tiles classed as holding none: EDGES). The pipelines of the lit classes read the bit the
+// classification kept for it (class_lists.wgsl), which tested every pixel of their tiles with
+// this test: so each pixel is tested once a frame, not once to classify and again to shade.
+// The ambient tiles' pipeline tests for itself, since the classification tests no pixel of a
+// tile whose coarse tile holds no binned light.
 fn is_edge(coord: vec2<u32>, size: vec2<u32>) -> bool {
-    return EDGES && all(coord < size) && is_edge_pixel(coord);
+    var edge = false;
+    if EDGES && SAMPLES > 1u && all(coord < size) {
+        if CLASSED && LIST != LIST_AMBIENT {
+            let tile = coord / TILE_SIZE;
+            let bit = tile_edge_bit(coord % TILE_SIZE);
+            let word = class_lists[tile_bounds_record(tile.y * tiles_across() + tile.x) + TILE_EDGE_BITS + bit / 32u];
+            edge = (word & (1u << (bit % 32u))) != 0u;
+        } else {
+            edge = is_edge_pixel(coord);
+        }
+    }
+    return edge;
 }
 
 // The radiance of a shaded sample: ambient plus the lights' sum, then the emission; none for

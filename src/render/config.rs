@@ -116,9 +116,11 @@ impl TileSize {
 
     /// Words of a tile's bounds record in the class lists buffer (`TILE_BOUNDS_WORDS`): the
     /// classification's first step merges each pixel column's bounds into its cells' (three
-    /// highest, three lowest, a cell) and its features into the last word.
+    /// highest, three lowest, a cell), its features into the next word, and its edge pixels
+    /// into the last words, a bit a pixel, which the lit classes' lighting reads instead of
+    /// testing the pixels again.
     pub fn bounds_words(self) -> u32 {
-        6 * self.cells() + 1
+        6 * self.cells() + 1 + self.pixels() * self.pixels() / 32
     }
 
     pub fn from_pixels(pixels: u32) -> Option<Self> {
