@@ -30,7 +30,8 @@
 // different surfaces) is shaded at every sample. The tiled variant's bounds read the points
 // each pixel is shaded at, so each cell's bounds and depth slices hold all of them; its edge
 // pixels' extra samples form one list per tile, which the whole workgroup shades, an even
-// share each. An edge pixel resolves as the tonemap-aware mean of its samples, each weighted
+// share each; `per_pixel` deals a few-light tile's edge pixels out to its invocations in turn
+// (pixel_share). An edge pixel resolves as the tonemap-aware mean of its samples, each weighted
 // 1 / (1 + luminance), so a bright sample cannot outweigh the rest and alias again after the
 // tonemap; its alpha holds the samples shaded (1 or SAMPLES).
 //
@@ -214,8 +215,70 @@ fn shade_alone(coord: vec2<u32>, size: vec2<u32>, s: u32, edge: bool, tile: u32,
     return ListedShade(sample_color(texel, sum.total), sum.listed, texel.valid);
 }
 
-// Each invocation shades its own pixels (every sample of an edge pixel) and raises its cell's
-// and tile's statistics to the most lights it summed (the pass clears them first).
+// The pixels an invocation of `per_pixel` shades: those of its own that are not edge pixels,
+// at their centre (a bit of `centres` each, numbered as pixel_coord numbers them), and `edges`
+// edge pixels at every sample (shared_edge_pixel): in the pipelines that test edges
+// themselves, its own; in the few-light pipeline, whose tiles' edge pixels the classification
+// keeps (class_lists.wgsl), edge pixel j of the tile (in the order of their bits) for j =
+// index, index + INVOCATIONS, and so on. Dealt out so, a tile's extra samples fall on as few
+// invocations as it has edge pixels, consecutive ones (a SIMD group, a warp), instead of
+// lengthening every group whose pixels an edge crosses: lanes run in step, so a group takes
+// as many trips as its busiest lane.
+struct PixelShare {
+    centres: u32,
+    edges: u32,
+}
+
+const SHARED_EDGES: bool = CLASSED && LIST == LIST_PER_PIXEL;
+
+// Words of a tile's edge bits in its record (class_lists.wgsl).
+const TILE_EDGE_WORDS: u32 = TILE_SIZE * TILE_SIZE / 32u;
+
+fn pixel_share(group: vec3<u32>, index: u32, size: vec2<u32>, tile: u32) -> PixelShare {
+    var own_edges = 0u;
+    for (var k = 0u; k < PIXELS; k++) {
+        own_edges |= u32(is_edge(pixel_coord(group, index, k), size)) << k;
+    }
+    let centres = ~own_edges & ((1u << PIXELS) - 1u);
+    if !SHARED_EDGES {
+        return PixelShare(centres, countOneBits(own_edges));
+    }
+    var tile_edges = 0u;
+    for (var w = 0u; w < select(0u, TILE_EDGE_WORDS, EDGES && SAMPLES > 1u); w++) {
+        tile_edges += countOneBits(class_lists[tile_bounds_record(tile) + TILE_EDGE_BITS + w]);
+    }
+    let edges = select(0u, (tile_edges - index + INVOCATIONS - 1u) / INVOCATIONS, index < tile_edges);
+    return PixelShare(centres, edges);
+}
+
+// Edge pixel `e` of invocation `index`'s share (e from 0, pixel_share): its own e-th edge
+// pixel, or the tile's edge pixel index + e * INVOCATIONS.
+fn shared_edge_pixel(group: vec3<u32>, index: u32, share: PixelShare, tile: u32, e: u32) -> vec2<u32> {
+    if !SHARED_EDGES {
+        var own_edges = ~share.centres & ((1u << PIXELS) - 1u);
+        for (var skip = 0u; skip < e; skip++) {
+            own_edges &= own_edges - 1u;
+        }
+        return pixel_coord(group, index, countTrailingZeros(own_edges));
+    }
+    // The word holding the wanted bit, then the bit within it.
+    var rank = index + e * INVOCATIONS;
+    var w = 0u;
+    var word = class_lists[tile_bounds_record(tile) + TILE_EDGE_BITS];
+    while rank >= countOneBits(word) && w + 1u < TILE_EDGE_WORDS {
+        rank -= countOneBits(word);
+        w += 1u;
+        word = class_lists[tile_bounds_record(tile) + TILE_EDGE_BITS + w];
+    }
+    for (var skip = 0u; skip < rank; skip++) {
+        word &= word - 1u;
+    }
+    let bit = w * 32u + countTrailingZeros(word);
+    return group.xy * TILE_SIZE + vec2<u32>(bit / TILE_SIZE, bit % TILE_SIZE);
+}
+
+// Each invocation shades its share of the tile's pixels (pixel_share) and raises the cells'
+// and the tile's statistics to the most lights it summed in each (the pass clears them first).
 @compute @workgroup_size(GROUP_SIZE, GROUP_SIZE, 1)
 fn per_pixel(
     @builtin(workgroup_id) workgroup: vec3<u32>,
@@ -230,39 +293,55 @@ fn per_pixel(
     let group = frame_tile.group;
     let tile_index = frame_tile.index;
     let coarse = coarse_tile_base(group.xy * TILE_SIZE / max(frame.coarse_size, 1u));
-    var edges = 0u;
-    for (var k = 0u; k < PIXELS; k++) {
-        edges |= u32(is_edge(pixel_coord(group, index, k), size)) << k;
-    }
+    let share = pixel_share(group, index, size, tile_index);
     // The invocation's shading points in one loop, pixel by pixel (every sample of an edge
     // pixel, the centre of another), not a loop of samples in a loop of pixels: a device
     // that runs both sides of a branch then runs as many trips as the invocation with the
     // most points, not every sample of every pixel.
-    let points = PIXELS + (SAMPLES - 1u) * countOneBits(edges);
-    var k = 0u;
+    let points = countOneBits(share.centres) + SAMPLES * share.edges;
+    var centres = share.centres;
+    var e = 0u;
+    var coord = vec2<u32>(0u);
+    var edge = false;
     var s = 0u;
     var sum = vec4<f32>(0.0);
+    var own_longest = 0u;
     var longest = 0u;
+    var pixel_longest = 0u;
     var geometry = false;
     for (var p = 0u; p < points; p++) {
-        let coord = pixel_coord(group, index, k);
-        let edge = (edges & (1u << k)) != 0u;
+        if s == 0u {
+            edge = centres == 0u;
+            if edge {
+                coord = shared_edge_pixel(group, index, share, tile_index, e);
+                e += 1u;
+            } else {
+                coord = pixel_coord(group, index, countTrailingZeros(centres));
+                centres &= centres - 1u;
+            }
+        }
         let shaded = shade_alone(coord, size, s, edge, tile_index, coarse);
-        longest = max(longest, shaded.lights);
+        pixel_longest = max(pixel_longest, shaded.lights);
         geometry = geometry || shaded.valid;
         sum = resolve_add(sum, shaded.color);
         s += 1u;
         if !edge || s == SAMPLES {
             let color = select(sum.rgb / sum.w, shaded.color, !edge);
             write_pixel(coord, size, color, select(1u, SAMPLES, edge));
-            k += 1u;
+            // An edge pixel may lie in another cell than the invocation's own pixels.
+            if edge && pixel_longest > 0u {
+                atomicMax(&tile_stats[tile_stats_cell(tile_index, cell_of(coord))], pixel_longest);
+            }
+            own_longest = select(max(own_longest, pixel_longest), own_longest, edge);
+            longest = max(longest, pixel_longest);
             s = 0u;
             sum = vec4<f32>(0.0);
+            pixel_longest = 0u;
         }
     }
     // Only values above the cleared 0 are written: atomics serialise on some devices.
-    if longest > 0u {
-        atomicMax(&tile_stats[tile_stats_cell(tile_index, cell_of(pixel_coord(group, index, 0u)))], longest);
+    if own_longest > 0u {
+        atomicMax(&tile_stats[tile_stats_cell(tile_index, cell_of(pixel_coord(group, index, 0u)))], own_longest);
     }
     // Invocations without geometry sum no lights (longest 0), so the maximum of these is the
     // geometry bit, the class and the most lights of the tile.
