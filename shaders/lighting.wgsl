@@ -299,6 +299,12 @@ fn per_pixel(
     // that runs both sides of a branch then runs as many trips as the invocation with the
     // most points, not every sample of every pixel.
     let points = countOneBits(share.centres) + SAMPLES * share.edges;
+    // The share's edge pixels, found before the loop: the lanes of a group run a trip's
+    // every branch in step on some devices, so a search in the loop would cost every trip.
+    var edge_pixels: array<vec2<u32>, PIXELS>;
+    for (var e = 0u; e < share.edges; e++) {
+        edge_pixels[e] = shared_edge_pixel(group, index, share, tile_index, e);
+    }
     var centres = share.centres;
     var e = 0u;
     var coord = vec2<u32>(0u);
@@ -311,14 +317,11 @@ fn per_pixel(
     var geometry = false;
     for (var p = 0u; p < points; p++) {
         if s == 0u {
-            edge = centres == 0u;
-            if edge {
-                coord = shared_edge_pixel(group, index, share, tile_index, e);
-                e += 1u;
-            } else {
-                coord = pixel_coord(group, index, countTrailingZeros(centres));
-                centres &= centres - 1u;
-            }
+            // Centres first, then the edge pixels (none at one sample).
+            edge = SAMPLES > 1u && centres == 0u;
+            coord = select(pixel_coord(group, index, countTrailingZeros(centres)), edge_pixels[min(e, PIXELS - 1u)], edge);
+            e += u32(edge);
+            centres &= centres - 1u;
         }
         let shaded = shade_alone(coord, size, s, edge, tile_index, coarse);
         pixel_longest = max(pixel_longest, shaded.lights);
