@@ -82,3 +82,11 @@ fn tile_edge_bit(within: vec2<u32>) -> u32 {
     return within.x * TILE_SIZE + within.y;
 }
 
+// Words of a tile's edge bits, a bit a pixel.
+const TILE_EDGE_WORDS: u32 = TILE_SIZE * TILE_SIZE / 32u;
+
+// Where word `word` of tile `tile`'s edge bits lies.
+fn tile_edge_word(tile: u32, word: u32) -> u32 {
+    return tile_bounds_record(tile) + TILE_EDGE_BITS + word;
+}
+

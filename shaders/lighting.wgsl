@@ -231,9 +231,6 @@ struct PixelShare {
 
 const SHARED_EDGES: bool = CLASSED && LIST == LIST_PER_PIXEL;
 
-// Words of a tile's edge bits in its record (class_lists.wgsl).
-const TILE_EDGE_WORDS: u32 = TILE_SIZE * TILE_SIZE / 32u;
-
 fn pixel_share(group: vec3<u32>, index: u32, size: vec2<u32>, tile: u32) -> PixelShare {
     var own_edges = 0u;
     for (var k = 0u; k < PIXELS; k++) {
@@ -245,7 +242,7 @@ fn pixel_share(group: vec3<u32>, index: u32, size: vec2<u32>, tile: u32) -> Pixe
     }
     var tile_edges = 0u;
     for (var w = 0u; w < select(0u, TILE_EDGE_WORDS, EDGES && SAMPLES > 1u); w++) {
-        tile_edges += countOneBits(class_lists[tile_bounds_record(tile) + TILE_EDGE_BITS + w]);
+        tile_edges += countOneBits(class_lists[tile_edge_word(tile, w)]);
     }
     let edges = select(0u, (tile_edges - index + INVOCATIONS - 1u) / INVOCATIONS, index < tile_edges);
     return PixelShare(centres, edges);
@@ -264,11 +261,11 @@ fn shared_edge_pixel(group: vec3<u32>, index: u32, share: PixelShare, tile: u32,
     // The word holding the wanted bit, then the bit within it.
     var rank = index + e * INVOCATIONS;
     var w = 0u;
-    var word = class_lists[tile_bounds_record(tile) + TILE_EDGE_BITS];
+    var word = class_lists[tile_edge_word(tile, 0u)];
     while rank >= countOneBits(word) && w + 1u < TILE_EDGE_WORDS {
         rank -= countOneBits(word);
         w += 1u;
-        word = class_lists[tile_bounds_record(tile) + TILE_EDGE_BITS + w];
+        word = class_lists[tile_edge_word(tile, w)];
     }
     for (var skip = 0u; skip < rank; skip++) {
         word &= word - 1u;

@@ -74,7 +74,7 @@ fn is_edge(coord: vec2<u32>, size: vec2<u32>) -> bool {
         if CLASSED && LIST != LIST_AMBIENT {
             let tile = coord / TILE_SIZE;
             let bit = tile_edge_bit(coord % TILE_SIZE);
-            let word = class_lists[tile_bounds_record(tile.y * tiles_across() + tile.x) + TILE_EDGE_BITS + bit / 32u];
+            let word = class_lists[tile_edge_word(tile.y * tiles_across() + tile.x, bit / 32u)];
             edge = (word & (1u << (bit % 32u))) != 0u;
         } else {
             edge = is_edge_pixel(coord);
